@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.22)
+project(omniguide VERSION 0.1.0 LANGUAGES CXX)
+
+# One library (omniguide), thin executables, tests beside the sources (x.cc, x_test.cc),
+# benchmarks under bench/. See ../shared/DESIGN.md (architecture) and README.md.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(OMNIGUIDE_BUILD_TESTS "Build the unit tests" ON)
+option(OMNIGUIDE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(OMNIGUIDE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+add_compile_options(-Wall -Wextra -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string operator+ at -O3
+  # (GCC bug 105329, fixed in 13); the warning stays on for other compilers.
+  add_compile_options(-Wno-restrict)
+endif()
+if(OMNIGUIDE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs ccalib)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---- the library -------------------------------------------------------------------------
+file(GLOB_RECURSE OMNIGUIDE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cc)
+list(FILTER OMNIGUIDE_SOURCES EXCLUDE REGEX "_test\\.cc$")
+list(FILTER OMNIGUIDE_SOURCES EXCLUDE REGEX "/src/app/main\\.cc$")
+
+add_library(omniguide ${OMNIGUIDE_SOURCES})
+target_include_directories(omniguide PUBLIC ${PROJECT_SOURCE_DIR}/include
+                           PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(omniguide PUBLIC OMNIGUIDE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(omniguide
+  PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt Threads::Threads)
+
+# ---- the executable ----------------------------------------------------------------------
+add_executable(omniguide_cli src/app/main.cc)
+set_target_properties(omniguide_cli PROPERTIES OUTPUT_NAME omniguide)
+target_link_libraries(omniguide_cli PRIVATE omniguide)
+
+# ---- tests -------------------------------------------------------------------------------
+if(OMNIGUIDE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB_RECURSE OMNIGUIDE_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*_test.cc)
+  add_executable(omniguide_tests ${OMNIGUIDE_TESTS})
+  target_include_directories(omniguide_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(omniguide_tests PRIVATE omniguide GTest::gtest GTest::gtest_main
+                        nlohmann_json::nlohmann_json yaml-cpp)
+  target_compile_definitions(omniguide_tests PRIVATE
+    OMNIGUIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    OMNIGUIDE_CLI_PATH="$<TARGET_FILE:omniguide_cli>")
+  add_dependencies(omniguide_tests omniguide_cli)
+  include(GoogleTest)
+  gtest_discover_tests(omniguide_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "OMNIGUIDE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # End-to-end checks of the real executable (exit codes, stdout/stderr), see tests/cli/.
+  add_test(NAME cli_end_to_end
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/run.sh $<TARGET_FILE:omniguide_cli>
+                   ${PROJECT_SOURCE_DIR})
+endif()
+
+# ---- benchmarks --------------------------------------------------------------------------
+if(OMNIGUIDE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB OMNIGUIDE_BENCHES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*_benchmark.cc)
+  foreach(bench_source ${OMNIGUIDE_BENCHES})
+    get_filename_component(bench_name ${bench_source} NAME_WE)
+    add_executable(${bench_name} ${bench_source})
+    target_link_libraries(${bench_name} PRIVATE omniguide benchmark::benchmark)
+  endforeach()
+endif()

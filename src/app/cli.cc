@@ -1,0 +1,434 @@
+#include "omniguide/app/cli.h"
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <istream>
+#include <ostream>
+#include <sstream>
+
+#include "omniguide/calib/odometer_model.h"
+#include "omniguide/core/text_io.h"
+#include "omniguide/core/units.h"
+#include "omniguide/optics/camera_io.h"
+#include "omniguide/optics/coverage.h"
+#include "omniguide/optics/design.h"
+#include "omniguide/report/coverage_figure.h"
+
+namespace omniguide::app {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitUsage = 2;
+
+struct Streams {
+  std::istream& in;
+  std::ostream& out;
+  std::ostream& err;
+};
+
+int Fail(const Streams& io, const Error& error) {
+  io.err << "omniguide: error: " << error.message << "\n";
+  return error.code == ErrorCode::kInvalidInput ? kExitUsage : kExitRuntime;
+}
+
+/// Full precision for numbers that travel through pipes (project | triangulate round trips).
+std::string Exact(double value) {
+  if (std::isnan(value)) return "nan";
+  return fmt::format("{:.17g}", value);
+}
+
+Json FiniteOrNull(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+// ---- design -----------------------------------------------------------------------------
+
+struct DesignArgs {
+  optics::DesignOptions options;
+  bool json = false;
+  std::string camera_out;
+  double pixel_pitch = 4.0e-6;
+  std::string image = "1600x1200";
+};
+
+Json MirrorJson(const optics::MirrorDesign& m) {
+  return Json{{"a", m.a},
+              {"b", m.b},
+              {"c", m.c},
+              {"focus_distance", m.focus_distance},
+              {"rim_radius", m.rim_radius},
+              {"rim_image_radius", m.rim_image_radius},
+              {"rim_tan_theta", std::tan(m.rim_half_angle)},
+              {"elevation_min_deg", RadToDeg(m.elevation_min)},
+              {"elevation_max_deg", RadToDeg(m.elevation_max)}};
+}
+
+int RunDesign(const DesignArgs& args, const Streams& io) {
+  Expected<optics::DesignSummary> design = optics::DesignTwoMirrorCamera(args.options);
+  if (!design) return Fail(io, design.error());
+  const optics::DesignSummary& d = *design;
+
+  if (!args.camera_out.empty()) {
+    int width = 0, height = 0;
+    char tail = 0;
+    if (std::sscanf(args.image.c_str(), "%dx%d%c", &width, &height, &tail) != 2 || width <= 0 ||
+        height <= 0) {
+      return Fail(io, Error::InvalidInput("--image must be WIDTHxHEIGHT in pixels, got '" +
+                                          args.image + "'"));
+    }
+    Expected<optics::TwoMirrorCameraConfig> config =
+        optics::CameraConfigFromDesign(d, args.pixel_pitch, width, height);
+    if (!config) return Fail(io, config.error());
+    const double rim_px = d.mirror1.rim_image_radius / args.pixel_pitch;
+    if (rim_px > 0.5 * std::min(width, height)) {
+      io.err << fmt::format("omniguide: warning: Mirror 1's rim images at {:.0f} px, beyond the "
+                            "{}x{} image's half-height: the image will crop it\n",
+                            rim_px, width, height);
+    }
+    const std::string comment = fmt::format(
+        "Written by: omniguide design --focal {} --rim-image-radius {} --radius-ratio {} "
+        "--mirror2-rim {} --baseline {} --pixel-pitch {} --image {}\n"
+        "The mount is the default one (see docs/camera.md); edit it for your robot.",
+        args.options.focal_length, args.options.rim_image_radius, args.options.radius_ratio,
+        args.options.mirror2_rim_radius, args.options.baseline, args.pixel_pitch, args.image);
+    if (Status s = WriteFileAtomically(args.camera_out, optics::ToCameraYaml(*config, comment)); !s) {
+      return Fail(io, s.error());
+    }
+    io.err << "omniguide: wrote " << args.camera_out << "\n";
+  }
+
+  if (args.json) {
+    Json json{{"version", 1},
+              {"units", "m"},
+              {"inputs",
+               {{"focal_length", d.options.focal_length},
+                {"rim_image_radius", d.options.rim_image_radius},
+                {"radius_ratio", d.options.radius_ratio},
+                {"mirror2_rim_radius", d.options.mirror2_rim_radius},
+                {"baseline", d.options.baseline}}},
+              {"mirror1", MirrorJson(d.mirror1)},
+              {"mirror2", MirrorJson(d.mirror2)},
+              {"stereo_elevation_min_deg", RadToDeg(d.stereo_elevation_min)},
+              {"stereo_elevation_max_deg", RadToDeg(d.stereo_elevation_max)}};
+    io.out << json.dump(2) << "\n";
+    return kExitOk;
+  }
+  const auto row = [&](const char* label, double m1, double m2, const char* format) {
+    io.out << fmt::format("  {:<26}", label) << fmt::format(fmt::runtime(format), m1)
+           << fmt::format(fmt::runtime(format), m2) << "\n";
+  };
+  io.out << "Two-mirror omni-camera design (thesis 3.2.2, Eq. 3.4-3.18)\n";
+  io.out << fmt::format("  inputs: f = {:.3f} mm, r1 = {:.4f} mm, r2/r1 = {:.3f}, x2 = {:.3f} mm, "
+                        "baseline = {:.1f} mm\n\n",
+                        d.options.focal_length * 1e3, d.options.rim_image_radius * 1e3,
+                        d.options.radius_ratio, d.options.mirror2_rim_radius * 1e3,
+                        d.options.baseline * 1e3);
+  io.out << fmt::format("  {:<26}{:>12}{:>12}\n", "", "Mirror 1", "Mirror 2");
+  row("a (cm)", d.mirror1.a * 100, d.mirror2.a * 100, "{:>12.3f}");
+  row("b (cm)", d.mirror1.b * 100, d.mirror2.b * 100, "{:>12.3f}");
+  row("c (cm)", d.mirror1.c * 100, d.mirror2.c * 100, "{:>12.3f}");
+  row("focus distance d (cm)", d.mirror1.focus_distance * 100, d.mirror2.focus_distance * 100,
+      "{:>12.3f}");
+  row("rim radius x (cm)", d.mirror1.rim_radius * 100, d.mirror2.rim_radius * 100, "{:>12.3f}");
+  row("rim image radius (mm)", d.mirror1.rim_image_radius * 1e3, d.mirror2.rim_image_radius * 1e3,
+      "{:>12.4f}");
+  row("tan(theta) = x/d", std::tan(d.mirror1.rim_half_angle), std::tan(d.mirror2.rim_half_angle),
+      "{:>12.4f}");
+  row("lowest elevation (deg)", RadToDeg(d.mirror1.elevation_min), RadToDeg(d.mirror2.elevation_min),
+      "{:>12.1f}");
+  row("highest elevation (deg)", RadToDeg(d.mirror1.elevation_max),
+      RadToDeg(d.mirror2.elevation_max), "{:>12.1f}");
+  io.out << fmt::format("\n  seen by both mirrors: elevations {:.1f} to {:.1f} deg "
+                        "(Mirror 1's centre is hidden behind Mirror 2)\n",
+                        RadToDeg(d.stereo_elevation_min), RadToDeg(d.stereo_elevation_max));
+  io.out << "  note: thesis Table 3.1 prints Mirror 1 as a = 11.46, b = 9.68 cm: a and b are\n"
+            "        transposed there (ERRATA 4; see docs/camera.md).\n";
+  return kExitOk;
+}
+
+// ---- project / triangulate --------------------------------------------------------------
+
+Expected<optics::TwoMirrorCamera> LoadCamera(const std::string& path) {
+  return optics::LoadCameraYaml(path);
+}
+
+int RunProject(const std::string& camera_path, const std::string& method_name, const Streams& io) {
+  Expected<optics::TwoMirrorCamera> camera = LoadCamera(camera_path);
+  if (!camera) return Fail(io, camera.error());
+  const optics::ProjectionMethod method = method_name == "exact"
+                                              ? optics::ProjectionMethod::kExactReflection
+                                              : optics::ProjectionMethod::kClosedForm;
+  CsvReadOptions csv;
+  csv.columns = 3;
+  Expected<CsvTable> table = ReadNumericCsv(io.in, "stdin", csv);
+  if (!table) return Fail(io, table.error());
+  io.out << "u1,v1,u2,v2\n";
+  std::size_t unseen[2] = {0, 0};
+  for (const std::vector<double>& row : table->rows) {
+    const Eigen::Vector3d p(row[0], row[1], row[2]);
+    std::string line;
+    for (const optics::MirrorId id : {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2}) {
+      const std::optional<Eigen::Vector2d> pixel = camera->Project(p, id, method);
+      if (!pixel) ++unseen[id == optics::MirrorId::kMirror1 ? 0 : 1];
+      line += (line.empty() ? "" : ",") + (pixel ? Exact(pixel->x()) + "," + Exact(pixel->y())
+                                                 : std::string("nan,nan"));
+    }
+    io.out << line << "\n";
+  }
+  if (unseen[0] + unseen[1] > 0) {
+    io.err << fmt::format("omniguide: {} of {} points not seen by Mirror 1, {} not by Mirror 2 "
+                          "(written as nan)\n",
+                          unseen[0], table->rows.size(), unseen[1]);
+  }
+  return kExitOk;
+}
+
+int RunTriangulate(const std::string& camera_path, double pixel_sigma, bool sigma_given,
+                   const Streams& io) {
+  Expected<optics::TwoMirrorCamera> camera = LoadCamera(camera_path);
+  if (!camera) return Fail(io, camera.error());
+  if (sigma_given && !(pixel_sigma > 0.0 && std::isfinite(pixel_sigma))) {
+    return Fail(io, Error::InvalidInput("--pixel-sigma must be a positive number of pixels"));
+  }
+  CsvReadOptions csv;
+  csv.columns = 4;
+  Expected<CsvTable> table = ReadNumericCsv(io.in, "stdin", csv);
+  if (!table) return Fail(io, table.error());
+  io.out << (sigma_given ? "X,Y,Z,sigma\n" : "X,Y,Z\n");
+  std::size_t failed = 0;
+  for (const std::vector<double>& row : table->rows) {
+    const std::optional<optics::StereoPoint> stereo =
+        camera->Triangulate({row[0], row[1]}, {row[2], row[3]}, sigma_given ? pixel_sigma : 0.0);
+    if (!stereo) {
+      ++failed;
+      io.out << (sigma_given ? "nan,nan,nan,nan\n" : "nan,nan,nan\n");
+      continue;
+    }
+    io.out << Exact(stereo->point.x()) << "," << Exact(stereo->point.y()) << ","
+           << Exact(stereo->point.z());
+    if (sigma_given) io.out << "," << Exact(stereo->sigma);
+    io.out << "\n";
+  }
+  if (failed > 0) {
+    io.err << fmt::format("omniguide: {} of {} pixel pairs did not triangulate (a pixel outside "
+                          "its mirror or no positive disparity; written as nan)\n",
+                          failed, table->rows.size());
+  }
+  return kExitOk;
+}
+
+// ---- calibrate-odometer -----------------------------------------------------------------
+
+int RunCalibrateOdometer(const std::string& data_path, int degree, bool json, const Streams& io) {
+  Expected<calib::OdometerSamples> samples = calib::ReadOdometerCsv(data_path);
+  if (!samples) return Fail(io, samples.error());
+  calib::OdometerModelOptions options;
+  options.degree = degree;
+  Expected<calib::OdometerCalibration> calibration = calib::CalibrateOdometer(*samples, options);
+  if (!calibration) return Fail(io, calibration.error());
+  const fit::PolynomialFitSummary& fitted = calibration->fit;
+  if (json) {
+    Json out{{"version", 1},
+             {"degree", degree},
+             {"distance_unit", samples->distance_unit},
+             {"deviation_unit", samples->deviation_unit},
+             {"coefficients", fitted.polynomial.coefficients},
+             {"rms_residual", fitted.rms_residual},
+             {"max_abs_residual", fitted.max_abs_residual},
+             {"samples", samples->distance.size()},
+             {"scaled_condition_number", fitted.condition_number}};
+    io.out << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  io.out << fmt::format("Odometer drift model (Algorithm 4.1), {} samples from {}\n",
+                        samples->distance.size(), data_path);
+  io.out << fmt::format("  deviation [{}] = ", samples->deviation_unit);
+  for (int i = fitted.polynomial.degree(); i >= 0; --i) {
+    const double c = fitted.polynomial.coefficients[i];
+    io.out << fmt::format("{}{:.4g}", i == fitted.polynomial.degree() ? "" : (c < 0 ? " - " : " + "),
+                          i == fitted.polynomial.degree() ? c : std::abs(c));
+    if (i > 0) io.out << " x" << (i > 1 ? "^" + std::to_string(i) : "");
+  }
+  io.out << fmt::format("   (x = move distance [{}])\n", samples->distance_unit);
+  io.out << fmt::format("  RMS residual {:.3f} {}, max |residual| {:.3f} {}\n", fitted.rms_residual,
+                        samples->deviation_unit, fitted.max_abs_residual, samples->deviation_unit);
+  return kExitOk;
+}
+
+// ---- coverage ---------------------------------------------------------------------------
+
+int RunCoverage(const std::string& camera_path, const optics::CoverageOptions& options, bool json,
+                const std::string& out_path, const Streams& io) {
+  Expected<optics::TwoMirrorCamera> camera = LoadCamera(camera_path);
+  if (!camera) return Fail(io, camera.error());
+  Expected<optics::CoverageMap> map = optics::ComputeGroundCoverage(*camera, options);
+  if (!map) return Fail(io, map.error());
+  if (!out_path.empty()) {
+    const cv::Mat figure = report::RenderCoverageFigure(*map, options.body);
+    std::vector<uchar> png;
+    if (!cv::imencode(".png", figure, png)) return Fail(io, Error::Runtime("PNG encoding failed"));
+    const std::string_view bytes(reinterpret_cast<const char*>(png.data()), png.size());
+    if (Status s = WriteFileAtomically(out_path, bytes); !s) return Fail(io, s.error());
+    io.err << "omniguide: wrote " << out_path << "\n";
+  }
+  const auto probe = [](const optics::StereoProbe& p) {
+    return Json{{"from_m", p.found ? Json(p.from) : Json(nullptr)},
+                {"to_m", p.found ? Json(p.to) : Json(nullptr)}};
+  };
+  if (json) {
+    Json out{{"version", 1},
+             {"camera", camera_path},
+             {"stereo_from_side_m", FiniteOrNull(map->stereo_from_side_m)},
+             {"stereo_from_ahead_m", FiniteOrNull(map->stereo_from_ahead_m)},
+             {"probes",
+              {{"ahead", probe(map->ahead)},
+               {"left", probe(map->left)},
+               {"right", probe(map->right)},
+               {"behind", probe(map->behind)}}},
+             {"lens_height_m", map->lens_height_m},
+             {"o1_height_m", map->o1_height_m},
+             {"lens_clearance_m", map->lens_clearance_m},
+             {"both_area_m2", map->both_area_m2},
+             {"median_range_sigma_m", map->median_range_sigma_m},
+             {"pixel_sigma_px", options.pixel_sigma},
+             {"map_half_extent_m", options.half_extent},
+             {"cell_size_m", options.cell_size}};
+    io.out << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  const auto metres = [](double v) {
+    return std::isfinite(v) ? fmt::format("{:.2f} m", v) : std::string("none");
+  };
+  io.out << "Ground coverage of " << camera_path << " (distances from the axle centre)\n";
+  io.out << "  stereo from ahead:  " << metres(map->stereo_from_ahead_m) << "\n";
+  io.out << "  stereo from side:   " << metres(map->stereo_from_side_m) << " (left "
+         << metres(map->left.found ? map->left.from : INFINITY) << ", right "
+         << metres(map->right.found ? map->right.from : INFINITY) << ")\n";
+  io.out << "  stereo from behind: " << metres(map->behind.found ? map->behind.from : INFINITY)
+         << "\n";
+  io.out << fmt::format("  lens height {:.3f} m ({:+.3f} m above the top plate), O1 height {:.3f} m\n",
+                        map->lens_height_m, map->lens_clearance_m, map->o1_height_m);
+  io.out << fmt::format("  stereo ground area {:.1f} m^2 in the {:.0f} x {:.0f} m map, median range "
+                        "sigma {:.3f} m at {:.2g} px\n",
+                        map->both_area_m2, 2 * options.half_extent, 2 * options.half_extent,
+                        map->median_range_sigma_m, options.pixel_sigma);
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
+           std::ostream& err) {
+  const Streams io{in, out, err};
+  CLI::App app{
+      "omniguide: a robot guide dog with a two-mirror omni-camera.\n"
+      "Designs and calibrates the camera; later verbs teach and repeat sidewalk routes.\n"
+      "Units are SI (m, rad) unless a flag says otherwise. Exit status: 0 ok, 2 bad usage or\n"
+      "input, 1 runtime failure.",
+      "omniguide"};
+  app.set_version_flag("--version", std::string(OMNIGUIDE_VERSION));
+  app.require_subcommand(1);
+  app.fallthrough(false);
+
+  DesignArgs design;
+  CLI::App* design_cmd = app.add_subcommand(
+      "design", "Design the two mirrors for a lens and sensor (Eq. 3.4-3.18); defaults are the "
+                "thesis inputs (Table 3.1)");
+  design_cmd->add_option("--focal", design.options.focal_length, "lens focal length f (m)")
+      ->capture_default_str();
+  design_cmd
+      ->add_option("--rim-image-radius", design.options.rim_image_radius,
+                   "image radius of Mirror 1's rim on the sensor (m)")
+      ->capture_default_str();
+  design_cmd->add_option("--radius-ratio", design.options.radius_ratio,
+                         "Mirror 2 rim image radius / Mirror 1's, in (0, 1)")
+      ->capture_default_str();
+  design_cmd->add_option("--mirror2-rim", design.options.mirror2_rim_radius,
+                         "Mirror 2 rim radius x2 (m)")
+      ->capture_default_str();
+  design_cmd->add_option("--baseline", design.options.baseline, "distance O1-O2 (m)")
+      ->capture_default_str();
+  design_cmd->add_flag("--json", design.json, "print a JSON object instead of a table");
+  design_cmd->add_option("--camera-out", design.camera_out,
+                         "also write a camera.yaml for this design (needs --pixel-pitch, --image)");
+  design_cmd->add_option("--pixel-pitch", design.pixel_pitch, "sensor pixel pitch (m)")
+      ->capture_default_str();
+  design_cmd->add_option("--image", design.image, "sensor size WIDTHxHEIGHT (px)")
+      ->capture_default_str();
+
+  std::string camera_path;
+  std::string method = "closed-form";
+  CLI::App* project_cmd = app.add_subcommand(
+      "project", "Project CCS points (stdin CSV X,Y,Z in m) to pixels through both mirrors "
+                 "(stdout CSV u1,v1,u2,v2; nan where a mirror does not see the point)");
+  project_cmd->add_option("--camera", camera_path, "camera.yaml")->required()->check(CLI::ExistingFile);
+  project_cmd->add_option("--method", method, "closed-form (Eq. 3.3) or exact (ray traced)")
+      ->check(CLI::IsMember({"closed-form", "exact"}))
+      ->capture_default_str();
+
+  double pixel_sigma = 0.0;
+  CLI::App* triangulate_cmd = app.add_subcommand(
+      "triangulate", "Triangulate points from pixel pairs (stdin CSV u1,v1,u2,v2) to CCS "
+                     "coordinates (stdout CSV X,Y,Z in m)");
+  triangulate_cmd->add_option("--camera", camera_path, "camera.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  CLI::Option* sigma_option = triangulate_cmd->add_option(
+      "--pixel-sigma", pixel_sigma,
+      "pixel noise (px); adds a column 'sigma', the first-order RMS 3-D error (m)");
+
+  std::string data_path;
+  int degree = 2;
+  bool json = false;
+  CLI::App* odometer_cmd = app.add_subcommand(
+      "calibrate-odometer", "Fit the odometer drift model (Algorithm 4.1) to a CSV with header "
+                            "move_distance_<unit>,deviation_<unit>[,...]");
+  odometer_cmd->add_option("--data", data_path, "CSV of measured deviations, e.g. "
+                                                "data/thesis/odometer_table_4_1.csv")
+      ->required()
+      ->check(CLI::ExistingFile);
+  odometer_cmd->add_option("--degree", degree, "polynomial degree")->capture_default_str();
+  odometer_cmd->add_flag("--json", json, "print a JSON object");
+
+  optics::CoverageOptions coverage;
+  std::string coverage_out;
+  CLI::App* coverage_cmd = app.add_subcommand(
+      "coverage", "Map the ground around the robot seen by both mirrors, one, or none, with the "
+                  "stereo range uncertainty, for the camera's mount");
+  coverage_cmd->add_option("--camera", camera_path, "camera.yaml (its mount is used)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  coverage_cmd->add_flag("--json", json, "print a JSON object");
+  coverage_cmd->add_option("--out", coverage_out, "write the map as a PNG picture");
+  coverage_cmd->add_option("--extent", coverage.half_extent, "half side of the map (m)")
+      ->capture_default_str();
+  coverage_cmd->add_option("--cell", coverage.cell_size, "map cell size (m)")->capture_default_str();
+  coverage_cmd->add_option("--pixel-sigma", coverage.pixel_sigma, "pixel noise (px)")
+      ->capture_default_str();
+
+  std::vector<const char*> argv;
+  for (const std::string& arg : args) argv.push_back(arg.c_str());
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error, out, err);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+
+  if (design_cmd->parsed()) return RunDesign(design, io);
+  if (project_cmd->parsed()) return RunProject(camera_path, method, io);
+  if (triangulate_cmd->parsed()) {
+    return RunTriangulate(camera_path, pixel_sigma, sigma_option->count() > 0, io);
+  }
+  if (odometer_cmd->parsed()) return RunCalibrateOdometer(data_path, degree, json, io);
+  if (coverage_cmd->parsed()) return RunCoverage(camera_path, coverage, json, coverage_out, io);
+  err << "omniguide: error: no verb given (see --help)\n";
+  return kExitUsage;
+}
+
+}  // namespace omniguide::app

@@ -1,0 +1,167 @@
+#include "omniguide/optics/coverage.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+namespace omniguide::optics {
+namespace {
+
+// Slab test: does the segment p0–p1 pass through the box [lo, hi]?
+bool SegmentHitsBox(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& lo,
+                    const Eigen::Vector3d& hi) {
+  const Eigen::Vector3d d = p1 - p0;
+  double t0 = 0.0, t1 = 1.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (std::abs(d(axis)) < 1e-300) {
+      if (p0(axis) < lo(axis) || p0(axis) > hi(axis)) return false;
+      continue;
+    }
+    double a = (lo(axis) - p0(axis)) / d(axis), b = (hi(axis) - p0(axis)) / d(axis);
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+StereoProbe Probe(const TwoMirrorCamera& camera, const CoverageOptions& options,
+                  const Eigen::Vector2d& direction) {
+  StereoProbe probe;
+  double run_start = -1.0;
+  for (double s = 0.0; s <= options.probe_length; s += options.probe_step) {
+    const bool both =
+        ViewOfGroundPoint(camera, options.body, s * direction) == GroundView::kBoth;
+    if (both && run_start < 0.0) run_start = s;
+    const bool run_ends = !both || s + options.probe_step > options.probe_length;
+    if (run_start >= 0.0 && run_ends) {
+      const double end = both ? s : s - options.probe_step;
+      if (!probe.found && end - run_start >= options.min_stereo_run) {
+        probe = {true, run_start, end};
+        return probe;
+      }
+      run_start = -1.0;
+    }
+  }
+  return probe;
+}
+
+}  // namespace
+
+bool CoverageOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& reason) {
+    if (error) *error = reason;
+    return false;
+  };
+  if (!(half_extent > 0.0 && half_extent <= 50.0)) return fail("half_extent must be in (0, 50] m");
+  if (!(cell_size > 0.0) || half_extent / cell_size > 4000.0) {
+    return fail("cell_size must be > 0 and give at most 8000 cells per side");
+  }
+  if (!(pixel_sigma > 0.0) || !std::isfinite(pixel_sigma)) return fail("pixel_sigma must be > 0 px");
+  if (!(probe_step > 0.0) || !(probe_length > probe_step)) return fail("bad probe step/length");
+  if (!(min_stereo_run >= 0.0)) return fail("min_stereo_run must be >= 0 m");
+  if (!(body.front >= 0.0 && body.rear >= 0.0 && body.half_width >= 0.0 && body.height >= 0.0)) {
+    return fail("robot body dimensions must be >= 0 m");
+  }
+  return true;
+}
+
+Eigen::Vector2d CoverageMap::CellCentre(int row, int col) const {
+  return {half_extent - (row + 0.5) * cell_size, half_extent - (col + 0.5) * cell_size};
+}
+
+GroundView ViewOfGroundPoint(const TwoMirrorCamera& camera, const RobotBodyBox& body,
+                             const Eigen::Vector2d& ground_base) {
+  const Eigen::Vector3d lo(-body.rear, -body.half_width, 0.0);
+  const Eigen::Vector3d hi(body.front, body.half_width, body.height);
+  const Eigen::Vector3d g(ground_base.x(), ground_base.y(), 0.0);
+  if (g.x() >= lo.x() && g.x() <= hi.x() && g.y() >= lo.y() && g.y() <= hi.y()) {
+    return GroundView::kNone;  // under the robot
+  }
+  const Pose3 T_base_cam = camera.T_base_cam();
+  const Eigen::Vector3d p_ccs = T_base_cam.inverse() * g;
+  bool seen[2] = {false, false};
+  for (const MirrorId id : {MirrorId::kMirror1, MirrorId::kMirror2}) {
+    if (camera.CheckVisibility(p_ccs, id) != Visibility::kVisible) continue;
+    // The incoming ray runs from the ground point to the reflection point on the mirror.
+    const Eigen::Vector3d p_focus = p_ccs - camera.focus(id);
+    const std::optional<Eigen::Vector3d> m = camera.mirror(id).PointOnFocusRay(p_focus.normalized());
+    if (!m) continue;
+    const Eigen::Vector3d m_base = T_base_cam * (*m + camera.focus(id));
+    seen[id == MirrorId::kMirror1 ? 0 : 1] = !SegmentHitsBox(g, m_base, lo, hi);
+  }
+  if (seen[0] && seen[1]) return GroundView::kBoth;
+  if (seen[0]) return GroundView::kMirror1Only;
+  if (seen[1]) return GroundView::kMirror2Only;
+  return GroundView::kNone;
+}
+
+Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
+                                            const CoverageOptions& options) {
+  std::string reason;
+  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
+  CoverageMap map;
+  map.cell_size = options.cell_size;
+  map.half_extent = options.half_extent;
+  map.pixel_sigma = options.pixel_sigma;
+  map.cells_x = map.cells_y = static_cast<int>(std::ceil(2.0 * options.half_extent / options.cell_size));
+  const std::size_t cells = static_cast<std::size_t>(map.cells_x) * map.cells_y;
+  map.view.assign(cells, GroundView::kNone);
+  map.range_sigma.assign(cells, std::numeric_limits<float>::quiet_NaN());
+  const Pose3 T_cam_base = camera.T_base_cam().inverse();
+
+  const auto fill_rows = [&](int row_begin, int row_end) {
+    for (int row = row_begin; row < row_end; ++row) {
+      for (int col = 0; col < map.cells_x; ++col) {
+        const Eigen::Vector2d g = map.CellCentre(row, col);
+        const GroundView view = ViewOfGroundPoint(camera, options.body, g);
+        const std::size_t index = static_cast<std::size_t>(row) * map.cells_x + col;
+        map.view[index] = view;
+        if (view != GroundView::kBoth) continue;
+        const Eigen::Vector3d p = T_cam_base * Eigen::Vector3d(g.x(), g.y(), 0.0);
+        const std::optional<StereoPoint> stereo =
+            camera.Triangulate(camera.ProjectClosedForm(p, MirrorId::kMirror1),
+                               camera.ProjectClosedForm(p, MirrorId::kMirror2), options.pixel_sigma);
+        if (stereo) map.range_sigma[index] = static_cast<float>(stereo->range_sigma);
+      }
+    }
+  };
+  const int threads = std::max(1, std::min(2, static_cast<int>(std::thread::hardware_concurrency())));
+  std::vector<std::thread> workers;
+  const int rows_per_thread = (map.cells_y + threads - 1) / threads;
+  for (int t = 0; t < threads; ++t) {
+    const int begin = t * rows_per_thread, end = std::min(map.cells_y, begin + rows_per_thread);
+    if (begin < end) workers.emplace_back(fill_rows, begin, end);
+  }
+  for (std::thread& worker : workers) worker.join();
+
+  std::vector<float> sigmas;
+  for (std::size_t i = 0; i < cells; ++i) {
+    if (map.view[i] != GroundView::kBoth) continue;
+    map.both_area_m2 += options.cell_size * options.cell_size;
+    if (std::isfinite(map.range_sigma[i])) sigmas.push_back(map.range_sigma[i]);
+  }
+  if (!sigmas.empty()) {
+    std::nth_element(sigmas.begin(), sigmas.begin() + sigmas.size() / 2, sigmas.end());
+    map.median_range_sigma_m = sigmas[sigmas.size() / 2];
+  }
+
+  map.ahead = Probe(camera, options, {1.0, 0.0});
+  map.behind = Probe(camera, options, {-1.0, 0.0});
+  map.left = Probe(camera, options, {0.0, 1.0});
+  map.right = Probe(camera, options, {0.0, -1.0});
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  map.stereo_from_ahead_m = map.ahead.found ? map.ahead.from : kInfinity;
+  map.stereo_from_side_m = (map.left.found && map.right.found)
+                               ? std::max(map.left.from, map.right.from)
+                               : kInfinity;
+  const Pose3 T_base_cam = camera.T_base_cam();
+  map.o1_height_m = T_base_cam.translation().z();
+  map.lens_height_m = (T_base_cam * camera.lens_centre()).z();
+  map.lens_clearance_m = map.lens_height_m - options.body.height;
+  return map;
+}
+
+}  // namespace omniguide::optics

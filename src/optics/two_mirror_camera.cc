@@ -1,0 +1,302 @@
+#include "omniguide/optics/two_mirror_camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "omniguide/core/units.h"
+#include "omniguide/fit/root.h"
+
+namespace omniguide::optics {
+namespace {
+
+std::string Num(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
+  return buffer;
+}
+
+}  // namespace
+
+std::string_view ToString(Visibility visibility) {
+  switch (visibility) {
+    case Visibility::kVisible: return "visible";
+    case Visibility::kAboveFocalPlane: return "above the mirror's focal plane";
+    case Visibility::kInsideMirror: return "inside the mirror";
+    case Visibility::kHiddenBehindMirror2: return "imaged behind Mirror 2";
+    case Visibility::kBlockedByMirror2: return "blocked by the back of Mirror 2";
+    case Visibility::kBlockedByCameraBody: return "blocked by the camera body";
+  }
+  return "unknown";
+}
+
+Eigen::Vector3d UnifiedModel::ToMeiFrame(const Eigen::Vector3d& p_ccs) const {
+  const Eigen::Vector3d p = p_ccs - focus;
+  return {p.x(), p.y(), -p.z()};
+}
+
+Expected<TwoMirrorCamera> TwoMirrorCamera::Create(const TwoMirrorCameraConfig& config) {
+  constexpr int kMinImageSide = 16, kMaxImageSide = 100000;
+  if (config.width < kMinImageSide || config.width > kMaxImageSide) {
+    return Error::InvalidInput("image.width must be in [16, 100000] px, got " +
+                               std::to_string(config.width));
+  }
+  if (config.height < kMinImageSide || config.height > kMaxImageSide) {
+    return Error::InvalidInput("image.height must be in [16, 100000] px, got " +
+                               std::to_string(config.height));
+  }
+  if (!std::isfinite(config.focal_length_px) || config.focal_length_px <= 0.0) {
+    return Error::InvalidInput("focal_length_px must be a positive number of pixels, got " +
+                               Num(config.focal_length_px));
+  }
+  const Eigen::Vector2d& pp = config.principal_point;
+  if (!pp.allFinite() || pp.x() < 0.0 || pp.y() < 0.0 || pp.x() > config.width - 1.0 ||
+      pp.y() > config.height - 1.0) {
+    return Error::InvalidInput("principal_point (" + Num(pp.x()) + ", " + Num(pp.y()) +
+                               ") lies outside the " + std::to_string(config.width) + "x" +
+                               std::to_string(config.height) + " image");
+  }
+  Expected<HyperbolicMirror> mirror1 =
+      HyperbolicMirror::Create(config.mirror1.a, config.mirror1.b, config.mirror1.rim_radius);
+  if (!mirror1) return Error::InvalidInput("mirror1: " + mirror1.error().message);
+  Expected<HyperbolicMirror> mirror2 =
+      HyperbolicMirror::Create(config.mirror2.a, config.mirror2.b, config.mirror2.rim_radius);
+  if (!mirror2) return Error::InvalidInput("mirror2: " + mirror2.error().message);
+  if (mirror2->c() >= mirror1->c()) {
+    return Error::InvalidInput("mirror2 must be the mirror nearer the lens: its c = " +
+                               Num(mirror2->c()) + " m must be smaller than mirror1's c = " +
+                               Num(mirror1->c()) + " m");
+  }
+  const double baseline = mirror1->focus_distance() - mirror2->focus_distance();
+  const double mirror2_top = -baseline + mirror2->rim_z();
+  if (mirror2_top >= mirror1->vertex_z()) {
+    return Error::InvalidInput("mirror2 (rim plane at Z = " + Num(mirror2_top) +
+                               " m) would intersect mirror1 (vertex at Z = " +
+                               Num(mirror1->vertex_z()) + " m); increase the baseline");
+  }
+  const double f = config.focal_length_px;
+  if (mirror2->rim_image_tangent() >= mirror1->rim_image_tangent()) {
+    return Error::InvalidInput(
+        "mirror2 images outside mirror1: its rim images at r = " +
+        Num(f * mirror2->rim_image_tangent()) + " px, mirror1's rim at r = " +
+        Num(f * mirror1->rim_image_tangent()) + " px, so mirror1 would be hidden entirely");
+  }
+  if (!std::isfinite(config.body.radius) || config.body.radius < 0.0 ||
+      !std::isfinite(config.body.length) || config.body.length < 0.0) {
+    return Error::InvalidInput("camera_body radius and length must be non-negative metres");
+  }
+  std::string mount_error;
+  if (!config.mount.IsValid(&mount_error)) return Error::InvalidInput("mount: " + mount_error);
+  return TwoMirrorCamera(config, *mirror1, *mirror2);
+}
+
+TwoMirrorCamera::TwoMirrorCamera(const TwoMirrorCameraConfig& config, HyperbolicMirror mirror1,
+                                 HyperbolicMirror mirror2)
+    : config_(config),
+      mirror1_(mirror1),
+      mirror2_(mirror2),
+      baseline_(mirror1.focus_distance() - mirror2.focus_distance()) {}
+
+Eigen::Vector3d TwoMirrorCamera::focus(MirrorId id) const {
+  return id == MirrorId::kMirror1 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0.0, 0.0, -baseline_);
+}
+
+double TwoMirrorCamera::rim_image_radius_px(MirrorId id) const {
+  return config_.focal_length_px * mirror(id).rim_image_tangent();
+}
+
+std::pair<double, double> TwoMirrorCamera::visible_elevation_range(MirrorId id) const {
+  if (id == MirrorId::kMirror2) return {-kPi / 2.0, mirror2_.rim_elevation()};
+  return {mirror1_.ElevationFromImageTangent(mirror2_.rim_image_tangent()),
+          mirror1_.rim_elevation()};
+}
+
+bool TwoMirrorCamera::SegmentHitsCameraBody(const Eigen::Vector3d& p0,
+                                            const Eigen::Vector3d& p1) const {
+  const double radius = config_.body.radius;
+  if (radius <= 0.0 || config_.body.length <= 0.0) return false;
+  const double z_max = lens_centre().z(), z_min = z_max - config_.body.length;
+  const Eigen::Vector3d d = p1 - p0;
+  double lo = 0.0, hi = 1.0;
+  if (std::abs(d.z()) < 1e-300) {
+    if (p0.z() < z_min || p0.z() > z_max) return false;
+  } else {
+    double s0 = (z_min - p0.z()) / d.z(), s1 = (z_max - p0.z()) / d.z();
+    if (s0 > s1) std::swap(s0, s1);
+    lo = std::max(lo, s0);
+    hi = std::min(hi, s1);
+    if (lo > hi) return false;
+  }
+  // ρ²(s) = |xy(p0) + s·xy(d)|² is convex; its minimum on [lo, hi].
+  const Eigen::Vector2d o = p0.head<2>(), e = d.head<2>();
+  const double ee = e.squaredNorm();
+  const double s_star = ee > 0.0 ? std::clamp(-o.dot(e) / ee, lo, hi) : lo;
+  return (o + s_star * e).squaredNorm() <= radius * radius;
+}
+
+Visibility TwoMirrorCamera::CheckVisibility(const Eigen::Vector3d& p_ccs, MirrorId id) const {
+  const HyperbolicMirror& m = mirror(id);
+  const Eigen::Vector3d p = p_ccs - focus(id);  // focus frame (axes shared with the CCS)
+  const double distance = p.norm();
+  if (!(distance > 0.0)) return Visibility::kInsideMirror;
+  const double rho = p.head<2>().norm();
+  if (std::atan2(p.z(), rho) > m.rim_elevation() + 1e-12) return Visibility::kAboveFocalPlane;
+  const std::optional<Eigen::Vector3d> reflection = m.PointOnFocusRay(p / distance);
+  if (!reflection) return Visibility::kAboveFocalPlane;
+  if (distance <= reflection->norm()) return Visibility::kInsideMirror;
+  const Eigen::Vector3d reflection_ccs = *reflection + focus(id);
+  if (id == MirrorId::kMirror1) {
+    const double tangent =
+        reflection->head<2>().norm() / (reflection->z() + mirror1_.focus_distance());
+    if (tangent <= mirror2_.rim_image_tangent()) return Visibility::kHiddenBehindMirror2;
+    const Eigen::Vector3d o2 = focus(MirrorId::kMirror2);
+    if (mirror2_.SegmentHitsBody(p_ccs - o2, reflection_ccs - o2)) {
+      return Visibility::kBlockedByMirror2;
+    }
+  }
+  if (SegmentHitsCameraBody(p_ccs, reflection_ccs)) return Visibility::kBlockedByCameraBody;
+  return Visibility::kVisible;
+}
+
+Eigen::Vector2d TwoMirrorCamera::ProjectClosedForm(const Eigen::Vector3d& p_ccs, MirrorId id) const {
+  // Eq. 3.3, ERRATA 1 convention, with p relative to the mirror's focus:
+  //   u − cx = f a² p_x / (2bc‖p‖ − (b² + c²) p_z).
+  const HyperbolicMirror& m = mirror(id);
+  const Eigen::Vector3d p = p_ccs - focus(id);
+  const double scale = config_.focal_length_px * m.a() * m.a() /
+                       (2.0 * m.b() * m.c() * p.norm() - (m.b() * m.b() + m.c() * m.c()) * p.z());
+  return config_.principal_point + scale * p.head<2>();
+}
+
+std::optional<Eigen::Vector2d> TwoMirrorCamera::ProjectExact(const Eigen::Vector3d& p_ccs,
+                                                             MirrorId id) const {
+  const HyperbolicMirror& m = mirror(id);
+  const Eigen::Vector3d p = p_ccs - focus(id);
+  const double rho = p.head<2>().norm();
+  if (rho <= 0.0) return config_.principal_point;  // on the axis: the image centre
+  const Eigen::Vector2d e = p.head<2>() / rho;      // the meridional direction
+  const Eigen::Vector3d lens(0.0, 0.0, -m.focus_distance());
+  // Signed 2-D cross product, in the meridional plane, between the ray reflected at M and the
+  // direction from M to P, as a function of the lens ray's image tangent t. Zero at the image.
+  const auto residual = [&](double t) {
+    const Eigen::Vector3d w = Eigen::Vector3d(t * e.x(), t * e.y(), 1.0).normalized();
+    const std::optional<double> s = m.IntersectLine(lens, w, 0.0);
+    if (!s) return std::numeric_limits<double>::quiet_NaN();
+    const Eigen::Vector3d hit = lens + *s * w;
+    const Eigen::Vector3d n = m.OutwardNormal(hit);
+    const Eigen::Vector3d reflected = w - 2.0 * w.dot(n) * n;
+    const Eigen::Vector3d to_point = p - hit;
+    const double r_rho = reflected.head<2>().dot(e), r_z = reflected.z();
+    const double q_rho = to_point.head<2>().dot(e), q_z = to_point.z();
+    return r_rho * q_z - r_z * q_rho;
+  };
+  const double t_max = m.rim_image_tangent();
+  const std::optional<double> t = fit::FindRootBrent(residual, 1e-12 * t_max, t_max);
+  if (!t) return std::nullopt;
+  return config_.principal_point + config_.focal_length_px * *t * e;
+}
+
+std::optional<Eigen::Vector2d> TwoMirrorCamera::Project(const Eigen::Vector3d& p_ccs, MirrorId id,
+                                                        ProjectionMethod method) const {
+  if (CheckVisibility(p_ccs, id) != Visibility::kVisible) return std::nullopt;
+  if (method == ProjectionMethod::kExactReflection) return ProjectExact(p_ccs, id);
+  return ProjectClosedForm(p_ccs, id);
+}
+
+std::optional<MirrorId> TwoMirrorCamera::MirrorAtPixel(const Eigen::Vector2d& pixel) const {
+  const double t = (pixel - config_.principal_point).norm() / config_.focal_length_px;
+  if (t <= mirror2_.rim_image_tangent()) return MirrorId::kMirror2;
+  if (t <= mirror1_.rim_image_tangent()) return MirrorId::kMirror1;
+  return std::nullopt;
+}
+
+std::optional<MirrorRay> TwoMirrorCamera::BackProject(const Eigen::Vector2d& pixel,
+                                                      MirrorId id) const {
+  if (!pixel.allFinite()) return std::nullopt;
+  const HyperbolicMirror& m = mirror(id);
+  const Eigen::Vector2d offset = pixel - config_.principal_point;
+  const double t = offset.norm() / config_.focal_length_px;
+  if (t > m.rim_image_tangent()) return std::nullopt;
+  if (id == MirrorId::kMirror1 && t <= mirror2_.rim_image_tangent()) return std::nullopt;
+  const Eigen::Vector3d w = Eigen::Vector3d(offset.x() / config_.focal_length_px,
+                                            offset.y() / config_.focal_length_px, 1.0)
+                                .normalized();
+  const std::optional<Eigen::Vector3d> hit = m.PointOnLensRay(w);
+  if (!hit) return std::nullopt;
+  MirrorRay ray;
+  ray.mirror = id;
+  ray.origin = focus(id);
+  ray.reflection_point = *hit + ray.origin;
+  ray.direction = hit->normalized();  // the focal property: P lies on F→M beyond M
+  ray.elevation = std::atan2(hit->z(), hit->head<2>().norm());
+  ray.azimuth = std::atan2(hit->x(), hit->y());
+  return ray;
+}
+
+std::optional<Eigen::Vector3d> TwoMirrorCamera::TriangulatePoint(const Eigen::Vector2d& pixel1,
+                                                                 const Eigen::Vector2d& pixel2) const {
+  const std::optional<MirrorRay> ray1 = BackProject(pixel1, MirrorId::kMirror1);
+  const std::optional<MirrorRay> ray2 = BackProject(pixel2, MirrorId::kMirror2);
+  if (!ray1 || !ray2) return std::nullopt;
+  const double disparity = ray2->elevation - ray1->elevation;  // O₂ is nearer the lens
+  if (!(disparity > 0.0)) return std::nullopt;
+  // Law of sines in O₁O₂P (Eq. 3.12–3.13 with the signs of this CCS): the angle at O₂ is
+  // 90° − α₂, at P it is α₂ − α₁, so d = h sin(90° − α₂) / sin(α₂ − α₁).
+  const double range = baseline_ * std::cos(ray2->elevation) / std::sin(disparity);
+  const double azimuth = std::atan2(std::sin(ray1->azimuth) + std::sin(ray2->azimuth),
+                                    std::cos(ray1->azimuth) + std::cos(ray2->azimuth));
+  const double horizontal = range * std::cos(ray1->elevation);  // Eq. 3.15
+  return Eigen::Vector3d(horizontal * std::sin(azimuth), horizontal * std::cos(azimuth),
+                         range * std::sin(ray1->elevation));
+}
+
+std::optional<StereoPoint> TwoMirrorCamera::Triangulate(const Eigen::Vector2d& pixel1,
+                                                        const Eigen::Vector2d& pixel2,
+                                                        double pixel_sigma) const {
+  const std::optional<Eigen::Vector3d> point = TriangulatePoint(pixel1, pixel2);
+  if (!point) return std::nullopt;
+  StereoPoint result;
+  result.point = *point;
+  result.range = point->norm();
+  if (!(pixel_sigma > 0.0)) return result;
+
+  // First-order propagation: Σ = σ² J Jᵀ, J = ∂P/∂(u₁, v₁, u₂, v₂) by central differences
+  // (one-sided at a mirror's edge). Step 1e-3 px: truncation error ~1e-6 relative.
+  constexpr double kStep = 1e-3;
+  Eigen::Matrix<double, 3, 4> jacobian;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Vector4d delta = Eigen::Vector4d::Zero();
+    delta(k) = kStep;
+    const auto evaluate = [&](double sign) {
+      return TriangulatePoint(pixel1 + sign * delta.head<2>(), pixel2 + sign * delta.tail<2>());
+    };
+    const std::optional<Eigen::Vector3d> plus = evaluate(1.0), minus = evaluate(-1.0);
+    if (plus && minus) {
+      jacobian.col(k) = (*plus - *minus) / (2.0 * kStep);
+    } else if (plus) {
+      jacobian.col(k) = (*plus - *point) / kStep;
+    } else if (minus) {
+      jacobian.col(k) = (*point - *minus) / kStep;
+    } else {
+      jacobian.col(k).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  result.covariance = pixel_sigma * pixel_sigma * jacobian * jacobian.transpose();
+  result.sigma = std::sqrt(result.covariance.trace());
+  const Eigen::Vector3d along = point->normalized();
+  result.range_sigma = std::sqrt(along.dot(result.covariance * along));
+  return result;
+}
+
+UnifiedModel TwoMirrorCamera::Unified(MirrorId id) const {
+  const HyperbolicMirror& m = mirror(id);
+  const double k = m.b() * m.b() + m.c() * m.c();
+  UnifiedModel model;
+  model.xi = 2.0 * m.b() * m.c() / k;
+  model.gamma = config_.focal_length_px * m.a() * m.a() / k;
+  model.principal_point = config_.principal_point;
+  model.focus = focus(id);
+  return model;
+}
+
+}  // namespace omniguide::optics
