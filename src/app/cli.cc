@@ -1,12 +1,12 @@
 #include "omniguide/app/cli.h"
 
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
-#include <fmt/format.h>
+#include <istream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <istream>
 #include <ostream>
 #include <sstream>
 
@@ -86,9 +86,10 @@ int RunDesign(const DesignArgs& args, const Streams& io) {
     if (!config) return Fail(io, config.error());
     const double rim_px = d.mirror1.rim_image_radius / args.pixel_pitch;
     if (rim_px > 0.5 * std::min(width, height)) {
-      io.err << fmt::format("omniguide: warning: Mirror 1's rim images at {:.0f} px, beyond the "
-                            "{}x{} image's half-height: the image will crop it\n",
-                            rim_px, width, height);
+      io.err << fmt::format(
+          "omniguide: warning: Mirror 1's rim images at {:.0f} px, beyond the "
+          "{}x{} image's half-height: the image will crop it\n",
+          rim_px, width, height);
     }
     const std::string comment = fmt::format(
         "Written by: omniguide design --focal {} --rim-image-radius {} --radius-ratio {} "
@@ -96,7 +97,8 @@ int RunDesign(const DesignArgs& args, const Streams& io) {
         "The mount is the default one (see docs/camera.md); edit it for your robot.",
         args.options.focal_length, args.options.rim_image_radius, args.options.radius_ratio,
         args.options.mirror2_rim_radius, args.options.baseline, args.pixel_pitch, args.image);
-    if (Status s = WriteFileAtomically(args.camera_out, optics::ToCameraYaml(*config, comment)); !s) {
+    if (Status s = WriteFileAtomically(args.camera_out, optics::ToCameraYaml(*config, comment));
+        !s) {
       return Fail(io, s.error());
     }
     io.err << "omniguide: wrote " << args.camera_out << "\n";
@@ -123,11 +125,11 @@ int RunDesign(const DesignArgs& args, const Streams& io) {
            << fmt::format(fmt::runtime(format), m2) << "\n";
   };
   io.out << "Two-mirror omni-camera design (thesis 3.2.2, Eq. 3.4-3.18)\n";
-  io.out << fmt::format("  inputs: f = {:.3f} mm, r1 = {:.4f} mm, r2/r1 = {:.3f}, x2 = {:.3f} mm, "
-                        "baseline = {:.1f} mm\n\n",
-                        d.options.focal_length * 1e3, d.options.rim_image_radius * 1e3,
-                        d.options.radius_ratio, d.options.mirror2_rim_radius * 1e3,
-                        d.options.baseline * 1e3);
+  io.out << fmt::format(
+      "  inputs: f = {:.3f} mm, r1 = {:.4f} mm, r2/r1 = {:.3f}, x2 = {:.3f} mm, "
+      "baseline = {:.1f} mm\n\n",
+      d.options.focal_length * 1e3, d.options.rim_image_radius * 1e3, d.options.radius_ratio,
+      d.options.mirror2_rim_radius * 1e3, d.options.baseline * 1e3);
   io.out << fmt::format("  {:<26}{:>12}{:>12}\n", "", "Mirror 1", "Mirror 2");
   row("a (cm)", d.mirror1.a * 100, d.mirror2.a * 100, "{:>12.3f}");
   row("b (cm)", d.mirror1.b * 100, d.mirror2.b * 100, "{:>12.3f}");
@@ -139,13 +141,14 @@ int RunDesign(const DesignArgs& args, const Streams& io) {
       "{:>12.4f}");
   row("tan(theta) = x/d", std::tan(d.mirror1.rim_half_angle), std::tan(d.mirror2.rim_half_angle),
       "{:>12.4f}");
-  row("lowest elevation (deg)", RadToDeg(d.mirror1.elevation_min), RadToDeg(d.mirror2.elevation_min),
-      "{:>12.1f}");
+  row("lowest elevation (deg)", RadToDeg(d.mirror1.elevation_min),
+      RadToDeg(d.mirror2.elevation_min), "{:>12.1f}");
   row("highest elevation (deg)", RadToDeg(d.mirror1.elevation_max),
       RadToDeg(d.mirror2.elevation_max), "{:>12.1f}");
-  io.out << fmt::format("\n  seen by both mirrors: elevations {:.1f} to {:.1f} deg "
-                        "(Mirror 1's centre is hidden behind Mirror 2)\n",
-                        RadToDeg(d.stereo_elevation_min), RadToDeg(d.stereo_elevation_max));
+  io.out << fmt::format(
+      "\n  seen by both mirrors: elevations {:.1f} to {:.1f} deg "
+      "(Mirror 1's centre is hidden behind Mirror 2)\n",
+      RadToDeg(d.stereo_elevation_min), RadToDeg(d.stereo_elevation_max));
   io.out << "  note: thesis Table 3.1 prints Mirror 1 as a = 11.46, b = 9.68 cm: a and b are\n"
             "        transposed there (ERRATA 4; see docs/camera.md).\n";
   return kExitOk;
@@ -175,15 +178,16 @@ int RunProject(const std::string& camera_path, const std::string& method_name, c
     for (const optics::MirrorId id : {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2}) {
       const std::optional<Eigen::Vector2d> pixel = camera->Project(p, id, method);
       if (!pixel) ++unseen[id == optics::MirrorId::kMirror1 ? 0 : 1];
-      line += (line.empty() ? "" : ",") + (pixel ? Exact(pixel->x()) + "," + Exact(pixel->y())
-                                                 : std::string("nan,nan"));
+      line += (line.empty() ? "" : ",") +
+              (pixel ? Exact(pixel->x()) + "," + Exact(pixel->y()) : std::string("nan,nan"));
     }
     io.out << line << "\n";
   }
   if (unseen[0] + unseen[1] > 0) {
-    io.err << fmt::format("omniguide: {} of {} points not seen by Mirror 1, {} not by Mirror 2 "
-                          "(written as nan)\n",
-                          unseen[0], table->rows.size(), unseen[1]);
+    io.err << fmt::format(
+        "omniguide: {} of {} points not seen by Mirror 1, {} not by Mirror 2 "
+        "(written as nan)\n",
+        unseen[0], table->rows.size(), unseen[1]);
   }
   return kExitOk;
 }
@@ -215,9 +219,10 @@ int RunTriangulate(const std::string& camera_path, double pixel_sigma, bool sigm
     io.out << "\n";
   }
   if (failed > 0) {
-    io.err << fmt::format("omniguide: {} of {} pixel pairs did not triangulate (a pixel outside "
-                          "its mirror or no positive disparity; written as nan)\n",
-                          failed, table->rows.size());
+    io.err << fmt::format(
+        "omniguide: {} of {} pixel pairs did not triangulate (a pixel outside "
+        "its mirror or no positive disparity; written as nan)\n",
+        failed, table->rows.size());
   }
   return kExitOk;
 }
@@ -250,7 +255,8 @@ int RunCalibrateOdometer(const std::string& data_path, int degree, bool json, co
   io.out << fmt::format("  deviation [{}] = ", samples->deviation_unit);
   for (int i = fitted.polynomial.degree(); i >= 0; --i) {
     const double c = fitted.polynomial.coefficients[i];
-    io.out << fmt::format("{}{:.4g}", i == fitted.polynomial.degree() ? "" : (c < 0 ? " - " : " + "),
+    io.out << fmt::format("{}{:.4g}",
+                          i == fitted.polynomial.degree() ? "" : (c < 0 ? " - " : " + "),
                           i == fitted.polynomial.degree() ? c : std::abs(c));
     if (i > 0) io.out << " x" << (i > 1 ? "^" + std::to_string(i) : "");
   }
@@ -311,12 +317,14 @@ int RunCoverage(const std::string& camera_path, const optics::CoverageOptions& o
          << metres(map->right.found ? map->right.from : INFINITY) << ")\n";
   io.out << "  stereo from behind: " << metres(map->behind.found ? map->behind.from : INFINITY)
          << "\n";
-  io.out << fmt::format("  lens height {:.3f} m ({:+.3f} m above the top plate), O1 height {:.3f} m\n",
-                        map->lens_height_m, map->lens_clearance_m, map->o1_height_m);
-  io.out << fmt::format("  stereo ground area {:.1f} m^2 in the {:.0f} x {:.0f} m map, median range "
-                        "sigma {:.3f} m at {:.2g} px\n",
-                        map->both_area_m2, 2 * options.half_extent, 2 * options.half_extent,
-                        map->median_range_sigma_m, options.pixel_sigma);
+  io.out << fmt::format(
+      "  lens height {:.3f} m ({:+.3f} m above the top plate), O1 height {:.3f} m\n",
+      map->lens_height_m, map->lens_clearance_m, map->o1_height_m);
+  io.out << fmt::format(
+      "  stereo ground area {:.1f} m^2 in the {:.0f} x {:.0f} m map, median range "
+      "sigma {:.3f} m at {:.2g} px\n",
+      map->both_area_m2, 2 * options.half_extent, 2 * options.half_extent,
+      map->median_range_sigma_m, options.pixel_sigma);
   return kExitOk;
 }
 
@@ -337,19 +345,21 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
 
   DesignArgs design;
   CLI::App* design_cmd = app.add_subcommand(
-      "design", "Design the two mirrors for a lens and sensor (Eq. 3.4-3.18); defaults are the "
-                "thesis inputs (Table 3.1)");
+      "design",
+      "Design the two mirrors for a lens and sensor (Eq. 3.4-3.18); defaults are the "
+      "thesis inputs (Table 3.1)");
   design_cmd->add_option("--focal", design.options.focal_length, "lens focal length f (m)")
       ->capture_default_str();
   design_cmd
       ->add_option("--rim-image-radius", design.options.rim_image_radius,
                    "image radius of Mirror 1's rim on the sensor (m)")
       ->capture_default_str();
-  design_cmd->add_option("--radius-ratio", design.options.radius_ratio,
-                         "Mirror 2 rim image radius / Mirror 1's, in (0, 1)")
+  design_cmd
+      ->add_option("--radius-ratio", design.options.radius_ratio,
+                   "Mirror 2 rim image radius / Mirror 1's, in (0, 1)")
       ->capture_default_str();
-  design_cmd->add_option("--mirror2-rim", design.options.mirror2_rim_radius,
-                         "Mirror 2 rim radius x2 (m)")
+  design_cmd
+      ->add_option("--mirror2-rim", design.options.mirror2_rim_radius, "Mirror 2 rim radius x2 (m)")
       ->capture_default_str();
   design_cmd->add_option("--baseline", design.options.baseline, "distance O1-O2 (m)")
       ->capture_default_str();
@@ -363,18 +373,22 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
 
   std::string camera_path;
   std::string method = "closed-form";
-  CLI::App* project_cmd = app.add_subcommand(
-      "project", "Project CCS points (stdin CSV X,Y,Z in m) to pixels through both mirrors "
-                 "(stdout CSV u1,v1,u2,v2; nan where a mirror does not see the point)");
-  project_cmd->add_option("--camera", camera_path, "camera.yaml")->required()->check(CLI::ExistingFile);
+  CLI::App* project_cmd =
+      app.add_subcommand("project",
+                         "Project CCS points (stdin CSV X,Y,Z in m) to pixels through both mirrors "
+                         "(stdout CSV u1,v1,u2,v2; nan where a mirror does not see the point)");
+  project_cmd->add_option("--camera", camera_path, "camera.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
   project_cmd->add_option("--method", method, "closed-form (Eq. 3.3) or exact (ray traced)")
       ->check(CLI::IsMember({"closed-form", "exact"}))
       ->capture_default_str();
 
   double pixel_sigma = 0.0;
-  CLI::App* triangulate_cmd = app.add_subcommand(
-      "triangulate", "Triangulate points from pixel pairs (stdin CSV u1,v1,u2,v2) to CCS "
-                     "coordinates (stdout CSV X,Y,Z in m)");
+  CLI::App* triangulate_cmd =
+      app.add_subcommand("triangulate",
+                         "Triangulate points from pixel pairs (stdin CSV u1,v1,u2,v2) to CCS "
+                         "coordinates (stdout CSV X,Y,Z in m)");
   triangulate_cmd->add_option("--camera", camera_path, "camera.yaml")
       ->required()
       ->check(CLI::ExistingFile);
@@ -385,11 +399,14 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   std::string data_path;
   int degree = 2;
   bool json = false;
-  CLI::App* odometer_cmd = app.add_subcommand(
-      "calibrate-odometer", "Fit the odometer drift model (Algorithm 4.1) to a CSV with header "
-                            "move_distance_<unit>,deviation_<unit>[,...]");
-  odometer_cmd->add_option("--data", data_path, "CSV of measured deviations, e.g. "
-                                                "data/thesis/odometer_table_4_1.csv")
+  CLI::App* odometer_cmd =
+      app.add_subcommand("calibrate-odometer",
+                         "Fit the odometer drift model (Algorithm 4.1) to a CSV with header "
+                         "move_distance_<unit>,deviation_<unit>[,...]");
+  odometer_cmd
+      ->add_option("--data", data_path,
+                   "CSV of measured deviations, e.g. "
+                   "data/thesis/odometer_table_4_1.csv")
       ->required()
       ->check(CLI::ExistingFile);
   odometer_cmd->add_option("--degree", degree, "polynomial degree")->capture_default_str();
@@ -398,8 +415,9 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   optics::CoverageOptions coverage;
   std::string coverage_out;
   CLI::App* coverage_cmd = app.add_subcommand(
-      "coverage", "Map the ground around the robot seen by both mirrors, one, or none, with the "
-                  "stereo range uncertainty, for the camera's mount");
+      "coverage",
+      "Map the ground around the robot seen by both mirrors, one, or none, with the "
+      "stereo range uncertainty, for the camera's mount");
   coverage_cmd->add_option("--camera", camera_path, "camera.yaml (its mount is used)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -407,7 +425,8 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   coverage_cmd->add_option("--out", coverage_out, "write the map as a PNG picture");
   coverage_cmd->add_option("--extent", coverage.half_extent, "half side of the map (m)")
       ->capture_default_str();
-  coverage_cmd->add_option("--cell", coverage.cell_size, "map cell size (m)")->capture_default_str();
+  coverage_cmd->add_option("--cell", coverage.cell_size, "map cell size (m)")
+      ->capture_default_str();
   coverage_cmd->add_option("--pixel-sigma", coverage.pixel_sigma, "pixel noise (px)")
       ->capture_default_str();
 

@@ -32,8 +32,9 @@ Expected<OdometerSamples> ParseOdometerCsv(std::istream& in, const std::string& 
     return Error::InvalidInput(source + ": " + reason);
   };
   if (table->header.size() < 2) {
-    return fail("line 1: expected a header 'move_distance_<unit>,deviation_<unit>[,...]' "
-                "with unit cm, m or mm");
+    return fail(
+        "line 1: expected a header 'move_distance_<unit>,deviation_<unit>[,...]' "
+        "with unit cm, m or mm");
   }
   OdometerSamples samples;
   samples.distance_unit = UnitAfter(table->header[0], "move_distance_");
@@ -76,7 +77,8 @@ Expected<OdometerSamples> ReadOdometerCsv(const std::filesystem::path& path) {
 
 bool OdometerModelOptions::IsValid(std::string* error) const {
   if (degree < 1 || degree > 6) {
-    if (error) *error = "--degree must be in [1, 6] for an odometer model, got " + std::to_string(degree);
+    if (error)
+      *error = "--degree must be in [1, 6] for an odometer model, got " + std::to_string(degree);
     return false;
   }
   return true;
@@ -112,7 +114,8 @@ Expected<OdometerCalibration> CalibrateOdometer(const OdometerSamples& samples,
       fit::FitPolynomial(samples.distance, samples.deviation, fit_options);
   if (!fitted) return fitted.error();
   // The same polynomial in metres: y_m = s_y Σ a_i (x_m / s_x)^i.
-  const double sx = MetresPerUnit(samples.distance_unit), sy = MetresPerUnit(samples.deviation_unit);
+  const double sx = MetresPerUnit(samples.distance_unit),
+               sy = MetresPerUnit(samples.deviation_unit);
   fit::Polynomial in_metres = fitted->polynomial;
   for (int i = 0; i <= in_metres.degree(); ++i) in_metres.coefficients[i] *= sy / std::pow(sx, i);
   double range = 0.0;

@@ -48,7 +48,8 @@ Status Object::CheckKeys(std::initializer_list<std::string_view> known) const {
     for (std::string_view candidate : known) found = found || candidate == key;
     if (!found) {
       std::string list;
-      for (std::string_view candidate : known) list += (list.empty() ? "" : ", ") + std::string(candidate);
+      for (std::string_view candidate : known)
+        list += (list.empty() ? "" : ", ") + std::string(candidate);
       return Error::InvalidInput(source_ + ": " + KeyPath(key) + LineOf(entry.first) +
                                  ": unknown key (expected one of: " + list + ")");
     }
@@ -103,8 +104,8 @@ Expected<std::vector<double>> Object::Numbers(std::string_view key, std::size_t 
     const std::string text = item.IsScalar() ? item.Scalar() : std::string("<not a scalar>");
     const std::optional<double> parsed = ParseDouble(text);
     if (!parsed || !std::isfinite(*parsed)) {
-      return Fail(key, "element " + std::to_string(i + 1) + " '" + text +
-                           "' is not a finite number");
+      return Fail(key,
+                  "element " + std::to_string(i + 1) + " '" + text + "' is not a finite number");
     }
     numbers.push_back(*parsed);
   }

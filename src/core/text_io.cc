@@ -54,8 +54,8 @@ std::vector<std::string> SplitCsvLine(std::string_view line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    const std::string_view field =
-        line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    const std::string_view field = line.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     fields.emplace_back(Trim(field));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
@@ -86,8 +86,8 @@ Expected<CsvTable> ReadNumericCsv(std::istream& in, std::string_view source,
         table.header = std::move(fields);
         if (expected_columns == 0) expected_columns = table.header.size();
         if (table.header.size() != expected_columns) {
-          return fail("header has " + std::to_string(table.header.size()) +
-                      " columns, expected " + std::to_string(expected_columns));
+          return fail("header has " + std::to_string(table.header.size()) + " columns, expected " +
+                      std::to_string(expected_columns));
         }
         continue;
       }
@@ -118,8 +118,8 @@ Expected<CsvTable> ReadNumericCsv(std::istream& in, std::string_view source,
 Status WriteFileAtomically(const std::filesystem::path& path, std::string_view contents) {
   const std::filesystem::path directory =
       path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::filesystem::path temporary = directory / ("." + path.filename().string() + ".tmp-" +
-                                                 std::to_string(::getpid()));
+  std::filesystem::path temporary =
+      directory / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()));
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) return Error::Io(path.string() + ": cannot create '" + temporary.string() + "'");

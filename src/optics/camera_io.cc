@@ -22,14 +22,15 @@ Expected<MirrorShape> ReadMirror(const yaml::Object& root, std::string_view key)
   OMNIGUIDE_ASSIGN_OR_RETURN(shape.rim_radius, object->OptionalNumber("rim_radius"));
   if (shape.a <= 0.0) return object->Fail("a", "must be > 0 (m)");
   if (shape.b <= 0.0) return object->Fail("b", "must be > 0 (m)");
-  if (shape.rim_radius && *shape.rim_radius <= 0.0) return object->Fail("rim_radius", "must be > 0 (m)");
+  if (shape.rim_radius && *shape.rim_radius <= 0.0)
+    return object->Fail("rim_radius", "must be > 0 (m)");
   return shape;
 }
 
 Expected<TwoMirrorCameraConfig> ReadConfig(const yaml::Object& root) {
-  if (Status status = root.CheckKeys({"version", "name", "image", "focal_length_px",
-                                      "principal_point", "mirror1", "mirror2", "camera_body",
-                                      "mount"});
+  if (Status status =
+          root.CheckKeys({"version", "name", "image", "focal_length_px", "principal_point",
+                          "mirror1", "mirror2", "camera_body", "mount"});
       !status) {
     return status.error();
   }
@@ -73,7 +74,8 @@ Expected<TwoMirrorCameraConfig> ReadConfig(const yaml::Object& root) {
   if (root.Has("mount")) {
     Expected<yaml::Object> mount = root.Child("mount");
     if (!mount) return mount.error();
-    if (Status status = mount->CheckKeys({"position", "tilt_deg", "yaw_deg", "roll_deg"}); !status) {
+    if (Status status = mount->CheckKeys({"position", "tilt_deg", "yaw_deg", "roll_deg"});
+        !status) {
       return status.error();
     }
     std::vector<double> position;
@@ -135,8 +137,8 @@ std::string ToCameraYaml(const TwoMirrorCameraConfig& config, const std::string&
       << Num(config.principal_point.y()) << "]  # px\n"
       << "mirror1: " << mirror(config.mirror1) << "  # m\n"
       << "mirror2: " << mirror(config.mirror2) << "  # m\n"
-      << "camera_body: {radius: " << Num(config.body.radius) << ", length: "
-      << Num(config.body.length) << "}  # m\n"
+      << "camera_body: {radius: " << Num(config.body.radius)
+      << ", length: " << Num(config.body.length) << "}  # m\n"
       << "mount:\n"
       << "  position: [" << Num(config.mount.position_base.x()) << ", "
       << Num(config.mount.position_base.y()) << ", " << Num(config.mount.position_base.z())

@@ -32,8 +32,7 @@ StereoProbe Probe(const TwoMirrorCamera& camera, const CoverageOptions& options,
   StereoProbe probe;
   double run_start = -1.0;
   for (double s = 0.0; s <= options.probe_length; s += options.probe_step) {
-    const bool both =
-        ViewOfGroundPoint(camera, options.body, s * direction) == GroundView::kBoth;
+    const bool both = ViewOfGroundPoint(camera, options.body, s * direction) == GroundView::kBoth;
     if (both && run_start < 0.0) run_start = s;
     const bool run_ends = !both || s + options.probe_step > options.probe_length;
     if (run_start >= 0.0 && run_ends) {
@@ -59,7 +58,8 @@ bool CoverageOptions::IsValid(std::string* error) const {
   if (!(cell_size > 0.0) || half_extent / cell_size > 4000.0) {
     return fail("cell_size must be > 0 and give at most 8000 cells per side");
   }
-  if (!(pixel_sigma > 0.0) || !std::isfinite(pixel_sigma)) return fail("pixel_sigma must be > 0 px");
+  if (!(pixel_sigma > 0.0) || !std::isfinite(pixel_sigma))
+    return fail("pixel_sigma must be > 0 px");
   if (!(probe_step > 0.0) || !(probe_length > probe_step)) return fail("bad probe step/length");
   if (!(min_stereo_run >= 0.0)) return fail("min_stereo_run must be >= 0 m");
   if (!(body.front >= 0.0 && body.rear >= 0.0 && body.half_width >= 0.0 && body.height >= 0.0)) {
@@ -87,7 +87,8 @@ GroundView ViewOfGroundPoint(const TwoMirrorCamera& camera, const RobotBodyBox& 
     if (camera.CheckVisibility(p_ccs, id) != Visibility::kVisible) continue;
     // The incoming ray runs from the ground point to the reflection point on the mirror.
     const Eigen::Vector3d p_focus = p_ccs - camera.focus(id);
-    const std::optional<Eigen::Vector3d> m = camera.mirror(id).PointOnFocusRay(p_focus.normalized());
+    const std::optional<Eigen::Vector3d> m =
+        camera.mirror(id).PointOnFocusRay(p_focus.normalized());
     if (!m) continue;
     const Eigen::Vector3d m_base = T_base_cam * (*m + camera.focus(id));
     seen[id == MirrorId::kMirror1 ? 0 : 1] = !SegmentHitsBox(g, m_base, lo, hi);
@@ -106,7 +107,8 @@ Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
   map.cell_size = options.cell_size;
   map.half_extent = options.half_extent;
   map.pixel_sigma = options.pixel_sigma;
-  map.cells_x = map.cells_y = static_cast<int>(std::ceil(2.0 * options.half_extent / options.cell_size));
+  map.cells_x = map.cells_y =
+      static_cast<int>(std::ceil(2.0 * options.half_extent / options.cell_size));
   const std::size_t cells = static_cast<std::size_t>(map.cells_x) * map.cells_y;
   map.view.assign(cells, GroundView::kNone);
   map.range_sigma.assign(cells, std::numeric_limits<float>::quiet_NaN());
@@ -121,14 +123,15 @@ Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
         map.view[index] = view;
         if (view != GroundView::kBoth) continue;
         const Eigen::Vector3d p = T_cam_base * Eigen::Vector3d(g.x(), g.y(), 0.0);
-        const std::optional<StereoPoint> stereo =
-            camera.Triangulate(camera.ProjectClosedForm(p, MirrorId::kMirror1),
-                               camera.ProjectClosedForm(p, MirrorId::kMirror2), options.pixel_sigma);
+        const std::optional<StereoPoint> stereo = camera.Triangulate(
+            camera.ProjectClosedForm(p, MirrorId::kMirror1),
+            camera.ProjectClosedForm(p, MirrorId::kMirror2), options.pixel_sigma);
         if (stereo) map.range_sigma[index] = static_cast<float>(stereo->range_sigma);
       }
     }
   };
-  const int threads = std::max(1, std::min(2, static_cast<int>(std::thread::hardware_concurrency())));
+  const int threads =
+      std::max(1, std::min(2, static_cast<int>(std::thread::hardware_concurrency())));
   std::vector<std::thread> workers;
   const int rows_per_thread = (map.cells_y + threads - 1) / threads;
   for (int t = 0; t < threads; ++t) {
@@ -154,9 +157,8 @@ Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
   map.right = Probe(camera, options, {0.0, -1.0});
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
   map.stereo_from_ahead_m = map.ahead.found ? map.ahead.from : kInfinity;
-  map.stereo_from_side_m = (map.left.found && map.right.found)
-                               ? std::max(map.left.from, map.right.from)
-                               : kInfinity;
+  map.stereo_from_side_m =
+      (map.left.found && map.right.found) ? std::max(map.left.from, map.right.from) : kInfinity;
   const Pose3 T_base_cam = camera.T_base_cam();
   map.o1_height_m = T_base_cam.translation().z();
   map.lens_height_m = (T_base_cam * camera.lens_centre()).z();

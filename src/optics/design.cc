@@ -15,10 +15,10 @@ MirrorDesign DesignMirror(double rim_radius, double focus_distance, double focal
   mirror.focus_distance = focus_distance;
   mirror.rim_radius = rim_radius;
   mirror.rim_half_angle = std::atan2(rim_radius, focus_distance);  // Eq. 3.9
-  mirror.c = 0.5 * focus_distance;                                  // Eq. 3.17
+  mirror.c = 0.5 * focus_distance;                                 // Eq. 3.17
   const double s = std::sin(mirror.rim_half_angle), co = std::cos(mirror.rim_half_angle);
   mirror.b = mirror.c * (1.0 - s) / co;  // Eq. 3.16, minus root (ERRATA 3)
-  mirror.a = std::sqrt(mirror.c * mirror.c - mirror.b * mirror.b);  // Eq. 3.2
+  mirror.a = std::sqrt(mirror.c * mirror.c - mirror.b * mirror.b);       // Eq. 3.2
   mirror.rim_image_radius = focal_length * rim_radius / focus_distance;  // Eq. 3.4/3.5
   mirror.elevation_min = -kPi / 2.0;
   mirror.elevation_max = 0.0;
@@ -39,7 +39,8 @@ bool DesignOptions::IsValid(std::string* error) const {
   if (!std::isfinite(radius_ratio) || radius_ratio <= 0.0 || radius_ratio >= 1.0) {
     return fail("--radius-ratio must be in (0, 1): Mirror 2 images inside Mirror 1");
   }
-  if (!PositiveFinite(mirror2_rim_radius)) return fail("--mirror2-rim must be a positive length (m)");
+  if (!PositiveFinite(mirror2_rim_radius))
+    return fail("--mirror2-rim must be a positive length (m)");
   if (!PositiveFinite(baseline)) return fail("--baseline must be a positive length (m)");
   return true;
 }
@@ -54,7 +55,7 @@ Expected<DesignSummary> DesignTwoMirrorCamera(const DesignOptions& options) {
   const double r2 = options.radius_ratio * r1;
   const double d2 = f * options.mirror2_rim_radius / r2;  // Eq. 3.5
   const double d1 = d2 + options.baseline;
-  const double x1 = d1 * r1 / f;                          // Eq. 3.4
+  const double x1 = d1 * r1 / f;  // Eq. 3.4
   summary.mirror2 = DesignMirror(options.mirror2_rim_radius, d2, f);
   summary.mirror1 = DesignMirror(x1, d1, f);
 

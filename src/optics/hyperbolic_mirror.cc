@@ -44,9 +44,7 @@ double HyperbolicMirror::SurfaceZ(double rho) const {
 
 double HyperbolicMirror::rim_elevation() const { return std::atan2(rim_z_, rim_radius_); }
 
-double HyperbolicMirror::rim_image_tangent() const {
-  return rim_radius_ / (rim_z_ + 2.0 * c_);
-}
+double HyperbolicMirror::rim_image_tangent() const { return rim_radius_ / (rim_z_ + 2.0 * c_); }
 
 double HyperbolicMirror::Implicit(const Eigen::Vector3d& p) const {
   const double zc = p.z() + c_;

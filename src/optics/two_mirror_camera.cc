@@ -20,12 +20,16 @@ std::string Num(double value) {
 
 std::string_view ToString(Visibility visibility) {
   switch (visibility) {
-    case Visibility::kVisible: return "visible";
-    case Visibility::kAboveFocalPlane: return "above the mirror's focal plane";
-    case Visibility::kInsideMirror: return "inside the mirror";
-    case Visibility::kHiddenBehindMirror2: return "imaged behind Mirror 2";
-    case Visibility::kBlockedByMirror2: return "blocked by the back of Mirror 2";
-    case Visibility::kBlockedByCameraBody: return "blocked by the camera body";
+    case Visibility::kVisible:
+      return "visible";
+    case Visibility::kAboveFocalPlane:
+      return "above the mirror's focal plane";
+    case Visibility::kInsideMirror:
+      return "inside the mirror";
+    case Visibility::kHiddenBehindMirror2:
+      return "imaged behind Mirror 2";
+    case Visibility::kBlockedByCameraBody:
+      return "blocked by the camera body";
   }
   return "unknown";
 }
@@ -63,9 +67,9 @@ Expected<TwoMirrorCamera> TwoMirrorCamera::Create(const TwoMirrorCameraConfig& c
       HyperbolicMirror::Create(config.mirror2.a, config.mirror2.b, config.mirror2.rim_radius);
   if (!mirror2) return Error::InvalidInput("mirror2: " + mirror2.error().message);
   if (mirror2->c() >= mirror1->c()) {
-    return Error::InvalidInput("mirror2 must be the mirror nearer the lens: its c = " +
-                               Num(mirror2->c()) + " m must be smaller than mirror1's c = " +
-                               Num(mirror1->c()) + " m");
+    return Error::InvalidInput(
+        "mirror2 must be the mirror nearer the lens: its c = " + Num(mirror2->c()) +
+        " m must be smaller than mirror1's c = " + Num(mirror1->c()) + " m");
   }
   const double baseline = mirror1->focus_distance() - mirror2->focus_distance();
   const double mirror2_top = -baseline + mirror2->rim_z();
@@ -148,17 +152,16 @@ Visibility TwoMirrorCamera::CheckVisibility(const Eigen::Vector3d& p_ccs, Mirror
   if (id == MirrorId::kMirror1) {
     const double tangent =
         reflection->head<2>().norm() / (reflection->z() + mirror1_.focus_distance());
+    // Mirror 2 hides the reflection from the lens. (A scene ray that would pass through
+    // Mirror 2's body on its way in is steep enough to land in this disc too; pinned by a test.)
     if (tangent <= mirror2_.rim_image_tangent()) return Visibility::kHiddenBehindMirror2;
-    const Eigen::Vector3d o2 = focus(MirrorId::kMirror2);
-    if (mirror2_.SegmentHitsBody(p_ccs - o2, reflection_ccs - o2)) {
-      return Visibility::kBlockedByMirror2;
-    }
   }
   if (SegmentHitsCameraBody(p_ccs, reflection_ccs)) return Visibility::kBlockedByCameraBody;
   return Visibility::kVisible;
 }
 
-Eigen::Vector2d TwoMirrorCamera::ProjectClosedForm(const Eigen::Vector3d& p_ccs, MirrorId id) const {
+Eigen::Vector2d TwoMirrorCamera::ProjectClosedForm(const Eigen::Vector3d& p_ccs,
+                                                   MirrorId id) const {
   // Eq. 3.3, ERRATA 1 convention, with p relative to the mirror's focus:
   //   u − cx = f a² p_x / (2bc‖p‖ − (b² + c²) p_z).
   const HyperbolicMirror& m = mirror(id);
@@ -174,7 +177,7 @@ std::optional<Eigen::Vector2d> TwoMirrorCamera::ProjectExact(const Eigen::Vector
   const Eigen::Vector3d p = p_ccs - focus(id);
   const double rho = p.head<2>().norm();
   if (rho <= 0.0) return config_.principal_point;  // on the axis: the image centre
-  const Eigen::Vector2d e = p.head<2>() / rho;      // the meridional direction
+  const Eigen::Vector2d e = p.head<2>() / rho;     // the meridional direction
   const Eigen::Vector3d lens(0.0, 0.0, -m.focus_distance());
   // Signed 2-D cross product, in the meridional plane, between the ray reflected at M and the
   // direction from M to P, as a function of the lens ray's image tangent t. Zero at the image.
@@ -233,8 +236,8 @@ std::optional<MirrorRay> TwoMirrorCamera::BackProject(const Eigen::Vector2d& pix
   return ray;
 }
 
-std::optional<Eigen::Vector3d> TwoMirrorCamera::TriangulatePoint(const Eigen::Vector2d& pixel1,
-                                                                 const Eigen::Vector2d& pixel2) const {
+std::optional<Eigen::Vector3d> TwoMirrorCamera::TriangulatePoint(
+    const Eigen::Vector2d& pixel1, const Eigen::Vector2d& pixel2) const {
   const std::optional<MirrorRay> ray1 = BackProject(pixel1, MirrorId::kMirror1);
   const std::optional<MirrorRay> ray2 = BackProject(pixel2, MirrorId::kMirror2);
   if (!ray1 || !ray2) return std::nullopt;

@@ -46,9 +46,14 @@ cv::Mat RenderCoverageFigure(const optics::CoverageMap& map, const optics::Robot
       const std::size_t index = static_cast<std::size_t>(row) * map.cells_x + col;
       cv::Scalar colour = kNoneColour;
       switch (map.view[index]) {
-        case optics::GroundView::kNone: break;
-        case optics::GroundView::kMirror1Only: colour = kMirror1Colour; break;
-        case optics::GroundView::kMirror2Only: colour = kMirror2Colour; break;
+        case optics::GroundView::kNone:
+          break;
+        case optics::GroundView::kMirror1Only:
+          colour = kMirror1Colour;
+          break;
+        case optics::GroundView::kMirror2Only:
+          colour = kMirror2Colour;
+          break;
         case optics::GroundView::kBoth: {
           const float sigma = map.range_sigma[index];
           cells.at<cv::Vec3b>(row, col) =
@@ -56,9 +61,9 @@ cv::Mat RenderCoverageFigure(const optics::CoverageMap& map, const optics::Robot
           continue;
         }
       }
-      cells.at<cv::Vec3b>(row, col) = cv::Vec3b(static_cast<uchar>(colour[0]),
-                                                static_cast<uchar>(colour[1]),
-                                                static_cast<uchar>(colour[2]));
+      cells.at<cv::Vec3b>(row, col) =
+          cv::Vec3b(static_cast<uchar>(colour[0]), static_cast<uchar>(colour[1]),
+                    static_cast<uchar>(colour[2]));
     }
   }
   cv::Mat map_area = figure(cv::Rect(0, 0, side, side));
@@ -76,8 +81,8 @@ cv::Mat RenderCoverageFigure(const optics::CoverageMap& map, const optics::Robot
     cv::line(figure, to_pixel(-map.half_extent, g), to_pixel(map.half_extent, g),
              cv::Scalar(80, 80, 80), 1);
   }
-  cv::rectangle(figure, to_pixel(body.front, body.half_width), to_pixel(-body.rear, -body.half_width),
-                cv::Scalar(255, 255, 255), 2);
+  cv::rectangle(figure, to_pixel(body.front, body.half_width),
+                to_pixel(-body.rear, -body.half_width), cv::Scalar(255, 255, 255), 2);
   cv::arrowedLine(figure, to_pixel(0.0, 0.0), to_pixel(0.45, 0.0), cv::Scalar(255, 255, 255), 2,
                   cv::LINE_AA, 0, 0.3);
   const auto mark = [&](const optics::StereoProbe& probe, const Eigen::Vector2d& direction) {

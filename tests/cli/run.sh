@@ -1,1 +1,61 @@
-echo placeholder
+#!/usr/bin/env bash
+# End-to-end checks of the real `omniguide` executable: exit codes, stdout vs stderr, files.
+# Usage: run.sh path/to/omniguide path/to/repo
+set -u
+cli=$1
+repo=$2
+camera="$repo/config/thesis_camera.yaml"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+check() {  # check NAME EXPECTED_CODE COMMAND...
+  local name=$1 expected=$2
+  shift 2
+  "$@" >"$work/out" 2>"$work/err" </dev/null
+  local code=$?
+  if [ "$code" -eq "$expected" ]; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $name: exit $code, expected $expected"
+    sed 's/^/  stderr: /' "$work/err" | head -5
+  fi
+}
+
+expect_in() {  # expect_in NAME FILE TEXT
+  if grep -q -- "$3" "$2"; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAIL: $1: '$3' not in $(basename "$2")"; fi
+}
+
+check "main job" 0 "$cli" design
+expect_in "design table" "$work/out" "Mirror 1"
+check "help" 0 "$cli" --help
+check "verb help" 0 "$cli" project --help
+check "unknown verb" 2 "$cli" fly
+check "unknown flag" 2 "$cli" design --colour red
+check "missing camera" 2 "$cli" project --camera "$work/none.yaml"
+
+printf 'X,Y,Z\n0,2,-0.8\n1,1,-0.5\n' >"$work/points.csv"
+"$cli" project --camera "$camera" <"$work/points.csv" >"$work/pixels.csv" 2>"$work/err"
+expect_in "project header" "$work/pixels.csv" "u1,v1,u2,v2"
+"$cli" triangulate --camera "$camera" <"$work/pixels.csv" >"$work/xyz.csv" 2>"$work/err"
+expect_in "triangulate back" "$work/xyz.csv" "^0.99999999\|^1.0000000\|^1,"
+
+printf 'X,Y,Z\n1,2\n' >"$work/bad.csv"
+"$cli" project --camera "$camera" <"$work/bad.csv" >"$work/out" 2>"$work/err"
+code=$?
+if [ $code -eq 2 ]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: bad csv exit $code"; fi
+expect_in "bad csv names the line" "$work/err" "stdin:2"
+
+printf 'version: 1\nimage: {width: 1600, height: 1200}\nfocal_length_px: 2187.5\nprincipal_point: [799.5, 599.5]\nmirror1: {a: 0.0958, b: 0.1154}\nmirror2: {a: -1, b: 0.0438}\n' >"$work/cam.yaml"
+check "negative a" 2 "$cli" coverage --camera "$work/cam.yaml"
+expect_in "negative a message" "$work/err" "mirror2.a"
+
+check "coverage picture" 0 "$cli" coverage --camera "$camera" --cell 0.1 --out "$work/cov.png"
+if [ -s "$work/cov.png" ] && ! ls "$work"/.cov.png.tmp* >/dev/null 2>&1; then passed=$((passed + 1)); else
+  failed=$((failed + 1)); echo "FAIL: coverage png not written atomically"; fi
+
+echo "cli: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -68,7 +68,7 @@ class OdometerDriftModel {
 struct OdometerCalibration {
   fit::PolynomialFitSummary fit;  ///< coefficients in the file's units
   OdometerSamples samples;
-  OdometerDriftModel model;       ///< the same fit, in metres
+  OdometerDriftModel model;  ///< the same fit, in metres
 };
 
 /// Algorithm 4.1, Step 5: fits the samples (QR on scaled abscissae, ERRATA 8).

@@ -31,8 +31,8 @@ struct Error {
 template <typename T>
 class Expected {
  public:
-  Expected(T value) : storage_(std::move(value)) {}       // NOLINT: implicit by design
-  Expected(Error error) : storage_(std::move(error)) {}   // NOLINT: implicit by design
+  Expected(T value) : storage_(std::move(value)) {}      // NOLINT: implicit by design
+  Expected(Error error) : storage_(std::move(error)) {}  // NOLINT: implicit by design
 
   bool has_value() const { return std::holds_alternative<T>(storage_); }
   explicit operator bool() const { return has_value(); }
@@ -75,9 +75,9 @@ class Status {
 #define OMNIGUIDE_CONCAT(a, b) OMNIGUIDE_CONCAT_INNER(a, b)
 /// `OMNIGUIDE_ASSIGN_OR_RETURN(x, Compute());` assigns the value of an Expected to x, or
 /// returns its Error from the enclosing function (which must return Expected<…> or Status).
-#define OMNIGUIDE_ASSIGN_OR_RETURN(lhs, expr)                                      \
-  auto OMNIGUIDE_CONCAT(omniguide_expected_, __LINE__) = (expr);                   \
-  if (!OMNIGUIDE_CONCAT(omniguide_expected_, __LINE__)) {                          \
-    return OMNIGUIDE_CONCAT(omniguide_expected_, __LINE__).error();                \
-  }                                                                                \
+#define OMNIGUIDE_ASSIGN_OR_RETURN(lhs, expr)                       \
+  auto OMNIGUIDE_CONCAT(omniguide_expected_, __LINE__) = (expr);    \
+  if (!OMNIGUIDE_CONCAT(omniguide_expected_, __LINE__)) {           \
+    return OMNIGUIDE_CONCAT(omniguide_expected_, __LINE__).error(); \
+  }                                                                 \
   lhs = std::move(*OMNIGUIDE_CONCAT(omniguide_expected_, __LINE__))

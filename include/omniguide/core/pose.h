@@ -15,7 +15,9 @@ struct Pose2 {
 
   Eigen::Vector2d translation() const { return {x, y}; }
   Eigen::Matrix2d rotation() const { return Eigen::Rotation2Dd(yaw).toRotationMatrix(); }
-  Eigen::Vector2d operator*(const Eigen::Vector2d& p) const { return rotation() * p + translation(); }
+  Eigen::Vector2d operator*(const Eigen::Vector2d& p) const {
+    return rotation() * p + translation();
+  }
   /// Composition: (T_a_b * T_b_c) = T_a_c.
   Pose2 operator*(const Pose2& other) const;
   Pose2 inverse() const;

@@ -15,18 +15,18 @@ namespace omniguide::optics {
 /// to it. Defaults: Pioneer 3-DX (reference/pioneer3dx.md: 511 × 425 mm, front 210 mm and rear
 /// 301 mm from the axle; thesis Table 2.4: 22 cm tall).
 struct RobotBodyBox {
-  double front = 0.210;       ///< m ahead of the axle
-  double rear = 0.301;        ///< m behind the axle
+  double front = 0.210;        ///< m ahead of the axle
+  double rear = 0.301;         ///< m behind the axle
   double half_width = 0.2125;  ///< m
-  double height = 0.22;       ///< top plate above the ground (m)
+  double height = 0.22;        ///< top plate above the ground (m)
 };
 
 struct CoverageOptions {
-  double half_extent = 4.0;     ///< the map spans [−half_extent, half_extent]² around the axle (m)
-  double cell_size = 0.02;      ///< m per map cell
-  double pixel_sigma = 0.5;     ///< pixel noise for the range uncertainty (px)
-  double probe_step = 0.002;    ///< sampling step along the side/ahead probes (m)
-  double probe_length = 6.0;    ///< how far the probes look (m)
+  double half_extent = 4.0;   ///< the map spans [−half_extent, half_extent]² around the axle (m)
+  double cell_size = 0.02;    ///< m per map cell
+  double pixel_sigma = 0.5;   ///< pixel noise for the range uncertainty (px)
+  double probe_step = 0.002;  ///< sampling step along the side/ahead probes (m)
+  double probe_length = 6.0;  ///< how far the probes look (m)
   /// A stereo stretch along a probe counts once it is at least this long (m), so a sliver of
   /// overlap does not count as "stereo from here on".
   double min_stereo_run = 0.5;
@@ -45,15 +45,16 @@ struct StereoProbe {
 };
 
 struct CoverageMap {
-  int cells_x = 0, cells_y = 0;  ///< the grid; row 0 is the largest x (ahead), col 0 largest y (left)
+  int cells_x = 0,
+      cells_y = 0;  ///< the grid; row 0 is the largest x (ahead), col 0 largest y (left)
   double cell_size = 0.0;
   double half_extent = 0.0;
-  double pixel_sigma = 0.0;           ///< px, the noise behind range_sigma
-  std::vector<GroundView> view;       ///< row-major, cells_y rows × cells_x columns
-  std::vector<float> range_sigma;     ///< m, NaN unless kBoth
+  double pixel_sigma = 0.0;        ///< px, the noise behind range_sigma
+  std::vector<GroundView> view;    ///< row-major, cells_y rows × cells_x columns
+  std::vector<float> range_sigma;  ///< m, NaN unless kBoth
   StereoProbe ahead, left, right, behind;
-  double stereo_from_side_m = 0.0;    ///< max(left.from, right.from); inf if none
-  double stereo_from_ahead_m = 0.0;   ///< ahead.from; inf if none
+  double stereo_from_side_m = 0.0;   ///< max(left.from, right.from); inf if none
+  double stereo_from_ahead_m = 0.0;  ///< ahead.from; inf if none
   double lens_height_m = 0.0;
   double o1_height_m = 0.0;
   double lens_clearance_m = 0.0;      ///< lens height above the body's top plate (m)

@@ -18,23 +18,23 @@
 namespace omniguide::optics {
 
 struct DesignOptions {
-  double focal_length = 0.006;         ///< f (m); thesis: 6 mm
-  double rim_image_radius = 0.0015916;  ///< r₁ (m on the sensor); thesis Table 3.1
-  double radius_ratio = 0.5;           ///< r₂/r₁ in (0, 1); thesis: 1/2
+  double focal_length = 0.006;           ///< f (m); thesis: 6 mm
+  double rim_image_radius = 0.0015916;   ///< r₁ (m on the sensor); thesis Table 3.1
+  double radius_ratio = 0.5;             ///< r₂/r₁ in (0, 1); thesis: 1/2
   double mirror2_rim_radius = 0.013263;  ///< x₂ (m); thesis: tan θ₂ = 0.1326 at d₂ = 10 cm
-  double baseline = 0.20;              ///< l_b = |O₁O₂| (m); thesis: 20 cm
+  double baseline = 0.20;                ///< l_b = |O₁O₂| (m); thesis: 20 cm
 
   bool IsValid(std::string* error) const;
 };
 
 struct MirrorDesign {
-  double a = 0, b = 0, c = 0;        ///< m
-  double focus_distance = 0;        ///< d = 2c, focus to lens centre (m)
-  double rim_radius = 0;            ///< x (m)
-  double rim_image_radius = 0;      ///< on the sensor (m)
-  double rim_half_angle = 0;        ///< θ with tan θ = x/d (rad), Eq. 3.9
-  double elevation_min = 0;         ///< lowest elevation the mirror shows in the image (rad)
-  double elevation_max = 0;         ///< highest (the rim, 0) (rad)
+  double a = 0, b = 0, c = 0;   ///< m
+  double focus_distance = 0;    ///< d = 2c, focus to lens centre (m)
+  double rim_radius = 0;        ///< x (m)
+  double rim_image_radius = 0;  ///< on the sensor (m)
+  double rim_half_angle = 0;    ///< θ with tan θ = x/d (rad), Eq. 3.9
+  double elevation_min = 0;     ///< lowest elevation the mirror shows in the image (rad)
+  double elevation_max = 0;     ///< highest (the rim, 0) (rad)
 };
 
 struct DesignSummary {

@@ -34,14 +34,13 @@ enum class Visibility {
   kAboveFocalPlane,      ///< elevation > rim elevation: behind the mirror's field
   kInsideMirror,         ///< the point lies between the focus and the mirror surface
   kHiddenBehindMirror2,  ///< (Mirror 1) its reflection images inside Mirror 2's disc
-  kBlockedByMirror2,     ///< (Mirror 1) the incoming ray passes through Mirror 2's body
   kBlockedByCameraBody,  ///< the incoming ray passes through the camera and lens body
 };
 std::string_view ToString(Visibility visibility);
 
 struct MirrorShape {
-  double a = 0.0;                     ///< m
-  double b = 0.0;                     ///< m
+  double a = 0.0;                    ///< m
+  double b = 0.0;                    ///< m
   std::optional<double> rim_radius;  ///< m; default a²/b
 };
 
@@ -67,17 +66,17 @@ struct TwoMirrorCameraConfig {
 /// A back-projected pixel: the scene ray through the mirror's focus.
 struct MirrorRay {
   MirrorId mirror = MirrorId::kMirror1;
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();     ///< O_k in the CCS (m)
-  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  ///< unit, from O_k toward the scene
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();            ///< O_k in the CCS (m)
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();        ///< unit, from O_k toward the scene
   Eigen::Vector3d reflection_point = Eigen::Vector3d::Zero();  ///< M on the mirror, CCS (m)
-  double elevation = 0.0;                                       ///< rad
-  double azimuth = 0.0;                                         ///< rad, atan2(X, Y)
+  double elevation = 0.0;                                      ///< rad
+  double azimuth = 0.0;                                        ///< rad, atan2(X, Y)
 };
 
 /// A triangulated scene point with its first-order uncertainty.
 struct StereoPoint {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< CCS (m)
-  double range = 0.0;  ///< |P − O₁| (m), Eq. 3.13
+  double range = 0.0;                               ///< |P − O₁| (m), Eq. 3.13
   /// Covariance of `point` (m²) for independent pixel noise of the given sigma on u₁, v₁, u₂,
   /// v₂: J Σ Jᵀ with J the 3×4 Jacobian (central differences). Zero when sigma is 0.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
@@ -128,8 +127,9 @@ class TwoMirrorCamera {
   /// Whether P (CCS, m) is seen through mirror k, and if not, why.
   Visibility CheckVisibility(const Eigen::Vector3d& p_ccs, MirrorId id) const;
   /// Projection of P through mirror k, nullopt unless CheckVisibility says kVisible.
-  std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_ccs, MirrorId id,
-                                         ProjectionMethod method = ProjectionMethod::kClosedForm) const;
+  std::optional<Eigen::Vector2d> Project(
+      const Eigen::Vector3d& p_ccs, MirrorId id,
+      ProjectionMethod method = ProjectionMethod::kClosedForm) const;
   /// Closed-form projection without the visibility test (P below the mirror's focal plane and
   /// not at O_k); for hot loops that have already decided visibility.
   Eigen::Vector2d ProjectClosedForm(const Eigen::Vector3d& p_ccs, MirrorId id) const;
@@ -149,7 +149,8 @@ class TwoMirrorCamera {
   ///   d = h cos α₂ / sin(α₂ − α₁),  P = d (cos α₁ sin θ, cos α₁ cos θ, sin α₁).
   /// θ is the circular mean of the two azimuths. nullopt when a pixel is outside its mirror or
   /// the disparity α₂ − α₁ is not positive. pixel_sigma (px) ≥ 0 fills the covariance.
-  std::optional<StereoPoint> Triangulate(const Eigen::Vector2d& pixel1, const Eigen::Vector2d& pixel2,
+  std::optional<StereoPoint> Triangulate(const Eigen::Vector2d& pixel1,
+                                         const Eigen::Vector2d& pixel2,
                                          double pixel_sigma = 0.0) const;
 
   /// Mirror k as a unified (Mei) camera (see UnifiedModel).

@@ -8,9 +8,9 @@
 namespace omniguide::report {
 
 struct CoverageFigureOptions {
-  int map_pixels = 800;            ///< side of the map area (px)
-  double sigma_min_m = 0.01;       ///< colour scale: range sigma at the cold end (m)
-  double sigma_max_m = 1.0;        ///< and at the hot end (log scale)
+  int map_pixels = 800;       ///< side of the map area (px)
+  double sigma_min_m = 0.01;  ///< colour scale: range sigma at the cold end (m)
+  double sigma_max_m = 1.0;   ///< and at the hot end (log scale)
   double grid_spacing_m = 1.0;
 };
 

@@ -1,0 +1,47 @@
+// Shared helpers for the unit tests (not part of the library).
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "omniguide/optics/two_mirror_camera.h"
+
+namespace omniguide::testing {
+
+/// The repository root (set by CMake), for shipped data and configs.
+inline std::string SourcePath(const std::string& relative) {
+  return std::string(OMNIGUIDE_SOURCE_DIR) + "/" + relative;
+}
+
+/// The thesis camera (Table 3.1 read as ERRATA 4) on the 1600×1200 sensor, default mount.
+inline optics::TwoMirrorCamera ThesisCamera() {
+  return *optics::TwoMirrorCamera::Create(optics::TwoMirrorCameraConfig{});
+}
+
+/// `count` random CCS points that both mirrors see: elevations from O₁ in the band both show,
+/// ranges 0.4–20 m, any azimuth. Fixed seed.
+inline std::vector<Eigen::Vector3d> RandomStereoPoints(const optics::TwoMirrorCamera& camera,
+                                                       int count, unsigned seed = 20101) {
+  std::mt19937_64 rng(seed);
+  const auto [elevation_min, elevation_max] =
+      camera.visible_elevation_range(optics::MirrorId::kMirror1);
+  std::uniform_real_distribution<double> elevation(elevation_min, elevation_max);
+  std::uniform_real_distribution<double> azimuth(-M_PI, M_PI);
+  std::uniform_real_distribution<double> log_range(std::log(0.4), std::log(20.0));
+  std::vector<Eigen::Vector3d> points;
+  while (static_cast<int>(points.size()) < count) {
+    const double a = elevation(rng), t = azimuth(rng), r = std::exp(log_range(rng));
+    const Eigen::Vector3d p(r * std::cos(a) * std::sin(t), r * std::cos(a) * std::cos(t),
+                            r * std::sin(a));
+    if (camera.CheckVisibility(p, optics::MirrorId::kMirror1) == optics::Visibility::kVisible &&
+        camera.CheckVisibility(p, optics::MirrorId::kMirror2) == optics::Visibility::kVisible) {
+      points.push_back(p);
+    }
+  }
+  return points;
+}
+
+}  // namespace omniguide::testing
