@@ -1,6 +1,6 @@
 // Hot paths of the camera model: per-point projection (closed form and exact ray trace) and
-// triangulation. Report ratios against BM_Baseline_CopyPoint, which runs in the same process
-// (this machine's speed drifts), e.g. ProjectClosedForm / Baseline.
+// triangulation. Report ratios against BM_Baseline_PinholeProject (a plain perspective
+// projection of the same points), which runs in the same process: this machine's speed drifts.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -40,16 +40,19 @@ const std::vector<Eigen::Vector3d>& Points() {
   return points;
 }
 
-void BM_Baseline_CopyPoint(benchmark::State& state) {
+void BM_Baseline_PinholeProject(benchmark::State& state) {
   const std::vector<Eigen::Vector3d>& points = Points();
+  const double f = Camera().focal_length_px();
+  const Eigen::Vector2d c = Camera().principal_point();
   std::size_t i = 0;
   for (auto _ : state) {
-    Eigen::Vector3d p = points[i++ & 4095];
-    benchmark::DoNotOptimize(p);
+    const Eigen::Vector3d& p = points[i++ & 4095];
+    const Eigen::Vector2d pixel = c + f * p.head<2>() / (p.z() - 1.0);
+    benchmark::DoNotOptimize(pixel);
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Baseline_CopyPoint);
+BENCHMARK(BM_Baseline_PinholeProject);
 
 void BM_ProjectClosedForm(benchmark::State& state) {
   const std::vector<Eigen::Vector3d>& points = Points();

@@ -277,7 +277,9 @@ int RunCoverage(const std::string& camera_path, const optics::CoverageOptions& o
   if (!out_path.empty()) {
     const cv::Mat figure = report::RenderCoverageFigure(*map, options.body);
     std::vector<uchar> png;
-    if (!cv::imencode(".png", figure, png)) return Fail(io, Error::Runtime("PNG encoding failed"));
+    if (!cv::imencode(".png", figure, png, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
+      return Fail(io, Error::Runtime("PNG encoding failed"));
+    }
     const std::string_view bytes(reinterpret_cast<const char*>(png.data()), png.size());
     if (Status s = WriteFileAtomically(out_path, bytes); !s) return Fail(io, s.error());
     io.err << "omniguide: wrote " << out_path << "\n";
@@ -429,6 +431,29 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       ->capture_default_str();
   coverage_cmd->add_option("--pixel-sigma", coverage.pixel_sigma, "pixel noise (px)")
       ->capture_default_str();
+
+  app.footer(
+      "\nExamples:\n"
+      "  omniguide design                                   # the thesis camera (Table 3.1)\n"
+      "  omniguide coverage --camera config/thesis_camera.yaml --out coverage.png\n"
+      "  echo 0,2,-0.8 | omniguide project --camera config/thesis_camera.yaml\n"
+      "  omniguide calibrate-odometer --data data/thesis/odometer_table_4_1.csv\n"
+      "Run 'omniguide <verb> --help' for a verb's flags.");
+
+  // A clearer message than CLI11's for the commonest slip, a mistyped verb.
+  if (args.size() > 1 && !args[1].empty() && args[1][0] != '-') {
+    bool known = false;
+    std::string verbs;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == args[1];
+      verbs += (verbs.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      err << "omniguide: error: unknown verb '" << args[1] << "' (expected one of: " << verbs
+          << "; see --help)\n";
+      return kExitUsage;
+    }
+  }
 
   std::vector<const char*> argv;
   for (const std::string& arg : args) argv.push_back(arg.c_str());

@@ -129,6 +129,9 @@ TEST(CliTest, BadInputExitsTwoWithAMessage) {
   EXPECT_EQ(r.code, 2);
   r = RunVerb({});
   EXPECT_EQ(r.code, 2);
+  r = RunVerb({"desing"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown verb 'desing'"), std::string::npos) << r.err;
   r = RunVerb({"project", "--camera", "/nonexistent.yaml"});
   EXPECT_EQ(r.code, 2);
   const std::string bad =

@@ -34,6 +34,7 @@ expect_in "design table" "$work/out" "Mirror 1"
 check "help" 0 "$cli" --help
 check "verb help" 0 "$cli" project --help
 check "unknown verb" 2 "$cli" fly
+expect_in "unknown verb message" "$work/err" "unknown verb 'fly'"
 check "unknown flag" 2 "$cli" design --colour red
 check "missing camera" 2 "$cli" project --camera "$work/none.yaml"
 
