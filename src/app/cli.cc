@@ -366,8 +366,9 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   design_cmd->add_option("--baseline", design.options.baseline, "distance O1-O2 (m)")
       ->capture_default_str();
   design_cmd->add_flag("--json", design.json, "print a JSON object instead of a table");
-  design_cmd->add_option("--camera-out", design.camera_out,
-                         "also write a camera.yaml for this design (needs --pixel-pitch, --image)");
+  design_cmd->add_option(
+      "--camera-out", design.camera_out,
+      "also write a camera.yaml for this design, on the sensor given by --pixel-pitch and --image");
   design_cmd->add_option("--pixel-pitch", design.pixel_pitch, "sensor pixel pitch (m)")
       ->capture_default_str();
   design_cmd->add_option("--image", design.image, "sensor size WIDTHxHEIGHT (px)")

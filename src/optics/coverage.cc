@@ -27,12 +27,54 @@ bool SegmentHitsBox(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const 
   return true;
 }
 
-StereoProbe Probe(const TwoMirrorCamera& camera, const CoverageOptions& options,
+// Classifies ground points for one camera and body, with the transforms computed once.
+class GroundViewer {
+ public:
+  GroundViewer(const TwoMirrorCamera& camera, const RobotBodyBox& body)
+      : camera_(camera),
+        T_base_cam_(camera.T_base_cam()),
+        T_cam_base_(T_base_cam_.inverse()),
+        lo_(-body.rear, -body.half_width, 0.0),
+        hi_(body.front, body.half_width, body.height) {}
+
+  const Pose3& T_cam_base() const { return T_cam_base_; }
+
+  GroundView View(const Eigen::Vector2d& ground_base) const {
+    const Eigen::Vector3d g(ground_base.x(), ground_base.y(), 0.0);
+    if (g.x() >= lo_.x() && g.x() <= hi_.x() && g.y() >= lo_.y() && g.y() <= hi_.y()) {
+      return GroundView::kNone;  // under the robot
+    }
+    const Eigen::Vector3d p_ccs = T_cam_base_ * g;
+    bool seen[2] = {false, false};
+    for (const MirrorId id : {MirrorId::kMirror1, MirrorId::kMirror2}) {
+      if (camera_.CheckVisibility(p_ccs, id) != Visibility::kVisible) continue;
+      // The incoming ray runs from the ground point to the reflection point on the mirror;
+      // the robot's own body may block it.
+      const Eigen::Vector3d p_focus = p_ccs - camera_.focus(id);
+      const std::optional<Eigen::Vector3d> m =
+          camera_.mirror(id).PointOnFocusRay(p_focus.normalized());
+      if (!m) continue;
+      const Eigen::Vector3d m_base = T_base_cam_ * (*m + camera_.focus(id));
+      seen[id == MirrorId::kMirror1 ? 0 : 1] = !SegmentHitsBox(g, m_base, lo_, hi_);
+    }
+    if (seen[0] && seen[1]) return GroundView::kBoth;
+    if (seen[0]) return GroundView::kMirror1Only;
+    if (seen[1]) return GroundView::kMirror2Only;
+    return GroundView::kNone;
+  }
+
+ private:
+  const TwoMirrorCamera& camera_;
+  Pose3 T_base_cam_, T_cam_base_;
+  Eigen::Vector3d lo_, hi_;
+};
+
+StereoProbe Probe(const GroundViewer& viewer, const CoverageOptions& options,
                   const Eigen::Vector2d& direction) {
   StereoProbe probe;
   double run_start = -1.0;
   for (double s = 0.0; s <= options.probe_length; s += options.probe_step) {
-    const bool both = ViewOfGroundPoint(camera, options.body, s * direction) == GroundView::kBoth;
+    const bool both = viewer.View(s * direction) == GroundView::kBoth;
     if (both && run_start < 0.0) run_start = s;
     const bool run_ends = !both || s + options.probe_step > options.probe_length;
     if (run_start >= 0.0 && run_ends) {
@@ -74,29 +116,7 @@ Eigen::Vector2d CoverageMap::CellCentre(int row, int col) const {
 
 GroundView ViewOfGroundPoint(const TwoMirrorCamera& camera, const RobotBodyBox& body,
                              const Eigen::Vector2d& ground_base) {
-  const Eigen::Vector3d lo(-body.rear, -body.half_width, 0.0);
-  const Eigen::Vector3d hi(body.front, body.half_width, body.height);
-  const Eigen::Vector3d g(ground_base.x(), ground_base.y(), 0.0);
-  if (g.x() >= lo.x() && g.x() <= hi.x() && g.y() >= lo.y() && g.y() <= hi.y()) {
-    return GroundView::kNone;  // under the robot
-  }
-  const Pose3 T_base_cam = camera.T_base_cam();
-  const Eigen::Vector3d p_ccs = T_base_cam.inverse() * g;
-  bool seen[2] = {false, false};
-  for (const MirrorId id : {MirrorId::kMirror1, MirrorId::kMirror2}) {
-    if (camera.CheckVisibility(p_ccs, id) != Visibility::kVisible) continue;
-    // The incoming ray runs from the ground point to the reflection point on the mirror.
-    const Eigen::Vector3d p_focus = p_ccs - camera.focus(id);
-    const std::optional<Eigen::Vector3d> m =
-        camera.mirror(id).PointOnFocusRay(p_focus.normalized());
-    if (!m) continue;
-    const Eigen::Vector3d m_base = T_base_cam * (*m + camera.focus(id));
-    seen[id == MirrorId::kMirror1 ? 0 : 1] = !SegmentHitsBox(g, m_base, lo, hi);
-  }
-  if (seen[0] && seen[1]) return GroundView::kBoth;
-  if (seen[0]) return GroundView::kMirror1Only;
-  if (seen[1]) return GroundView::kMirror2Only;
-  return GroundView::kNone;
+  return GroundViewer(camera, body).View(ground_base);
 }
 
 Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
@@ -112,13 +132,14 @@ Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
   const std::size_t cells = static_cast<std::size_t>(map.cells_x) * map.cells_y;
   map.view.assign(cells, GroundView::kNone);
   map.range_sigma.assign(cells, std::numeric_limits<float>::quiet_NaN());
-  const Pose3 T_cam_base = camera.T_base_cam().inverse();
+  const GroundViewer viewer(camera, options.body);
+  const Pose3& T_cam_base = viewer.T_cam_base();
 
   const auto fill_rows = [&](int row_begin, int row_end) {
     for (int row = row_begin; row < row_end; ++row) {
       for (int col = 0; col < map.cells_x; ++col) {
         const Eigen::Vector2d g = map.CellCentre(row, col);
-        const GroundView view = ViewOfGroundPoint(camera, options.body, g);
+        const GroundView view = viewer.View(g);
         const std::size_t index = static_cast<std::size_t>(row) * map.cells_x + col;
         map.view[index] = view;
         if (view != GroundView::kBoth) continue;
@@ -151,10 +172,10 @@ Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
     map.median_range_sigma_m = sigmas[sigmas.size() / 2];
   }
 
-  map.ahead = Probe(camera, options, {1.0, 0.0});
-  map.behind = Probe(camera, options, {-1.0, 0.0});
-  map.left = Probe(camera, options, {0.0, 1.0});
-  map.right = Probe(camera, options, {0.0, -1.0});
+  map.ahead = Probe(viewer, options, {1.0, 0.0});
+  map.behind = Probe(viewer, options, {-1.0, 0.0});
+  map.left = Probe(viewer, options, {0.0, 1.0});
+  map.right = Probe(viewer, options, {0.0, -1.0});
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
   map.stereo_from_ahead_m = map.ahead.found ? map.ahead.from : kInfinity;
   map.stereo_from_side_m =
