@@ -5,7 +5,6 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <opencv2/ccalib/omnidir.hpp>
 #include <sstream>
 
 #include "omniguide/core/text_io.h"
@@ -98,21 +97,11 @@ TEST(CliTest, ProjectTriangulateRoundTripThroughTheVerbs) {
   // The verb's pixels agree with OpenCV's unified model for each mirror (docs/camera.md).
   double worst_omnidir_px = 0.0;
   for (const optics::MirrorId id : {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2}) {
-    const optics::UnifiedModel mei = camera.Unified(id);
-    std::vector<cv::Vec3d> object;
-    for (const Eigen::Vector3d& p : points) {
-      const Eigen::Vector3d q = mei.ToMeiFrame(p);
-      object.emplace_back(q.x(), q.y(), q.z());
-    }
-    const cv::Matx33d K(mei.gamma, 0, mei.principal_point.x(), 0, mei.gamma,
-                        mei.principal_point.y(), 0, 0, 1);
-    std::vector<cv::Vec2d> image;
-    cv::omnidir::projectPoints(object, image, cv::Vec3d::zeros(), cv::Vec3d::zeros(), K, mei.xi,
-                               cv::Vec4d::zeros());
+    const std::vector<Eigen::Vector2d> image = testing::ProjectWithOmnidir(camera, id, points);
     const int column = id == optics::MirrorId::kMirror1 ? 0 : 2;
     for (std::size_t i = 0; i < points.size(); ++i) {
-      worst_omnidir_px = std::max({worst_omnidir_px, std::abs(a.rows[i][column] - image[i][0]),
-                                   std::abs(a.rows[i][column + 1] - image[i][1])});
+      worst_omnidir_px = std::max({worst_omnidir_px, std::abs(a.rows[i][column] - image[i].x()),
+                                   std::abs(a.rows[i][column + 1] - image[i].y())});
     }
   }
   EXPECT_LT(worst_omnidir_px, 1e-6);

@@ -5,6 +5,8 @@
 #include <limits>
 #include <thread>
 
+#include "optics/segment_clip.h"
+
 namespace omniguide::optics {
 namespace {
 
@@ -14,15 +16,7 @@ bool SegmentHitsBox(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const 
   const Eigen::Vector3d d = p1 - p0;
   double t0 = 0.0, t1 = 1.0;
   for (int axis = 0; axis < 3; ++axis) {
-    if (std::abs(d(axis)) < 1e-300) {
-      if (p0(axis) < lo(axis) || p0(axis) > hi(axis)) return false;
-      continue;
-    }
-    double a = (lo(axis) - p0(axis)) / d(axis), b = (hi(axis) - p0(axis)) / d(axis);
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    if (t0 > t1) return false;
+    if (!ClipToSlab(p0(axis), d(axis), lo(axis), hi(axis), t0, t1)) return false;
   }
   return true;
 }

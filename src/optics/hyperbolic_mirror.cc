@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "omniguide/core/units.h"
+#include "optics/segment_clip.h"
 
 namespace omniguide::optics {
 
@@ -120,16 +121,7 @@ bool HyperbolicMirror::SegmentHitsBody(const Eigen::Vector3d& p0, const Eigen::V
   // (a quadratic along the segment) is ≥ 0 somewhere iff its maximum on the interval is.
   const Eigen::Vector3d d = p1 - p0;
   double lo = 0.0, hi = 1.0;
-  const double z_min = vertex_z(), z_max = rim_z_;
-  if (std::abs(d.z()) < 1e-300) {
-    if (p0.z() < z_min || p0.z() > z_max) return false;
-  } else {
-    double s0 = (z_min - p0.z()) / d.z(), s1 = (z_max - p0.z()) / d.z();
-    if (s0 > s1) std::swap(s0, s1);
-    lo = std::max(lo, s0);
-    hi = std::min(hi, s1);
-    if (lo > hi) return false;
-  }
+  if (!ClipToSlab(p0.z(), d.z(), vertex_z(), rim_z_, lo, hi)) return false;
   const auto f = [&](double s) { return Implicit(p0 + s * d); };
   if (f(lo) >= 0.0 || f(hi) >= 0.0) return true;
   // F(s) = A s² + B s + C; interior extremum at s* = −B / (2A) when A < 0 (a maximum).

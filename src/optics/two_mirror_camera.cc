@@ -6,6 +6,7 @@
 
 #include "omniguide/core/units.h"
 #include "omniguide/fit/root.h"
+#include "optics/segment_clip.h"
 
 namespace omniguide::optics {
 namespace {
@@ -122,15 +123,7 @@ bool TwoMirrorCamera::SegmentHitsCameraBody(const Eigen::Vector3d& p0,
   const double z_max = lens_centre().z(), z_min = z_max - config_.body.length;
   const Eigen::Vector3d d = p1 - p0;
   double lo = 0.0, hi = 1.0;
-  if (std::abs(d.z()) < 1e-300) {
-    if (p0.z() < z_min || p0.z() > z_max) return false;
-  } else {
-    double s0 = (z_min - p0.z()) / d.z(), s1 = (z_max - p0.z()) / d.z();
-    if (s0 > s1) std::swap(s0, s1);
-    lo = std::max(lo, s0);
-    hi = std::min(hi, s1);
-    if (lo > hi) return false;
-  }
+  if (!ClipToSlab(p0.z(), d.z(), z_min, z_max, lo, hi)) return false;
   // ρ²(s) = |xy(p0) + s·xy(d)|² is convex; its minimum on [lo, hi].
   const Eigen::Vector2d o = p0.head<2>(), e = d.head<2>();
   const double ee = e.squaredNorm();

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <opencv2/ccalib/omnidir.hpp>
 #include <random>
 
 #include "omniguide/core/units.h"
@@ -136,20 +135,11 @@ TEST(TwoMirrorCameraTest, EachMirrorIsAUnifiedCameraLikeOpenCvOmnidir) {
     const UnifiedModel mei = camera.Unified(id);
     const HyperbolicMirror& m = camera.mirror(id);
     EXPECT_NEAR(mei.xi, 2 * m.b() * m.c() / (m.b() * m.b() + m.c() * m.c()), 1e-15);
-    std::vector<cv::Vec3d> object;
-    for (const Eigen::Vector3d& p : points) {
-      const Eigen::Vector3d q = mei.ToMeiFrame(p);
-      object.emplace_back(q.x(), q.y(), q.z());
-    }
-    const cv::Matx33d K(mei.gamma, 0, mei.principal_point.x(), 0, mei.gamma,
-                        mei.principal_point.y(), 0, 0, 1);
-    std::vector<cv::Vec2d> image;
-    cv::omnidir::projectPoints(object, image, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, mei.xi,
-                               cv::Vec4d(0, 0, 0, 0));
+    const std::vector<Eigen::Vector2d> image = testing::ProjectWithOmnidir(camera, id, points);
     double worst = 0.0;
     for (std::size_t i = 0; i < points.size(); ++i) {
       const Eigen::Vector2d ours = camera.ProjectClosedForm(points[i], id);
-      worst = std::max(worst, (ours - Eigen::Vector2d(image[i][0], image[i][1])).norm());
+      worst = std::max(worst, (ours - image[i]).norm());
     }
     RecordProperty("worst_vs_omnidir_px_mirror" + std::to_string(static_cast<int>(id)),
                    FormatScientific(worst));

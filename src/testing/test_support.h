@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <opencv2/ccalib/omnidir.hpp>
 #include <random>
 #include <string>
 #include <vector>
@@ -42,6 +43,27 @@ inline std::vector<Eigen::Vector3d> RandomStereoPoints(const optics::TwoMirrorCa
     }
   }
   return points;
+}
+
+/// Projects CCS points through mirror k with OpenCV's unified (Mei) model, the independent
+/// implementation the camera model is checked against (docs/camera.md).
+inline std::vector<Eigen::Vector2d> ProjectWithOmnidir(const optics::TwoMirrorCamera& camera,
+                                                       optics::MirrorId id,
+                                                       const std::vector<Eigen::Vector3d>& points) {
+  const optics::UnifiedModel mei = camera.Unified(id);
+  std::vector<cv::Vec3d> object;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d q = mei.ToMeiFrame(p);
+    object.emplace_back(q.x(), q.y(), q.z());
+  }
+  const cv::Matx33d K(mei.gamma, 0, mei.principal_point.x(), 0, mei.gamma, mei.principal_point.y(),
+                      0, 0, 1);
+  std::vector<cv::Vec2d> image;
+  cv::omnidir::projectPoints(object, image, cv::Vec3d::zeros(), cv::Vec3d::zeros(), K, mei.xi,
+                             cv::Vec4d::zeros());
+  std::vector<Eigen::Vector2d> pixels;
+  for (const cv::Vec2d& q : image) pixels.emplace_back(q[0], q[1]);
+  return pixels;
 }
 
 }  // namespace omniguide::testing
