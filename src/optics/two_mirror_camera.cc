@@ -136,8 +136,10 @@ Visibility TwoMirrorCamera::CheckVisibility(const Eigen::Vector3d& p_ccs, Mirror
   const Eigen::Vector3d p = p_ccs - focus(id);  // focus frame (axes shared with the CCS)
   const double distance = p.norm();
   if (!(distance > 0.0)) return Visibility::kInsideMirror;
+  // Elevation above the rim's (α > α_rim) ⇔ cross((ρ_rim, z_rim), (ρ, z)) > 0; no atan2.
   const double rho = p.head<2>().norm();
-  if (std::atan2(p.z(), rho) > m.rim_elevation() + 1e-12) return Visibility::kAboveFocalPlane;
+  const double above = m.rim_radius() * p.z() - m.rim_z() * rho;
+  if (above > 1e-12 * distance * m.rim_radius()) return Visibility::kAboveFocalPlane;
   const std::optional<Eigen::Vector3d> reflection = m.PointOnFocusRay(p / distance);
   if (!reflection) return Visibility::kAboveFocalPlane;
   if (distance <= reflection->norm()) return Visibility::kInsideMirror;
@@ -206,18 +208,27 @@ std::optional<MirrorId> TwoMirrorCamera::MirrorAtPixel(const Eigen::Vector2d& pi
   return std::nullopt;
 }
 
-std::optional<MirrorRay> TwoMirrorCamera::BackProject(const Eigen::Vector2d& pixel,
-                                                      MirrorId id) const {
+std::optional<Eigen::Vector3d> TwoMirrorCamera::ReflectionPoint(const Eigen::Vector2d& pixel,
+                                                                MirrorId id) const {
   if (!pixel.allFinite()) return std::nullopt;
   const HyperbolicMirror& m = mirror(id);
-  const Eigen::Vector2d offset = pixel - config_.principal_point;
-  const double t = offset.norm() / config_.focal_length_px;
+  const Eigen::Vector2d offset = (pixel - config_.principal_point) / config_.focal_length_px;
+  const double t = offset.norm();
   if (t > m.rim_image_tangent()) return std::nullopt;
   if (id == MirrorId::kMirror1 && t <= mirror2_.rim_image_tangent()) return std::nullopt;
-  const Eigen::Vector3d w = Eigen::Vector3d(offset.x() / config_.focal_length_px,
-                                            offset.y() / config_.focal_length_px, 1.0)
-                                .normalized();
-  const std::optional<Eigen::Vector3d> hit = m.PointOnLensRay(w);
+  return m.PointOnLensRay(Eigen::Vector3d(offset.x(), offset.y(), 1.0).normalized());
+}
+
+std::optional<Eigen::Vector3d> TwoMirrorCamera::SceneDirection(const Eigen::Vector2d& pixel,
+                                                               MirrorId id) const {
+  const std::optional<Eigen::Vector3d> hit = ReflectionPoint(pixel, id);
+  if (!hit) return std::nullopt;
+  return hit->normalized();  // the focal property: P lies on F→M beyond M
+}
+
+std::optional<MirrorRay> TwoMirrorCamera::BackProject(const Eigen::Vector2d& pixel,
+                                                      MirrorId id) const {
+  const std::optional<Eigen::Vector3d> hit = ReflectionPoint(pixel, id);
   if (!hit) return std::nullopt;
   MirrorRay ray;
   ray.mirror = id;
@@ -231,19 +242,21 @@ std::optional<MirrorRay> TwoMirrorCamera::BackProject(const Eigen::Vector2d& pix
 
 std::optional<Eigen::Vector3d> TwoMirrorCamera::TriangulatePoint(
     const Eigen::Vector2d& pixel1, const Eigen::Vector2d& pixel2) const {
-  const std::optional<MirrorRay> ray1 = BackProject(pixel1, MirrorId::kMirror1);
-  const std::optional<MirrorRay> ray2 = BackProject(pixel2, MirrorId::kMirror2);
-  if (!ray1 || !ray2) return std::nullopt;
-  const double disparity = ray2->elevation - ray1->elevation;  // O₂ is nearer the lens
-  if (!(disparity > 0.0)) return std::nullopt;
-  // Law of sines in O₁O₂P (Eq. 3.12–3.13 with the signs of this CCS): the angle at O₂ is
-  // 90° − α₂, at P it is α₂ − α₁, so d = h sin(90° − α₂) / sin(α₂ − α₁).
-  const double range = baseline_ * std::cos(ray2->elevation) / std::sin(disparity);
-  const double azimuth = std::atan2(std::sin(ray1->azimuth) + std::sin(ray2->azimuth),
-                                    std::cos(ray1->azimuth) + std::cos(ray2->azimuth));
-  const double horizontal = range * std::cos(ray1->elevation);  // Eq. 3.15
-  return Eigen::Vector3d(horizontal * std::sin(azimuth), horizontal * std::cos(azimuth),
-                         range * std::sin(ray1->elevation));
+  const std::optional<Eigen::Vector3d> s1 = SceneDirection(pixel1, MirrorId::kMirror1);
+  const std::optional<Eigen::Vector3d> s2 = SceneDirection(pixel2, MirrorId::kMirror2);
+  if (!s1 || !s2) return std::nullopt;
+  // Elevations as (cos α, sin α) = (ρ, z) of the unit directions: no trigonometric calls.
+  const double cos1 = s1->head<2>().norm(), sin1 = s1->z();
+  const double cos2 = s2->head<2>().norm(), sin2 = s2->z();
+  // Law of sines in O₁O₂P (Eq. 3.12–3.13 with the signs of this CCS): O₂ is nearer the lens,
+  // the angle at O₂ is 90° − α₂ and at P it is α₂ − α₁, so d = h cos α₂ / sin(α₂ − α₁).
+  const double sin_disparity = sin2 * cos1 - cos2 * sin1;
+  if (!(sin_disparity > 0.0) || !(cos1 > 0.0) || !(cos2 > 0.0)) return std::nullopt;
+  const double range = baseline_ * cos2 / sin_disparity;
+  // Circular mean of the two azimuths: the sum of the horizontal unit vectors (sin θ, cos θ).
+  const Eigen::Vector2d azimuth = (s1->head<2>() / cos1 + s2->head<2>() / cos2).normalized();
+  const double horizontal = range * cos1;  // Eq. 3.15
+  return Eigen::Vector3d(horizontal * azimuth.x(), horizontal * azimuth.y(), range * sin1);
 }
 
 std::optional<StereoPoint> TwoMirrorCamera::Triangulate(const Eigen::Vector2d& pixel1,

@@ -159,6 +159,11 @@ class TwoMirrorCamera {
  private:
   TwoMirrorCamera(const TwoMirrorCameraConfig& config, HyperbolicMirror mirror1,
                   HyperbolicMirror mirror2);
+  /// The reflection point (mirror k's focus frame) of a pixel's lens ray, or nullopt outside
+  /// that mirror's image.
+  std::optional<Eigen::Vector3d> ReflectionPoint(const Eigen::Vector2d& pixel, MirrorId id) const;
+  /// Unit direction from O_k toward the scene for a pixel of mirror k.
+  std::optional<Eigen::Vector3d> SceneDirection(const Eigen::Vector2d& pixel, MirrorId id) const;
   std::optional<Eigen::Vector3d> TriangulatePoint(const Eigen::Vector2d& pixel1,
                                                   const Eigen::Vector2d& pixel2) const;
   bool SegmentHitsCameraBody(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1) const;
