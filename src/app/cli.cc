@@ -17,6 +17,8 @@
 #include "omniguide/optics/coverage.h"
 #include "omniguide/optics/design.h"
 #include "omniguide/report/coverage_figure.h"
+#include "omniguide/sim/simulator.h"
+#include "omniguide/sim/world.h"
 
 namespace omniguide::app {
 namespace {
@@ -330,6 +332,86 @@ int RunCoverage(const std::string& camera_path, const optics::CoverageOptions& o
   return kExitOk;
 }
 
+// ---- render / sonar ---------------------------------------------------------------------
+
+struct SimArgs {
+  std::string world_path;
+  std::string camera_path = "config/thesis_camera.yaml";
+  std::string pose = "0,0,0";
+  double time = 0.0;
+  double exposure = 1.0;
+  std::optional<std::uint64_t> seed;
+  int threads = 2;
+  std::string out;
+  bool json = false;
+};
+
+Expected<Pose2> ParsePose(const std::string& text) {
+  const std::vector<std::string> fields = SplitCsvLine(text);
+  std::optional<double> values[3];
+  if (fields.size() == 3) {
+    for (int i = 0; i < 3; ++i) values[i] = ParseFiniteDouble(fields[i]);
+  }
+  if (fields.size() != 3 || !values[0] || !values[1] || !values[2]) {
+    return Error::InvalidInput("--pose must be X,Y,YAW (m, m, degrees), got '" + text + "'");
+  }
+  return Pose2{*values[0], *values[1], DegToRad(*values[2])};
+}
+
+Expected<std::unique_ptr<sim::Simulator>> LoadSimulator(const SimArgs& args,
+                                                        const sim::SimulatorOptions& options) {
+  Expected<sim::World> world = sim::LoadWorldYaml(args.world_path);
+  if (!world) return world.error();
+  Expected<optics::TwoMirrorCamera> camera = optics::LoadCameraYaml(args.camera_path);
+  if (!camera) return camera.error();
+  return sim::Simulator::Create(*world, *camera, options, args.seed);
+}
+
+int RunRender(const SimArgs& args, const Streams& io) {
+  Expected<Pose2> pose = ParsePose(args.pose);
+  if (!pose) return Fail(io, pose.error());
+  if (!(args.time >= 0.0)) return Fail(io, Error::InvalidInput("--time must be >= 0 s"));
+  sim::SimulatorOptions options;
+  options.render.exposure = args.exposure;
+  options.render.threads = args.threads;
+  Expected<std::unique_ptr<sim::Simulator>> simulator = LoadSimulator(args, options);
+  if (!simulator) return Fail(io, simulator.error());
+  const cv::Mat image = (*simulator)->RenderAt(*pose, args.time, options.render);
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", image, png)) return Fail(io, Error::Runtime("PNG encoding failed"));
+  const std::string_view bytes(reinterpret_cast<const char*>(png.data()), png.size());
+  if (Status s = WriteFileAtomically(args.out, bytes); !s) return Fail(io, s.error());
+  io.err << "omniguide: wrote " << args.out << " (" << image.cols << "x" << image.rows << ")\n";
+  return kExitOk;
+}
+
+int RunSonar(const SimArgs& args, const Streams& io) {
+  Expected<Pose2> pose = ParsePose(args.pose);
+  if (!pose) return Fail(io, pose.error());
+  if (!(args.time >= 0.0)) return Fail(io, Error::InvalidInput("--time must be >= 0 s"));
+  Expected<std::unique_ptr<sim::Simulator>> simulator = LoadSimulator(args, {});
+  if (!simulator) return Fail(io, simulator.error());
+  const robot::SonarScan scan = (*simulator)->SonarAt(*pose, args.time);
+  if (args.json) {
+    Json ranges = Json::array(), stamps = Json::array();
+    for (int i = 0; i < robot::kSonarCount; ++i) {
+      ranges.push_back(scan.ranges[i] ? Json(*scan.ranges[i]) : Json(nullptr));
+      stamps.push_back(scan.stamps[i]);
+    }
+    io.out
+        << Json{{"version", 1}, {"time", args.time}, {"ranges", ranges}, {"stamps", stamps}}.dump(2)
+        << "\n";
+    return kExitOk;
+  }
+  io.out << "sonar  range (m)  fired at (s)\n";
+  for (int i = 0; i < robot::kSonarCount; ++i) {
+    io.out << fmt::format("{:>5}  {:>9}  {:>12.3f}\n", i,
+                          scan.ranges[i] ? fmt::format("{:.3f}", *scan.ranges[i]) : "-",
+                          scan.stamps[i]);
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream& out,
@@ -441,6 +523,36 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       "  omniguide calibrate-odometer --data data/thesis/odometer_table_4_1.csv\n"
       "Run 'omniguide <verb> --help' for a verb's flags.");
 
+  SimArgs sim_args;
+  std::uint64_t seed_value = 0;
+  const auto add_sim_flags = [&](CLI::App* verb) {
+    verb->add_option("--world", sim_args.world_path,
+                     "world.yaml (e.g. config/worlds/campus_loop.yaml)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    verb->add_option("--camera", sim_args.camera_path, "camera.yaml")
+        ->capture_default_str()
+        ->check(CLI::ExistingFile);
+    verb->add_option("--pose", sim_args.pose,
+                     "robot base pose in the world frame: X,Y,YAW (m, m, deg)")
+        ->capture_default_str();
+    verb->add_option("--time", sim_args.time, "simulated time (s): lighting, follower, hands")
+        ->capture_default_str();
+    return verb->add_option("--seed", seed_value, "noise seed (default: the world's)");
+  };
+  CLI::App* render_cmd = app.add_subcommand(
+      "render", "Render the omni-camera image the simulated robot sees at a pose (PNG)");
+  CLI::Option* render_seed = add_sim_flags(render_cmd);
+  render_cmd->add_option("--exposure", sim_args.exposure, "relative exposure")
+      ->capture_default_str();
+  render_cmd->add_option("--threads", sim_args.threads, "render threads")->capture_default_str();
+  render_cmd->add_option("--out", sim_args.out, "output PNG")->required();
+  CLI::App* sonar_cmd =
+      app.add_subcommand("sonar", "Read the simulated sonar ring (16 ranges) at a pose");
+  CLI::Option* sonar_seed = add_sim_flags(sonar_cmd);
+  sonar_cmd->add_flag("--json", sim_args.json,
+                      "print JSON: ranges (m, null = no echo), stamps (s)");
+
   // A clearer message than CLI11's for the commonest slip, a mistyped verb.
   if (args.size() > 1 && !args[1].empty() && args[1][0] != '-') {
     bool known = false;
@@ -472,6 +584,10 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   }
   if (odometer_cmd->parsed()) return RunCalibrateOdometer(data_path, degree, json, io);
   if (coverage_cmd->parsed()) return RunCoverage(camera_path, coverage, json, coverage_out, io);
+  if (render_cmd->parsed() || sonar_cmd->parsed()) {
+    if (render_seed->count() > 0 || sonar_seed->count() > 0) sim_args.seed = seed_value;
+    return render_cmd->parsed() ? RunRender(sim_args, io) : RunSonar(sim_args, io);
+  }
   err << "omniguide: error: no verb given (see --help)\n";
   return kExitUsage;
 }

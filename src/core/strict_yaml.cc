@@ -33,11 +33,12 @@ std::string Object::LineOf(const YAML::Node& node) const {
 }
 
 Error Object::Fail(std::string_view key, const std::string& reason) const {
-  YAML::Node at = node_;
-  if (!key.empty() && node_.IsMap() && node_[std::string(key)]) at = node_[std::string(key)];
+  // Note: never assign one YAML::Node to another here; yaml-cpp's operator= writes through to
+  // the node referred to, which would overwrite the document.
+  const bool has_child = !key.empty() && node_.IsMap() && node_[std::string(key)];
+  const std::string line = has_child ? LineOf(node_[std::string(key)]) : LineOf(node_);
   const std::string where = KeyPath(key);
-  return Error::InvalidInput(source_ + ": " + (where.empty() ? "" : where + LineOf(at) + ": ") +
-                             reason);
+  return Error::InvalidInput(source_ + ": " + (where.empty() ? "" : where + line + ": ") + reason);
 }
 
 Status Object::CheckKeys(std::initializer_list<std::string_view> known) const {
@@ -59,6 +60,12 @@ Status Object::CheckKeys(std::initializer_list<std::string_view> known) const {
 
 bool Object::Has(std::string_view key) const {
   return node_.IsMap() && static_cast<bool>(node_[std::string(key)]);
+}
+
+std::size_t Object::SequenceSize(std::string_view key) const {
+  if (!Has(key)) return 0;
+  const YAML::Node value = node_[std::string(key)];
+  return value.IsSequence() ? value.size() : 0;
 }
 
 Expected<std::optional<double>> Object::OptionalNumber(std::string_view key) const {
@@ -110,6 +117,73 @@ Expected<std::vector<double>> Object::Numbers(std::string_view key, std::size_t 
     numbers.push_back(*parsed);
   }
   return numbers;
+}
+
+namespace {
+
+std::optional<double> FiniteScalar(const YAML::Node& item) {
+  if (!item.IsScalar()) return std::nullopt;
+  const std::optional<double> parsed = ParseDouble(item.Scalar());
+  if (!parsed || !std::isfinite(*parsed)) return std::nullopt;
+  return parsed;
+}
+
+}  // namespace
+
+Expected<std::vector<double>> Object::NumberList(std::string_view key) const {
+  if (!Has(key)) return Fail(key, "missing required key");
+  const YAML::Node value = node_[std::string(key)];
+  if (!value.IsSequence()) return Fail(key, "expected a list of numbers");
+  std::vector<double> numbers;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::optional<double> parsed = FiniteScalar(value[i]);
+    if (!parsed) return Fail(key, "element " + std::to_string(i + 1) + " is not a finite number");
+    numbers.push_back(*parsed);
+  }
+  return numbers;
+}
+
+Expected<std::vector<std::vector<double>>> Object::NumberRows(std::string_view key,
+                                                              std::size_t columns) const {
+  if (!Has(key)) return Fail(key, "missing required key");
+  const YAML::Node value = node_[std::string(key)];
+  if (!value.IsSequence())
+    return Fail(key, "expected a list of [" + std::to_string(columns) + " numbers]");
+  std::vector<std::vector<double>> rows;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const YAML::Node row = value[i];
+    const std::string where = "entry " + std::to_string(i + 1) + LineOf(row) + ": ";
+    if (!row.IsSequence() || row.size() != columns) {
+      return Fail(key, where + "expected a list of " + std::to_string(columns) + " numbers");
+    }
+    std::vector<double> numbers;
+    for (std::size_t j = 0; j < columns; ++j) {
+      const std::optional<double> parsed = FiniteScalar(row[j]);
+      if (!parsed) {
+        return Fail(key, where + "element " + std::to_string(j + 1) + " '" +
+                             (row[j].IsScalar() ? row[j].Scalar() : std::string("?")) +
+                             "' is not a finite number");
+      }
+      numbers.push_back(*parsed);
+    }
+    rows.push_back(std::move(numbers));
+  }
+  return rows;
+}
+
+Expected<std::vector<Object>> Object::Children(std::string_view key) const {
+  if (!Has(key)) return Fail(key, "missing required key");
+  const YAML::Node value = node_[std::string(key)];
+  if (!value.IsSequence()) return Fail(key, "expected a list");
+  std::vector<Object> children;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::string path = KeyPath(key) + "[" + std::to_string(i) + "]";
+    if (!value[i].IsMap()) {
+      return Error::InvalidInput(source_ + ": " + path + LineOf(value[i]) + ": expected a mapping");
+    }
+    children.emplace_back(value[i], source_, path);
+  }
+  return children;
 }
 
 Expected<std::string> Object::String(std::string_view key) const {

@@ -26,6 +26,8 @@ class Object {
   /// Fails unless the node is a mapping whose keys are all in `known`.
   Status CheckKeys(std::initializer_list<std::string_view> known) const;
   bool Has(std::string_view key) const;
+  /// Length of the sequence at `key` (0 when absent or not a sequence).
+  std::size_t SequenceSize(std::string_view key) const;
 
   /// A required finite number; optional ones return nullopt when absent.
   Expected<double> Number(std::string_view key) const;
@@ -33,6 +35,13 @@ class Object {
   Expected<int> Integer(std::string_view key) const;
   /// A sequence of exactly `size` finite numbers.
   Expected<std::vector<double>> Numbers(std::string_view key, std::size_t size) const;
+  /// A sequence of any length of finite numbers.
+  Expected<std::vector<double>> NumberList(std::string_view key) const;
+  /// A sequence of rows, each a sequence of exactly `columns` finite numbers.
+  Expected<std::vector<std::vector<double>>> NumberRows(std::string_view key,
+                                                        std::size_t columns) const;
+  /// A sequence of mappings.
+  Expected<std::vector<Object>> Children(std::string_view key) const;
   Expected<std::string> String(std::string_view key) const;
   Expected<Object> Child(std::string_view key) const;
 

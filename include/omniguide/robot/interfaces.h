@@ -1,0 +1,89 @@
+// The robot as the mission code sees it (DESIGN.md "robot"): a camera, a drive base, a sonar
+// ring and a clock. The built-in simulator implements these; adapters to real middleware
+// (ROS) implement them outside the core library. Ground truth is never reachable from here.
+#pragma once
+
+#include <array>
+#include <opencv2/core.hpp>
+#include <optional>
+
+#include "omniguide/core/expected.h"
+#include "omniguide/core/pose.h"
+
+namespace omniguide::robot {
+
+/// Seconds since the start of the session.
+using Time = double;
+
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  virtual Time Now() const = 0;
+};
+
+/// One omni-camera image (8-bit BGR) with the time it was exposed and its exposure setting.
+struct OmniFrame {
+  Time stamp = 0.0;
+  cv::Mat image;
+  double exposure = 1.0;  ///< relative exposure (1 = nominal), in the camera's range
+};
+
+class OmniCamera {
+ public:
+  virtual ~OmniCamera() = default;
+  virtual Expected<OmniFrame> Capture() = 0;
+  virtual double exposure() const = 0;
+  /// Fails (kInvalidInput) outside exposure_range().
+  virtual Status SetExposure(double exposure) = 0;
+  /// [min, max] relative exposure.
+  virtual std::pair<double, double> exposure_range() const = 0;
+};
+
+/// Linear and angular velocity (m/s, rad/s), base frame.
+struct VelocityCommand {
+  double linear = 0.0;
+  double angular = 0.0;
+};
+
+struct DriveLimits {
+  double max_linear = 1.6;             ///< m/s (thesis §2.2.1; firmware cap 2.2 m/s)
+  double max_angular = 5.236;          ///< rad/s (300 °/s, thesis)
+  double acceleration = 0.3;           ///< m/s² (reference/pioneer3dx.md)
+  double deceleration = 0.6;           ///< m/s²
+  double angular_acceleration = 1.74;  ///< rad/s²
+  bool IsValid(std::string* error) const;
+};
+
+/// What the wheel encoders report: the odometer's pose (T_world_base as the odometer believes
+/// it), the distance driven, and the measured velocities.
+struct Odometry {
+  Time stamp = 0.0;
+  Pose2 pose;
+  double distance = 0.0;  ///< m, path length driven
+  VelocityCommand velocity;
+};
+
+class DriveBase {
+ public:
+  virtual ~DriveBase() = default;
+  /// Sets the velocity target; it is clamped to limits() and reached with their accelerations.
+  virtual Status Command(const VelocityCommand& command) = 0;
+  virtual Odometry ReadOdometry() const = 0;
+  virtual const DriveLimits& limits() const = 0;
+};
+
+constexpr int kSonarCount = 16;
+
+/// One reading per transducer, each with its own firing time; nullopt where no echo came back.
+struct SonarScan {
+  std::array<std::optional<double>, kSonarCount> ranges;  ///< m
+  std::array<Time, kSonarCount> stamps{};
+};
+
+class SonarRing {
+ public:
+  virtual ~SonarRing() = default;
+  virtual SonarScan Read() = 0;
+};
+
+}  // namespace omniguide::robot

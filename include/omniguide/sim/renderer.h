@@ -1,0 +1,69 @@
+// Ray-traced images of the two-mirror camera in a simulated world (issue 3, item 3).
+//
+// A per-pixel ray table is built once from the camera model: for each pixel inside a mirror's
+// image, the reflection point on the mirror and the scene direction (CCS, exact
+// back-projection). Each frame moves the table into the world by T_world_base · T_base_cam and
+// intersects it with the scene. Shading: Lambertian sun + ambient, procedural texture, an
+// exposure × gain model clipped to 8 bits, per-pixel sensor noise from a counter-based hash
+// (so the image does not depend on the thread count), and the glare spot. Pixels that see the
+// camera body, or lie outside both mirrors, are dark.
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "omniguide/optics/two_mirror_camera.h"
+#include "omniguide/sim/scene.h"
+
+namespace omniguide::sim {
+
+struct RenderOptions {
+  int threads = 2;              ///< rows are split across this many threads (≥ 1)
+  double exposure = 1.0;        ///< relative exposure
+  double gain = 1.0;            ///< sensor gain
+  bool noise = true;            ///< add the world's image noise
+  float max_distance = 200.0f;  ///< m; beyond is sky
+  bool IsValid(std::string* error) const;
+};
+
+/// Everything the renderer needs that changes per frame.
+struct FrameState {
+  double time = 0.0;            ///< s, for lighting events
+  std::uint64_t noise_key = 0;  ///< distinct per frame (and seed): the noise pattern
+  DynamicState dynamic;
+};
+
+class Renderer {
+ public:
+  Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene);
+
+  /// Renders one 8-bit BGR frame. Deterministic for the same inputs.
+  cv::Mat Render(const FrameState& frame, const RenderOptions& options) const;
+
+  /// Number of pixels that trace a ray (the rest are constant).
+  std::size_t ray_count() const { return rays_.size(); }
+
+ private:
+  struct PixelRay {
+    std::uint32_t pixel;        // row-major index
+    Eigen::Vector3f origin;     // reflection point, CCS
+    Eigen::Vector3f direction;  // unit scene direction, CCS
+    float glare_cosine;         // cos of the angle to the glare spot (−2: no glare)
+  };
+  void RenderRange(const FrameState& frame, const RenderOptions& options, const Pose3& T_world_cam,
+                   std::size_t begin, std::size_t end, cv::Mat& image) const;
+  Eigen::Vector3f Shade(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
+                        const FrameState& frame, float sun_gain, float max_distance) const;
+
+  const optics::TwoMirrorCamera& camera_;
+  const Scene& scene_;
+  std::vector<PixelRay> rays_;
+  cv::Mat background_;  // the constant pixels: outside the mirrors, the camera body
+  Eigen::Vector3f sun_direction_;
+};
+
+/// Sunlight multiplier at time t from the world's cloud events (1 when clear).
+double SunGainAt(const Lighting& lighting, double time);
+
+}  // namespace omniguide::sim

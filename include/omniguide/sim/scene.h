@@ -1,0 +1,139 @@
+// The simulated scene as geometry: ground regions along the route, the curb as raised boxes,
+// obstacles, markers, and the moving things (follower's legs, the robot's body, a hand on the
+// enclosure), with one ray query shared by the renderer and the sonar model.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "omniguide/core/pose.h"
+#include "omniguide/sim/world.h"
+
+namespace omniguide::sim {
+
+/// Where a ground point lies relative to the route.
+struct RouteLocation {
+  double s = 0.0;        ///< arc length along the centreline of the nearest point (m)
+  double lateral = 0.0;  ///< signed offset, left of the direction of travel positive (m)
+  int segment = 0;
+};
+
+/// The sidewalk centreline with arc lengths; O(segments) queries.
+class RouteGeometry {
+ public:
+  explicit RouteGeometry(const std::vector<Eigen::Vector2d>& centerline);
+  RouteLocation Locate(const Eigen::Vector2d& point) const;
+  /// The point at arc length s (clamped to the route) offset `lateral` to the left.
+  Eigen::Vector2d PointAt(double s, double lateral) const;
+  /// Direction of travel at arc length s (rad).
+  double HeadingAt(double s) const;
+  double length() const { return cumulative_.back(); }
+  int segment_count() const { return static_cast<int>(points_.size()) - 1; }
+  const std::vector<Eigen::Vector2d>& points() const { return points_; }
+
+ private:
+  int SegmentAt(double s) const;
+  std::vector<Eigen::Vector2d> points_;
+  std::vector<double> cumulative_;
+};
+
+/// Material classes, for shading and for ground truth in tests.
+enum class SurfaceKind : std::uint8_t {
+  kSky,
+  kSidewalk,
+  kCurbTop,
+  kCurbSide,
+  kRoad,
+  kPlanting,
+  kObstacle,
+  kMarker,
+  kLeg,
+  kRobotBody,
+  kHand,
+};
+
+struct Hit {
+  float t = 0.0f;                                     ///< ray parameter (m for unit directions)
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  ///< unit, facing the ray
+  SurfaceKind kind = SurfaceKind::kSky;
+  int index = -1;  ///< obstacle / marker / leg index where relevant
+};
+
+/// An oriented box: centre, half extents, yaw about z (it rests on the ground, or floats for
+/// the robot body's use with z given).
+struct OrientedBox {
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+  Eigen::Vector3f half = Eigen::Vector3f::Ones();
+  float cos_yaw = 1.0f, sin_yaw = 0.0f;
+  float bound_radius = 0.0f;  ///< of the bounding sphere, for a cheap rejection
+  static OrientedBox Make(const Eigen::Vector3f& centre, const Eigen::Vector3f& half, float yaw);
+};
+
+/// A vertical prism over a convex quadrilateral (counter-clockwise XY vertices), z ∈ [0, h]:
+/// one piece of curb between two mitred joints.
+struct QuadPrism {
+  Eigen::Vector2f vertices[4];
+  Eigen::Vector2f outward[4];  ///< unit outward normal of edge i (vertex i → i + 1)
+  float offset[4];             ///< outward[i] · vertices[i]
+  float height = 0.1f;
+  Eigen::Vector2f centre = Eigen::Vector2f::Zero();
+  float bound_radius = 0.0f;
+  static QuadPrism Make(const Eigen::Vector2f (&counter_clockwise)[4], float height);
+};
+
+struct VerticalCylinder {
+  Eigen::Vector2f centre = Eigen::Vector2f::Zero();
+  float radius = 0.05f;
+  float z_min = 0.0f, z_max = 1.0f;
+};
+
+struct Sphere {
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+  float radius = 0.01f;
+};
+
+/// What moves: set per frame by the simulator.
+struct DynamicState {
+  Pose2 T_world_base;                  ///< the robot
+  OrientedBox robot_body;              ///< Scene::RobotBody(T_world_base), computed once
+  std::vector<VerticalCylinder> legs;  ///< the follower's, in the world frame
+  std::vector<Sphere> hand;            ///< in the world frame (empty: no hand)
+};
+
+class Scene {
+ public:
+  explicit Scene(const World& world);
+
+  const World& world() const { return world_; }
+  const RouteGeometry& route() const { return route_; }
+  /// Lateral offset (left positive) of the curb's sidewalk-side edge and its road-side edge.
+  double curb_inner_lateral() const { return curb_inner_; }
+  double curb_outer_lateral() const { return curb_outer_; }
+
+  /// Closest hit along origin + t·direction, t in (t_min, t_max); nullopt for the sky.
+  /// `direction` must be unit length.
+  std::optional<Hit> Intersect(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
+                               const DynamicState& dynamic, float t_min, float t_max) const;
+
+  /// Ground class of a point on z = 0 (or of the curb top above it).
+  SurfaceKind GroundKindAt(const Eigen::Vector2d& point, RouteLocation* location = nullptr) const;
+  /// Whether the curb looks like the sidewalk at arc length s (a disguised stretch).
+  bool CurbDisguisedAt(double s) const;
+
+  /// The robot body's box in the world frame for a base pose (Pioneer 3-DX defaults).
+  static OrientedBox RobotBody(const Pose2& T_world_base);
+
+ private:
+  World world_;
+  RouteGeometry route_;
+  double curb_inner_ = 0.0, curb_outer_ = 0.0;
+  std::vector<QuadPrism> curb_pieces_;
+  std::vector<OrientedBox> obstacle_boxes_;  // boxes and mats
+  std::vector<int> obstacle_box_index_;      // → world.obstacles
+  std::vector<VerticalCylinder> obstacle_cylinders_;
+  std::vector<int> obstacle_cylinder_index_;
+  std::vector<Sphere> markers_;
+};
+
+}  // namespace omniguide::sim

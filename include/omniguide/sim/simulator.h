@@ -1,0 +1,89 @@
+// The built-in robot: a world, the two-mirror camera, the sonar ring, the drive base and the
+// people around it, advanced in fixed time steps (OpenVINS-style: one seeded generator per
+// sensor, so the same world, seed and commands give the same bytes).
+#pragma once
+
+#include <memory>
+
+#include "omniguide/optics/two_mirror_camera.h"
+#include "omniguide/robot/interfaces.h"
+#include "omniguide/sim/actors.h"
+#include "omniguide/sim/drive_model.h"
+#include "omniguide/sim/renderer.h"
+#include "omniguide/sim/scene.h"
+#include "omniguide/sim/sonar_model.h"
+
+namespace omniguide::sim {
+
+struct SimulatorOptions {
+  double time_step = 0.01;  ///< s per Step()
+  std::pair<double, double> exposure_range{0.05, 8.0};
+  RenderOptions render;
+  SonarOptions sonar;
+  DriveModelOptions drive;
+  bool IsValid(std::string* error) const;
+};
+
+class Simulator {
+ public:
+  /// `seed` overrides the world's seed when set.
+  static Expected<std::unique_ptr<Simulator>> Create(const World& world,
+                                                     const optics::TwoMirrorCamera& camera,
+                                                     const SimulatorOptions& options = {},
+                                                     std::optional<std::uint64_t> seed = {});
+
+  /// Advances the world by options.time_step.
+  void Step();
+  double time() const { return time_; }
+
+  // The robot's sensors and actuators, as mission code sees them.
+  robot::OmniCamera& camera();
+  robot::DriveBase& drive();
+  robot::SonarRing& sonar();
+  robot::Clock& clock();
+  ~Simulator();
+
+  // Ground truth: only through this API.
+  const Pose2& true_pose() const { return drive_model_.true_pose(); }
+  Eigen::Vector2d follower_position() const { return follower_.PositionAt(time_); }
+  const Scene& scene() const { return scene_; }
+  const optics::TwoMirrorCamera& camera_model() const { return camera_model_; }
+
+  /// The scene's moving parts for the robot at `pose` at `time` (follower, hands).
+  DynamicState DynamicAt(const Pose2& pose, double time, double distance_driven) const;
+  /// A frame for the robot at `pose` at `time` (no simulated history needed).
+  cv::Mat RenderAt(const Pose2& pose, double time, const RenderOptions& options) const;
+  /// The sonar ring for the robot standing at `pose` at `time`.
+  robot::SonarScan SonarAt(const Pose2& pose, double time) const;
+
+ private:
+  Simulator(const World& world, const optics::TwoMirrorCamera& camera,
+            const SimulatorOptions& options, std::uint64_t seed);
+  class Camera;
+  class Drive;
+  class Sonar;
+  class SimClock;
+
+  World world_;
+  optics::TwoMirrorCamera camera_model_;
+  SimulatorOptions options_;
+  std::uint64_t seed_;
+  Scene scene_;
+  Renderer renderer_;
+  SonarModel sonar_model_;
+  DriveModel drive_model_;
+  FollowerModel follower_;
+  double time_ = 0.0;
+  double exposure_ = 1.0;
+  std::uint64_t frame_count_ = 0;
+  robot::SonarScan latest_scan_;
+  std::unique_ptr<Camera> camera_;
+  std::unique_ptr<Drive> drive_;
+  std::unique_ptr<Sonar> sonar_;
+  std::unique_ptr<SimClock> clock_;
+};
+
+/// The lateral offset of the robot's start line from the centreline (left positive).
+double StartLateral(const World& world);
+
+}  // namespace omniguide::sim

@@ -1,0 +1,144 @@
+// A simulated sidewalk world (world.yaml; the commented example is config/worlds/campus_loop.yaml).
+//
+// World frame (the thesis's GCS, §5.2): origin at the robot's start pose, z up, the robot
+// starting at (0, 0) heading +x along the first route segment, beside the curb at
+// `route.start_curb_distance`. Colours are RGB 0–255 in the file and linear reflectance in
+// [0, 1] here (BGR order, as OpenCV images).
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omniguide/core/expected.h"
+
+namespace omniguide::sim {
+
+/// Reflectance in BGR order, each in [0, 1].
+using Colour = Eigen::Vector3f;
+
+struct Surface {
+  Colour colour{0.5f, 0.5f, 0.5f};
+  float texture = 0.1f;  ///< relative amplitude of the procedural texture, [0, 1]
+  float tile = 0.0f;     ///< paving joint spacing (m); 0 for none
+};
+
+enum class CurbSide { kLeft, kRight };
+
+struct Route {
+  std::vector<Eigen::Vector2d> centerline;  ///< sidewalk centre polyline (m), ≥ 2 points
+  double width = 3.0;                       ///< sidewalk width (m), 2.5–4
+  double start_curb_distance = 1.0;         ///< robot start to the curb's sidewalk edge (m)
+};
+
+struct Curb {
+  CurbSide side = CurbSide::kRight;  ///< relative to the direction of travel
+  double height = 0.12;              ///< m
+  double width = 0.15;               ///< m
+  Surface surface;
+  /// Arc-length stretches [s0, s1] (m, along the centreline) where the curb has the
+  /// sidewalk's look (for hand-guided teaching).
+  std::vector<std::pair<double, double>> disguised;
+};
+
+enum class ObstacleType { kBox, kCylinder, kMat };
+
+struct Obstacle {
+  ObstacleType type = ObstacleType::kBox;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< centre on the ground (m)
+  double yaw = 0.0;                                    ///< rad
+  Eigen::Vector3d size{0.5, 0.5, 0.5};  ///< box/mat: length, width, height; cylinder: 2r, 2r, h
+  Colour colour{0.2f, 0.3f, 0.7f};
+};
+
+struct Marker {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< sphere centre (m)
+  double radius = 0.01;
+  Colour colour{1.0f, 1.0f, 1.0f};
+};
+
+struct CloudEvent {
+  double start = 0.0, end = 0.0;  ///< s
+  double gain = 0.5;              ///< sunlight multiplier while the cloud passes
+  double ramp = 1.0;              ///< s to fade in and out
+};
+
+struct Glare {
+  bool enabled = false;
+  double azimuth = 0.0;           ///< rad, CCS azimuth of the spot on the enclosure
+  double elevation = -0.2;        ///< rad, from O₁
+  double radius = 0.05;           ///< rad, angular radius of the spot
+  double intensity = 1.0;         ///< added radiance at its centre
+  double start = 0.0, end = 1e9;  ///< s
+};
+
+struct Lighting {
+  double sun_azimuth = 0.6;    ///< rad, counter-clockwise from world +x
+  double sun_elevation = 0.9;  ///< rad above the horizon
+  double sun_intensity = 0.75;
+  double ambient = 0.35;
+  std::vector<CloudEvent> clouds;
+  Glare glare;
+  Colour sky{0.95f, 0.80f, 0.62f};
+};
+
+struct Follower {
+  bool enabled = true;
+  double start_gap = 1.2;                         ///< m behind the robot's start, along the route
+  std::vector<std::pair<double, double>> speed;   ///< piecewise-linear (t s, v m/s)
+  std::vector<std::pair<double, double>> pauses;  ///< [t0, t1] s, standing still
+  double step_length = 0.65;                      ///< m
+  double leg_separation = 0.15;                   ///< m between leg centres
+  double shank_diameter = 0.11;                   ///< m
+  double leg_height = 0.85;                       ///< m
+  Colour colour{0.25f, 0.22f, 0.2f};
+};
+
+enum class HandRegion { kUp, kDown, kLeft, kRight, kLeftRight };
+
+struct HandEvent {
+  std::optional<double> start_time;      ///< s; or
+  std::optional<double> start_distance;  ///< m driven
+  double duration = 1.0;                 ///< s
+  HandRegion region = HandRegion::kUp;
+};
+
+struct Noise {
+  double image_sigma = 2.0;            ///< 8-bit levels
+  double sonar_sigma = 0.01;           ///< m
+  double sonar_relative_sigma = 0.01;  ///< fraction of the range
+  double sonar_dropout = 0.02;         ///< probability of no echo
+  double odometry_distance = 0.0075;   ///< fraction of distance (reference: 0.75 %)
+  double odometry_heading = 0.0075;    ///< rad of heading error per m driven (1-σ)
+};
+
+struct Drift {
+  /// Lateral drift to the left on a straight move, y(x) = Σ c_i x^i with x and y in cm
+  /// (thesis Table 4.1 / ERRATA 7).
+  std::vector<double> coefficients_cm{-0.400, 9.589e-3, 4.090e-5};
+};
+
+struct World {
+  std::string name;
+  std::uint64_t seed = 1;
+  Route route;
+  Curb curb;
+  Surface sidewalk{{0.62f, 0.64f, 0.66f}, 0.08f, 0.9f};
+  Surface road{{0.28f, 0.28f, 0.30f}, 0.15f, 0.0f};
+  Surface planting{{0.20f, 0.45f, 0.25f}, 0.35f, 0.0f};
+  std::vector<Obstacle> obstacles;
+  std::vector<Marker> markers;
+  Lighting lighting;
+  Follower follower;
+  std::vector<HandEvent> hands;
+  Noise noise;
+  Drift drift;
+};
+
+/// Parses world.yaml text; errors name `source`, the key path, the line and the reason.
+Expected<World> ParseWorldYaml(const std::string& text, const std::string& source);
+Expected<World> LoadWorldYaml(const std::filesystem::path& path);
+
+}  // namespace omniguide::sim

@@ -1,0 +1,132 @@
+#include "omniguide/sim/actors.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "omniguide/core/units.h"
+
+namespace omniguide::sim {
+namespace {
+
+constexpr double kDefaultWalkingSpeed = 1.0;  // m/s when the world gives no profile
+constexpr double kEnclosureClearance = 0.02;  // m between Mirror 1's rim and the enclosure
+constexpr double kHandHeight = -0.07;         // m: Z of the palm (CCS), inside Mirror 1's view
+constexpr double kPalmRadius = 0.035, kFingerRadius = 0.018;  // m
+
+}  // namespace
+
+FollowerModel::FollowerModel(const Follower& follower, const RouteGeometry& route, double lateral,
+                             double horizon_s)
+    : follower_(follower),
+      route_(route),
+      lateral_(lateral),
+      start_s_(route.Locate(Eigen::Vector2d::Zero()).s) {
+  const std::size_t steps = static_cast<std::size_t>(horizon_s / step_) + 2;
+  walked_.resize(steps);
+  walked_[0] = 0.0;
+  for (std::size_t i = 1; i < steps; ++i) {
+    const double t = (i - 0.5) * step_;  // midpoint rule
+    walked_[i] = walked_[i - 1] + SpeedAt(t) * step_;
+  }
+}
+
+double FollowerModel::SpeedAt(double time) const {
+  for (const auto& [t0, t1] : follower_.pauses) {
+    if (time >= t0 && time < t1) return 0.0;
+  }
+  const auto& profile = follower_.speed;
+  if (profile.empty()) return kDefaultWalkingSpeed;
+  if (time <= profile.front().first) return profile.front().second;
+  if (time >= profile.back().first) return profile.back().second;
+  const auto it = std::upper_bound(profile.begin(), profile.end(), time,
+                                   [](double t, const auto& sample) { return t < sample.first; });
+  const auto& [t1, v1] = *it;
+  const auto& [t0, v0] = *(it - 1);
+  return v0 + (v1 - v0) * (time - t0) / (t1 - t0);
+}
+
+double FollowerModel::ArcLengthAt(double time) const {
+  const double clamped = std::clamp(time, 0.0, step_ * (walked_.size() - 1));
+  const std::size_t i = std::min(walked_.size() - 2, static_cast<std::size_t>(clamped / step_));
+  const double f = clamped / step_ - i;
+  return start_s_ - follower_.start_gap + walked_[i] + f * (walked_[i + 1] - walked_[i]);
+}
+
+Eigen::Vector2d FollowerModel::PositionAt(double time) const {
+  return route_.PointAt(ArcLengthAt(time), lateral_);
+}
+
+std::vector<VerticalCylinder> FollowerModel::LegsAt(double time) const {
+  if (!follower_.enabled) return {};
+  const double s = ArcLengthAt(time);
+  const double walked = s - start_s_ + follower_.start_gap;
+  const double heading = route_.HeadingAt(std::max(0.0, s));
+  const Eigen::Vector2d forward(std::cos(heading), std::sin(heading)),
+      left(-forward.y(), forward.x());
+  const Eigen::Vector2d centre = route_.PointAt(s, lateral_);
+  // One stride (two steps) per 2·step_length walked; the legs swing in opposite phase.
+  const double phase = kPi * walked / follower_.step_length;
+  const double swing = 0.5 * follower_.step_length * std::sin(phase);
+  std::vector<VerticalCylinder> legs;
+  for (const double side : {1.0, -1.0}) {
+    const Eigen::Vector2d foot =
+        centre + side * 0.5 * follower_.leg_separation * left + side * swing * forward;
+    legs.push_back({foot.cast<float>(), static_cast<float>(0.5 * follower_.shank_diameter), 0.0f,
+                    static_cast<float>(follower_.leg_height)});
+  }
+  return legs;
+}
+
+std::vector<Sphere> HandSpheresCcs(const optics::TwoMirrorCamera& camera, HandRegion region) {
+  std::vector<double> azimuths;  // CCS azimuth θ = atan2(X, Y); image up is −Y (θ = π)
+  switch (region) {
+    case HandRegion::kUp:
+      azimuths = {kPi};
+      break;
+    case HandRegion::kDown:
+      azimuths = {0.0};
+      break;
+    case HandRegion::kLeft:
+      azimuths = {-kPi / 2.0};
+      break;
+    case HandRegion::kRight:
+      azimuths = {kPi / 2.0};
+      break;
+    case HandRegion::kLeftRight:
+      azimuths = {-kPi / 2.0, kPi / 2.0};
+      break;
+  }
+  const double enclosure =
+      camera.mirror(optics::MirrorId::kMirror1).rim_radius() + kEnclosureClearance;
+  std::vector<Sphere> spheres;
+  for (const double theta : azimuths) {
+    const Eigen::Vector3d radial(std::sin(theta), std::cos(theta), 0.0);
+    const Eigen::Vector3d tangent(std::cos(theta), -std::sin(theta), 0.0);
+    const Eigen::Vector3d palm =
+        (enclosure + kPalmRadius) * radial + Eigen::Vector3d(0, 0, kHandHeight);
+    spheres.push_back({palm.cast<float>(), static_cast<float>(kPalmRadius)});
+    for (const double side : {-1.0, 1.0}) {
+      const Eigen::Vector3d finger = (enclosure + kFingerRadius) * radial + side * 0.025 * tangent +
+                                     Eigen::Vector3d(0, 0, kHandHeight + 0.045);
+      spheres.push_back({finger.cast<float>(), static_cast<float>(kFingerRadius)});
+    }
+  }
+  return spheres;
+}
+
+std::vector<HandRegion> ActiveHands(const World& world, double time, double distance) {
+  std::vector<HandRegion> active;
+  for (const HandEvent& event : world.hands) {
+    bool on = false;
+    if (event.start_time)
+      on = time >= *event.start_time && time < *event.start_time + event.duration;
+    // A hand triggered by distance stays for `duration` seconds of simulated time; for a
+    // single frame (no time history) it counts while within 0.5 m of its distance.
+    if (event.start_distance)
+      on = distance >= *event.start_distance && distance < *event.start_distance + 0.5;
+    if (on) active.push_back(event.region);
+  }
+  return active;
+}
+
+}  // namespace omniguide::sim

@@ -1,0 +1,271 @@
+#include "omniguide/sim/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+namespace omniguide::sim {
+namespace {
+
+// Colours (BGR reflectance / radiance) of things the world file does not set.
+const Eigen::Vector3f kOutsideMirrors(0.05f, 0.05f, 0.05f);  // the enclosure seen past the rims
+const Eigen::Vector3f kCameraBody(0.09f, 0.09f, 0.10f);      // lens and camera body
+const Eigen::Vector3f kRobotBody(0.16f, 0.14f, 0.13f);       // the Pioneer's top plate
+const Eigen::Vector3f kSkin(0.55f, 0.67f, 0.88f);            // a hand (RGB ≈ 224, 172, 140)
+constexpr float kJointShade = 0.72f;                         // paving joints
+constexpr float kJointHalfWidth = 0.006f;                    // m
+
+inline std::uint64_t SplitMix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Approximately standard normal from one 64-bit hash: Irwin–Hall sum of four 16-bit uniforms.
+inline float GaussianFromHash(std::uint64_t h) {
+  constexpr float kScale = 1.0f / 65536.0f;
+  const float sum = static_cast<float>(h & 0xFFFF) * kScale +
+                    static_cast<float>((h >> 16) & 0xFFFF) * kScale +
+                    static_cast<float>((h >> 32) & 0xFFFF) * kScale +
+                    static_cast<float>((h >> 48) & 0xFFFF) * kScale;
+  return (sum - 2.0f) * 1.7320508f;  // variance of the sum is 4/12
+}
+
+// Value noise in [−1, 1] on a lattice of spacing `cell` (m), bilinear.
+inline float ValueNoise(float x, float y, float cell, std::uint64_t salt) {
+  const float gx = x / cell, gy = y / cell;
+  const float fx = std::floor(gx), fy = std::floor(gy);
+  const auto lattice = [&](float ix, float iy) {
+    const std::uint64_t key =
+        (static_cast<std::uint64_t>(static_cast<std::int64_t>(ix)) * 73856093ull) ^
+        (static_cast<std::uint64_t>(static_cast<std::int64_t>(iy)) * 19349663ull) ^ salt;
+    return static_cast<float>(SplitMix64(key) & 0xFFFFFF) / 8388607.5f - 1.0f;
+  };
+  const float tx = gx - fx, ty = gy - fy;
+  const float sx = tx * tx * (3.0f - 2.0f * tx), sy = ty * ty * (3.0f - 2.0f * ty);
+  const float a = lattice(fx, fy), b = lattice(fx + 1, fy), c = lattice(fx, fy + 1),
+              d = lattice(fx + 1, fy + 1);
+  return (a + (b - a) * sx) * (1.0f - sy) + (c + (d - c) * sx) * sy;
+}
+
+inline float TextureFactor(const Surface& surface, float x, float y, std::uint64_t salt) {
+  if (surface.texture <= 0.0f) return 1.0f;
+  const float noise =
+      0.6f * ValueNoise(x, y, 0.09f, salt) + 0.4f * ValueNoise(x, y, 0.023f, salt + 1);
+  return 1.0f + surface.texture * noise;
+}
+
+inline bool NearJoint(double coordinate, double spacing) {
+  if (spacing <= 0.0) return false;
+  const double f = coordinate / spacing - std::floor(coordinate / spacing);
+  return std::min(f, 1.0 - f) * spacing < kJointHalfWidth;
+}
+
+}  // namespace
+
+bool RenderOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const char* reason) {
+    if (error) *error = reason;
+    return false;
+  };
+  if (threads < 1 || threads > 64) return fail("threads must be in [1, 64]");
+  if (!(exposure > 0.0) || !std::isfinite(exposure)) return fail("exposure must be > 0");
+  if (!(gain > 0.0) || !std::isfinite(gain)) return fail("gain must be > 0");
+  if (!(max_distance > 0.0f)) return fail("max_distance must be > 0");
+  return true;
+}
+
+double SunGainAt(const Lighting& lighting, double time) {
+  double gain = 1.0;
+  for (const CloudEvent& cloud : lighting.clouds) {
+    double weight = 0.0;  // 0 clear … 1 fully shaded, with linear ramps at both ends
+    if (time >= cloud.start && time <= cloud.end) {
+      weight = 1.0;
+      if (cloud.ramp > 0.0) {
+        weight =
+            std::min({1.0, (time - cloud.start) / cloud.ramp, (cloud.end - time) / cloud.ramp});
+      }
+    }
+    gain *= 1.0 - weight * (1.0 - cloud.gain);
+  }
+  return gain;
+}
+
+Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene)
+    : camera_(camera), scene_(scene) {
+  const int width = camera.config().width, height = camera.config().height;
+  background_ = cv::Mat(height, width, CV_8UC3);
+  const auto to_bgr = [](const Eigen::Vector3f& c) {
+    return cv::Vec3b(static_cast<uchar>(c.x() * 255.0f), static_cast<uchar>(c.y() * 255.0f),
+                     static_cast<uchar>(c.z() * 255.0f));
+  };
+  const Lighting& light = scene.world().lighting;
+  const Eigen::Vector3f glare_direction(
+      static_cast<float>(std::cos(light.glare.elevation) * std::sin(light.glare.azimuth)),
+      static_cast<float>(std::cos(light.glare.elevation) * std::cos(light.glare.azimuth)),
+      static_cast<float>(std::sin(light.glare.elevation)));
+  rays_.reserve(static_cast<std::size_t>(width) * height * 2 / 3);
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const Eigen::Vector2d pixel(u, v);
+      const std::optional<optics::MirrorId> mirror = camera.MirrorAtPixel(pixel);
+      std::optional<optics::MirrorRay> ray;
+      if (mirror) ray = camera.BackProject(pixel, *mirror);
+      if (!ray) {
+        background_.at<cv::Vec3b>(v, u) = to_bgr(kOutsideMirrors);
+        continue;
+      }
+      // Pixels whose scene ray runs into the camera's own body see the body.
+      const Eigen::Vector3d far = ray->reflection_point + 50.0 * ray->direction;
+      if (camera.CheckVisibility(far, *mirror) == optics::Visibility::kBlockedByCameraBody) {
+        background_.at<cv::Vec3b>(v, u) = to_bgr(kCameraBody);
+        continue;
+      }
+      background_.at<cv::Vec3b>(v, u) = cv::Vec3b(0, 0, 0);
+      PixelRay entry;
+      entry.pixel = static_cast<std::uint32_t>(v * width + u);
+      entry.origin = ray->reflection_point.cast<float>();
+      entry.direction = ray->direction.cast<float>();
+      entry.glare_cosine = (light.glare.enabled && *mirror == optics::MirrorId::kMirror1)
+                               ? entry.direction.dot(glare_direction)
+                               : -2.0f;
+      rays_.push_back(entry);
+    }
+  }
+  sun_direction_ = Eigen::Vector3f(
+      static_cast<float>(std::cos(light.sun_elevation) * std::cos(light.sun_azimuth)),
+      static_cast<float>(std::cos(light.sun_elevation) * std::sin(light.sun_azimuth)),
+      static_cast<float>(std::sin(light.sun_elevation)));
+}
+
+Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
+                                const FrameState& frame, float sun_gain, float max_distance) const {
+  const World& world = scene_.world();
+  const Lighting& light = world.lighting;
+  const std::optional<Hit> hit =
+      scene_.Intersect(origin, direction, frame.dynamic, 1e-4f, max_distance);
+  if (!hit) {
+    // Sky: a little darker toward the zenith, dimmer under clouds.
+    const float brightness =
+        (1.0f - 0.35f * std::max(0.0f, direction.z())) * (0.55f + 0.45f * sun_gain);
+    return light.sky * brightness;
+  }
+  const Eigen::Vector3f point = origin + hit->t * direction;
+  Eigen::Vector3f albedo;
+  float texture = 1.0f;
+  switch (hit->kind) {
+    case SurfaceKind::kMarker:
+      return world.markers[hit->index].colour;  // self-luminous, so they stand out
+    case SurfaceKind::kObstacle:
+      albedo = world.obstacles[hit->index].colour;
+      break;
+    case SurfaceKind::kLeg:
+      albedo = world.follower.colour;
+      break;
+    case SurfaceKind::kRobotBody:
+      albedo = kRobotBody;
+      break;
+    case SurfaceKind::kHand:
+      albedo = kSkin;
+      break;
+    case SurfaceKind::kCurbTop:
+    case SurfaceKind::kCurbSide: {
+      const RouteLocation at = scene_.route().Locate(point.head<2>().cast<double>());
+      const bool disguised = scene_.CurbDisguisedAt(at.s);
+      const Surface& surface = disguised ? world.sidewalk : world.curb.surface;
+      albedo = surface.colour;
+      texture = TextureFactor(surface, point.x() + point.z(), point.y() + point.z(), 11);
+      break;
+    }
+    default: {  // the ground plane
+      RouteLocation at;
+      const SurfaceKind kind = scene_.GroundKindAt(point.head<2>().cast<double>(), &at);
+      const Surface* surface = &world.road;
+      std::uint64_t salt = 21;
+      if (kind == SurfaceKind::kSidewalk) {
+        surface = &world.sidewalk;
+        salt = 31;
+      } else if (kind == SurfaceKind::kPlanting) {
+        surface = &world.planting;
+        salt = 41;
+      } else if (kind == SurfaceKind::kCurbTop) {
+        surface = scene_.CurbDisguisedAt(at.s) ? &world.sidewalk : &world.curb.surface;
+        salt = 11;
+      }
+      albedo = surface->colour;
+      texture = TextureFactor(*surface, point.x(), point.y(), salt);
+      if (kind == SurfaceKind::kSidewalk &&
+          (NearJoint(at.s, surface->tile) ||
+           NearJoint(at.lateral - scene_.curb_inner_lateral(), surface->tile))) {
+        texture *= kJointShade;
+      }
+      break;
+    }
+  }
+  const float lambert = std::max(0.0f, hit->normal.dot(sun_direction_));
+  const float irradiance = static_cast<float>(light.ambient) +
+                           static_cast<float>(light.sun_intensity) * sun_gain * lambert;
+  return albedo * (irradiance * texture);
+}
+
+void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options,
+                           const Pose3& T_world_cam, std::size_t begin, std::size_t end,
+                           cv::Mat& image) const {
+  const Eigen::Matrix3f R = T_world_cam.linear().cast<float>();
+  const Eigen::Vector3f t = T_world_cam.translation().cast<float>();
+  const World& world = scene_.world();
+  const float sun_gain = static_cast<float>(SunGainAt(world.lighting, frame.time));
+  const float scale = static_cast<float>(255.0 * options.exposure * options.gain);
+  const float sigma = options.noise ? static_cast<float>(world.noise.image_sigma) : 0.0f;
+  const Glare& glare = world.lighting.glare;
+  const bool glare_on = glare.enabled && frame.time >= glare.start && frame.time <= glare.end;
+  const float glare_limit = static_cast<float>(std::cos(3.0 * glare.radius));
+  uchar* data = image.data;
+  for (std::size_t i = begin; i < end; ++i) {
+    const PixelRay& ray = rays_[i];
+    Eigen::Vector3f radiance =
+        Shade(R * ray.origin + t, R * ray.direction, frame, sun_gain, options.max_distance);
+    if (glare_on && ray.glare_cosine > glare_limit) {
+      const float angle =
+          std::acos(std::min(1.0f, ray.glare_cosine)) / static_cast<float>(glare.radius);
+      radiance.array() += static_cast<float>(glare.intensity) * std::exp(-angle * angle);
+    }
+    uchar* pixel = data + 3 * static_cast<std::size_t>(ray.pixel);
+    const std::uint64_t key =
+        frame.noise_key ^ (static_cast<std::uint64_t>(ray.pixel) * 0x9E3779B97F4A7C15ull);
+    for (int c = 0; c < 3; ++c) {
+      float value = radiance(c) * scale;
+      if (sigma > 0.0f)
+        value += sigma * GaussianFromHash(SplitMix64(key + static_cast<std::uint64_t>(c)));
+      pixel[c] = static_cast<uchar>(std::clamp(value + 0.5f, 0.0f, 255.0f));
+    }
+  }
+}
+
+cv::Mat Renderer::Render(const FrameState& frame, const RenderOptions& options) const {
+  cv::Mat image = background_.clone();
+  Pose3 T_world_base = Pose3::Identity();
+  T_world_base.linear() =
+      Eigen::AngleAxisd(frame.dynamic.T_world_base.yaw, Eigen::Vector3d::UnitZ()).matrix();
+  T_world_base.translation() =
+      Eigen::Vector3d(frame.dynamic.T_world_base.x, frame.dynamic.T_world_base.y, 0.0);
+  const Pose3 T_world_cam = T_world_base * camera_.T_base_cam();
+  const int threads = std::max(1, options.threads);
+  if (threads == 1) {
+    RenderRange(frame, options, T_world_cam, 0, rays_.size(), image);
+    return image;
+  }
+  std::vector<std::thread> workers;
+  const std::size_t chunk = (rays_.size() + threads - 1) / threads;
+  for (int k = 0; k < threads; ++k) {
+    const std::size_t begin = k * chunk, end = std::min(rays_.size(), begin + chunk);
+    if (begin >= end) break;
+    workers.emplace_back(
+        [&, begin, end] { RenderRange(frame, options, T_world_cam, begin, end, image); });
+  }
+  for (std::thread& worker : workers) worker.join();
+  return image;
+}
+
+}  // namespace omniguide::sim

@@ -1,0 +1,377 @@
+#include "omniguide/sim/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace omniguide::sim {
+namespace {
+
+// Bounding-sphere rejection: whether the ray can come within `radius` of `centre` in
+// (t_min, t_best).
+inline bool MayHitSphere(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                         const Eigen::Vector3f& centre, float radius, float t_min, float t_best) {
+  const Eigen::Vector3f v = centre - o;
+  const float tc = v.dot(d);
+  if (tc + radius < t_min || tc - radius > t_best) return false;
+  return v.squaredNorm() - tc * tc <= radius * radius;
+}
+
+inline bool HitSphere(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const Sphere& sphere,
+                      float t_min, float& t_best, Eigen::Vector3f& normal) {
+  const Eigen::Vector3f v = o - sphere.centre;
+  const float b = v.dot(d);
+  const float c = v.squaredNorm() - sphere.radius * sphere.radius;
+  const float discriminant = b * b - c;
+  if (discriminant < 0.0f) return false;
+  const float root = std::sqrt(discriminant);
+  float t = -b - root;
+  if (t <= t_min) t = -b + root;
+  if (t <= t_min || t >= t_best) return false;
+  t_best = t;
+  normal = (v + t * d) / sphere.radius;
+  return true;
+}
+
+inline bool HitBox(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const OrientedBox& box,
+                   float t_min, float& t_best, Eigen::Vector3f& normal) {
+  if (!MayHitSphere(o, d, box.centre, box.bound_radius, t_min, t_best)) return false;
+  const Eigen::Vector3f rel = o - box.centre;
+  // Into the box frame (rotate by −yaw).
+  const Eigen::Vector3f p(box.cos_yaw * rel.x() + box.sin_yaw * rel.y(),
+                          -box.sin_yaw * rel.x() + box.cos_yaw * rel.y(), rel.z());
+  const Eigen::Vector3f q(box.cos_yaw * d.x() + box.sin_yaw * d.y(),
+                          -box.sin_yaw * d.x() + box.cos_yaw * d.y(), d.z());
+  float t_near = -std::numeric_limits<float>::infinity(), t_far = t_best;
+  int axis_near = -1;
+  float sign_near = 0.0f;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (std::abs(q(axis)) < 1e-12f) {
+      if (std::abs(p(axis)) > box.half(axis)) return false;
+      continue;
+    }
+    const float inv = 1.0f / q(axis);
+    float t0 = (-box.half(axis) - p(axis)) * inv, t1 = (box.half(axis) - p(axis)) * inv;
+    float sign = -1.0f;  // entering through the −axis face
+    if (t0 > t1) {
+      std::swap(t0, t1);
+      sign = 1.0f;
+    }
+    if (t0 > t_near) {
+      t_near = t0;
+      axis_near = axis;
+      sign_near = sign;
+    }
+    t_far = std::min(t_far, t1);
+    if (t_near > t_far) return false;
+  }
+  if (axis_near < 0 || t_near <= t_min || t_near >= t_best) return false;
+  t_best = t_near;
+  Eigen::Vector3f n_box = Eigen::Vector3f::Zero();
+  n_box(axis_near) = sign_near;
+  normal = Eigen::Vector3f(box.cos_yaw * n_box.x() - box.sin_yaw * n_box.y(),
+                           box.sin_yaw * n_box.x() + box.cos_yaw * n_box.y(), n_box.z());
+  return true;
+}
+
+// Cyrus–Beck clipping against the prism's 4 side planes, top and bottom.
+inline bool HitPrism(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const QuadPrism& prism,
+                     float t_min, float& t_best, Eigen::Vector3f& normal) {
+  const Eigen::Vector3f centre(prism.centre.x(), prism.centre.y(), 0.5f * prism.height);
+  if (!MayHitSphere(o, d, centre, prism.bound_radius, t_min, t_best)) return false;
+  float t_near = -std::numeric_limits<float>::infinity(), t_far = t_best;
+  Eigen::Vector3f n_near = Eigen::Vector3f::Zero();
+  const auto clip = [&](const Eigen::Vector3f& n, float offset) {
+    // Inside: n·x ≤ offset.
+    const float denominator = n.dot(d), distance = offset - n.dot(o);
+    if (std::abs(denominator) < 1e-12f) return distance >= 0.0f;
+    const float t = distance / denominator;
+    if (denominator < 0.0f) {  // entering
+      if (t > t_near) {
+        t_near = t;
+        n_near = n;
+      }
+    } else {
+      t_far = std::min(t_far, t);
+    }
+    return t_near <= t_far;
+  };
+  for (int i = 0; i < 4; ++i) {
+    if (!clip(Eigen::Vector3f(prism.outward[i].x(), prism.outward[i].y(), 0.0f), prism.offset[i])) {
+      return false;
+    }
+  }
+  if (!clip(Eigen::Vector3f::UnitZ(), prism.height)) return false;
+  if (!clip(-Eigen::Vector3f::UnitZ(), 0.0f)) return false;
+  if (t_near <= t_min || t_near >= t_best) return false;
+  t_best = t_near;
+  normal = n_near;
+  return true;
+}
+
+inline bool HitCylinder(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                        const VerticalCylinder& cylinder, float t_min, float& t_best,
+                        Eigen::Vector3f& normal) {
+  const Eigen::Vector2f rel = o.head<2>() - cylinder.centre;
+  const Eigen::Vector2f dxy = d.head<2>();
+  const float a = dxy.squaredNorm();
+  bool hit = false;
+  if (a > 1e-12f) {
+    const float b = rel.dot(dxy), c = rel.squaredNorm() - cylinder.radius * cylinder.radius;
+    const float discriminant = b * b - a * c;
+    if (discriminant >= 0.0f) {
+      const float t = (-b - std::sqrt(discriminant)) / a;
+      const float z = o.z() + t * d.z();
+      if (t > t_min && t < t_best && z >= cylinder.z_min && z <= cylinder.z_max) {
+        t_best = t;
+        const Eigen::Vector2f n = (rel + t * dxy) / cylinder.radius;
+        normal = Eigen::Vector3f(n.x(), n.y(), 0.0f);
+        hit = true;
+      }
+    }
+  }
+  if (d.z() < 0.0f && o.z() > cylinder.z_max) {  // the top cap, seen from above
+    const float t = (cylinder.z_max - o.z()) / d.z();
+    if (t > t_min && t < t_best &&
+        (rel + t * dxy).squaredNorm() <= cylinder.radius * cylinder.radius) {
+      t_best = t;
+      normal = Eigen::Vector3f::UnitZ();
+      hit = true;
+    }
+  }
+  return hit;
+}
+
+}  // namespace
+
+// ---- RouteGeometry ----------------------------------------------------------------------
+
+RouteGeometry::RouteGeometry(const std::vector<Eigen::Vector2d>& centerline) : points_(centerline) {
+  cumulative_.push_back(0.0);
+  for (std::size_t i = 1; i < points_.size(); ++i) {
+    cumulative_.push_back(cumulative_.back() + (points_[i] - points_[i - 1]).norm());
+  }
+}
+
+RouteLocation RouteGeometry::Locate(const Eigen::Vector2d& point) const {
+  RouteLocation best;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int i = 0; i + 1 < static_cast<int>(points_.size()); ++i) {
+    const Eigen::Vector2d a = points_[i], ab = points_[i + 1] - points_[i];
+    const double length = ab.norm();
+    const Eigen::Vector2d u = ab / length;
+    const double along = std::clamp((point - a).dot(u), 0.0, length);
+    const Eigen::Vector2d nearest = a + along * u;
+    const double distance = (point - nearest).norm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      const double cross = u.x() * (point.y() - a.y()) - u.y() * (point.x() - a.x());
+      best = {cumulative_[i] + along, cross >= 0.0 ? distance : -distance, i};
+      // Beyond the route's ends, use the perpendicular offset of the end segment's line.
+      if ((i == 0 && along == 0.0) ||
+          (i + 2 == static_cast<int>(points_.size()) && along == length)) {
+        best.lateral = cross;
+        best.s = cumulative_[i] + (point - a).dot(u);
+      }
+    }
+  }
+  return best;
+}
+
+int RouteGeometry::SegmentAt(double s) const {
+  const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s);
+  const int index = static_cast<int>(it - cumulative_.begin()) - 1;
+  return std::clamp(index, 0, segment_count() - 1);
+}
+
+Eigen::Vector2d RouteGeometry::PointAt(double s, double lateral) const {
+  const int i = SegmentAt(s);
+  const Eigen::Vector2d u = (points_[i + 1] - points_[i]).normalized();
+  const Eigen::Vector2d left(-u.y(), u.x());
+  return points_[i] + (s - cumulative_[i]) * u + lateral * left;
+}
+
+double RouteGeometry::HeadingAt(double s) const {
+  const int i = SegmentAt(s);
+  const Eigen::Vector2d u = points_[i + 1] - points_[i];
+  return std::atan2(u.y(), u.x());
+}
+
+// ---- shapes -----------------------------------------------------------------------------
+
+OrientedBox OrientedBox::Make(const Eigen::Vector3f& centre, const Eigen::Vector3f& half,
+                              float yaw) {
+  OrientedBox box;
+  box.centre = centre;
+  box.half = half;
+  box.cos_yaw = std::cos(yaw);
+  box.sin_yaw = std::sin(yaw);
+  box.bound_radius = half.norm();
+  return box;
+}
+
+QuadPrism QuadPrism::Make(const Eigen::Vector2f (&v)[4], float height) {
+  QuadPrism prism;
+  prism.height = height;
+  prism.centre = Eigen::Vector2f::Zero();
+  for (int i = 0; i < 4; ++i) {
+    prism.vertices[i] = v[i];
+    prism.centre += 0.25f * v[i];
+    const Eigen::Vector2f edge = v[(i + 1) % 4] - v[i];
+    prism.outward[i] = Eigen::Vector2f(edge.y(), -edge.x()).normalized();  // right of a CCW edge
+    prism.offset[i] = prism.outward[i].dot(v[i]);
+  }
+  float radius = 0.0f;
+  for (const Eigen::Vector2f& vertex : v) radius = std::max(radius, (vertex - prism.centre).norm());
+  prism.bound_radius = std::hypot(radius, 0.5f * height);
+  return prism;
+}
+
+// ---- Scene ------------------------------------------------------------------------------
+
+Scene::Scene(const World& world) : world_(world), route_(world.route.centerline) {
+  const double half = 0.5 * world.route.width;
+  const double sign = world.curb.side == CurbSide::kRight ? -1.0 : 1.0;
+  curb_inner_ = sign * half;
+  curb_outer_ = sign * (half + world.curb.width);
+
+  // Curb pieces between mitred joints of the offset polylines.
+  const std::vector<Eigen::Vector2d>& p = route_.points();
+  const int n = static_cast<int>(p.size());
+  std::vector<Eigen::Vector2d> normals;  // left normals per segment
+  for (int i = 0; i + 1 < n; ++i) {
+    const Eigen::Vector2d u = (p[i + 1] - p[i]).normalized();
+    normals.emplace_back(-u.y(), u.x());
+  }
+  const auto mitre = [&](int vertex) {
+    if (vertex == 0) return normals.front();
+    if (vertex == n - 1) return normals.back();
+    const Eigen::Vector2d a = normals[vertex - 1], b = normals[vertex];
+    return Eigen::Vector2d((a + b) / (1.0 + a.dot(b)));
+  };
+  for (int i = 0; i + 1 < n; ++i) {
+    const Eigen::Vector2d m0 = mitre(i), m1 = mitre(i + 1);
+    Eigen::Vector2f quad[4] = {
+        (p[i] + curb_inner_ * m0).cast<float>(), (p[i + 1] + curb_inner_ * m1).cast<float>(),
+        (p[i + 1] + curb_outer_ * m1).cast<float>(), (p[i] + curb_outer_ * m0).cast<float>()};
+    // Make the order counter-clockwise.
+    const auto area2 = [&]() {
+      float a = 0.0f;
+      for (int k = 0; k < 4; ++k) {
+        a += quad[k].x() * quad[(k + 1) % 4].y() - quad[(k + 1) % 4].x() * quad[k].y();
+      }
+      return a;
+    };
+    if (area2() < 0.0f) std::swap(quad[1], quad[3]);
+    curb_pieces_.push_back(QuadPrism::Make(quad, static_cast<float>(world.curb.height)));
+  }
+
+  for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+    const Obstacle& o = world.obstacles[i];
+    if (o.type == ObstacleType::kCylinder) {
+      obstacle_cylinders_.push_back({o.position.cast<float>(), static_cast<float>(0.5 * o.size.x()),
+                                     0.0f, static_cast<float>(o.size.z())});
+      obstacle_cylinder_index_.push_back(static_cast<int>(i));
+    } else {
+      const Eigen::Vector3f centre(o.position.x(), o.position.y(), 0.5 * o.size.z());
+      obstacle_boxes_.push_back(
+          OrientedBox::Make(centre, (0.5 * o.size).cast<float>(), static_cast<float>(o.yaw)));
+      obstacle_box_index_.push_back(static_cast<int>(i));
+    }
+  }
+  for (const Marker& marker : world.markers) {
+    markers_.push_back({marker.position.cast<float>(), static_cast<float>(marker.radius)});
+  }
+}
+
+OrientedBox Scene::RobotBody(const Pose2& T_world_base) {
+  // reference/pioneer3dx.md: 511 × 425 mm, front 210 mm and rear 301 mm from the axle; 0.22 m.
+  constexpr float kFront = 0.210f, kRear = 0.301f, kHalfWidth = 0.2125f, kHeight = 0.22f;
+  const Eigen::Vector2d centre_base(0.5 * (kFront - kRear), 0.0);
+  const Eigen::Vector2d centre = T_world_base * centre_base;
+  return OrientedBox::Make(Eigen::Vector3f(centre.x(), centre.y(), 0.5f * kHeight),
+                           Eigen::Vector3f(0.5f * (kFront + kRear), kHalfWidth, 0.5f * kHeight),
+                           static_cast<float>(T_world_base.yaw));
+}
+
+bool Scene::CurbDisguisedAt(double s) const {
+  for (const auto& [s0, s1] : world_.curb.disguised) {
+    if (s >= s0 && s <= s1) return true;
+  }
+  return false;
+}
+
+SurfaceKind Scene::GroundKindAt(const Eigen::Vector2d& point, RouteLocation* location) const {
+  const RouteLocation at = route_.Locate(point);
+  if (location) *location = at;
+  const double half = 0.5 * world_.route.width;
+  const double lateral = world_.curb.side == CurbSide::kRight ? at.lateral : -at.lateral;
+  // In the curb-on-the-right picture: road | curb | sidewalk | planting, left to right.
+  if (lateral > half) return SurfaceKind::kPlanting;
+  if (lateral >= -half) return SurfaceKind::kSidewalk;
+  if (lateral >= -half - world_.curb.width) return SurfaceKind::kCurbTop;
+  return SurfaceKind::kRoad;
+}
+
+std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                                    const DynamicState& dynamic, float t_min, float t_max) const {
+  Hit hit;
+  float t_best = t_max;
+  bool found = false;
+  Eigen::Vector3f normal;
+  if (d.z() < 0.0f) {  // the ground plane
+    const float t = -o.z() / d.z();
+    if (t > t_min && t < t_best) {
+      t_best = t;
+      hit.normal = Eigen::Vector3f::UnitZ();
+      hit.kind = SurfaceKind::kRoad;  // refined by GroundKindAt when shading
+      found = true;
+    }
+  }
+  for (const QuadPrism& piece : curb_pieces_) {
+    if (HitPrism(o, d, piece, t_min, t_best, normal)) {
+      hit.normal = normal;
+      hit.kind = normal.z() > 0.5f ? SurfaceKind::kCurbTop : SurfaceKind::kCurbSide;
+      found = true;
+    }
+  }
+  for (std::size_t i = 0; i < obstacle_boxes_.size(); ++i) {
+    if (HitBox(o, d, obstacle_boxes_[i], t_min, t_best, normal)) {
+      hit = {t_best, normal, SurfaceKind::kObstacle, obstacle_box_index_[i]};
+      found = true;
+    }
+  }
+  for (std::size_t i = 0; i < obstacle_cylinders_.size(); ++i) {
+    if (HitCylinder(o, d, obstacle_cylinders_[i], t_min, t_best, normal)) {
+      hit = {t_best, normal, SurfaceKind::kObstacle, obstacle_cylinder_index_[i]};
+      found = true;
+    }
+  }
+  for (std::size_t i = 0; i < markers_.size(); ++i) {
+    if (HitSphere(o, d, markers_[i], t_min, t_best, normal)) {
+      hit = {t_best, normal, SurfaceKind::kMarker, static_cast<int>(i)};
+      found = true;
+    }
+  }
+  for (std::size_t i = 0; i < dynamic.legs.size(); ++i) {
+    if (HitCylinder(o, d, dynamic.legs[i], t_min, t_best, normal)) {
+      hit = {t_best, normal, SurfaceKind::kLeg, static_cast<int>(i)};
+      found = true;
+    }
+  }
+  if (HitBox(o, d, dynamic.robot_body, t_min, t_best, normal)) {
+    hit = {t_best, normal, SurfaceKind::kRobotBody, -1};
+    found = true;
+  }
+  for (const Sphere& part : dynamic.hand) {
+    if (HitSphere(o, d, part, t_min, t_best, normal)) {
+      hit = {t_best, normal, SurfaceKind::kHand, -1};
+      found = true;
+    }
+  }
+  if (!found) return std::nullopt;
+  hit.t = t_best;
+  return hit;
+}
+
+}  // namespace omniguide::sim

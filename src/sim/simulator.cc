@@ -1,0 +1,188 @@
+#include "omniguide/sim/simulator.h"
+
+#include <cmath>
+
+namespace omniguide::sim {
+namespace {
+
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// One independent stream per sensor, derived from the world seed.
+constexpr std::uint64_t kCameraStream = 0xCA3E8Aull, kSonarStream = 0x50A4ull,
+                        kDriveStream = 0xD817Eull;
+
+Pose3 ToPose3(const Pose2& pose) {
+  Pose3 T = Pose3::Identity();
+  T.linear() = Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ()).matrix();
+  T.translation() = Eigen::Vector3d(pose.x, pose.y, 0.0);
+  return T;
+}
+
+}  // namespace
+
+double StartLateral(const World& world) {
+  const double half = 0.5 * world.route.width;
+  return world.curb.side == CurbSide::kRight ? -half + world.route.start_curb_distance
+                                             : half - world.route.start_curb_distance;
+}
+
+bool SimulatorOptions::IsValid(std::string* error) const {
+  if (!(time_step > 0.0 && time_step <= 0.1)) {
+    if (error) *error = "time_step must be in (0, 0.1] s";
+    return false;
+  }
+  if (!(exposure_range.first > 0.0 && exposure_range.second > exposure_range.first)) {
+    if (error) *error = "exposure_range must be 0 < min < max";
+    return false;
+  }
+  return render.IsValid(error) && sonar.IsValid(error) && drive.IsValid(error);
+}
+
+class Simulator::SimClock : public robot::Clock {
+ public:
+  explicit SimClock(const Simulator& sim) : sim_(sim) {}
+  robot::Time Now() const override { return sim_.time_; }
+
+ private:
+  const Simulator& sim_;
+};
+
+class Simulator::Camera : public robot::OmniCamera {
+ public:
+  explicit Camera(Simulator& sim) : sim_(sim) {}
+  Expected<robot::OmniFrame> Capture() override {
+    RenderOptions options = sim_.options_.render;
+    options.exposure = sim_.exposure_;
+    FrameState frame;
+    frame.time = sim_.time_;
+    frame.noise_key = Mix(sim_.seed_ ^ kCameraStream ^ Mix(++sim_.frame_count_));
+    frame.dynamic = sim_.DynamicAt(sim_.true_pose(), sim_.time_, sim_.drive_model_.distance());
+    return robot::OmniFrame{sim_.time_, sim_.renderer_.Render(frame, options), sim_.exposure_};
+  }
+  double exposure() const override { return sim_.exposure_; }
+  Status SetExposure(double exposure) override {
+    const auto [lo, hi] = exposure_range();
+    if (!(exposure >= lo && exposure <= hi)) {
+      return Error::InvalidInput("exposure " + std::to_string(exposure) + " outside [" +
+                                 std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    sim_.exposure_ = exposure;
+    return Status::Ok();
+  }
+  std::pair<double, double> exposure_range() const override { return sim_.options_.exposure_range; }
+
+ private:
+  Simulator& sim_;
+};
+
+class Simulator::Drive : public robot::DriveBase {
+ public:
+  explicit Drive(Simulator& sim) : sim_(sim) {}
+  Status Command(const robot::VelocityCommand& command) override {
+    if (!std::isfinite(command.linear) || !std::isfinite(command.angular)) {
+      return Error::InvalidInput("velocity command must be finite");
+    }
+    sim_.drive_model_.SetTarget(command);
+    return Status::Ok();
+  }
+  robot::Odometry ReadOdometry() const override {
+    return {sim_.time_, sim_.drive_model_.odometry_pose(), sim_.drive_model_.distance(),
+            sim_.drive_model_.velocity()};
+  }
+  const robot::DriveLimits& limits() const override { return sim_.drive_model_.limits(); }
+
+ private:
+  Simulator& sim_;
+};
+
+class Simulator::Sonar : public robot::SonarRing {
+ public:
+  explicit Sonar(Simulator& sim) : sim_(sim) {}
+  robot::SonarScan Read() override { return sim_.latest_scan_; }
+
+ private:
+  Simulator& sim_;
+};
+
+Expected<std::unique_ptr<Simulator>> Simulator::Create(const World& world,
+                                                       const optics::TwoMirrorCamera& camera,
+                                                       const SimulatorOptions& options,
+                                                       std::optional<std::uint64_t> seed) {
+  std::string reason;
+  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
+  return std::unique_ptr<Simulator>(
+      new Simulator(world, camera, options, seed.value_or(world.seed)));
+}
+
+Simulator::Simulator(const World& world, const optics::TwoMirrorCamera& camera,
+                     const SimulatorOptions& options, std::uint64_t seed)
+    : world_(world),
+      camera_model_(camera),
+      options_(options),
+      seed_(seed),
+      scene_(world_),
+      renderer_(camera_model_, scene_),
+      sonar_model_(scene_, world_.noise, Mix(seed ^ kSonarStream), options.sonar),
+      drive_model_(world_.drift, world_.noise, Mix(seed ^ kDriveStream), options.drive),
+      follower_(world_.follower, scene_.route(), StartLateral(world_)),
+      camera_(std::make_unique<Camera>(*this)),
+      drive_(std::make_unique<Drive>(*this)),
+      sonar_(std::make_unique<Sonar>(*this)),
+      clock_(std::make_unique<SimClock>(*this)) {}
+
+Simulator::~Simulator() = default;
+robot::OmniCamera& Simulator::camera() { return *camera_; }
+robot::DriveBase& Simulator::drive() { return *drive_; }
+robot::SonarRing& Simulator::sonar() { return *sonar_; }
+robot::Clock& Simulator::clock() { return *clock_; }
+
+DynamicState Simulator::DynamicAt(const Pose2& pose, double time, double distance_driven) const {
+  DynamicState dynamic;
+  dynamic.T_world_base = pose;
+  dynamic.robot_body = Scene::RobotBody(pose);
+  if (follower_.enabled()) dynamic.legs = follower_.LegsAt(time);
+  const Pose3 T_world_cam = ToPose3(pose) * camera_model_.T_base_cam();
+  for (const HandRegion region : ActiveHands(world_, time, distance_driven)) {
+    for (Sphere sphere : HandSpheresCcs(camera_model_, region)) {
+      sphere.centre = (T_world_cam * sphere.centre.cast<double>()).cast<float>();
+      dynamic.hand.push_back(sphere);
+    }
+  }
+  return dynamic;
+}
+
+void Simulator::Step() {
+  const double t0 = time_;
+  drive_model_.Step(options_.time_step);
+  time_ += options_.time_step;
+  // Fire the transducers whose slot falls in (t0, time_].
+  for (int i = 0; i < robot::kSonarCount; ++i) {
+    const std::optional<double> fired = sonar_model_.LastFiring(i, time_);
+    if (!fired || *fired <= t0 - 1e-12) continue;
+    latest_scan_.stamps[i] = *fired;
+    latest_scan_.ranges[i] =
+        sonar_model_.Fire(i, *fired, DynamicAt(true_pose(), *fired, drive_model_.distance()));
+  }
+}
+
+cv::Mat Simulator::RenderAt(const Pose2& pose, double time, const RenderOptions& options) const {
+  FrameState frame;
+  frame.time = time;
+  frame.noise_key =
+      Mix(seed_ ^ kCameraStream ^ Mix(static_cast<std::uint64_t>(std::llround(time * 1e3))));
+  const double distance = std::max(0.0, scene_.route().Locate(pose.translation()).s);
+  frame.dynamic = DynamicAt(pose, time, distance);
+  return renderer_.Render(frame, options);
+}
+
+robot::SonarScan Simulator::SonarAt(const Pose2& pose, double time) const {
+  const double distance = std::max(0.0, scene_.route().Locate(pose.translation()).s);
+  return sonar_model_.ScanAt(time, [&](double t) { return DynamicAt(pose, t, distance); });
+}
+
+}  // namespace omniguide::sim

@@ -1,0 +1,109 @@
+#include "omniguide/sim/sonar_model.h"
+
+#include <cmath>
+#include <limits>
+
+#include "omniguide/core/units.h"
+
+namespace omniguide::sim {
+namespace {
+
+inline std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+inline double Uniform(std::uint64_t h) { return (h >> 11) * (1.0 / 9007199254740992.0); }
+
+}  // namespace
+
+const std::array<SonarUnit, robot::kSonarCount>& PioneerSonarRing() {
+  // reference/pioneer3dx.md, "SonarUnit n x_mm y_mm heading_deg".
+  static const std::array<SonarUnit, robot::kSonarCount> ring = [] {
+    const double table[robot::kSonarCount][3] = {
+        {69, 136, 90},     {114, 119, 50},     {148, 78, 30},     {166, 27, 10},
+        {166, -27, -10},   {148, -78, -30},    {114, -119, -50},  {69, -136, -90},
+        {-157, -136, -90}, {-203, -119, -130}, {-237, -78, -150}, {-255, -27, -170},
+        {-255, 27, 170},   {-237, 78, 150},    {-203, 119, 130},  {-157, 136, 90}};
+    std::array<SonarUnit, robot::kSonarCount> units;
+    for (int i = 0; i < robot::kSonarCount; ++i) {
+      units[i] = {Eigen::Vector2d(table[i][0], table[i][1]) * 1e-3, DegToRad(table[i][2])};
+    }
+    return units;
+  }();
+  return ring;
+}
+
+bool SonarOptions::IsValid(std::string* error) const {
+  if (!(beam_width > 0.0 && beam_width < kPi / 2) || !(min_range > 0.0 && max_range > min_range) ||
+      !(firing_period > 0.0) || azimuth_samples < 1 || elevation_samples < 1 ||
+      !(specular_limit > 0.0 && specular_limit <= kPi / 2)) {
+    if (error) *error = "invalid sonar options";
+    return false;
+  }
+  return true;
+}
+
+SonarModel::SonarModel(const Scene& scene, const Noise& noise, std::uint64_t seed,
+                       SonarOptions options)
+    : scene_(scene), noise_(noise), seed_(seed), options_(options) {}
+
+std::optional<double> SonarModel::LastFiring(int transducer, double time) const {
+  // Each array (0–7, 8–15) fires its transducers in order, one every firing_period.
+  const int slot = transducer % 8;
+  const double cycle = 8.0 * options_.firing_period;
+  const double offset = slot * options_.firing_period;
+  if (time < offset) return std::nullopt;
+  return std::floor((time - offset) / cycle + 1e-9) * cycle + offset;
+}
+
+std::optional<double> SonarModel::TrueRange(int transducer, const DynamicState& dynamic) const {
+  const SonarUnit& unit = PioneerSonarRing()[transducer];
+  const Pose2& T = dynamic.T_world_base;
+  const Eigen::Vector2d origin_xy = T * unit.position_base;
+  const Eigen::Vector3f origin(origin_xy.x(), origin_xy.y(), options_.height);
+  const double heading = T.yaw + unit.heading;
+  const double half = 0.5 * options_.beam_width;
+  double best = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < options_.azimuth_samples; ++a) {
+    const double da = options_.azimuth_samples == 1
+                          ? 0.0
+                          : -half + 2.0 * half * a / (options_.azimuth_samples - 1);
+    for (int e = 0; e < options_.elevation_samples; ++e) {
+      const double de = options_.elevation_samples == 1
+                            ? 0.0
+                            : -half + 2.0 * half * e / (options_.elevation_samples - 1);
+      if (da * da + de * de > half * half * 1.0001) continue;  // inside the circular cone
+      const Eigen::Vector3f direction(static_cast<float>(std::cos(de) * std::cos(heading + da)),
+                                      static_cast<float>(std::cos(de) * std::sin(heading + da)),
+                                      static_cast<float>(std::sin(de)));
+      const std::optional<Hit> hit = scene_.Intersect(origin, direction, dynamic, 1e-3f,
+                                                      static_cast<float>(options_.max_range));
+      if (!hit) continue;
+      const double incidence = std::acos(std::min(1.0f, std::abs(hit->normal.dot(direction))));
+      if (incidence > options_.specular_limit) continue;  // specular miss
+      best = std::min(best, static_cast<double>(hit->t));
+    }
+  }
+  if (!std::isfinite(best) || best < options_.min_range) return std::nullopt;
+  return best;
+}
+
+std::optional<double> SonarModel::Fire(int transducer, double time,
+                                       const DynamicState& dynamic) const {
+  const std::optional<double> range = TrueRange(transducer, dynamic);
+  const std::uint64_t key = Mix(seed_ ^ Mix(static_cast<std::uint64_t>(transducer) + 0x51A2ull) ^
+                                Mix(static_cast<std::uint64_t>(std::llround(time * 1e6))));
+  if (Uniform(Mix(key + 1)) < noise_.sonar_dropout) return std::nullopt;
+  if (!range) return std::nullopt;
+  // Box–Muller from two hashed uniforms.
+  const double u1 = std::max(1e-300, Uniform(Mix(key + 2))), u2 = Uniform(Mix(key + 3));
+  const double gaussian = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  const double sigma = noise_.sonar_sigma + noise_.sonar_relative_sigma * *range;
+  const double noisy = *range + sigma * gaussian;
+  if (noisy < options_.min_range || noisy > options_.max_range) return std::nullopt;
+  return noisy;
+}
+
+}  // namespace omniguide::sim

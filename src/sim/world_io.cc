@@ -1,0 +1,475 @@
+#include <cmath>
+
+#include "core/strict_yaml.h"
+#include "omniguide/core/text_io.h"
+#include "omniguide/core/units.h"
+#include "omniguide/sim/world.h"
+
+namespace omniguide::sim {
+namespace {
+
+constexpr int kWorldFileVersion = 1;
+
+using yaml::Object;
+
+Expected<Colour> ReadColour(const Object& object, std::string_view key) {
+  std::vector<double> rgb;
+  OMNIGUIDE_ASSIGN_OR_RETURN(rgb, object.Numbers(key, 3));
+  for (double channel : rgb) {
+    if (channel < 0.0 || channel > 255.0) {
+      return object.Fail(key, "colour channels must be in [0, 255] (RGB)");
+    }
+  }
+  return Colour(static_cast<float>(rgb[2] / 255.0), static_cast<float>(rgb[1] / 255.0),
+                static_cast<float>(rgb[0] / 255.0));
+}
+
+Expected<double> ReadPositive(const Object& object, std::string_view key) {
+  double value = 0.0;
+  OMNIGUIDE_ASSIGN_OR_RETURN(value, object.Number(key));
+  if (value <= 0.0) return object.Fail(key, "must be > 0");
+  return value;
+}
+
+Expected<double> ReadNonNegativeOr(const Object& object, std::string_view key, double fallback) {
+  std::optional<double> value;
+  OMNIGUIDE_ASSIGN_OR_RETURN(value, object.OptionalNumber(key));
+  if (!value) return fallback;
+  if (*value < 0.0) return object.Fail(key, "must be >= 0");
+  return *value;
+}
+
+// A list of [a, b] pairs, e.g. time intervals or (t, v) samples.
+Expected<std::vector<std::pair<double, double>>> ReadPairs(const Object& object,
+                                                           std::string_view key) {
+  std::vector<std::pair<double, double>> pairs;
+  if (!object.Has(key)) return pairs;
+  std::vector<std::vector<double>> rows;
+  OMNIGUIDE_ASSIGN_OR_RETURN(rows, object.NumberRows(key, 2));
+  for (const std::vector<double>& row : rows) pairs.emplace_back(row[0], row[1]);
+  return pairs;
+}
+
+Expected<Surface> ReadSurface(const Object& parent, std::string_view key, Surface surface) {
+  if (!parent.Has(key)) return surface;
+  Expected<Object> child = parent.Child(key);
+  if (!child) return child.error();
+  const Object& object = *child;
+  if (Status s = object.CheckKeys({"colour", "texture", "tile"}); !s) return s.error();
+  if (object.Has("colour")) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(surface.colour, ReadColour(object, "colour"));
+  }
+  double texture = 0.0;
+  OMNIGUIDE_ASSIGN_OR_RETURN(texture, ReadNonNegativeOr(object, "texture", surface.texture));
+  if (texture > 1.0) return object.Fail("texture", "must be in [0, 1]");
+  surface.texture = static_cast<float>(texture);
+  double tile = 0.0;
+  OMNIGUIDE_ASSIGN_OR_RETURN(tile, ReadNonNegativeOr(object, "tile", surface.tile));
+  surface.tile = static_cast<float>(tile);
+  return surface;
+}
+
+Status ReadRoute(const Object& root, World& world) {
+  Expected<Object> route = root.Child("route");
+  if (!route) return route.error();
+  if (Status s = route->CheckKeys({"centerline", "width", "start_curb_distance"}); !s) return s;
+  std::vector<std::vector<double>> points;
+  OMNIGUIDE_ASSIGN_OR_RETURN(points, route->NumberRows("centerline", 2));
+  if (points.size() < 2) return route->Fail("centerline", "needs at least two points");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    world.route.centerline.emplace_back(points[i][0], points[i][1]);
+    if (i > 0 && (world.route.centerline[i] - world.route.centerline[i - 1]).norm() < 0.5) {
+      return route->Fail("centerline", "points " + std::to_string(i) + " and " +
+                                           std::to_string(i + 1) + " are closer than 0.5 m");
+    }
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(world.route.width, route->Number("width"));
+  if (world.route.width < 2.5 || world.route.width > 4.0) {
+    return route->Fail("width", "sidewalks are 2.5-4 m wide");
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(world.route.start_curb_distance,
+                             ReadPositive(*route, "start_curb_distance"));
+  if (world.route.start_curb_distance >= world.route.width) {
+    return route->Fail("start_curb_distance", "must be less than the sidewalk width");
+  }
+  return Status::Ok();
+}
+
+Status ReadCurb(const Object& root, World& world) {
+  if (!root.Has("curb")) return Status::Ok();
+  Expected<Object> curb = root.Child("curb");
+  if (!curb) return curb.error();
+  if (Status s = curb->CheckKeys({"side", "height", "width", "colour", "texture", "disguised"});
+      !s) {
+    return s;
+  }
+  if (curb->Has("side")) {
+    std::string side;
+    OMNIGUIDE_ASSIGN_OR_RETURN(side, curb->String("side"));
+    if (side != "left" && side != "right") return curb->Fail("side", "must be left or right");
+    world.curb.side = side == "left" ? CurbSide::kLeft : CurbSide::kRight;
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(world.curb.height,
+                             ReadNonNegativeOr(*curb, "height", world.curb.height));
+  if (world.curb.height > 0.5) return curb->Fail("height", "must be in [0, 0.5] m");
+  OMNIGUIDE_ASSIGN_OR_RETURN(world.curb.width, ReadNonNegativeOr(*curb, "width", world.curb.width));
+  if (world.curb.width <= 0.0 || world.curb.width > 1.0)
+    return curb->Fail("width", "must be in (0, 1] m");
+  if (curb->Has("colour")) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(world.curb.surface.colour, ReadColour(*curb, "colour"));
+  }
+  double texture = 0.0;
+  OMNIGUIDE_ASSIGN_OR_RETURN(texture,
+                             ReadNonNegativeOr(*curb, "texture", world.curb.surface.texture));
+  if (texture > 1.0) return curb->Fail("texture", "must be in [0, 1]");
+  world.curb.surface.texture = static_cast<float>(texture);
+  OMNIGUIDE_ASSIGN_OR_RETURN(world.curb.disguised, ReadPairs(*curb, "disguised"));
+  for (const auto& [s0, s1] : world.curb.disguised) {
+    if (s0 < 0.0 || s1 <= s0)
+      return curb->Fail("disguised", "stretches must be [start, end] with 0 <= start < end (m)");
+  }
+  return Status::Ok();
+}
+
+Expected<Obstacle> ReadObstacle(const Object& object) {
+  if (Status s =
+          object.CheckKeys({"type", "position", "yaw_deg", "size", "radius", "height", "colour"});
+      !s) {
+    return s.error();
+  }
+  Obstacle obstacle;
+  std::string type;
+  OMNIGUIDE_ASSIGN_OR_RETURN(type, object.String("type"));
+  if (type == "box") {
+    obstacle.type = ObstacleType::kBox;
+  } else if (type == "cylinder") {
+    obstacle.type = ObstacleType::kCylinder;
+  } else if (type == "mat") {
+    obstacle.type = ObstacleType::kMat;
+  } else {
+    return object.Fail("type", "must be box, cylinder or mat");
+  }
+  std::vector<double> position;
+  if (object.SequenceSize("position") == 3) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(position, object.Numbers("position", 3));
+    if (std::abs(position[2]) > 1e-9) {
+      return object.Fail("position", "obstacle off the ground: z = " + std::to_string(position[2]) +
+                                         " m (obstacles stand on the ground, z = 0)");
+    }
+  } else {
+    OMNIGUIDE_ASSIGN_OR_RETURN(position, object.Numbers("position", 2));
+  }
+  obstacle.position = {position[0], position[1]};
+  double yaw_deg = 0.0;
+  std::optional<double> yaw;
+  OMNIGUIDE_ASSIGN_OR_RETURN(yaw, object.OptionalNumber("yaw_deg"));
+  yaw_deg = yaw.value_or(0.0);
+  obstacle.yaw = DegToRad(yaw_deg);
+  if (obstacle.type == ObstacleType::kCylinder) {
+    double radius = 0.0, height = 0.0;
+    OMNIGUIDE_ASSIGN_OR_RETURN(radius, ReadPositive(object, "radius"));
+    OMNIGUIDE_ASSIGN_OR_RETURN(height, ReadPositive(object, "height"));
+    obstacle.size = {2 * radius, 2 * radius, height};
+  } else {
+    const std::size_t dims = obstacle.type == ObstacleType::kMat ? 2 : 3;
+    std::vector<double> size;
+    OMNIGUIDE_ASSIGN_OR_RETURN(size, object.Numbers("size", dims));
+    for (double s : size) {
+      if (s <= 0.0) return object.Fail("size", "every dimension must be > 0 m");
+    }
+    obstacle.size = {size[0], size[1], dims == 3 ? size[2] : 0.01};  // a mat is 1 cm thick
+  }
+  if (object.Has("colour")) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(obstacle.colour, ReadColour(object, "colour"));
+  }
+  return obstacle;
+}
+
+Status ReadLighting(const Object& root, World& world) {
+  if (!root.Has("lighting")) return Status::Ok();
+  Expected<Object> lighting = root.Child("lighting");
+  if (!lighting) return lighting.error();
+  if (Status s = lighting->CheckKeys({"sun", "ambient", "clouds", "glare", "sky"}); !s) return s;
+  Lighting& light = world.lighting;
+  if (lighting->Has("sun")) {
+    Expected<Object> sun = lighting->Child("sun");
+    if (!sun) return sun.error();
+    if (Status s = sun->CheckKeys({"azimuth_deg", "elevation_deg", "intensity"}); !s) return s;
+    double azimuth = 0.0, elevation = 0.0;
+    OMNIGUIDE_ASSIGN_OR_RETURN(azimuth, sun->Number("azimuth_deg"));
+    OMNIGUIDE_ASSIGN_OR_RETURN(elevation, sun->Number("elevation_deg"));
+    if (elevation < 0.0 || elevation > 90.0)
+      return sun->Fail("elevation_deg", "must be in [0, 90]");
+    light.sun_azimuth = DegToRad(azimuth);
+    light.sun_elevation = DegToRad(elevation);
+    OMNIGUIDE_ASSIGN_OR_RETURN(light.sun_intensity,
+                               ReadNonNegativeOr(*sun, "intensity", light.sun_intensity));
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(light.ambient, ReadNonNegativeOr(*lighting, "ambient", light.ambient));
+  if (lighting->Has("sky")) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(light.sky, ReadColour(*lighting, "sky"));
+  }
+  if (lighting->Has("clouds")) {
+    std::vector<Object> clouds;
+    OMNIGUIDE_ASSIGN_OR_RETURN(clouds, lighting->Children("clouds"));
+    for (const Object& cloud : clouds) {
+      if (Status s = cloud.CheckKeys({"start", "end", "gain", "ramp"}); !s) return s;
+      CloudEvent event;
+      OMNIGUIDE_ASSIGN_OR_RETURN(event.start, cloud.Number("start"));
+      OMNIGUIDE_ASSIGN_OR_RETURN(event.end, cloud.Number("end"));
+      if (event.end <= event.start) return cloud.Fail("end", "must be after start");
+      OMNIGUIDE_ASSIGN_OR_RETURN(event.gain, ReadNonNegativeOr(cloud, "gain", event.gain));
+      OMNIGUIDE_ASSIGN_OR_RETURN(event.ramp, ReadNonNegativeOr(cloud, "ramp", event.ramp));
+      light.clouds.push_back(event);
+    }
+  }
+  if (lighting->Has("glare")) {
+    Expected<Object> glare = lighting->Child("glare");
+    if (!glare) return glare.error();
+    if (Status s = glare->CheckKeys(
+            {"azimuth_deg", "elevation_deg", "radius_deg", "intensity", "start", "end"});
+        !s) {
+      return s;
+    }
+    Glare& g = light.glare;
+    g.enabled = true;
+    double value = 0.0;
+    OMNIGUIDE_ASSIGN_OR_RETURN(value, glare->Number("azimuth_deg"));
+    g.azimuth = DegToRad(value);
+    OMNIGUIDE_ASSIGN_OR_RETURN(value, glare->Number("elevation_deg"));
+    if (value > 0.0 || value < -36.0) {
+      return glare->Fail("elevation_deg", "must be in [-36, 0] (seen by Mirror 1)");
+    }
+    g.elevation = DegToRad(value);
+    OMNIGUIDE_ASSIGN_OR_RETURN(value, ReadPositive(*glare, "radius_deg"));
+    g.radius = DegToRad(value);
+    OMNIGUIDE_ASSIGN_OR_RETURN(g.intensity, ReadNonNegativeOr(*glare, "intensity", g.intensity));
+    OMNIGUIDE_ASSIGN_OR_RETURN(g.start, ReadNonNegativeOr(*glare, "start", g.start));
+    OMNIGUIDE_ASSIGN_OR_RETURN(g.end, ReadNonNegativeOr(*glare, "end", g.end));
+  }
+  return Status::Ok();
+}
+
+Status ReadFollower(const Object& root, World& world) {
+  if (!root.Has("follower")) return Status::Ok();
+  Expected<Object> follower = root.Child("follower");
+  if (!follower) return follower.error();
+  if (Status s = follower->CheckKeys({"enabled", "start_gap", "speed", "pauses", "step_length",
+                                      "leg_separation", "shank_diameter", "leg_height", "colour"});
+      !s) {
+    return s;
+  }
+  Follower& f = world.follower;
+  if (follower->Has("enabled")) {
+    std::string enabled;
+    OMNIGUIDE_ASSIGN_OR_RETURN(enabled, follower->String("enabled"));
+    if (enabled != "true" && enabled != "false")
+      return follower->Fail("enabled", "must be true or false");
+    f.enabled = enabled == "true";
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(f.start_gap, ReadNonNegativeOr(*follower, "start_gap", f.start_gap));
+  OMNIGUIDE_ASSIGN_OR_RETURN(f.speed, ReadPairs(*follower, "speed"));
+  for (std::size_t i = 0; i < f.speed.size(); ++i) {
+    if (f.speed[i].second < 0.0 || f.speed[i].second > 2.5) {
+      return follower->Fail("speed", "walking speeds must be in [0, 2.5] m/s");
+    }
+    if (i > 0 && f.speed[i].first <= f.speed[i - 1].first) {
+      return follower->Fail("speed", "times must increase");
+    }
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(f.pauses, ReadPairs(*follower, "pauses"));
+  for (const auto& [t0, t1] : f.pauses) {
+    if (t1 <= t0)
+      return follower->Fail("pauses", "each pause must be [start, end] with end > start");
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(f.step_length,
+                             ReadNonNegativeOr(*follower, "step_length", f.step_length));
+  OMNIGUIDE_ASSIGN_OR_RETURN(f.leg_separation,
+                             ReadNonNegativeOr(*follower, "leg_separation", f.leg_separation));
+  OMNIGUIDE_ASSIGN_OR_RETURN(f.shank_diameter,
+                             ReadNonNegativeOr(*follower, "shank_diameter", f.shank_diameter));
+  OMNIGUIDE_ASSIGN_OR_RETURN(f.leg_height,
+                             ReadNonNegativeOr(*follower, "leg_height", f.leg_height));
+  if (f.step_length <= 0.0 || f.shank_diameter <= 0.0 || f.leg_height <= 0.0) {
+    return follower->Fail("", "step_length, shank_diameter and leg_height must be > 0");
+  }
+  if (follower->Has("colour")) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(f.colour, ReadColour(*follower, "colour"));
+  }
+  return Status::Ok();
+}
+
+Status ReadHands(const Object& root, World& world) {
+  if (!root.Has("hands")) return Status::Ok();
+  std::vector<Object> hands;
+  OMNIGUIDE_ASSIGN_OR_RETURN(hands, root.Children("hands"));
+  for (const Object& hand : hands) {
+    if (Status s = hand.CheckKeys({"start", "at_distance", "duration", "region"}); !s) return s;
+    HandEvent event;
+    OMNIGUIDE_ASSIGN_OR_RETURN(event.start_time, hand.OptionalNumber("start"));
+    OMNIGUIDE_ASSIGN_OR_RETURN(event.start_distance, hand.OptionalNumber("at_distance"));
+    if (event.start_time.has_value() == event.start_distance.has_value()) {
+      return hand.Fail("", "give exactly one of start (s) or at_distance (m)");
+    }
+    OMNIGUIDE_ASSIGN_OR_RETURN(event.duration, ReadPositive(hand, "duration"));
+    std::string region;
+    OMNIGUIDE_ASSIGN_OR_RETURN(region, hand.String("region"));
+    if (region == "up") {
+      event.region = HandRegion::kUp;
+    } else if (region == "down") {
+      event.region = HandRegion::kDown;
+    } else if (region == "left") {
+      event.region = HandRegion::kLeft;
+    } else if (region == "right") {
+      event.region = HandRegion::kRight;
+    } else if (region == "left_right") {
+      event.region = HandRegion::kLeftRight;
+    } else {
+      return hand.Fail("region", "must be up, down, left, right or left_right");
+    }
+    world.hands.push_back(event);
+  }
+  return Status::Ok();
+}
+
+Status ReadNoise(const Object& root, World& world) {
+  if (!root.Has("noise")) return Status::Ok();
+  Expected<Object> noise = root.Child("noise");
+  if (!noise) return noise.error();
+  if (Status s = noise->CheckKeys({"image_sigma", "sonar_sigma", "sonar_relative_sigma",
+                                   "sonar_dropout", "odometry_distance", "odometry_heading"});
+      !s) {
+    return s;
+  }
+  Noise& n = world.noise;
+  OMNIGUIDE_ASSIGN_OR_RETURN(n.image_sigma,
+                             ReadNonNegativeOr(*noise, "image_sigma", n.image_sigma));
+  OMNIGUIDE_ASSIGN_OR_RETURN(n.sonar_sigma,
+                             ReadNonNegativeOr(*noise, "sonar_sigma", n.sonar_sigma));
+  OMNIGUIDE_ASSIGN_OR_RETURN(
+      n.sonar_relative_sigma,
+      ReadNonNegativeOr(*noise, "sonar_relative_sigma", n.sonar_relative_sigma));
+  OMNIGUIDE_ASSIGN_OR_RETURN(n.sonar_dropout,
+                             ReadNonNegativeOr(*noise, "sonar_dropout", n.sonar_dropout));
+  if (n.sonar_dropout > 1.0) return noise->Fail("sonar_dropout", "is a probability in [0, 1]");
+  OMNIGUIDE_ASSIGN_OR_RETURN(n.odometry_distance,
+                             ReadNonNegativeOr(*noise, "odometry_distance", n.odometry_distance));
+  OMNIGUIDE_ASSIGN_OR_RETURN(n.odometry_heading,
+                             ReadNonNegativeOr(*noise, "odometry_heading", n.odometry_heading));
+  return Status::Ok();
+}
+
+// The start pose must be where the thesis's GCS puts it (§5.2): on the first segment's
+// offset line at the following distance from the curb, heading +x.
+Status CheckStartPose(const Object& root, const World& world) {
+  const Eigen::Vector2d a = world.route.centerline[0], b = world.route.centerline[1];
+  const Eigen::Vector2d direction = (b - a).normalized();
+  if (std::abs(std::atan2(direction.y(), direction.x())) > DegToRad(0.5)) {
+    return root.Fail("route",
+                     "the first centerline segment must point along +x (the robot "
+                     "starts at (0, 0) heading +x)");
+  }
+  const Eigen::Vector2d left(-direction.y(), direction.x());
+  const double along = (-a).dot(direction);
+  const double lateral = (-a).dot(left);  // of the origin, left of the centreline positive
+  const double half = 0.5 * world.route.width;
+  const double expected = world.curb.side == CurbSide::kRight
+                              ? -half + world.route.start_curb_distance
+                              : half - world.route.start_curb_distance;
+  if (along < 0.0 || along > (b - a).norm()) {
+    return root.Fail("route", "the start (0, 0) must lie beside the first centerline segment");
+  }
+  if (std::abs(lateral - expected) > 0.02) {
+    return root.Fail("route", "the start (0, 0) is " + std::to_string(lateral) +
+                                  " m left of the centerline; with width " +
+                                  std::to_string(world.route.width) + " and start_curb_distance " +
+                                  std::to_string(world.route.start_curb_distance) + " it must be " +
+                                  std::to_string(expected) + " m (shift the centerline's y)");
+  }
+  return Status::Ok();
+}
+
+Expected<World> ReadWorld(const Object& root) {
+  if (Status s = root.CheckKeys({"version", "name", "seed", "route", "curb", "sidewalk", "road",
+                                 "planting", "obstacles", "markers", "lighting", "follower",
+                                 "hands", "noise", "drift_cm"});
+      !s) {
+    return s.error();
+  }
+  int version = 0;
+  OMNIGUIDE_ASSIGN_OR_RETURN(version, root.Integer("version"));
+  if (version != kWorldFileVersion) {
+    return root.Fail("version", "unsupported version " + std::to_string(version) +
+                                    " (this build reads version 1)");
+  }
+  World world;
+  if (root.Has("name")) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(world.name, root.String("name"));
+  }
+  if (root.Has("seed")) {
+    int seed = 0;
+    OMNIGUIDE_ASSIGN_OR_RETURN(seed, root.Integer("seed"));
+    if (seed < 0) return root.Fail("seed", "must be >= 0");
+    world.seed = static_cast<std::uint64_t>(seed);
+  }
+  if (Status s = ReadRoute(root, world); !s) return s.error();
+  if (Status s = ReadCurb(root, world); !s) return s.error();
+  OMNIGUIDE_ASSIGN_OR_RETURN(world.sidewalk, ReadSurface(root, "sidewalk", world.sidewalk));
+  OMNIGUIDE_ASSIGN_OR_RETURN(world.road, ReadSurface(root, "road", world.road));
+  OMNIGUIDE_ASSIGN_OR_RETURN(world.planting, ReadSurface(root, "planting", world.planting));
+  if (root.Has("obstacles")) {
+    std::vector<Object> obstacles;
+    OMNIGUIDE_ASSIGN_OR_RETURN(obstacles, root.Children("obstacles"));
+    for (const Object& object : obstacles) {
+      Obstacle obstacle;
+      OMNIGUIDE_ASSIGN_OR_RETURN(obstacle, ReadObstacle(object));
+      world.obstacles.push_back(obstacle);
+    }
+  }
+  if (root.Has("markers")) {
+    std::vector<Object> markers;
+    OMNIGUIDE_ASSIGN_OR_RETURN(markers, root.Children("markers"));
+    for (const Object& object : markers) {
+      if (Status s = object.CheckKeys({"position", "radius", "colour"}); !s) return s.error();
+      Marker marker;
+      std::vector<double> p;
+      OMNIGUIDE_ASSIGN_OR_RETURN(p, object.Numbers("position", 3));
+      marker.position = {p[0], p[1], p[2]};
+      OMNIGUIDE_ASSIGN_OR_RETURN(marker.radius, ReadPositive(object, "radius"));
+      if (object.Has("colour")) {
+        OMNIGUIDE_ASSIGN_OR_RETURN(marker.colour, ReadColour(object, "colour"));
+      }
+      world.markers.push_back(marker);
+    }
+  }
+  if (Status s = ReadLighting(root, world); !s) return s.error();
+  if (Status s = ReadFollower(root, world); !s) return s.error();
+  if (Status s = ReadHands(root, world); !s) return s.error();
+  if (Status s = ReadNoise(root, world); !s) return s.error();
+  if (root.Has("drift_cm")) {
+    Expected<std::vector<double>> drift = root.NumberList("drift_cm");
+    if (!drift) return drift.error();
+    if (drift->empty() || drift->size() > 6)
+      return root.Fail("drift_cm", "needs 1 to 6 coefficients");
+    world.drift.coefficients_cm = *drift;
+  }
+  if (Status s = CheckStartPose(root, world); !s) return s.error();
+  return world;
+}
+
+}  // namespace
+
+Expected<World> ParseWorldYaml(const std::string& text, const std::string& source) {
+  Expected<YAML::Node> node = yaml::Parse(text, source);
+  if (!node) return node.error();
+  if (!node->IsMap()) return Error::InvalidInput(source + ": expected a YAML mapping at the top");
+  return ReadWorld(Object(*node, source, ""));
+}
+
+Expected<World> LoadWorldYaml(const std::filesystem::path& path) {
+  Expected<std::string> text = ReadFile(path);
+  if (!text) return text.error();
+  return ParseWorldYaml(*text, path.string());
+}
+
+}  // namespace omniguide::sim
