@@ -65,7 +65,7 @@ noise:
   sonar_sigma: 0.01             # m, plus sonar_relative_sigma x range
   sonar_relative_sigma: 0.01
   sonar_dropout: 0.02
-  odometry_distance: 0.0075     # reference: 0.75 % of distance
-  odometry_heading: 0.0075      # rad per sqrt(m)
+  odometry_distance: 0.0075     # 1-sigma after 1 m driven (m); reference: ~0.75 %
+  odometry_heading: 0.0075      # 1-sigma after 1 rad turned (rad)
 
 drift_cm: [-0.400, 9.589e-3, 4.090e-5]   # Table 4.1 / ERRATA 7: left drift y(x), cm

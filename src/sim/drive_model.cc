@@ -51,14 +51,18 @@ void DriveModel::Step(double dt) {
 
   // Odometry: what the encoders say, with zero-mean random error per metre.
   std::normal_distribution<double> unit(0.0, 1.0);
-  const double ds_odometry = ds * (1.0 + noise_.odometry_distance * unit(rng_));
-  const double heading_error_step = noise_.odometry_heading * std::sqrt(std::abs(ds)) * unit(rng_);
+  // Random walks whose standard deviation grows as the square root of the distance driven and
+  // of the angle turned: σ = fraction · √(1 m) after 1 m, σ = fraction · √(1 rad) after 1 rad.
+  const double ds_odometry = ds + noise_.odometry_distance * std::sqrt(std::abs(ds)) * unit(rng_);
+  const double heading_error_step =
+      noise_.odometry_heading * std::sqrt(std::abs(dtheta)) * unit(rng_);
   heading_error_ += heading_error_step;
   const double mid_yaw = odometry_pose_.yaw + 0.5 * dtheta;
   odometry_pose_.x += ds_odometry * std::cos(mid_yaw);
   odometry_pose_.y += ds_odometry * std::sin(mid_yaw);
   odometry_pose_.yaw = WrapAngle(odometry_pose_.yaw + dtheta);
   distance_ += std::abs(ds);
+  odometry_distance_ += std::abs(ds_odometry);
 
   // Truth: during a straight run, the odometry's displacement along the run, plus the
   // systematic left drift y(s) − y(0) and heading error atan(y'(s)) (Table 4.1); elsewhere the
@@ -71,14 +75,17 @@ void DriveModel::Step(double dt) {
       run_heading_error_start_ = heading_error_;
       run_distance_ = 0.0;
       run_signed_ = 0.0;
+      run_random_lateral_ = 0.0;
     }
     run_distance_ += std::abs(ds);
     run_signed_ += ds;
+    // The random heading error moves the true path sideways too.
+    run_random_lateral_ += std::sin(heading_error_ - run_heading_error_start_) * ds;
     const double s = run_distance_;
     const double lateral = drift_m_(s) - drift_m_(0.0);
     const double heading = std::atan(drift_m_.Derivative(s));
     const double sign = velocity_.linear >= 0.0 ? 1.0 : -1.0;
-    const Eigen::Vector2d in_run(run_signed_, sign * lateral);  // in the run's start frame
+    const Eigen::Vector2d in_run(run_signed_, sign * lateral + run_random_lateral_);  // run frame
     const Eigen::Vector2d position = run_true_start_ * in_run;
     true_pose_ = {position.x(), position.y(),
                   WrapAngle(run_true_start_.yaw + (odometry_pose_.yaw - run_odometry_start_.yaw) +

@@ -43,6 +43,7 @@ class Expected {
   T&& value() && { return std::get<T>(std::move(storage_)); }
   const T& operator*() const& { return value(); }
   T& operator*() & { return value(); }
+  T&& operator*() && { return std::move(*this).value(); }
   const T* operator->() const { return &value(); }
   T* operator->() { return &value(); }
 

@@ -33,7 +33,10 @@ class DriveModel {
 
   const Pose2& true_pose() const { return true_pose_; }
   const Pose2& odometry_pose() const { return odometry_pose_; }
-  double distance() const { return distance_; }
+  /// Path length the odometer reports (m), with its random error.
+  double distance() const { return odometry_distance_; }
+  /// Path length actually driven (m): ground truth.
+  double true_distance() const { return distance_; }
   const robot::VelocityCommand& velocity() const { return velocity_; }
   const robot::DriveLimits& limits() const { return options_.limits; }
 
@@ -47,12 +50,14 @@ class DriveModel {
   robot::VelocityCommand target_, velocity_;
   Pose2 true_pose_, odometry_pose_;
   double distance_ = 0.0;
+  double odometry_distance_ = 0.0;
   // The current straight run: where it began (true and odometry), how far it has gone.
   bool in_run_ = false;
   Pose2 run_true_start_, run_odometry_start_;
-  double run_distance_ = 0.0;   // true path length of the run (m)
-  double run_signed_ = 0.0;     // signed, along the run's start heading (m)
-  double heading_error_ = 0.0;  // random heading error accumulated (rad), truth − odometry
+  double run_distance_ = 0.0;        // true path length of the run (m)
+  double run_signed_ = 0.0;          // signed, along the run's start heading (m)
+  double run_random_lateral_ = 0.0;  // sideways motion from the random heading error (m)
+  double heading_error_ = 0.0;       // random heading error accumulated (rad), truth − odometry
   double run_heading_error_start_ = 0.0;
 };
 

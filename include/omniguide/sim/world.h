@@ -110,8 +110,10 @@ struct Noise {
   double sonar_sigma = 0.01;           ///< m
   double sonar_relative_sigma = 0.01;  ///< fraction of the range
   double sonar_dropout = 0.02;         ///< probability of no echo
-  double odometry_distance = 0.0075;   ///< fraction of distance (reference: 0.75 %)
-  double odometry_heading = 0.0075;    ///< rad of heading error per m driven (1-σ)
+  /// Odometer random error (reference: ≈ 0.75 % of distance and of heading): 1-σ after 1 m
+  /// driven is odometry_distance m, after 1 rad turned odometry_heading rad (random walks).
+  double odometry_distance = 0.0075;
+  double odometry_heading = 0.0075;
 };
 
 struct Drift {

@@ -1,0 +1,166 @@
+#include "omniguide/sim/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "omniguide/core/units.h"
+#include "omniguide/optics/camera_io.h"
+#include "omniguide/sim/simulator.h"
+#include "testing/test_support.h"
+
+namespace omniguide::sim {
+namespace {
+
+World StraightWorld() {
+  return *LoadWorldYaml(testing::SourcePath("config/worlds/straight_short.yaml"));
+}
+optics::TwoMirrorCamera ShippedCamera() {
+  return *optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"));
+}
+
+Pose3 ToPose3(const Pose2& pose) {
+  Pose3 T = Pose3::Identity();
+  T.linear() = Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ()).matrix();
+  T.translation() = Eigen::Vector3d(pose.x, pose.y, 0.0);
+  return T;
+}
+
+TEST(RendererTest, MarkersRenderWhereTheCameraModelProjectsThem) {
+  const optics::TwoMirrorCamera camera = ShippedCamera();
+  World world = StraightWorld();
+  world.follower.enabled = false;
+  world.noise.image_sigma = 0.0;
+  // Markers on a ring of directions around the robot, in the band both mirrors see, away
+  // from the mirrors' image edges so that no blob is clipped.
+  const Pose2 pose{2.0, 0.0, DegToRad(15.0)};
+  const Pose3 T_world_cam = ToPose3(pose) * camera.T_base_cam();
+  const auto [elevation_min, elevation_max] =
+      camera.visible_elevation_range(optics::MirrorId::kMirror1);
+  struct Expected2 {
+    Eigen::Vector2d pixel[2];
+  };
+  std::vector<Expected2> expected;
+  const double radius = 0.015;
+  for (int k = 0; k < 72 && world.markers.size() < 30; ++k) {
+    const double azimuth = DegToRad(5.0 * k);
+    const double elevation =
+        elevation_min + (0.25 + 0.5 * ((k * 7) % 10) / 10.0) * (elevation_max - elevation_min);
+    const double range = 1.2 + 0.1 * (k % 5);
+    const Eigen::Vector3d p_ccs =
+        range * Eigen::Vector3d(std::cos(elevation) * std::sin(azimuth),
+                                std::cos(elevation) * std::cos(azimuth), std::sin(elevation));
+    const Eigen::Vector3d p_world = T_world_cam * p_ccs;
+    if (p_world.z() < radius + 0.02 || p_world.z() > 2.0) continue;
+    const std::optional<Eigen::Vector2d> q1 = camera.Project(p_ccs, optics::MirrorId::kMirror1);
+    const std::optional<Eigen::Vector2d> q2 = camera.Project(p_ccs, optics::MirrorId::kMirror2);
+    if (!q1 || !q2) continue;
+    const double r1 = (*q1 - camera.principal_point()).norm(),
+                 r2 = (*q2 - camera.principal_point()).norm();
+    const double rim1 = camera.rim_image_radius_px(optics::MirrorId::kMirror1);
+    const double rim2 = camera.rim_image_radius_px(optics::MirrorId::kMirror2);
+    if (r1 < rim2 + 20 || r1 > rim1 - 20 || r2 > rim2 - 15) continue;
+    world.markers.push_back({p_world, radius, Colour(1.0f, 1.0f, 1.0f)});
+    expected.push_back({{*q1, *q2}});
+  }
+  ASSERT_GE(world.markers.size(), 20u);
+
+  const Scene scene(world);
+  const Renderer renderer(camera, scene);
+  FrameState frame;
+  frame.dynamic.T_world_base = pose;
+  frame.dynamic.robot_body = Scene::RobotBody(pose);
+  RenderOptions options;
+  options.noise = false;
+  const cv::Mat image = renderer.Render(frame, options);
+  cv::Mat grey;
+  cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+
+  double worst = 0.0;
+  for (const Expected2& e : expected) {
+    for (int m = 0; m < 2; ++m) {
+      // Window: a few marker radii around the projection; weighted centroid of saturated pixels.
+      const int half = 14;
+      const cv::Rect window(static_cast<int>(e.pixel[m].x()) - half,
+                            static_cast<int>(e.pixel[m].y()) - half, 2 * half + 1, 2 * half + 1);
+      double sum = 0, su = 0, sv = 0;
+      for (int v = window.y; v < window.y + window.height; ++v) {
+        for (int u = window.x; u < window.x + window.width; ++u) {
+          const double w = grey.at<uchar>(v, u) >= 250 ? 1.0 : 0.0;
+          sum += w;
+          su += w * u;
+          sv += w * v;
+        }
+      }
+      ASSERT_GT(sum, 3.0) << "marker not found near " << e.pixel[m].transpose();
+      const Eigen::Vector2d centroid(su / sum, sv / sum);
+      worst = std::max(worst, (centroid - e.pixel[m]).norm());
+    }
+  }
+  RecordProperty("markers", static_cast<int>(expected.size()));
+  RecordProperty("worst_centroid_px", std::to_string(worst));
+  EXPECT_LT(worst, 0.3);
+}
+
+TEST(RendererTest, DeterministicPerSeedAndIndependentOfThreads) {
+  const optics::TwoMirrorCamera camera = ShippedCamera();
+  const World world = *LoadWorldYaml(testing::SourcePath("config/worlds/campus_loop.yaml"));
+  const auto render = [&](std::uint64_t seed, int threads) {
+    SimulatorOptions options;
+    options.render.threads = threads;
+    const std::unique_ptr<Simulator> sim =
+        std::move(*Simulator::Create(world, camera, options, seed));
+    return sim->RenderAt({5.0, 0.1, 0.05}, 32.0, options.render);
+  };
+  const cv::Mat a = render(7, 2), b = render(7, 2), c = render(7, 1), d = render(8, 2);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(a, c, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(a, d, cv::NORM_L1), 0.0);
+  // Only the noise differs between seeds: a few levels, not the scene.
+  EXPECT_LT(cv::norm(a, d, cv::NORM_L1) / a.total(), 10.0);
+}
+
+TEST(RendererTest, LightingAndExposureScaleTheImage) {
+  const optics::TwoMirrorCamera camera = ShippedCamera();
+  const World world = *LoadWorldYaml(testing::SourcePath("config/worlds/campus_loop.yaml"));
+  SimulatorOptions options;
+  const std::unique_ptr<Simulator> sim = std::move(*Simulator::Create(world, camera, options));
+  const cv::Mat clear = sim->RenderAt({0, 0, 0}, 10.0, options.render);
+  const cv::Mat cloudy = sim->RenderAt({0, 0, 0}, 38.0, options.render);  // cloud gain 0.45
+  RenderOptions brighter = options.render;
+  brighter.exposure = 1.5;
+  const cv::Mat exposed = sim->RenderAt({0, 0, 0}, 10.0, brighter);
+  EXPECT_LT(cv::mean(cloudy)[1], 0.85 * cv::mean(clear)[1]);
+  EXPECT_GT(cv::mean(exposed)[1], 1.2 * cv::mean(clear)[1]);
+  EXPECT_NEAR(SunGainAt(world.lighting, 38.0), 0.45, 1e-9);
+  EXPECT_NEAR(SunGainAt(world.lighting, 10.0), 1.0, 1e-12);
+}
+
+TEST(RendererTest, TheCameraSeesTheCurbWhereTheSceneHasIt) {
+  // Ground truth by ray: the scene classifies the hit of a pixel's ray as curb where the
+  // rendered colour is the curb's.
+  const optics::TwoMirrorCamera camera = ShippedCamera();
+  World world = StraightWorld();
+  world.noise.image_sigma = 0.0;
+  const Scene scene(world);
+  const Pose2 pose{3.0, 0.0, 0.0};
+  const Pose3 T_world_cam = ToPose3(pose) * camera.T_base_cam();
+  // The curb's sidewalk edge is 1 m to the right: y = −1 at x = 4.5 (1.5 m ahead, stereo).
+  const Eigen::Vector3d top_world(4.5, -1.0 - 0.5 * world.curb.width, world.curb.height);
+  const Eigen::Vector3d p_ccs = T_world_cam.inverse() * top_world;
+  const Eigen::Vector2d pixel = *camera.Project(p_ccs, optics::MirrorId::kMirror1);
+  const Renderer renderer(camera, scene);
+  FrameState frame;
+  frame.dynamic.T_world_base = pose;
+  frame.dynamic.robot_body = Scene::RobotBody(pose);
+  RenderOptions options;
+  options.noise = false;
+  const cv::Mat image = renderer.Render(frame, options);
+  const cv::Vec3b colour = image.at<cv::Vec3b>(static_cast<int>(std::lround(pixel.y())),
+                                               static_cast<int>(std::lround(pixel.x())));
+  EXPECT_GT(colour[2], colour[1] + 40) << "expected the red curb, got BGR " << colour;
+}
+
+}  // namespace
+}  // namespace omniguide::sim
