@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <istream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -16,7 +18,9 @@
 #include "omniguide/optics/camera_io.h"
 #include "omniguide/optics/coverage.h"
 #include "omniguide/optics/design.h"
+#include "omniguide/optics/profile.h"
 #include "omniguide/report/coverage_figure.h"
+#include "omniguide/sim/preview.h"
 #include "omniguide/sim/simulator.h"
 #include "omniguide/sim/world.h"
 
@@ -48,12 +52,43 @@ std::string Exact(double value) {
 
 Json FiniteOrNull(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
 
+/// Encodes by the file's extension (.png, .jpg/.jpeg) and writes through a temporary file.
+Status WriteImage(const std::string& path, const cv::Mat& image) {
+  const std::filesystem::path file(path);
+  std::string extension = file.extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::vector<int> parameters;
+  if (extension == ".png") {
+    parameters = {cv::IMWRITE_PNG_COMPRESSION, 6};
+  } else if (extension == ".jpg" || extension == ".jpeg") {
+    parameters = {cv::IMWRITE_JPEG_QUALITY, 92};
+  } else {
+    return Error::InvalidInput(path + ": unknown image type '" + extension +
+                               "' (use .png or .jpg)");
+  }
+  std::vector<uchar> bytes;
+  if (!cv::imencode(extension, image, bytes, parameters)) {
+    return Error::Runtime(path + ": image encoding failed");
+  }
+  return WriteFileAtomically(
+      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+Status EnsureDirectory(const std::string& directory) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) return Error::Io(directory + ": cannot create directory: " + error.message());
+  return Status::Ok();
+}
+
 // ---- design -----------------------------------------------------------------------------
 
 struct DesignArgs {
   optics::DesignOptions options;
   bool json = false;
   std::string camera_out;
+  std::string preview_dir;
+  std::string profile_dir;
   double pixel_pitch = 4.0e-6;
   std::string image = "1600x1200";
 };
@@ -104,6 +139,56 @@ int RunDesign(const DesignArgs& args, const Streams& io) {
       return Fail(io, s.error());
     }
     io.err << "omniguide: wrote " << args.camera_out << "\n";
+  }
+
+  if (!args.profile_dir.empty()) {
+    if (Status st = EnsureDirectory(args.profile_dir); !st) return Fail(io, st.error());
+    const optics::ProfileOptions profile;
+    const std::pair<const char*, const optics::MirrorDesign*> mirrors[] = {{"mirror1", &d.mirror1},
+                                                                           {"mirror2", &d.mirror2}};
+    for (const auto& [name, m] : mirrors) {
+      const Expected<optics::HyperbolicMirror> mirror =
+          optics::HyperbolicMirror::Create(m->a, m->b);
+      if (!mirror) return Fail(io, mirror.error());
+      const std::string base = args.profile_dir + "/" + name;
+      if (Status st = WriteFileAtomically(base + "_profile.csv",
+                                          optics::MirrorProfileCsv(*mirror, profile));
+          !st) {
+        return Fail(io, st.error());
+      }
+      if (Status st = WriteFileAtomically(base + ".stl", optics::MirrorStl(*mirror, name, profile));
+          !st) {
+        return Fail(io, st.error());
+      }
+    }
+    io.err << "omniguide: wrote mirror1/mirror2 _profile.csv (m) and .stl (mm) to "
+           << args.profile_dir << "\n";
+  }
+  if (!args.preview_dir.empty()) {
+    int width = 0, height = 0;
+    char tail = 0;
+    if (std::sscanf(args.image.c_str(), "%dx%d%c", &width, &height, &tail) != 2) {
+      return Fail(io, Error::InvalidInput("--image must be WIDTHxHEIGHT in pixels, got '" +
+                                          args.image + "'"));
+    }
+    Expected<optics::TwoMirrorCameraConfig> config =
+        optics::CameraConfigFromDesign(d, args.pixel_pitch, width, height);
+    if (!config) return Fail(io, config.error());
+    Expected<optics::TwoMirrorCamera> camera = optics::TwoMirrorCamera::Create(*config);
+    if (!camera) return Fail(io, camera.error());
+    if (Status st = EnsureDirectory(args.preview_dir); !st) return Fail(io, st.error());
+    const sim::PreviewImages images =
+        sim::RenderDesignPreview(*camera, sim::StandardPreviewWorld());
+    const std::pair<const char*, const cv::Mat*> outputs[] = {{"perspective", &images.perspective},
+                                                              {"mirror1", &images.mirror1},
+                                                              {"mirror2", &images.mirror2},
+                                                              {"composite", &images.composite}};
+    for (const auto& [name, image] : outputs) {
+      if (Status st = WriteImage(args.preview_dir + "/" + name + ".png", *image); !st)
+        return Fail(io, st.error());
+    }
+    io.err << "omniguide: wrote perspective, mirror1, mirror2, composite .png to "
+           << args.preview_dir << "\n";
   }
 
   if (args.json) {
@@ -377,10 +462,7 @@ int RunRender(const SimArgs& args, const Streams& io) {
   Expected<std::unique_ptr<sim::Simulator>> simulator = LoadSimulator(args, options);
   if (!simulator) return Fail(io, simulator.error());
   const cv::Mat image = (*simulator)->RenderAt(*pose, args.time, options.render);
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", image, png)) return Fail(io, Error::Runtime("PNG encoding failed"));
-  const std::string_view bytes(reinterpret_cast<const char*>(png.data()), png.size());
-  if (Status s = WriteFileAtomically(args.out, bytes); !s) return Fail(io, s.error());
+  if (Status s = WriteImage(args.out, image); !s) return Fail(io, s.error());
   io.err << "omniguide: wrote " << args.out << " (" << image.cols << "x" << image.rows << ")\n";
   return kExitOk;
 }
@@ -451,6 +533,13 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   design_cmd->add_option(
       "--camera-out", design.camera_out,
       "also write a camera.yaml for this design, on the sensor given by --pixel-pitch and --image");
+  design_cmd->add_option(
+      "--preview", design.preview_dir,
+      "write the Fig. 3.8 set (perspective, mirror1, mirror2, composite PNGs) of a "
+      "standard scene to this directory");
+  design_cmd->add_option(
+      "--profile", design.profile_dir,
+      "write each mirror's profile (CSV r,z in m) and a watertight STL (mm) here");
   design_cmd->add_option("--pixel-pitch", design.pixel_pitch, "sensor pixel pitch (m)")
       ->capture_default_str();
   design_cmd->add_option("--image", design.image, "sensor size WIDTHxHEIGHT (px)")
@@ -546,7 +635,7 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   render_cmd->add_option("--exposure", sim_args.exposure, "relative exposure")
       ->capture_default_str();
   render_cmd->add_option("--threads", sim_args.threads, "render threads")->capture_default_str();
-  render_cmd->add_option("--out", sim_args.out, "output PNG")->required();
+  render_cmd->add_option("--out", sim_args.out, "output image (.png or .jpg)")->required();
   CLI::App* sonar_cmd =
       app.add_subcommand("sonar", "Read the simulated sonar ring (16 ranges) at a pose");
   CLI::Option* sonar_seed = add_sim_flags(sonar_cmd);

@@ -192,5 +192,73 @@ TEST(CliTest, CoverageJsonAndPicture) {
   std::filesystem::remove(png);
 }
 
+TEST(CliTest, RenderAndSonar) {
+  const std::string world = testing::SourcePath("config/worlds/straight_short.yaml");
+  const std::string png =
+      (std::filesystem::temp_directory_path() / "omniguide_render.png").string();
+  Result r =
+      RunVerb({"render", "--world", world, "--camera", kCamera, "--pose", "1,0,5", "--out", png});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(std::filesystem::file_size(png), 10000u);
+  std::filesystem::remove(png);
+  r = RunVerb(
+      {"sonar", "--world", world, "--camera", kCamera, "--pose", "0,0,0", "--time", "1", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["ranges"].size(), 16u);
+  ASSERT_EQ(j["stamps"].size(), 16u);
+  // Same seed, same readings; another seed, other noise.
+  const Result again = RunVerb(
+      {"sonar", "--world", world, "--camera", kCamera, "--pose", "0,0,0", "--time", "1", "--json"});
+  EXPECT_EQ(again.out, r.out);
+  const Result other = RunVerb({"sonar", "--world", world, "--camera", kCamera, "--pose", "0,0,0",
+                                "--time", "1", "--seed", "9", "--json"});
+  EXPECT_NE(other.out, r.out);
+  EXPECT_EQ(RunVerb({"sonar", "--world", world, "--pose", "0,0"}).code, 2);
+  EXPECT_EQ(RunVerb({"render", "--world", world, "--pose", "0,0,0", "--out", "x.bmp"}).code, 2);
+}
+
+TEST(CliTest, BadWorldFilesExitTwoNamingKeyAndReason) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "omniguide_bad_world.yaml").string();
+  const std::string route =
+      "version: 1\nroute: {centerline: [[-2, 0.5], [20, 0.5]], width: 3.0, start_curb_distance: "
+      "1.0}\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {route + "weather: rain\n", "unknown key"},
+      {route + "obstacles:\n  - {type: box, position: [3, 0], size: [1, -1, 1]}\n",
+       "obstacles[0].size"},
+      {"version: 1\nroute: {centerline: [[0, 0.5]], width: 3.0, start_curb_distance: 1.0}\n",
+       "two points"},
+      {route + "obstacles:\n  - {type: box, position: [3, 0, 1], size: [1, 1, 1]}\n",
+       "off the ground"},
+      {route + "curb: {height: 1O}\n", "curb.height"}};
+  for (const auto& [text, fragment] : cases) {
+    ASSERT_TRUE(WriteFileAtomically(path, text).ok());
+    const Result r = RunVerb({"sonar", "--world", path, "--camera", kCamera});
+    EXPECT_EQ(r.code, 2) << text;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(CliTest, DesignPreviewAndProfile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "omniguide_design_out";
+  std::filesystem::remove_all(dir);
+  const Result r =
+      RunVerb({"design", "--focal", "0.00875", "--rim-image-radius", "0.00232", "--preview",
+               (dir / "preview").string(), "--profile", (dir / "profile").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* name : {"perspective", "mirror1", "mirror2", "composite"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "preview" / (std::string(name) + ".png"))) << name;
+  }
+  for (const char* name :
+       {"mirror1.stl", "mirror2.stl", "mirror1_profile.csv", "mirror2_profile.csv"}) {
+    EXPECT_GT(std::filesystem::file_size(dir / "profile" / name), 100u) << name;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace omniguide::app

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <thread>
+#include <vector>
 
 namespace omniguide::sim {
 namespace {
@@ -22,31 +23,53 @@ inline std::uint64_t SplitMix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Approximately standard normal from one 64-bit hash: Irwin–Hall sum of four 16-bit uniforms.
-inline float GaussianFromHash(std::uint64_t h) {
-  constexpr float kScale = 1.0f / 65536.0f;
-  const float sum = static_cast<float>(h & 0xFFFF) * kScale +
-                    static_cast<float>((h >> 16) & 0xFFFF) * kScale +
-                    static_cast<float>((h >> 32) & 0xFFFF) * kScale +
-                    static_cast<float>((h >> 48) & 0xFFFF) * kScale;
-  return (sum - 2.0f) * 1.7320508f;  // variance of the sum is 4/12
+// A 256 × 256 lattice of fixed pseudo-random values in [−1, 1] (tiles every 256 cells).
+constexpr int kLatticeSide = 256;
+const std::vector<float>& Lattice() {
+  static const std::vector<float> lattice = [] {
+    std::vector<float> values(kLatticeSide * kLatticeSide);
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      values[i] = static_cast<float>(SplitMix64(i) & 0xFFFFFF) / 8388607.5f - 1.0f;
+    }
+    return values;
+  }();
+  return lattice;
 }
 
-// Value noise in [−1, 1] on a lattice of spacing `cell` (m), bilinear.
+// Value noise in [−1, 1] on a lattice of spacing `cell` (m), smooth-step bilinear.
 inline float ValueNoise(float x, float y, float cell, std::uint64_t salt) {
-  const float gx = x / cell, gy = y / cell;
+  const float gx = x / cell + static_cast<float>(salt * 37),
+              gy = y / cell + static_cast<float>(salt * 91);
   const float fx = std::floor(gx), fy = std::floor(gy);
-  const auto lattice = [&](float ix, float iy) {
-    const std::uint64_t key =
-        (static_cast<std::uint64_t>(static_cast<std::int64_t>(ix)) * 73856093ull) ^
-        (static_cast<std::uint64_t>(static_cast<std::int64_t>(iy)) * 19349663ull) ^ salt;
-    return static_cast<float>(SplitMix64(key) & 0xFFFFFF) / 8388607.5f - 1.0f;
-  };
+  const int ix = static_cast<int>(fx) & (kLatticeSide - 1),
+            iy = static_cast<int>(fy) & (kLatticeSide - 1);
+  const int jx = (ix + 1) & (kLatticeSide - 1), jy = (iy + 1) & (kLatticeSide - 1);
+  const float* lattice = Lattice().data();
+  const float a = lattice[iy * kLatticeSide + ix], b = lattice[iy * kLatticeSide + jx];
+  const float c = lattice[jy * kLatticeSide + ix], d = lattice[jy * kLatticeSide + jx];
   const float tx = gx - fx, ty = gy - fy;
   const float sx = tx * tx * (3.0f - 2.0f * tx), sy = ty * ty * (3.0f - 2.0f * ty);
-  const float a = lattice(fx, fy), b = lattice(fx + 1, fy), c = lattice(fx, fy + 1),
-              d = lattice(fx + 1, fy + 1);
   return (a + (b - a) * sx) * (1.0f - sy) + (c + (d - c) * sx) * sy;
+}
+
+// Standard normal quantiles at 4096 evenly spaced probabilities: a 12-bit hash chunk indexes
+// one, so one 64-bit hash gives the noise of all three channels.
+constexpr int kGaussianBits = 12;
+const std::vector<float>& GaussianTable() {
+  static const std::vector<float> table = [] {
+    std::vector<float> values(1 << kGaussianBits);
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const double p = (i + 0.5) / values.size();
+      double lo = -8.0, hi = 8.0;  // inverse normal CDF by bisection, built once
+      for (int k = 0; k < 80; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+      }
+      values[i] = static_cast<float>(0.5 * (lo + hi));
+    }
+    return values;
+  }();
+  return table;
 }
 
 inline float TextureFactor(const Surface& surface, float x, float y, std::uint64_t salt) {
@@ -92,7 +115,7 @@ double SunGainAt(const Lighting& lighting, double time) {
   return gain;
 }
 
-Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene)
+Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, RenderView view)
     : camera_(camera), scene_(scene) {
   const int width = camera.config().width, height = camera.config().height;
   background_ = cv::Mat(height, width, CV_8UC3);
@@ -109,16 +132,49 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene)
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {
       const Eigen::Vector2d pixel(u, v);
-      const std::optional<optics::MirrorId> mirror = camera.MirrorAtPixel(pixel);
+      std::optional<optics::MirrorId> mirror;
       std::optional<optics::MirrorRay> ray;
-      if (mirror) ray = camera.BackProject(pixel, *mirror);
+      switch (view) {
+        case RenderView::kComposite:
+          mirror = camera.MirrorAtPixel(pixel);
+          if (mirror) ray = camera.BackProject(pixel, *mirror);
+          break;
+        case RenderView::kMirror2Alone:
+          mirror = optics::MirrorId::kMirror2;
+          ray = camera.BackProject(pixel, *mirror);
+          break;
+        case RenderView::kMirror1Alone: {
+          mirror = optics::MirrorId::kMirror1;
+          const Eigen::Vector2d offset =
+              (pixel - camera.principal_point()) / camera.focal_length_px();
+          const optics::HyperbolicMirror& m1 = camera.mirror(*mirror);
+          if (offset.norm() <= m1.rim_image_tangent()) {
+            const std::optional<Eigen::Vector3d> hit =
+                m1.PointOnLensRay(Eigen::Vector3d(offset.x(), offset.y(), 1.0).normalized());
+            if (hit)
+              ray = optics::MirrorRay{*mirror, Eigen::Vector3d::Zero(), hit->normalized(), *hit};
+          }
+          break;
+        }
+        case RenderView::kPerspective: {
+          // Forward (+x), image right = base right (−y), image down = base down (−z).
+          const double f = 0.5 * width;
+          const Eigen::Vector3d d_base =
+              Eigen::Vector3d(f, -(u - 0.5 * (width - 1)), -(v - 0.5 * (height - 1))).normalized();
+          const Eigen::Vector3d d_ccs = camera.T_base_cam().linear().transpose() * d_base;
+          ray = optics::MirrorRay{optics::MirrorId::kMirror1, Eigen::Vector3d::Zero(), d_ccs,
+                                  Eigen::Vector3d::Zero()};
+          break;
+        }
+      }
       if (!ray) {
         background_.at<cv::Vec3b>(v, u) = to_bgr(kOutsideMirrors);
         continue;
       }
       // Pixels whose scene ray runs into the camera's own body see the body.
       const Eigen::Vector3d far = ray->reflection_point + 50.0 * ray->direction;
-      if (camera.CheckVisibility(far, *mirror) == optics::Visibility::kBlockedByCameraBody) {
+      if (view != RenderView::kPerspective && mirror == optics::MirrorId::kMirror2 &&
+          camera.CheckVisibility(far, *mirror) == optics::Visibility::kBlockedByCameraBody) {
         background_.at<cv::Vec3b>(v, u) = to_bgr(kCameraBody);
         continue;
       }
@@ -127,7 +183,8 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene)
       entry.pixel = static_cast<std::uint32_t>(v * width + u);
       entry.origin = ray->reflection_point.cast<float>();
       entry.direction = ray->direction.cast<float>();
-      entry.glare_cosine = (light.glare.enabled && *mirror == optics::MirrorId::kMirror1)
+      entry.glare_cosine = (light.glare.enabled && view != RenderView::kPerspective &&
+                            mirror == optics::MirrorId::kMirror1)
                                ? entry.direction.dot(glare_direction)
                                : -2.0f;
       rays_.push_back(entry);
@@ -179,8 +236,10 @@ Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vect
       break;
     }
     default: {  // the ground plane
-      RouteLocation at;
-      const SurfaceKind kind = scene_.GroundKindAt(point.head<2>().cast<double>(), &at);
+      RouteLocation at = hit->route;
+      const SurfaceKind kind = hit->has_route
+                                   ? scene_.GroundKindOf(at)
+                                   : scene_.GroundKindAt(point.head<2>().cast<double>(), &at);
       const Surface* surface = &world.road;
       std::uint64_t salt = 21;
       if (kind == SurfaceKind::kSidewalk) {
@@ -222,6 +281,7 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
   const bool glare_on = glare.enabled && frame.time >= glare.start && frame.time <= glare.end;
   const float glare_limit = static_cast<float>(std::cos(3.0 * glare.radius));
   uchar* data = image.data;
+  const float* gaussian = GaussianTable().data();
   for (std::size_t i = begin; i < end; ++i) {
     const PixelRay& ray = rays_[i];
     Eigen::Vector3f radiance =
@@ -232,12 +292,15 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
       radiance.array() += static_cast<float>(glare.intensity) * std::exp(-angle * angle);
     }
     uchar* pixel = data + 3 * static_cast<std::size_t>(ray.pixel);
-    const std::uint64_t key =
-        frame.noise_key ^ (static_cast<std::uint64_t>(ray.pixel) * 0x9E3779B97F4A7C15ull);
+    const std::uint64_t hash =
+        sigma > 0.0f ? SplitMix64(frame.noise_key ^
+                                  (static_cast<std::uint64_t>(ray.pixel) * 0x9E3779B97F4A7C15ull))
+                     : 0;
     for (int c = 0; c < 3; ++c) {
       float value = radiance(c) * scale;
-      if (sigma > 0.0f)
-        value += sigma * GaussianFromHash(SplitMix64(key + static_cast<std::uint64_t>(c)));
+      if (sigma > 0.0f) {
+        value += sigma * gaussian[(hash >> (kGaussianBits * c)) & ((1u << kGaussianBits) - 1)];
+      }
       pixel[c] = static_cast<uchar>(std::clamp(value + 0.5f, 0.0f, 255.0f));
     }
   }

@@ -112,6 +112,13 @@ inline bool HitPrism(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const Q
 inline bool HitCylinder(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
                         const VerticalCylinder& cylinder, float t_min, float& t_best,
                         Eigen::Vector3f& normal) {
+  const float half_height = 0.5f * (cylinder.z_max - cylinder.z_min);
+  const Eigen::Vector3f middle(cylinder.centre.x(), cylinder.centre.y(),
+                               cylinder.z_min + half_height);
+  const float bound = std::sqrt(cylinder.radius * cylinder.radius + half_height * half_height);
+  if (!MayHitSphere(o, d, middle, bound, t_min, t_best)) {
+    return false;
+  }
   const Eigen::Vector2f rel = o.head<2>() - cylinder.centre;
   const Eigen::Vector2f dxy = d.head<2>();
   const float a = dxy.squaredNorm();
@@ -142,6 +149,15 @@ inline bool HitCylinder(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
   return hit;
 }
 
+inline Hit MakeHit(float t, const Eigen::Vector3f& normal, SurfaceKind kind, int index) {
+  Hit hit;
+  hit.t = t;
+  hit.normal = normal;
+  hit.kind = kind;
+  hit.index = index;
+  return hit;
+}
+
 }  // namespace
 
 // ---- RouteGeometry ----------------------------------------------------------------------
@@ -149,29 +165,33 @@ inline bool HitCylinder(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
 RouteGeometry::RouteGeometry(const std::vector<Eigen::Vector2d>& centerline) : points_(centerline) {
   cumulative_.push_back(0.0);
   for (std::size_t i = 1; i < points_.size(); ++i) {
-    cumulative_.push_back(cumulative_.back() + (points_[i] - points_[i - 1]).norm());
+    const Eigen::Vector2d ab = points_[i] - points_[i - 1];
+    lengths_.push_back(ab.norm());
+    units_.push_back(ab / lengths_.back());
+    cumulative_.push_back(cumulative_.back() + lengths_.back());
   }
 }
 
 RouteLocation RouteGeometry::Locate(const Eigen::Vector2d& point) const {
   RouteLocation best;
-  double best_distance = std::numeric_limits<double>::infinity();
-  for (int i = 0; i + 1 < static_cast<int>(points_.size()); ++i) {
-    const Eigen::Vector2d a = points_[i], ab = points_[i + 1] - points_[i];
-    const double length = ab.norm();
-    const Eigen::Vector2d u = ab / length;
-    const double along = std::clamp((point - a).dot(u), 0.0, length);
-    const Eigen::Vector2d nearest = a + along * u;
-    const double distance = (point - nearest).norm();
-    if (distance < best_distance) {
-      best_distance = distance;
-      const double cross = u.x() * (point.y() - a.y()) - u.y() * (point.x() - a.x());
+  double best_distance2 = std::numeric_limits<double>::infinity();
+  const int segments = segment_count();
+  for (int i = 0; i < segments; ++i) {
+    const Eigen::Vector2d rel = point - points_[i];
+    const Eigen::Vector2d& u = units_[i];
+    const double along_raw = rel.dot(u);
+    const double along = std::clamp(along_raw, 0.0, lengths_[i]);
+    const double cross = u.x() * rel.y() - u.y() * rel.x();  // signed perpendicular offset
+    const double gap = along_raw - along;                    // beyond the segment's ends
+    const double distance2 = cross * cross + gap * gap;
+    if (distance2 < best_distance2) {
+      best_distance2 = distance2;
+      const double distance = std::sqrt(distance2);
       best = {cumulative_[i] + along, cross >= 0.0 ? distance : -distance, i};
       // Beyond the route's ends, use the perpendicular offset of the end segment's line.
-      if ((i == 0 && along == 0.0) ||
-          (i + 2 == static_cast<int>(points_.size()) && along == length)) {
+      if ((i == 0 && gap < 0.0) || (i + 1 == segments && gap > 0.0)) {
         best.lateral = cross;
-        best.s = cumulative_[i] + (point - a).dot(u);
+        best.s = cumulative_[i] + along_raw;
       }
     }
   }
@@ -304,6 +324,10 @@ bool Scene::CurbDisguisedAt(double s) const {
 SurfaceKind Scene::GroundKindAt(const Eigen::Vector2d& point, RouteLocation* location) const {
   const RouteLocation at = route_.Locate(point);
   if (location) *location = at;
+  return GroundKindOf(at);
+}
+
+SurfaceKind Scene::GroundKindOf(const RouteLocation& at) const {
   const double half = 0.5 * world_.route.width;
   const double lateral = world_.curb.side == CurbSide::kRight ? at.lateral : -at.lateral;
   // In the curb-on-the-right picture: road | curb | sidewalk | planting, left to right.
@@ -319,58 +343,86 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
   float t_best = t_max;
   bool found = false;
   Eigen::Vector3f normal;
-  if (d.z() < 0.0f) {  // the ground plane
-    const float t = -o.z() / d.z();
-    if (t > t_min && t < t_best) {
-      t_best = t;
+  // The ground plane, and the curb only where the ray is low enough near the curb band: a ray
+  // is within the curb's height only between t_top and t_ground, i.e. over a short stretch of
+  // ground around its ground hit, so one route lookup there decides whether to test the curb.
+  RouteLocation ground_location;
+  bool have_location = false;
+  const auto test_curb = [&] {
+    for (const QuadPrism& piece : curb_pieces_) {
+      if (HitPrism(o, d, piece, t_min, t_best, normal)) {
+        hit.normal = normal;
+        hit.kind = normal.z() > 0.5f ? SurfaceKind::kCurbTop : SurfaceKind::kCurbSide;
+        found = true;
+      }
+    }
+  };
+  if (d.z() < 0.0f) {
+    const float t_ground = -o.z() / d.z();
+    if (t_ground >= t_best) {
+      test_curb();  // the ground is out of range; the curb may not be
+    } else if (t_ground > t_min) {
+      t_best = t_ground;
       hit.normal = Eigen::Vector3f::UnitZ();
       hit.kind = SurfaceKind::kRoad;  // refined by GroundKindAt when shading
       found = true;
+      const Eigen::Vector3f g = o + t_ground * d;
+      ground_location = route_.Locate(Eigen::Vector2d(g.x(), g.y()));
+      have_location = true;
+      const float height = static_cast<float>(world_.curb.height);
+      const float t_top = o.z() > height ? (height - o.z()) / d.z() : 0.0f;
+      const float reach = (t_ground - t_top) * d.head<2>().norm() + 1e-3f;
+      const double band_lo = std::min(curb_inner_, curb_outer_) - reach;
+      const double band_hi = std::max(curb_inner_, curb_outer_) + reach;
+      if (ground_location.lateral >= band_lo && ground_location.lateral <= band_hi) test_curb();
     }
-  }
-  for (const QuadPrism& piece : curb_pieces_) {
-    if (HitPrism(o, d, piece, t_min, t_best, normal)) {
-      hit.normal = normal;
-      hit.kind = normal.z() > 0.5f ? SurfaceKind::kCurbTop : SurfaceKind::kCurbSide;
-      found = true;
-    }
+  } else if (o.z() <= static_cast<float>(world_.curb.height)) {
+    test_curb();  // a level or rising ray from below the curb's top
   }
   for (std::size_t i = 0; i < obstacle_boxes_.size(); ++i) {
     if (HitBox(o, d, obstacle_boxes_[i], t_min, t_best, normal)) {
-      hit = {t_best, normal, SurfaceKind::kObstacle, obstacle_box_index_[i]};
+      hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_box_index_[i]);
       found = true;
     }
   }
   for (std::size_t i = 0; i < obstacle_cylinders_.size(); ++i) {
     if (HitCylinder(o, d, obstacle_cylinders_[i], t_min, t_best, normal)) {
-      hit = {t_best, normal, SurfaceKind::kObstacle, obstacle_cylinder_index_[i]};
+      hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_cylinder_index_[i]);
       found = true;
     }
   }
   for (std::size_t i = 0; i < markers_.size(); ++i) {
     if (HitSphere(o, d, markers_[i], t_min, t_best, normal)) {
-      hit = {t_best, normal, SurfaceKind::kMarker, static_cast<int>(i)};
+      hit = MakeHit(t_best, normal, SurfaceKind::kMarker, static_cast<int>(i));
       found = true;
     }
   }
   for (std::size_t i = 0; i < dynamic.legs.size(); ++i) {
     if (HitCylinder(o, d, dynamic.legs[i], t_min, t_best, normal)) {
-      hit = {t_best, normal, SurfaceKind::kLeg, static_cast<int>(i)};
+      hit = MakeHit(t_best, normal, SurfaceKind::kLeg, static_cast<int>(i));
       found = true;
     }
   }
-  if (HitBox(o, d, dynamic.robot_body, t_min, t_best, normal)) {
-    hit = {t_best, normal, SurfaceKind::kRobotBody, -1};
+  // The robot's body lies below the camera: only descending rays (or rays from below its top
+  // plate, as the sonar's) can meet it.
+  const bool may_hit_body =
+      d.z() < 0.0f || o.z() <= dynamic.robot_body.centre.z() + dynamic.robot_body.half.z();
+  if (may_hit_body && HitBox(o, d, dynamic.robot_body, t_min, t_best, normal)) {
+    hit = MakeHit(t_best, normal, SurfaceKind::kRobotBody, -1);
     found = true;
   }
   for (const Sphere& part : dynamic.hand) {
     if (HitSphere(o, d, part, t_min, t_best, normal)) {
-      hit = {t_best, normal, SurfaceKind::kHand, -1};
+      hit = MakeHit(t_best, normal, SurfaceKind::kHand, -1);
       found = true;
     }
   }
   if (!found) return std::nullopt;
   hit.t = t_best;
+  if (have_location && hit.kind == SurfaceKind::kRoad && hit.t == t_best) {
+    hit.route = ground_location;
+    hit.has_route = true;
+  }
   return hit;
 }
 

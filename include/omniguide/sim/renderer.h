@@ -34,9 +34,18 @@ struct FrameState {
   DynamicState dynamic;
 };
 
+/// What a renderer's image shows.
+enum class RenderView {
+  kComposite,     ///< the real camera: Mirror 2 in the centre, Mirror 1's ring around it
+  kMirror1Alone,  ///< Mirror 1's whole disc, as if Mirror 2 were not there (Fig. 3.8)
+  kMirror2Alone,  ///< Mirror 2's disc only
+  kPerspective,   ///< a 90° pinhole view from O₁, looking forward along the base x axis
+};
+
 class Renderer {
  public:
-  Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene);
+  Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene,
+           RenderView view = RenderView::kComposite);
 
   /// Renders one 8-bit BGR frame. Deterministic for the same inputs.
   cv::Mat Render(const FrameState& frame, const RenderOptions& options) const;

@@ -35,6 +35,8 @@ class RouteGeometry {
  private:
   int SegmentAt(double s) const;
   std::vector<Eigen::Vector2d> points_;
+  std::vector<Eigen::Vector2d> units_;  // per segment
+  std::vector<double> lengths_;         // per segment
   std::vector<double> cumulative_;
 };
 
@@ -58,6 +60,9 @@ struct Hit {
   Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  ///< unit, facing the ray
   SurfaceKind kind = SurfaceKind::kSky;
   int index = -1;  ///< obstacle / marker / leg index where relevant
+  /// For ground and curb hits: where the hit lies along the route (valid when has_route).
+  RouteLocation route;
+  bool has_route = false;
 };
 
 /// An oriented box: centre, half extents, yaw about z (it rests on the ground, or floats for
@@ -118,6 +123,7 @@ class Scene {
 
   /// Ground class of a point on z = 0 (or of the curb top above it).
   SurfaceKind GroundKindAt(const Eigen::Vector2d& point, RouteLocation* location = nullptr) const;
+  SurfaceKind GroundKindOf(const RouteLocation& location) const;
   /// Whether the curb looks like the sidewalk at arc length s (a disguised stretch).
   bool CurbDisguisedAt(double s) const;
 
