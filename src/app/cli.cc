@@ -421,7 +421,7 @@ int RunCoverage(const std::string& camera_path, const optics::CoverageOptions& o
 
 struct SimArgs {
   std::string world_path;
-  std::string camera_path = "config/thesis_camera.yaml";
+  std::string camera_path;  // empty: the shipped camera (see DefaultCameraPath)
   std::string pose = "0,0,0";
   double time = 0.0;
   double exposure = 1.0;
@@ -443,11 +443,35 @@ Expected<Pose2> ParsePose(const std::string& text) {
   return Pose2{*values[0], *values[1], DegToRad(*values[2])};
 }
 
+/// The shipped camera, for verbs whose --camera is optional: config/thesis_camera.yaml under
+/// the working directory, else under the source tree the executable was built in.
+Expected<std::string> DefaultCameraPath() {
+  const std::filesystem::path relative = "config/thesis_camera.yaml";
+  std::vector<std::filesystem::path> candidates = {relative};
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    for (std::filesystem::path dir = exe.parent_path(); !dir.empty() && dir != dir.root_path();
+         dir = dir.parent_path()) {
+      candidates.push_back(dir / relative);
+    }
+  }
+  for (const std::filesystem::path& candidate : candidates) {
+    if (std::filesystem::is_regular_file(candidate, error)) return candidate.string();
+  }
+  return Error::InvalidInput("no --camera given and config/thesis_camera.yaml not found; pass "
+                             "--camera FILE");
+}
+
 Expected<std::unique_ptr<sim::Simulator>> LoadSimulator(const SimArgs& args,
                                                         const sim::SimulatorOptions& options) {
   Expected<sim::World> world = sim::LoadWorldYaml(args.world_path);
   if (!world) return world.error();
-  Expected<optics::TwoMirrorCamera> camera = optics::LoadCameraYaml(args.camera_path);
+  std::string camera_path = args.camera_path;
+  if (camera_path.empty()) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(camera_path, DefaultCameraPath());
+  }
+  Expected<optics::TwoMirrorCamera> camera = optics::LoadCameraYaml(camera_path);
   if (!camera) return camera.error();
   return sim::Simulator::Create(*world, *camera, options, args.seed);
 }
@@ -455,6 +479,10 @@ Expected<std::unique_ptr<sim::Simulator>> LoadSimulator(const SimArgs& args,
 int RunRender(const SimArgs& args, const Streams& io) {
   Expected<Pose2> pose = ParsePose(args.pose);
   if (!pose) return Fail(io, pose.error());
+  const std::string extension = std::filesystem::path(args.out).extension().string();
+  if (extension != ".png" && extension != ".jpg" && extension != ".jpeg") {
+    return Fail(io, Error::InvalidInput("--out must end in .png or .jpg, got '" + args.out + "'"));
+  }
   if (!(args.time >= 0.0)) return Fail(io, Error::InvalidInput("--time must be >= 0 s"));
   sim::SimulatorOptions options;
   options.render.exposure = args.exposure;
@@ -619,8 +647,8 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
                      "world.yaml (e.g. config/worlds/campus_loop.yaml)")
         ->required()
         ->check(CLI::ExistingFile);
-    verb->add_option("--camera", sim_args.camera_path, "camera.yaml")
-        ->capture_default_str()
+    verb->add_option("--camera", sim_args.camera_path,
+                     "camera.yaml (default: the shipped config/thesis_camera.yaml)")
         ->check(CLI::ExistingFile);
     verb->add_option("--pose", sim_args.pose,
                      "robot base pose in the world frame: X,Y,YAW (m, m, deg)")
