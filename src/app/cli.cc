@@ -459,8 +459,9 @@ Expected<std::string> DefaultCameraPath() {
   for (const std::filesystem::path& candidate : candidates) {
     if (std::filesystem::is_regular_file(candidate, error)) return candidate.string();
   }
-  return Error::InvalidInput("no --camera given and config/thesis_camera.yaml not found; pass "
-                             "--camera FILE");
+  return Error::InvalidInput(
+      "no --camera given and config/thesis_camera.yaml not found; pass "
+      "--camera FILE");
 }
 
 Expected<std::unique_ptr<sim::Simulator>> LoadSimulator(const SimArgs& args,
