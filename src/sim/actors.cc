@@ -114,16 +114,22 @@ std::vector<Sphere> HandSpheresCcs(const optics::TwoMirrorCamera& camera, HandRe
   return spheres;
 }
 
-std::vector<HandRegion> ActiveHands(const World& world, double time, double distance) {
+std::vector<HandRegion> ActiveHands(const World& world, double time, double distance,
+                                    const std::vector<std::optional<double>>* distance_reached_at) {
+  constexpr double kSingleFrameWindow = 0.5;  // m past at_distance, without a time history
   std::vector<HandRegion> active;
-  for (const HandEvent& event : world.hands) {
+  for (std::size_t i = 0; i < world.hands.size(); ++i) {
+    const HandEvent& event = world.hands[i];
     bool on = false;
-    if (event.start_time)
+    if (event.start_time) {
       on = time >= *event.start_time && time < *event.start_time + event.duration;
-    // A hand triggered by distance stays for `duration` seconds of simulated time; for a
-    // single frame (no time history) it counts while within 0.5 m of its distance.
-    if (event.start_distance)
-      on = distance >= *event.start_distance && distance < *event.start_distance + 0.5;
+    } else if (distance_reached_at && i < distance_reached_at->size()) {
+      const std::optional<double>& reached = (*distance_reached_at)[i];
+      on = reached && time >= *reached && time < *reached + event.duration;
+    } else {
+      on = distance >= *event.start_distance &&
+           distance < *event.start_distance + kSingleFrameWindow;
+    }
     if (on) active.push_back(event.region);
   }
   return active;

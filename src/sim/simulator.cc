@@ -61,7 +61,8 @@ class Simulator::Camera : public robot::OmniCamera {
     FrameState frame;
     frame.time = sim_.time_;
     frame.noise_key = Mix(sim_.seed_ ^ kCameraStream ^ Mix(++sim_.frame_count_));
-    frame.dynamic = sim_.DynamicAt(sim_.true_pose(), sim_.time_, sim_.drive_model_.distance());
+    frame.dynamic =
+        sim_.DynamicAt(sim_.true_pose(), sim_.time_, sim_.drive_model_.distance(), /*live=*/true);
     return robot::OmniFrame{sim_.time_, sim_.renderer_.Render(frame, options), sim_.exposure_};
   }
   double exposure() const override { return sim_.exposure_; }
@@ -133,7 +134,8 @@ Simulator::Simulator(const World& world, const optics::TwoMirrorCamera& camera,
       camera_(std::make_unique<Camera>(*this)),
       drive_(std::make_unique<Drive>(*this)),
       sonar_(std::make_unique<Sonar>(*this)),
-      clock_(std::make_unique<SimClock>(*this)) {}
+      clock_(std::make_unique<SimClock>(*this)),
+      hand_reached_at_(world_.hands.size()) {}
 
 Simulator::~Simulator() = default;
 robot::OmniCamera& Simulator::camera() { return *camera_; }
@@ -141,13 +143,15 @@ robot::DriveBase& Simulator::drive() { return *drive_; }
 robot::SonarRing& Simulator::sonar() { return *sonar_; }
 robot::Clock& Simulator::clock() { return *clock_; }
 
-DynamicState Simulator::DynamicAt(const Pose2& pose, double time, double distance_driven) const {
+DynamicState Simulator::DynamicAt(const Pose2& pose, double time, double distance_driven,
+                                  bool live) const {
   DynamicState dynamic;
   dynamic.T_world_base = pose;
   dynamic.robot_body = Scene::RobotBody(pose);
   if (follower_.enabled()) dynamic.legs = follower_.LegsAt(time);
   const Pose3 T_world_cam = ToPose3(pose) * camera_model_.T_base_cam();
-  for (const HandRegion region : ActiveHands(world_, time, distance_driven)) {
+  for (const HandRegion region :
+       ActiveHands(world_, time, distance_driven, live ? &hand_reached_at_ : nullptr)) {
     for (Sphere sphere : HandSpheresCcs(camera_model_, region)) {
       sphere.centre = (T_world_cam * sphere.centre.cast<double>()).cast<float>();
       dynamic.hand.push_back(sphere);
@@ -160,13 +164,20 @@ void Simulator::Step() {
   const double t0 = time_;
   drive_model_.Step(options_.time_step);
   time_ += options_.time_step;
+  for (std::size_t i = 0; i < world_.hands.size(); ++i) {
+    const HandEvent& hand = world_.hands[i];
+    if (hand.start_distance && !hand_reached_at_[i] &&
+        drive_model_.distance() >= *hand.start_distance) {
+      hand_reached_at_[i] = time_;
+    }
+  }
   // Fire the transducers whose slot falls in (t0, time_].
   for (int i = 0; i < robot::kSonarCount; ++i) {
     const std::optional<double> fired = sonar_model_.LastFiring(i, time_);
     if (!fired || *fired <= t0 - 1e-12) continue;
     latest_scan_.stamps[i] = *fired;
     latest_scan_.ranges[i] =
-        sonar_model_.Fire(i, *fired, DynamicAt(true_pose(), *fired, drive_model_.distance()));
+        sonar_model_.Fire(i, *fired, DynamicAt(true_pose(), *fired, drive_model_.distance(), true));
   }
 }
 

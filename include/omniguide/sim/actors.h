@@ -40,7 +40,12 @@ class FollowerModel {
 /// fingers at the enclosure's radius, at the height Mirror 1 sees. Image up is region UP.
 std::vector<Sphere> HandSpheresCcs(const optics::TwoMirrorCamera& camera, HandRegion region);
 
-/// The hand regions active at `time` after `distance` m driven (LEFT_RIGHT counts for both).
-std::vector<HandRegion> ActiveHands(const World& world, double time, double distance);
+/// The hand regions active at `time` after `distance` m driven. `distance_reached_at[i]`, when
+/// given, is the time the robot first reached hand i's at_distance (a live simulation): the
+/// hand then stays for its duration. Without it (a single frame), a distance-triggered hand
+/// shows while the robot is within 0.5 m past its distance.
+std::vector<HandRegion> ActiveHands(
+    const World& world, double time, double distance,
+    const std::vector<std::optional<double>>* distance_reached_at = nullptr);
 
 }  // namespace omniguide::sim

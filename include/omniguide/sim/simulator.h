@@ -49,8 +49,10 @@ class Simulator {
   const Scene& scene() const { return scene_; }
   const optics::TwoMirrorCamera& camera_model() const { return camera_model_; }
 
-  /// The scene's moving parts for the robot at `pose` at `time` (follower, hands).
-  DynamicState DynamicAt(const Pose2& pose, double time, double distance_driven) const;
+  /// The scene's moving parts for the robot at `pose` at `time` (follower, hands). `live`:
+  /// the simulation's own present, where distance-triggered hands use their history.
+  DynamicState DynamicAt(const Pose2& pose, double time, double distance_driven,
+                         bool live = false) const;
   /// A frame for the robot at `pose` at `time` (no simulated history needed).
   cv::Mat RenderAt(const Pose2& pose, double time, const RenderOptions& options) const;
   /// The sonar ring for the robot standing at `pose` at `time`.
@@ -81,6 +83,8 @@ class Simulator {
   std::unique_ptr<Drive> drive_;
   std::unique_ptr<Sonar> sonar_;
   std::unique_ptr<SimClock> clock_;
+  std::vector<std::optional<double>>
+      hand_reached_at_;  // per hand event: when its distance was reached
 };
 
 /// The lateral offset of the robot's start line from the centreline (left positive).
