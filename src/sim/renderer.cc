@@ -72,11 +72,42 @@ const std::vector<float>& GaussianTable() {
   return table;
 }
 
+// Two octaves of value noise (9 cm and 2.3 cm cells) baked once into a 512 × 512 tile at
+// 1 cm per texel, so shading costs one bilinear lookup instead of two smooth-step ones. The
+// tile (1 MB, cache-friendly) repeats every 5.12 m, offset per surface kind.
+constexpr int kTextureSide = 512;
+constexpr float kTexelsPerMetre = 100.0f;
+const std::vector<float>& TextureTile() {
+  static const std::vector<float> tile = [] {
+    std::vector<float> values(kTextureSide * kTextureSide);
+    for (int y = 0; y < kTextureSide; ++y) {
+      for (int x = 0; x < kTextureSide; ++x) {
+        const float mx = x / kTexelsPerMetre, my = y / kTexelsPerMetre;
+        values[y * kTextureSide + x] =
+            0.6f * ValueNoise(mx, my, 0.09f, 0) + 0.4f * ValueNoise(mx, my, 0.023f, 1);
+      }
+    }
+    return values;
+  }();
+  return tile;
+}
+
 inline float TextureFactor(const Surface& surface, float x, float y, std::uint64_t salt) {
   if (surface.texture <= 0.0f) return 1.0f;
-  const float noise =
-      0.6f * ValueNoise(x, y, 0.09f, salt) + 0.4f * ValueNoise(x, y, 0.023f, salt + 1);
-  return 1.0f + surface.texture * noise;
+  // Each surface kind reads the tile at its own offset (the salt) so they do not line up.
+  const float gx = x * kTexelsPerMetre + static_cast<float>(salt * 131),
+              gy = y * kTexelsPerMetre + static_cast<float>(salt * 257);
+  const float fx = std::floor(gx), fy = std::floor(gy);
+  const int ix = static_cast<int>(fx) & (kTextureSide - 1),
+            iy = static_cast<int>(fy) & (kTextureSide - 1);
+  const int jx = (ix + 1) & (kTextureSide - 1), jy = (iy + 1) & (kTextureSide - 1);
+  const float* tile = TextureTile().data();
+  const float tx = gx - fx, ty = gy - fy;
+  const float top = tile[iy * kTextureSide + ix] +
+                    tx * (tile[iy * kTextureSide + jx] - tile[iy * kTextureSide + ix]);
+  const float bottom = tile[jy * kTextureSide + ix] +
+                       tx * (tile[jy * kTextureSide + jx] - tile[jy * kTextureSide + ix]);
+  return 1.0f + surface.texture * (top + ty * (bottom - top));
 }
 
 inline bool NearJoint(double coordinate, double spacing) {
