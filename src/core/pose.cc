@@ -17,6 +17,13 @@ Pose2 Pose2::operator*(const Pose2& other) const {
   return {t.x(), t.y(), WrapAngle(yaw + other.yaw)};
 }
 
+Pose3 ToPose3(const Pose2& pose) {
+  Pose3 T = Pose3::Identity();
+  T.linear() = Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ()).matrix();
+  T.translation() = Eigen::Vector3d(pose.x, pose.y, 0.0);
+  return T;
+}
+
 Pose2 Pose2::inverse() const {
   const Eigen::Vector2d t = -(rotation().transpose() * translation());
   return {t.x(), t.y(), WrapAngle(-yaw)};

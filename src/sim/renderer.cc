@@ -1,5 +1,7 @@
 #include "omniguide/sim/renderer.h"
 
+#include "omniguide/core/hash.h"
+
 #include <algorithm>
 #include <cmath>
 #include <thread>
@@ -16,20 +18,13 @@ const Eigen::Vector3f kSkin(0.55f, 0.67f, 0.88f);            // a hand (RGB ≈ 
 constexpr float kJointShade = 0.72f;                         // paving joints
 constexpr float kJointHalfWidth = 0.006f;                    // m
 
-inline std::uint64_t SplitMix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
 // A 256 × 256 lattice of fixed pseudo-random values in [−1, 1] (tiles every 256 cells).
 constexpr int kLatticeSide = 256;
 const std::vector<float>& Lattice() {
   static const std::vector<float> lattice = [] {
     std::vector<float> values(kLatticeSide * kLatticeSide);
     for (std::size_t i = 0; i < values.size(); ++i) {
-      values[i] = static_cast<float>(SplitMix64(i) & 0xFFFFFF) / 8388607.5f - 1.0f;
+      values[i] = static_cast<float>(HashMix(i) & 0xFFFFFF) / 8388607.5f - 1.0f;
     }
     return values;
   }();
@@ -324,8 +319,8 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
     }
     uchar* pixel = data + 3 * static_cast<std::size_t>(ray.pixel);
     const std::uint64_t hash =
-        sigma > 0.0f ? SplitMix64(frame.noise_key ^
-                                  (static_cast<std::uint64_t>(ray.pixel) * 0x9E3779B97F4A7C15ull))
+        sigma > 0.0f ? HashMix(frame.noise_key ^
+                               (static_cast<std::uint64_t>(ray.pixel) * 0x9E3779B97F4A7C15ull))
                      : 0;
     for (int c = 0; c < 3; ++c) {
       float value = radiance(c) * scale;
@@ -339,12 +334,7 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
 
 cv::Mat Renderer::Render(const FrameState& frame, const RenderOptions& options) const {
   cv::Mat image = background_.clone();
-  Pose3 T_world_base = Pose3::Identity();
-  T_world_base.linear() =
-      Eigen::AngleAxisd(frame.dynamic.T_world_base.yaw, Eigen::Vector3d::UnitZ()).matrix();
-  T_world_base.translation() =
-      Eigen::Vector3d(frame.dynamic.T_world_base.x, frame.dynamic.T_world_base.y, 0.0);
-  const Pose3 T_world_cam = T_world_base * camera_.T_base_cam();
+  const Pose3 T_world_cam = ToPose3(frame.dynamic.T_world_base) * camera_.T_base_cam();
   const int threads = std::max(1, options.threads);
   if (threads == 1) {
     RenderRange(frame, options, T_world_cam, 0, rays_.size(), image);

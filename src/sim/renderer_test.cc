@@ -20,13 +20,6 @@ optics::TwoMirrorCamera ShippedCamera() {
   return *optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"));
 }
 
-Pose3 ToPose3(const Pose2& pose) {
-  Pose3 T = Pose3::Identity();
-  T.linear() = Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ()).matrix();
-  T.translation() = Eigen::Vector3d(pose.x, pose.y, 0.0);
-  return T;
-}
-
 TEST(RendererTest, MarkersRenderWhereTheCameraModelProjectsThem) {
   const optics::TwoMirrorCamera camera = ShippedCamera();
   World world = StraightWorld();

@@ -2,26 +2,14 @@
 
 #include <cmath>
 
+#include "omniguide/core/hash.h"
+
 namespace omniguide::sim {
 namespace {
-
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 // One independent stream per sensor, derived from the world seed.
 constexpr std::uint64_t kCameraStream = 0xCA3E8Aull, kSonarStream = 0x50A4ull,
                         kDriveStream = 0xD817Eull;
-
-Pose3 ToPose3(const Pose2& pose) {
-  Pose3 T = Pose3::Identity();
-  T.linear() = Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ()).matrix();
-  T.translation() = Eigen::Vector3d(pose.x, pose.y, 0.0);
-  return T;
-}
 
 }  // namespace
 
@@ -60,7 +48,7 @@ class Simulator::Camera : public robot::OmniCamera {
     options.exposure = sim_.exposure_;
     FrameState frame;
     frame.time = sim_.time_;
-    frame.noise_key = Mix(sim_.seed_ ^ kCameraStream ^ Mix(++sim_.frame_count_));
+    frame.noise_key = HashMix(sim_.seed_ ^ kCameraStream ^ HashMix(++sim_.frame_count_));
     frame.dynamic =
         sim_.DynamicAt(sim_.true_pose(), sim_.time_, sim_.drive_model_.distance(), /*live=*/true);
     return robot::OmniFrame{sim_.time_, sim_.renderer_.Render(frame, options), sim_.exposure_};
@@ -128,8 +116,8 @@ Simulator::Simulator(const World& world, const optics::TwoMirrorCamera& camera,
       seed_(seed),
       scene_(world_),
       renderer_(camera_model_, scene_),
-      sonar_model_(scene_, world_.noise, Mix(seed ^ kSonarStream), options.sonar),
-      drive_model_(world_.drift, world_.noise, Mix(seed ^ kDriveStream), options.drive),
+      sonar_model_(scene_, world_.noise, HashMix(seed ^ kSonarStream), options.sonar),
+      drive_model_(world_.drift, world_.noise, HashMix(seed ^ kDriveStream), options.drive),
       follower_(world_.follower, scene_.route(), StartLateral(world_)),
       camera_(std::make_unique<Camera>(*this)),
       drive_(std::make_unique<Drive>(*this)),
@@ -184,8 +172,8 @@ void Simulator::Step() {
 cv::Mat Simulator::RenderAt(const Pose2& pose, double time, const RenderOptions& options) const {
   FrameState frame;
   frame.time = time;
-  frame.noise_key =
-      Mix(seed_ ^ kCameraStream ^ Mix(static_cast<std::uint64_t>(std::llround(time * 1e3))));
+  frame.noise_key = HashMix(seed_ ^ kCameraStream ^
+                            HashMix(static_cast<std::uint64_t>(std::llround(time * 1e3))));
   const double distance = std::max(0.0, scene_.route().Locate(pose.translation()).s);
   frame.dynamic = DynamicAt(pose, time, distance);
   return renderer_.Render(frame, options);

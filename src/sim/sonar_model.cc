@@ -3,20 +3,10 @@
 #include <cmath>
 #include <limits>
 
+#include "omniguide/core/hash.h"
 #include "omniguide/core/units.h"
 
 namespace omniguide::sim {
-namespace {
-
-inline std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-inline double Uniform(std::uint64_t h) { return (h >> 11) * (1.0 / 9007199254740992.0); }
-
-}  // namespace
 
 const std::array<SonarUnit, robot::kSonarCount>& PioneerSonarRing() {
   // reference/pioneer3dx.md, "SonarUnit n x_mm y_mm heading_deg".
@@ -93,12 +83,14 @@ std::optional<double> SonarModel::TrueRange(int transducer, const DynamicState& 
 std::optional<double> SonarModel::Fire(int transducer, double time,
                                        const DynamicState& dynamic) const {
   const std::optional<double> range = TrueRange(transducer, dynamic);
-  const std::uint64_t key = Mix(seed_ ^ Mix(static_cast<std::uint64_t>(transducer) + 0x51A2ull) ^
-                                Mix(static_cast<std::uint64_t>(std::llround(time * 1e6))));
-  if (Uniform(Mix(key + 1)) < noise_.sonar_dropout) return std::nullopt;
+  const std::uint64_t key =
+      HashMix(seed_ ^ HashMix(static_cast<std::uint64_t>(transducer) + 0x51A2ull) ^
+              HashMix(static_cast<std::uint64_t>(std::llround(time * 1e6))));
+  if (HashToUnit(HashMix(key + 1)) < noise_.sonar_dropout) return std::nullopt;
   if (!range) return std::nullopt;
   // Box–Muller from two hashed uniforms.
-  const double u1 = std::max(1e-300, Uniform(Mix(key + 2))), u2 = Uniform(Mix(key + 3));
+  const double u1 = std::max(1e-300, HashToUnit(HashMix(key + 2))),
+               u2 = HashToUnit(HashMix(key + 3));
   const double gaussian = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
   const double sigma = noise_.sonar_sigma + noise_.sonar_relative_sigma * *range;
   const double noisy = *range + sigma * gaussian;

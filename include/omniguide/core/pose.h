@@ -29,4 +29,7 @@ double WrapAngle(double radians);
 /// A rigid transform in 3-D; T_a_b * p_b = p_a.
 using Pose3 = Eigen::Isometry3d;
 
+/// A planar pose as a 3-D transform on the z = 0 plane (rotation about z).
+Pose3 ToPose3(const Pose2& pose);
+
 }  // namespace omniguide
