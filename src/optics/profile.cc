@@ -10,8 +10,6 @@
 #include "omniguide/core/units.h"
 
 namespace omniguide::optics {
-namespace {}  // namespace
-
 bool ProfileOptions::IsValid(std::string* error) const {
   if (radial_samples < 2 || radial_samples > 100000 || azimuth_samples < 8 ||
       azimuth_samples > 100000) {

@@ -20,6 +20,16 @@ optics::TwoMirrorCamera ShippedCamera() {
   return *optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"));
 }
 
+// A noise-free frame at `pose`, nobody else in the scene.
+cv::Mat RenderStill(const optics::TwoMirrorCamera& camera, const Scene& scene, const Pose2& pose) {
+  FrameState frame;
+  frame.dynamic.T_world_base = pose;
+  frame.dynamic.robot_body = Scene::RobotBody(pose);
+  RenderOptions options;
+  options.noise = false;
+  return Renderer(camera, scene).Render(frame, options);
+}
+
 TEST(RendererTest, MarkersRenderWhereTheCameraModelProjectsThem) {
   const optics::TwoMirrorCamera camera = ShippedCamera();
   World world = StraightWorld();
@@ -60,13 +70,7 @@ TEST(RendererTest, MarkersRenderWhereTheCameraModelProjectsThem) {
   ASSERT_GE(world.markers.size(), 20u);
 
   const Scene scene(world);
-  const Renderer renderer(camera, scene);
-  FrameState frame;
-  frame.dynamic.T_world_base = pose;
-  frame.dynamic.robot_body = Scene::RobotBody(pose);
-  RenderOptions options;
-  options.noise = false;
-  const cv::Mat image = renderer.Render(frame, options);
+  const cv::Mat image = RenderStill(camera, scene, pose);
   cv::Mat grey;
   cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
 
@@ -143,13 +147,7 @@ TEST(RendererTest, TheCameraSeesTheCurbWhereTheSceneHasIt) {
   const Eigen::Vector3d top_world(4.5, -1.0 - 0.5 * world.curb.width, world.curb.height);
   const Eigen::Vector3d p_ccs = T_world_cam.inverse() * top_world;
   const Eigen::Vector2d pixel = *camera.Project(p_ccs, optics::MirrorId::kMirror1);
-  const Renderer renderer(camera, scene);
-  FrameState frame;
-  frame.dynamic.T_world_base = pose;
-  frame.dynamic.robot_body = Scene::RobotBody(pose);
-  RenderOptions options;
-  options.noise = false;
-  const cv::Mat image = renderer.Render(frame, options);
+  const cv::Mat image = RenderStill(camera, scene, pose);
   const cv::Vec3b colour = image.at<cv::Vec3b>(static_cast<int>(std::lround(pixel.y())),
                                                static_cast<int>(std::lround(pixel.x())));
   EXPECT_GT(colour[2], colour[1] + 40) << "expected the red curb, got BGR " << colour;
