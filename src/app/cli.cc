@@ -52,26 +52,39 @@ std::string Exact(double value) {
 
 Json FiniteOrNull(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
 
-/// Encodes by the file's extension (.png, .jpg/.jpeg) and writes through a temporary file.
-Status WriteImage(const std::string& path, const cv::Mat& image) {
-  const std::filesystem::path file(path);
-  std::string extension = file.extension().string();
+/// The encoder parameters for an image path, by its extension (.png, .jpg/.jpeg; any case).
+Expected<std::pair<std::string, std::vector<int>>> ImageEncoding(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
   for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  std::vector<int> parameters;
-  if (extension == ".png") {
-    parameters = {cv::IMWRITE_PNG_COMPRESSION, 6};
-  } else if (extension == ".jpg" || extension == ".jpeg") {
-    parameters = {cv::IMWRITE_JPEG_QUALITY, 92};
-  } else {
-    return Error::InvalidInput(path + ": unknown image type '" + extension +
-                               "' (use .png or .jpg)");
+  if (extension == ".png")
+    return std::pair{extension, std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 6}};
+  if (extension == ".jpg" || extension == ".jpeg") {
+    return std::pair{extension, std::vector<int>{cv::IMWRITE_JPEG_QUALITY, 92}};
   }
+  return Error::InvalidInput(path + ": unknown image type '" + extension + "' (use .png or .jpg)");
+}
+
+/// Encodes by the file's extension and writes through a temporary file.
+Status WriteImage(const std::string& path, const cv::Mat& image) {
+  Expected<std::pair<std::string, std::vector<int>>> encoding = ImageEncoding(path);
+  if (!encoding) return encoding.error();
   std::vector<uchar> bytes;
-  if (!cv::imencode(extension, image, bytes, parameters)) {
+  if (!cv::imencode(encoding->first, image, bytes, encoding->second)) {
     return Error::Runtime(path + ": image encoding failed");
   }
   return WriteFileAtomically(
       path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+/// "WIDTHxHEIGHT" in pixels, both positive.
+Expected<cv::Size> ParseImageSize(const std::string& text) {
+  int width = 0, height = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &width, &height, &tail) != 2 || width <= 0 ||
+      height <= 0) {
+    return Error::InvalidInput("--image must be WIDTHxHEIGHT in pixels, got '" + text + "'");
+  }
+  return cv::Size(width, height);
 }
 
 Status EnsureDirectory(const std::string& directory) {
@@ -111,13 +124,9 @@ int RunDesign(const DesignArgs& args, const Streams& io) {
   const optics::DesignSummary& d = *design;
 
   if (!args.camera_out.empty()) {
-    int width = 0, height = 0;
-    char tail = 0;
-    if (std::sscanf(args.image.c_str(), "%dx%d%c", &width, &height, &tail) != 2 || width <= 0 ||
-        height <= 0) {
-      return Fail(io, Error::InvalidInput("--image must be WIDTHxHEIGHT in pixels, got '" +
-                                          args.image + "'"));
-    }
+    const Expected<cv::Size> size = ParseImageSize(args.image);
+    if (!size) return Fail(io, size.error());
+    const int width = size->width, height = size->height;
     Expected<optics::TwoMirrorCameraConfig> config =
         optics::CameraConfigFromDesign(d, args.pixel_pitch, width, height);
     if (!config) return Fail(io, config.error());
@@ -165,12 +174,9 @@ int RunDesign(const DesignArgs& args, const Streams& io) {
            << args.profile_dir << "\n";
   }
   if (!args.preview_dir.empty()) {
-    int width = 0, height = 0;
-    char tail = 0;
-    if (std::sscanf(args.image.c_str(), "%dx%d%c", &width, &height, &tail) != 2) {
-      return Fail(io, Error::InvalidInput("--image must be WIDTHxHEIGHT in pixels, got '" +
-                                          args.image + "'"));
-    }
+    const Expected<cv::Size> size = ParseImageSize(args.image);
+    if (!size) return Fail(io, size.error());
+    const int width = size->width, height = size->height;
     Expected<optics::TwoMirrorCameraConfig> config =
         optics::CameraConfigFromDesign(d, args.pixel_pitch, width, height);
     if (!config) return Fail(io, config.error());
@@ -363,12 +369,7 @@ int RunCoverage(const std::string& camera_path, const optics::CoverageOptions& o
   if (!map) return Fail(io, map.error());
   if (!out_path.empty()) {
     const cv::Mat figure = report::RenderCoverageFigure(*map, options.body);
-    std::vector<uchar> png;
-    if (!cv::imencode(".png", figure, png, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
-      return Fail(io, Error::Runtime("PNG encoding failed"));
-    }
-    const std::string_view bytes(reinterpret_cast<const char*>(png.data()), png.size());
-    if (Status s = WriteFileAtomically(out_path, bytes); !s) return Fail(io, s.error());
+    if (Status s = WriteImage(out_path, figure); !s) return Fail(io, s.error());
     io.err << "omniguide: wrote " << out_path << "\n";
   }
   const auto probe = [](const optics::StereoProbe& p) {
@@ -480,10 +481,8 @@ Expected<std::unique_ptr<sim::Simulator>> LoadSimulator(const SimArgs& args,
 int RunRender(const SimArgs& args, const Streams& io) {
   Expected<Pose2> pose = ParsePose(args.pose);
   if (!pose) return Fail(io, pose.error());
-  const std::string extension = std::filesystem::path(args.out).extension().string();
-  if (extension != ".png" && extension != ".jpg" && extension != ".jpeg") {
-    return Fail(io, Error::InvalidInput("--out must end in .png or .jpg, got '" + args.out + "'"));
-  }
+  // Refuse an unknown image type before spending a render on it.
+  if (const auto encoding = ImageEncoding(args.out); !encoding) return Fail(io, encoding.error());
   if (!(args.time >= 0.0)) return Fail(io, Error::InvalidInput("--time must be >= 0 s"));
   sim::SimulatorOptions options;
   options.render.exposure = args.exposure;

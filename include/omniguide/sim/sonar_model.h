@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "omniguide/core/units.h"
 #include "omniguide/robot/interfaces.h"
 #include "omniguide/sim/scene.h"
 
@@ -23,13 +24,13 @@ struct SonarUnit {
 const std::array<SonarUnit, robot::kSonarCount>& PioneerSonarRing();
 
 struct SonarOptions {
-  double beam_width = 15.0 * 3.14159265358979323846 / 180.0;  ///< full cone angle (rad)
-  double min_range = 0.1, max_range = 5.0;                    ///< m
-  double height = 0.21;                                       ///< above the ground (m)
-  double firing_period = 0.040;                               ///< s per transducer
-  double specular_limit = 1.22;  ///< rad (70°): steeper incidence returns no echo
-  int azimuth_samples = 9;       ///< rays across the cone, horizontally
-  int elevation_samples = 3;     ///< and vertically
+  double beam_width = DegToRad(15.0);       ///< full cone angle (rad)
+  double min_range = 0.1, max_range = 5.0;  ///< m
+  double height = 0.21;                     ///< above the ground (m)
+  double firing_period = 0.040;             ///< s per transducer
+  double specular_limit = 1.22;             ///< rad (70°): steeper incidence returns no echo
+  int azimuth_samples = 9;                  ///< rays across the cone, horizontally
+  int elevation_samples = 3;                ///< and vertically
   bool IsValid(std::string* error) const;
 };
 
