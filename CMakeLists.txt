@@ -26,6 +26,9 @@ endif()
 if(OMNIGUIDE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # Statistical acceptance tests render hundreds of frames; under the sanitizers they run a
+  # subset (testing::SampleStride) since their job there is memory and UB safety.
+  add_compile_definitions(OMNIGUIDE_SANITIZED=1)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

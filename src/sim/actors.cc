@@ -11,7 +11,8 @@ namespace {
 constexpr double kDefaultWalkingSpeed = 1.0;  // m/s when the world gives no profile
 constexpr double kEnclosureClearance = 0.02;  // m between Mirror 1's rim and the enclosure
 constexpr double kHandHeight = -0.07;         // m: Z of the palm (CCS), inside Mirror 1's view
-constexpr double kPalmRadius = 0.035, kFingerRadius = 0.018;  // m
+constexpr double kPalmRadius = 0.032, kFingerRadius = 0.02;  // m
+constexpr double kFingerOffsets[] = {0.042, 0.072};          // m along the axis from the palm
 
 }  // namespace
 
@@ -102,12 +103,14 @@ std::vector<Sphere> HandSpheresCcs(const optics::TwoMirrorCamera& camera, HandRe
   for (const double theta : azimuths) {
     const Eigen::Vector3d radial(std::sin(theta), std::cos(theta), 0.0);
     const Eigen::Vector3d tangent(std::cos(theta), -std::sin(theta), 0.0);
+    // The thesis's one allowed pose (§5.4.3): the five fingers gathered, pointing along the
+    // enclosure, so the hand is longer along the camera axis than across it.
     const Eigen::Vector3d palm =
         (enclosure + kPalmRadius) * radial + Eigen::Vector3d(0, 0, kHandHeight);
     spheres.push_back({palm.cast<float>(), static_cast<float>(kPalmRadius)});
-    for (const double side : {-1.0, 1.0}) {
-      const Eigen::Vector3d finger = (enclosure + kFingerRadius) * radial + side * 0.025 * tangent +
-                                     Eigen::Vector3d(0, 0, kHandHeight + 0.045);
+    for (const double along : kFingerOffsets) {
+      const Eigen::Vector3d finger =
+          (enclosure + kFingerRadius) * radial + Eigen::Vector3d(0, 0, kHandHeight + along);
       spheres.push_back({finger.cast<float>(), static_cast<float>(kFingerRadius)});
     }
   }

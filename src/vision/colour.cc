@@ -45,6 +45,49 @@ bool HueSaturationBand::Contains(const Hsi& colour) const {
   return hue_ok && colour.saturation >= saturation_min && colour.saturation <= saturation_max;
 }
 
+Expected<HueSaturationBand> HueSaturationBand::FromSamples(const std::vector<Hsi>& samples,
+                                                           double hue_margin,
+                                                           double saturation_margin) {
+  if (!(hue_margin >= 0.0 && hue_margin < kPi) || !(saturation_margin >= 0.0)) {
+    return Error::InvalidInput("curb band margins out of range");
+  }
+  if (samples.size() < 3) {
+    return Error::InvalidInput("training the curb colour needs at least 3 pixels, got " +
+                               std::to_string(samples.size()));
+  }
+  double sx = 0.0, sy = 0.0, mean_saturation = 0.0;
+  for (const Hsi& s : samples) {
+    sx += s.saturation * std::cos(s.hue);
+    sy += s.saturation * std::sin(s.hue);
+    mean_saturation += s.saturation;
+  }
+  mean_saturation /= static_cast<double>(samples.size());
+  if (mean_saturation < 0.05) {
+    return Error::InvalidInput("the curb samples are grey (mean saturation " +
+                               std::to_string(mean_saturation) + "): no hue band to learn");
+  }
+  const double mean_hue = std::atan2(sy, sx);
+  std::vector<double> offsets, saturations;
+  for (const Hsi& s : samples) {
+    offsets.push_back(HueDifference(s.hue, mean_hue));
+    saturations.push_back(s.saturation);
+  }
+  const auto percentile = [](std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(std::round(q * static_cast<double>(v.size() - 1)))];
+  };
+  const auto wrap = [](double h) {
+    h = std::fmod(h, 2.0 * kPi);
+    return h < 0.0 ? h + 2.0 * kPi : h;
+  };
+  HueSaturationBand band;
+  band.hue_min = wrap(mean_hue + percentile(offsets, 0.01) - hue_margin);
+  band.hue_max = wrap(mean_hue + percentile(offsets, 0.99) + hue_margin);
+  band.saturation_min = std::max(0.0, percentile(saturations, 0.01) - saturation_margin);
+  band.saturation_max = std::min(1.0, percentile(saturations, 0.99) + saturation_margin);
+  return band;
+}
+
 Expected<SidewalkColourModel> SidewalkColourModel::Train(const std::vector<Hsi>& samples,
                                                          double threshold) {
   if (!(threshold > 0.0) || !std::isfinite(threshold)) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 
 #include "omniguide/core/units.h"
@@ -9,6 +10,9 @@
 
 namespace omniguide::vision {
 namespace {
+
+constexpr optics::MirrorId kMirrors[] = {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2};
+int Index(optics::MirrorId id) { return id == optics::MirrorId::kMirror1 ? 0 : 1; }
 
 // Bilinear sample of an 8-bit BGR image at (u, v); nullopt outside.
 std::optional<cv::Vec3b> Sample(const cv::Mat& image, double u, double v) {
@@ -27,33 +31,299 @@ std::optional<cv::Vec3b> Sample(const cv::Mat& image, double u, double v) {
   return out;
 }
 
-// Outward along the radial line at unit direction e, from r_begin to r_end (px): the first
-// radius where the colour stops being sidewalk after a run of sidewalk, interpolated between
-// the two samples on the Mahalanobis distance.
-std::optional<double> FindTransition(const cv::Mat& image, const Eigen::Vector2d& centre,
-                                     const Eigen::Vector2d& e, double r_begin, double r_end,
-                                     const SidewalkColourModel& sidewalk,
-                                     const GuideLineOptions& options) {
+// A ground segment in the base frame, scanned from its sidewalk end.
+struct GroundSegment {
+  Eigen::Vector3d sidewalk_end, far_end;
+};
+
+// A radial scan in one mirror: from radius `from` to `to` (px, either order) along azimuth θ.
+struct RadialScan {
+  double azimuth = 0.0;
+  double from = 0.0, to = 0.0;
+};
+
+class Geometry {
+ public:
+  explicit Geometry(const optics::TwoMirrorCamera& camera)
+      : camera_(camera),
+        T_cam_base_(camera.T_base_cam().inverse()),
+        centre_(camera.principal_point()),
+        r2_rim_(camera.rim_image_radius_px(optics::MirrorId::kMirror2)) {}
+
+  Eigen::Vector2d Direction(double azimuth) const { return {std::sin(azimuth), std::cos(azimuth)}; }
+  Eigen::Vector2d Pixel(double azimuth, double radius) const {
+    return centre_ + radius * Direction(azimuth);
+  }
+  // The image radius (px) at which mirror `id` shows elevation e, clipped to what it shows.
+  std::optional<double> Radius(optics::MirrorId id, double elevation) const {
+    const auto [low, high] = camera_.visible_elevation_range(id);
+    if (elevation < low || elevation > high) return std::nullopt;
+    return camera_.focal_length_px() * camera_.mirror(id).ImageTangentFromElevation(elevation);
+  }
+  double Elevation(optics::MirrorId id, const Eigen::Vector3d& p_base) const {
+    const Eigen::Vector3d q = T_cam_base_ * p_base - camera_.focus(id);
+    return std::atan2(q.z(), q.head<2>().norm());
+  }
+  double Azimuth(const Eigen::Vector3d& p_base) const {
+    const Eigen::Vector3d q = T_cam_base_ * p_base;
+    return std::atan2(q.x(), q.y());
+  }
+  // The scan of `segment` in mirror `id`: its ends' elevations clipped to the mirror's view.
+  std::optional<RadialScan> Scan(optics::MirrorId id, const GroundSegment& segment) const {
+    const auto [low, high] = camera_.visible_elevation_range(id);
+    const double e0 = Elevation(id, segment.sidewalk_end), e1 = Elevation(id, segment.far_end);
+    const double c0 = std::clamp(e0, low, high), c1 = std::clamp(e1, low, high);
+    if (c0 == c1) return std::nullopt;
+    RadialScan scan;
+    scan.azimuth = Azimuth(segment.sidewalk_end);
+    const double f = camera_.focal_length_px();
+    scan.from = f * camera_.mirror(id).ImageTangentFromElevation(c0);
+    scan.to = f * camera_.mirror(id).ImageTangentFromElevation(c1);
+    // Keep a pixel off the rims, where the two images meet and colours blend.
+    const double rim = id == optics::MirrorId::kMirror1 ? r2_rim_ + 2.0 : 0.0;
+    const double outer = camera_.rim_image_radius_px(id) - 1.0;
+    scan.from = std::clamp(scan.from, rim, outer);
+    scan.to = std::clamp(scan.to, rim, outer);
+    if (std::abs(scan.to - scan.from) < 2.0) return std::nullopt;
+    return scan;
+  }
+  const optics::TwoMirrorCamera& camera() const { return camera_; }
+
+ private:
+  const optics::TwoMirrorCamera& camera_;
+  Pose3 T_cam_base_;
+  Eigen::Vector2d centre_;
+  double r2_rim_;
+};
+
+// Along a radial scan: the first place where a run of sidewalk gives way to curb colour
+// (confirmed over min_curb_run samples), interpolated between the last sidewalk sample and
+// the first non-sidewalk one on the Mahalanobis distance. Returns the radius (px).
+std::optional<double> FindColourTransition(const cv::Mat& image, const Geometry& geometry,
+                                           const RadialScan& scan, const CurbColours& colours,
+                                           const GuideLineOptions& options) {
+  const double step = scan.to > scan.from ? options.radial_step_px : -options.radial_step_px;
+  const int samples = static_cast<int>(std::abs(scan.to - scan.from) / options.radial_step_px);
+  const Eigen::Vector2d e = geometry.Direction(scan.azimuth);
+  const Eigen::Vector2d centre = geometry.camera().principal_point();
   int run = 0;
-  double previous_r = 0.0, previous_d = 0.0;
-  for (double r = r_begin; r <= r_end; r += options.radial_step_px) {
+  double previous_d = 0.0;
+  for (int k = 0; k <= samples; ++k) {
+    const double r = scan.from + k * step;
     const Eigen::Vector2d p = centre + r * e;
     const std::optional<cv::Vec3b> colour = Sample(image, p.x(), p.y());
     if (!colour) return std::nullopt;
-    const double d = sidewalk.MahalanobisDistance(ToHsi(*colour));
-    if (d < sidewalk.threshold()) {
+    const Hsi hsi = ToHsi(*colour);
+    const double d = colours.sidewalk.MahalanobisDistance(hsi);
+    if (d < colours.sidewalk.threshold()) {
       ++run;
-    } else {
-      if (run >= options.min_sidewalk_run) {
-        const double t = (sidewalk.threshold() - previous_d) / (d - previous_d);
-        return previous_r + std::clamp(t, 0.0, 1.0) * (r - previous_r);
-      }
-      run = 0;
+      previous_d = d;
+      continue;
     }
-    previous_r = r;
-    previous_d = d;
+    if (run >= options.min_sidewalk_run) {
+      // Confirm the curb's colour over the next samples; the first one or two may blend
+      // sidewalk and curb (the edge falls inside a pixel), so allow two extra.
+      int curb = 0;
+      for (int j = 0; j < options.min_curb_run + 2 && k + j <= samples; ++j) {
+        const Eigen::Vector2d q = centre + (r + j * step) * e;
+        const std::optional<cv::Vec3b> c = Sample(image, q.x(), q.y());
+        if (c && colours.IsCurb(ToHsi(*c))) ++curb;
+      }
+      if (curb >= options.min_curb_run) {
+        const double t = (colours.sidewalk.threshold() - previous_d) / (d - previous_d);
+        return r - step + std::clamp(t, 0.0, 1.0) * step;
+      }
+    }
+    run = 0;
   }
   return std::nullopt;
+}
+
+// Along a radial scan over a binary curb mask (window variant): the boundary between the last
+// non-curb sample after a run and the first curb sample, as the midpoint radius.
+std::optional<double> FindMaskTransition(const cv::Mat& mask, const cv::Rect& bounds,
+                                         const Geometry& geometry, const RadialScan& scan,
+                                         const GuideLineOptions& options) {
+  const double step = scan.to > scan.from ? options.radial_step_px : -options.radial_step_px;
+  const int samples = static_cast<int>(std::abs(scan.to - scan.from) / options.radial_step_px);
+  const Eigen::Vector2d e = geometry.Direction(scan.azimuth);
+  const Eigen::Vector2d centre = geometry.camera().principal_point();
+  int run = 0;
+  for (int k = 0; k <= samples; ++k) {
+    const double r = scan.from + k * step;
+    const Eigen::Vector2d p = centre + r * e;
+    const int u = static_cast<int>(std::lround(p.x())) - bounds.x;
+    const int v = static_cast<int>(std::lround(p.y())) - bounds.y;
+    if (u < 0 || v < 0 || u >= bounds.width || v >= bounds.height) {
+      run = 0;
+      continue;
+    }
+    if (mask.at<uchar>(v, u) == 0) {
+      ++run;
+      continue;
+    }
+    if (run >= options.min_sidewalk_run) return r - 0.5 * step;
+    run = 0;
+  }
+  return std::nullopt;
+}
+
+// Triangulates a pair and keeps it if it lies on the ground.
+std::optional<GuideLinePoint> Triangulate(const Geometry& geometry, double azimuth, double r1,
+                                          double r2, const GroundRectangle& window,
+                                          const GuideLineOptions& options) {
+  GuideLinePoint point;
+  point.pixel1 = geometry.Pixel(azimuth, r1);
+  point.pixel2 = geometry.Pixel(azimuth, r2);
+  const std::optional<optics::StereoPoint> stereo =
+      geometry.camera().Triangulate(point.pixel1, point.pixel2);
+  if (!stereo) return std::nullopt;
+  point.base = geometry.camera().T_base_cam() * stereo->point;
+  if (std::abs(point.base.z()) > options.max_height_error) return std::nullopt;
+  // A radial line leaves the window's ground rectangle (the tilted axis makes its ground trace
+  // a curve): what it finds outside belongs to another part of the scene.
+  const double m = options.window_margin;
+  if (point.base.x() < window.x_min - m || point.base.x() > window.x_max + m ||
+      point.base.y() < window.y_min - m || point.base.y() > window.y_max + m) {
+    return std::nullopt;
+  }
+  return point;
+}
+
+void FitLine(LineMeasurement& m, int min_points, const char* what) {
+  if (static_cast<int>(m.points.size()) < min_points) {
+    m.reason = "only " + std::to_string(m.points.size()) + " sidewalk-to-curb transitions in the " +
+               what + " window were seen by both mirrors (need " + std::to_string(min_points) + ")";
+    return;
+  }
+  std::vector<Eigen::Vector2d> xy;
+  for (const GuideLinePoint& p : m.points) xy.push_back(p.base.head<2>());
+  const std::optional<fit::LineRefinement> refined = fit::RefineLine(xy);
+  if (!refined || static_cast<int>(refined->kept.size()) < 2) {
+    m.reason = std::string("the transitions in the ") + what + " window do not form a line";
+    return;
+  }
+  Eigen::Vector2d direction = refined->line.direction;
+  if (direction.x() < 0.0) direction = -direction;  // point forward
+  m.found = true;
+  m.kept = refined->kept;
+  m.gamma = std::atan2(direction.y(), direction.x());            // Eq. 5.11, relative to +x
+  m.distance = refined->line.Distance(Eigen::Vector2d::Zero());  // Eq. 5.12
+}
+
+// Radial variant over a set of ground segments.
+void DetectRadial(const cv::Mat& bgr, const Geometry& geometry,
+                  const std::vector<GroundSegment>& segments, const GroundRectangle& window,
+                  const CurbColours& colours, const GuideLineOptions& options, LineMeasurement& m) {
+  for (const GroundSegment& segment : segments) {
+    std::optional<double> radius[2];
+    double azimuth = 0.0;
+    for (const optics::MirrorId id : kMirrors) {
+      const std::optional<RadialScan> scan = geometry.Scan(id, segment);
+      if (!scan) break;
+      azimuth = scan->azimuth;
+      radius[Index(id)] = FindColourTransition(bgr, geometry, *scan, colours, options);
+      if (!radius[Index(id)]) break;
+    }
+    if (!radius[0] || !radius[1]) continue;
+    if (std::optional<GuideLinePoint> p =
+            Triangulate(geometry, azimuth, *radius[0], *radius[1], window, options)) {
+      m.points.push_back(*p);
+    }
+  }
+}
+
+// Window variant (Alg. 5.3): classification, clean-up, row scan of W_small, correspondences.
+void DetectWindow(const cv::Mat& bgr, const Geometry& geometry, const GroundRectangle& ground,
+                  const CurbColours& colours, const GuideLineOptions& options,
+                  GuideLineResult& result) {
+  const optics::TwoMirrorCamera& camera = geometry.camera();
+  const AngularWindow angular = WindowOverGround(ground, camera);
+  const std::array<PixelWindow, 2> windows = ToPixelWindows(angular, camera);
+  const cv::Mat kernel = cv::getStructuringElement(
+      cv::MORPH_RECT, cv::Size(options.morphology_kernel_px, options.morphology_kernel_px));
+  for (const optics::MirrorId id : kMirrors) {
+    const PixelWindow& w = windows[Index(id)];
+    if (w.pixel_count == 0) return;
+    // Step 1: the curb features.
+    cv::Mat curb = cv::Mat::zeros(w.bounds.size(), CV_8UC1);
+    for (int v = 0; v < w.bounds.height; ++v) {
+      const uchar* inside = w.mask.ptr<uchar>(v);
+      const cv::Vec3b* pixel = bgr.ptr<cv::Vec3b>(w.bounds.y + v) + w.bounds.x;
+      uchar* out = curb.ptr<uchar>(v);
+      for (int u = 0; u < w.bounds.width; ++u) {
+        if (inside[u] && colours.IsCurb(ToHsi(pixel[u]))) out[u] = 255;
+      }
+    }
+    // Clean-up: opening removes speckle, closing fills paving joints; then drop small
+    // connected components.
+    cv::morphologyEx(curb, curb, cv::MORPH_OPEN, kernel);
+    cv::morphologyEx(curb, curb, cv::MORPH_CLOSE, kernel);
+    cv::Mat labels, stats, centroids;
+    const int count = cv::connectedComponentsWithStats(curb, labels, stats, centroids, 8);
+    int total = 0;
+    for (int c = 1; c < count; ++c) total += stats.at<int>(c, cv::CC_STAT_AREA);
+    for (int v = 0; v < curb.rows; ++v) {
+      for (int u = 0; u < curb.cols; ++u) {
+        const int label = labels.at<int>(v, u);
+        if (label > 0 &&
+            stats.at<int>(label, cv::CC_STAT_AREA) < options.min_component_fraction * total) {
+          curb.at<uchar>(v, u) = 0;
+        }
+      }
+    }
+    result.curb_masks[Index(id)] = curb;
+  }
+  // Which way along a radial line the sidewalk lies, per mirror, from the window's middle.
+  const double x_mid = 0.5 * (ground.x_min + ground.x_max);
+  const double side = options.curb_on_right ? -1.0 : 1.0;
+  const GroundSegment probe{{x_mid, side * options.band_near, 0.0},
+                            {x_mid, side * options.band_far, 0.0}};
+  std::optional<RadialScan> probes[2];
+  for (const optics::MirrorId id : kMirrors) probes[Index(id)] = geometry.Scan(id, probe);
+  if (!probes[0] || !probes[1]) return;
+  const double outward2 = probes[1]->to > probes[1]->from ? 1.0 : -1.0;
+  const Eigen::Vector2d centre = camera.principal_point();
+  const PixelWindow& small = windows[1];
+  const cv::Mat& small_curb = result.curb_masks[1];
+  // Step 2: per row of W_small, the curb pixel nearest the sidewalk.
+  for (int v = 0; v < small.bounds.height; ++v) {
+    int best_u = -1;
+    double best_key = 1e18;
+    for (int u = 0; u < small.bounds.width; ++u) {
+      if (!small_curb.at<uchar>(v, u)) continue;
+      const double du = small.bounds.x + u - centre.x(), dv = small.bounds.y + v - centre.y();
+      const double key = outward2 * std::hypot(du, dv);
+      if (key < best_key) best_key = key, best_u = u;
+    }
+    if (best_u < 0) continue;
+    const double azimuth =
+        std::atan2(small.bounds.x + best_u - centre.x(), small.bounds.y + v - centre.y());
+    // Steps 3–4: along θ in both windows, from the sidewalk side.
+    std::optional<double> radius[2];
+    for (const optics::MirrorId id : kMirrors) {
+      const int k = Index(id);
+      RadialScan scan = *probes[k];
+      scan.azimuth = azimuth;
+      // Cover the whole window along θ: its radius range, from the sidewalk side.
+      const auto [low, high] = angular.elevation[k];
+      const std::optional<double> ra = geometry.Radius(id, low), rb = geometry.Radius(id, high);
+      const auto [vis_low, vis_high] = camera.visible_elevation_range(id);
+      const double r_low = ra ? *ra : *geometry.Radius(id, vis_low);
+      const double r_high = rb ? *rb : *geometry.Radius(id, vis_high);
+      const bool out = probes[k]->to > probes[k]->from;
+      scan.from = out ? std::min(r_low, r_high) : std::max(r_low, r_high);
+      scan.to = out ? std::max(r_low, r_high) : std::min(r_low, r_high);
+      radius[k] =
+          FindMaskTransition(result.curb_masks[k], windows[k].bounds, geometry, scan, options);
+      if (!radius[k]) break;
+    }
+    if (!radius[0] || !radius[1]) continue;
+    if (std::optional<GuideLinePoint> p =
+            Triangulate(geometry, azimuth, *radius[0], *radius[1], ground, options)) {
+      result.points.push_back(*p);
+    }
+  }
 }
 
 }  // namespace
@@ -65,15 +335,36 @@ bool GuideLineOptions::IsValid(std::string* error) const {
   };
   if (!(band_near > 0.0 && band_far > band_near)) return fail("guide-line band: 0 < near < far");
   if (!(band_front > band_back)) return fail("guide-line band: back < front");
-  if (azimuth_samples < 2 || !(radial_step_px > 0.0) || min_points < 2 || min_sidewalk_run < 1) {
+  if (!(front_near > 0.0 && front_far > front_near && front_half_width > 0.0)) {
+    return fail("frontal window: 0 < near < far and half width > 0");
+  }
+  if (!(window_margin >= 0.0)) return fail("window margin must be >= 0");
+  if (!(front_min_crossing >= 0.0 && front_min_crossing <= kPi / 2.0)) {
+    return fail("frontal window: crossing angle in [0, 90] degrees");
+  }
+  if (azimuth_samples < 2 || front_azimuth_samples < 2 || !(radial_step_px > 0.0) ||
+      min_points < 2 || min_sidewalk_run < 1 || min_curb_run < 1) {
     return fail("guide-line sampling options out of range");
+  }
+  if (morphology_kernel_px < 1 ||
+      !(min_component_fraction >= 0.0 && min_component_fraction < 1.0)) {
+    return fail("guide-line clean-up options out of range");
   }
   return true;
 }
 
+GroundRectangle LateralGround(const GuideLineOptions& o) {
+  const double side = o.curb_on_right ? -1.0 : 1.0;
+  const double y0 = side * o.band_near, y1 = side * o.band_far;
+  return {o.band_back, o.band_front, std::min(y0, y1), std::max(y0, y1)};
+}
+
+GroundRectangle FrontalGround(const GuideLineOptions& o) {
+  return {o.front_near, o.front_far, -o.front_half_width, o.front_half_width};
+}
+
 GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamera& camera,
-                                const SidewalkColourModel& sidewalk,
-                                const GuideLineOptions& options) {
+                                const CurbColours& colours, const GuideLineOptions& options) {
   GuideLineResult result;
   std::string reason;
   if (!options.IsValid(&reason)) {
@@ -81,7 +372,7 @@ GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamer
     return result;
   }
   if (bgr.empty() || bgr.type() != CV_8UC3) {
-    result.reason = "not an 8-bit BGR image";
+    result.reason = bgr.empty() ? "no frame (empty image)" : "not an 8-bit BGR image";
     return result;
   }
   if (bgr.cols != camera.config().width || bgr.rows != camera.config().height) {
@@ -90,71 +381,39 @@ GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamer
                     std::to_string(camera.config().height);
     return result;
   }
-  const Pose3 T_base_cam = camera.T_base_cam();
-  const Pose3 T_cam_base = T_base_cam.inverse();
+  const Geometry geometry(camera);
   const double side = options.curb_on_right ? -1.0 : 1.0;
-  const Eigen::Vector2d centre = camera.principal_point();
-  const double f = camera.focal_length_px();
-  const auto [m1_low, m1_high] = camera.visible_elevation_range(optics::MirrorId::kMirror1);
-  const double r2_rim = camera.rim_image_radius_px(optics::MirrorId::kMirror2);
-
-  for (int k = 0; k < options.azimuth_samples; ++k) {
-    const double x = options.band_back +
-                     (options.band_front - options.band_back) * k / (options.azimuth_samples - 1);
-    // The band's near and far ground points on this line of sight, in the CCS.
-    const Eigen::Vector3d near_ccs = T_cam_base * Eigen::Vector3d(x, side * options.band_near, 0.0);
-    const Eigen::Vector3d far_ccs = T_cam_base * Eigen::Vector3d(x, side * options.band_far, 0.0);
-    const double azimuth = std::atan2(near_ccs.x(), near_ccs.y());
-    const Eigen::Vector2d e(std::sin(azimuth), std::cos(azimuth));
-    // Radius range per mirror from the elevations of the band's ends (seen from O_k).
-    std::optional<double> transition[2];
-    for (const optics::MirrorId id : {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2}) {
-      const Eigen::Vector3d o = camera.focus(id);
-      const auto elevation = [&](const Eigen::Vector3d& p) {
-        const Eigen::Vector3d q = p - o;
-        return std::atan2(q.z(), q.head<2>().norm());
-      };
-      const optics::HyperbolicMirror& m = camera.mirror(id);
-      double a0 = elevation(near_ccs), a1 = elevation(far_ccs);
-      if (a0 > a1) std::swap(a0, a1);
-      a1 = std::min(a1, m.rim_elevation());
-      if (id == optics::MirrorId::kMirror1) a0 = std::max(a0, m1_low);
-      if (a0 >= a1) break;
-      double r0 = f * m.ImageTangentFromElevation(a0), r1 = f * m.ImageTangentFromElevation(a1);
-      if (id == optics::MirrorId::kMirror1) r0 = std::max(r0, r2_rim + 2.0);
-      transition[id == optics::MirrorId::kMirror1 ? 0 : 1] =
-          FindTransition(bgr, centre, e, r0, r1 - 1.0, sidewalk, options);
+  if (options.method == GuideLineMethod::kRadial) {
+    std::vector<GroundSegment> lateral;
+    for (int k = 0; k < options.azimuth_samples; ++k) {
+      const double x = options.band_back +
+                       (options.band_front - options.band_back) * k / (options.azimuth_samples - 1);
+      lateral.push_back({{x, side * options.band_near, 0.0}, {x, side * options.band_far, 0.0}});
     }
-    if (!transition[0] || !transition[1]) continue;
-    GuideLinePoint point;
-    point.pixel1 = centre + *transition[0] * e;
-    point.pixel2 = centre + *transition[1] * e;
-    const std::optional<optics::StereoPoint> stereo =
-        camera.Triangulate(point.pixel1, point.pixel2);
-    if (!stereo) continue;
-    point.base = T_base_cam * stereo->point;
-    if (std::abs(point.base.z()) > options.max_height_error) continue;
-    result.points.push_back(point);
+    DetectRadial(bgr, geometry, lateral, LateralGround(options), colours, options, result);
+  } else {
+    DetectWindow(bgr, geometry, LateralGround(options), colours, options, result);
   }
-  if (static_cast<int>(result.points.size()) < options.min_points) {
-    result.reason = "only " + std::to_string(result.points.size()) +
-                    " sidewalk-to-curb transitions were seen by both mirrors (need " +
-                    std::to_string(options.min_points) + ")";
-    return result;
+  FitLine(result, options.min_points, "lateral");
+
+  // The frontal window: radial lines across the path ahead, scanned away from the robot.
+  std::vector<GroundSegment> frontal;
+  for (int k = 0; k < options.front_azimuth_samples; ++k) {
+    const double y = -options.front_half_width +
+                     2.0 * options.front_half_width * k / (options.front_azimuth_samples - 1);
+    frontal.push_back({{options.front_near, y, 0.0}, {options.front_far, y, 0.0}});
   }
-  std::vector<Eigen::Vector2d> xy;
-  for (const GuideLinePoint& p : result.points) xy.push_back(p.base.head<2>());
-  const std::optional<fit::LineRefinement> refined = fit::RefineLine(xy);
-  if (!refined || static_cast<int>(refined->kept.size()) < 2) {
-    result.reason = "the transitions do not form a line";
-    return result;
+  DetectRadial(bgr, geometry, frontal, FrontalGround(options), colours, options, result.front);
+  FitLine(result.front, options.min_points, "frontal");
+  if (result.front.found) {
+    const double crossing = std::abs(result.front.gamma);
+    if (crossing >= options.front_min_crossing) {
+      result.ahead = true;
+      // Where the line crosses the heading (y = 0): the point on the line nearest the axle
+      // moved along the line; a line at angle γ crosses x at d / sin|γ|.
+      result.ahead_distance = result.front.distance / std::max(std::sin(crossing), 1e-6);
+    }
   }
-  Eigen::Vector2d direction = refined->line.direction;
-  if (direction.x() < 0.0) direction = -direction;  // point forward
-  result.found = true;
-  result.kept = refined->kept;
-  result.gamma = std::atan2(direction.y(), direction.x());            // Eq. 5.11, relative to +x
-  result.distance = refined->line.Distance(Eigen::Vector2d::Zero());  // Eq. 5.12
   return result;
 }
 

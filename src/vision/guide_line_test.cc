@@ -2,110 +2,202 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 
 #include "omniguide/core/units.h"
-#include "omniguide/optics/camera_io.h"
-#include "omniguide/sim/simulator.h"
-#include "testing/test_support.h"
+#include "testing/perception_rig.h"
 
 namespace omniguide::vision {
 namespace {
 
-struct Rig {
-  optics::TwoMirrorCamera camera =
-      *optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"));
-  sim::World world = [] {
-    sim::World w = *sim::LoadWorldYaml(testing::SourcePath("config/worlds/straight_short.yaml"));
-    w.follower.enabled = false;
-    return w;
-  }();
-  std::unique_ptr<sim::Simulator> simulator = *sim::Simulator::Create(world, camera);
-  // The curb's sidewalk edge in straight_short.yaml: y = 0.5 − 3.0 / 2 = −1.0.
-  static constexpr double kCurbY = -1.0;
+using testing::CurbPose;
+using testing::Percentile;
+using testing::PerceptionRig;
 
-  // Sidewalk colours from a sample region: ground 0.2–0.6 m to the right of the robot at the
-  // start pose (on the sidewalk by the world's definition), seen in Mirror 1.
-  SidewalkColourModel Train() const {
-    const Pose2 start{0.0, 0.0, 0.0};
-    const cv::Mat frame = simulator->RenderAt(start, 0.0, {});
-    const Pose3 T_cam_world = (ToPose3(start) * camera.T_base_cam()).inverse();
-    std::vector<Hsi> samples;
-    for (double x = -0.2; x <= 1.6; x += 0.05) {
-      for (double y = -0.7; y <= 0.6; y += 0.05) {
-        for (const optics::MirrorId id : {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2}) {
-          const std::optional<Eigen::Vector2d> q =
-              camera.Project(T_cam_world * Eigen::Vector3d(x, y, 0), id);
-          if (q)
-            samples.push_back(
-                ToHsi(frame.at<cv::Vec3b>(static_cast<int>(q->y()), static_cast<int>(q->x()))));
-        }
-      }
-    }
-    return *SidewalkColourModel::Train(samples, 4.0);
+struct Accuracy {
+  std::vector<double> gamma_deg, distance_m;
+  int frames = 0, found = 0;
+  std::string Summary() const {
+    return "found " + std::to_string(found) + "/" + std::to_string(frames) + ", gamma p95 " +
+           std::to_string(Percentile(gamma_deg, 0.95)) + " deg, d p95 " +
+           std::to_string(Percentile(distance_m, 0.95)) + " m";
   }
 };
 
-TEST(GuideLineTest, MeasuresTheCurbAcrossDistancesAndHeadings) {
-  const Rig rig;
-  const SidewalkColourModel sidewalk = rig.Train();
-  std::vector<double> gamma_errors, distance_errors;
-  int frames = 0, found = 0;
-  for (const double curb_distance : {0.85, 1.0, 1.25, 1.5}) {
-    for (const double heading_deg : {-20.0, -10.0, 0.0, 10.0, 20.0}) {
-      const Pose2 pose{4.0, Rig::kCurbY + curb_distance, DegToRad(heading_deg)};
-      const cv::Mat frame = rig.simulator->RenderAt(pose, 0.0, {});
-      const GuideLineResult r = DetectGuideLine(frame, rig.camera, sidewalk, GuideLineOptions{});
-      ++frames;
-      if (!r.found) {
-        ADD_FAILURE() << "no guide line at " << curb_distance << " m, " << heading_deg
-                      << " deg: " << r.reason;
-        continue;
+// Frames at curb distances from the stereo coverage's near edge (0.85 m) to 1.5 m and headings
+// within ±20° of the curb, on straight curb stretches of `world`.
+Accuracy Measure(const PerceptionRig& rig, const TeachPerception& perception,
+                 const GuideLineOptions& options, int per_segment) {
+  Accuracy acc;
+  int index = 0;
+  for (const double s : rig.StraightArcLengths(per_segment)) {
+    for (const double distance : {0.85, 1.0, 1.15, 1.3, 1.5}) {
+      for (const double heading_deg : {-20.0, -10.0, 0.0, 10.0, 20.0}) {
+        if (index++ % testing::SampleStride() != 0) continue;
+        const CurbPose truth = rig.PoseAt(s, distance, DegToRad(heading_deg));
+        if (!truth.curb_visible) continue;
+        const GuideLineResult r =
+            DetectGuideLine(rig.Render(truth.pose), rig.camera(), perception.colours(), options);
+        ++acc.frames;
+        if (!r.found) {
+          ADD_FAILURE() << rig.world().name << ": no guide line at s " << s << ", " << distance
+                        << " m, " << heading_deg << " deg: " << r.reason;
+          continue;
+        }
+        ++acc.found;
+        acc.gamma_deg.push_back(std::abs(RadToDeg(WrapAngle(r.gamma - truth.gamma))));
+        acc.distance_m.push_back(std::abs(r.distance - truth.curb_distance));
       }
-      ++found;
-      // Truth: the line y = −1 seen from the pose: direction −heading in the base frame, and
-      // the perpendicular distance from the axle is the curb distance whatever the heading.
-      gamma_errors.push_back(std::abs(RadToDeg(r.gamma) + heading_deg));
-      distance_errors.push_back(std::abs(r.distance - curb_distance));
     }
   }
-  ASSERT_FALSE(gamma_errors.empty());
-  const auto p95 = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[static_cast<std::size_t>(std::ceil(0.95 * v.size())) - 1];
-  };
-  RecordProperty("gamma_p95_deg", std::to_string(p95(gamma_errors)));
-  RecordProperty("distance_p95_m", std::to_string(p95(distance_errors)));
-  RecordProperty("found", std::to_string(found) + "/" + std::to_string(frames));
-  EXPECT_LT(p95(gamma_errors), 1.0);
-  EXPECT_LT(p95(distance_errors), 0.03);
+  return acc;
 }
 
-TEST(GuideLineTest, NoLineWhereThereIsNoCurbOrNoImage) {
-  const Rig rig;
-  const SidewalkColourModel sidewalk = rig.Train();
-  // A uniform grey frame, an empty one, and one of the wrong size: "no guide line" + reason.
-  const cv::Mat grey(rig.camera.config().height, rig.camera.config().width, CV_8UC3,
-                     cv::Scalar(128, 128, 128));
-  GuideLineResult r = DetectGuideLine(grey, rig.camera, sidewalk, GuideLineOptions{});
-  EXPECT_FALSE(r.found);
-  EXPECT_FALSE(r.reason.empty());
-  r = DetectGuideLine(cv::Mat(), rig.camera, sidewalk, GuideLineOptions{});
-  EXPECT_FALSE(r.found);
-  r = DetectGuideLine(cv::Mat(600, 800, CV_8UC3, cv::Scalar(0)), rig.camera, sidewalk,
-                      GuideLineOptions{});
-  EXPECT_FALSE(r.found);
-  EXPECT_NE(r.reason.find("expects 1600x1200"), std::string::npos) << r.reason;
-  // Looking for a curb on the left, where there is planting, not a curb-coloured strip of
-  // the right shape: whatever is found there must not be reported as the curb at 1 m.
+TEST(GuideLineTest, RadialVariantMeetsTheAccuracyOnEveryShippedWorld) {
+  for (const char* world : {"straight_short", "corner", "campus_loop"}) {
+    const PerceptionRig rig(world);
+    const TeachPerception perception = rig.Calibrate();
+    const Accuracy acc = Measure(rig, perception, GuideLineOptions{}, 2);
+    RecordProperty(std::string(world) + "_radial", acc.Summary());
+    std::printf("[radial] %s: %s\n", world, acc.Summary().c_str());
+    ASSERT_GT(acc.found, 0);
+    EXPECT_GE(acc.found, 0.99 * acc.frames) << world;
+    EXPECT_LT(Percentile(acc.gamma_deg, 0.95), 1.0) << world;
+    EXPECT_LT(Percentile(acc.distance_m, 0.95), 0.03) << world;
+  }
+}
+
+TEST(GuideLineTest, WindowVariantFindsTheSameLine) {
+  // Alg. 5.3 as printed (row scan of W_small, correspondences in W_big) on straight_short:
+  // whole-pixel features, so its bounds are looser; docs/perception.md compares the two.
+  const PerceptionRig rig("straight_short");
+  const TeachPerception perception = rig.Calibrate();
+  GuideLineOptions options;
+  options.method = GuideLineMethod::kWindow;
+  const Accuracy acc = Measure(rig, perception, options, 1);
+  RecordProperty("window", acc.Summary());
+  std::printf("[window] straight_short: %s\n", acc.Summary().c_str());
+  ASSERT_GT(acc.found, 0);
+  EXPECT_GE(acc.found, 0.95 * acc.frames);
+  EXPECT_LT(Percentile(acc.gamma_deg, 0.95), 3.0);
+  EXPECT_LT(Percentile(acc.distance_m, 0.95), 0.06);
+}
+
+TEST(GuideLineTest, NoLineWithoutCurbColour) {
+  // The campus loop's disguised stretch (arc 52–60 m): the curb looks like the sidewalk, so
+  // there is no curb colour to follow and no line may be reported; likewise on the side away
+  // from the curb (planting, not curb colour).
+  const PerceptionRig rig("campus_loop");
+  const TeachPerception perception = rig.Calibrate();
+  int frames = 0, reported = 0;
+  for (double s = 53.5; s <= 57.5; s += 0.25) {
+    for (const double distance : {0.85, 1.0, 1.3}) {
+      for (const double heading_deg : {-15.0, 0.0, 15.0}) {
+        const CurbPose truth = rig.PoseAt(s, distance, DegToRad(heading_deg));
+        ASSERT_FALSE(truth.curb_visible);
+        const GuideLineResult r = DetectGuideLine(rig.Render(truth.pose), rig.camera(),
+                                                  perception.colours(), GuideLineOptions{});
+        ++frames;
+        if (r.found) ++reported;
+        if (!r.found) {
+          EXPECT_FALSE(r.reason.empty());
+        }
+      }
+    }
+  }
   GuideLineOptions left;
   left.curb_on_right = false;
-  const cv::Mat frame = rig.simulator->RenderAt({4.0, 0.0, 0.0}, 0.0, {});
-  r = DetectGuideLine(frame, rig.camera, sidewalk, left);
-  if (r.found) {
-    EXPECT_GT(std::abs(r.distance - 1.0), 0.3);
+  for (const double s : rig.StraightArcLengths(3)) {
+    const CurbPose truth = rig.PoseAt(s, 1.0, 0.0);
+    const GuideLineResult r =
+        DetectGuideLine(rig.Render(truth.pose), rig.camera(), perception.colours(), left);
+    ++frames;
+    if (r.found) ++reported;
   }
+  RecordProperty("false_reports", std::to_string(reported) + "/" + std::to_string(frames));
+  std::printf("false reports: %d/%d\n", reported, frames);
+  EXPECT_LT(reported, 0.01 * frames);
+}
+
+TEST(GuideLineTest, BadFramesGiveAReasonNotALine) {
+  const PerceptionRig rig("straight_short");
+  const TeachPerception perception = rig.Calibrate();
+  const int w = rig.camera().config().width, h = rig.camera().config().height;
+  const auto check = [&](const cv::Mat& frame, const char* expected) {
+    for (const GuideLineMethod method : {GuideLineMethod::kRadial, GuideLineMethod::kWindow}) {
+      GuideLineOptions options;
+      options.method = method;
+      const GuideLineResult r = DetectGuideLine(frame, rig.camera(), perception.colours(), options);
+      EXPECT_FALSE(r.found);
+      EXPECT_FALSE(r.ahead);
+      EXPECT_NE(r.reason.find(expected), std::string::npos) << r.reason;
+    }
+  };
+  check(cv::Mat(h, w, CV_8UC3, cv::Scalar(128, 128, 128)), "transitions");  // uniform grey
+  check(cv::Mat(), "empty");
+  check(cv::Mat(h / 2, w / 2, CV_8UC3, cv::Scalar(0)), "expects");  // wrong size
+  check(cv::Mat(h, w, CV_8UC1, cv::Scalar(0)), "8-bit BGR");
+  // An empty window: the band placed where no mirror sees the ground.
+  GuideLineOptions far;
+  far.band_near = 40.0;
+  far.band_far = 41.0;
+  const GuideLineResult r =
+      DetectGuideLine(rig.Render({4.0, 0.0, 0.0}), rig.camera(), perception.colours(), far);
+  EXPECT_FALSE(r.found);
+  EXPECT_FALSE(r.reason.empty());
+  // Invalid options are a reason too.
+  GuideLineOptions bad;
+  bad.band_far = 0.1;
+  EXPECT_FALSE(
+      DetectGuideLine(rig.Render({4.0, 0.0, 0.0}), rig.camera(), perception.colours(), bad).found);
+}
+
+TEST(GuideLineTest, FrontalWindowSeesTheCornerAhead) {
+  // campus_loop turns left at (40, 0.5) with the curb on the outside: the second stretch's curb
+  // crosses the path ahead at x = 41.5. Approaching it, the frontal window reports it; far from
+  // it, not. The robot keeps to y = 1.1 here so the frontal window sees the straight part of
+  // that curb (the sidewalk's outer corner itself is rounded, radius 1.5 m, and shows as an
+  // oblique line).
+  const PerceptionRig rig("campus_loop");
+  const TeachPerception perception = rig.Calibrate();
+  int near_frames = 0, near_found = 0, far_frames = 0, far_found = 0;
+  std::vector<double> ahead_errors;
+  for (const double ahead : {1.6, 2.0, 2.4}) {
+    for (const double heading_deg : {-10.0, 0.0, 10.0}) {
+      const Pose2 pose{41.5 - ahead, 1.1, DegToRad(heading_deg)};
+      const GuideLineResult r =
+          DetectGuideLine(rig.Render(pose), rig.camera(), perception.colours(), GuideLineOptions{});
+      ++near_frames;
+      if (r.ahead) {
+        ++near_found;
+        ahead_errors.push_back(
+            std::abs(r.ahead_distance - ahead / std::cos(DegToRad(heading_deg))));
+      }
+    }
+  }
+  for (const double x : {10.0, 20.0, 30.0}) {
+    const GuideLineResult r = DetectGuideLine(rig.Render({x, -0.2, 0.0}), rig.camera(),
+                                              perception.colours(), GuideLineOptions{});
+    ++far_frames;
+    if (r.ahead) ++far_found;
+  }
+  std::printf("ahead: %d/%d near, %d/%d far, error p95 %.3f m\n", near_found, near_frames,
+              far_found, far_frames, Percentile(ahead_errors, 0.95));
+  EXPECT_EQ(near_found, near_frames);
+  EXPECT_EQ(far_found, 0);
+  EXPECT_LT(Percentile(ahead_errors, 0.95), 0.1);
+}
+
+TEST(GuideLineTest, AnyImageSizeTheCameraModelDescribes) {
+  // The same scene on a sensor of half the resolution: the windows follow the camera model.
+  const PerceptionRig rig("straight_short", 2);
+  const TeachPerception perception = rig.Calibrate();
+  const CurbPose truth = rig.PoseAt(8.0, 1.0, DegToRad(10.0));
+  const GuideLineResult r = DetectGuideLine(rig.Render(truth.pose), rig.camera(),
+                                            perception.colours(), GuideLineOptions{});
+  ASSERT_TRUE(r.found) << r.reason;
+  EXPECT_NEAR(r.gamma, truth.gamma, DegToRad(2.0));
+  EXPECT_NEAR(r.distance, truth.curb_distance, 0.05);
 }
 
 }  // namespace

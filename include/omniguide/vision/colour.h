@@ -29,6 +29,12 @@ struct HueSaturationBand {
   double saturation_min = 0.0, saturation_max = 1.0;
   bool IsValid(std::string* error) const;
   bool Contains(const Hsi& colour) const;
+
+  /// The band of sample pixels of the curb: their hue (about the circular mean) and saturation
+  /// from the 1st to the 99th percentile, widened by the margins. Fails on < 3 samples or on
+  /// samples too grey for a hue (mean saturation < 0.05).
+  static Expected<HueSaturationBand> FromSamples(const std::vector<Hsi>& samples, double hue_margin,
+                                                 double saturation_margin);
 };
 
 /// Method 2 (Eq. 5.9–5.10): the sidewalk class ω_g as a Gaussian in (hue offset, saturation),

@@ -1,0 +1,126 @@
+// A simulated robot on a shipped world for the perception tests: the camera, the simulator,
+// calibration at the start pose and ground truth for the curb line (not part of the library).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "omniguide/core/pose.h"
+#include "omniguide/optics/camera_io.h"
+#include "omniguide/sim/simulator.h"
+#include "omniguide/sim/world.h"
+#include "omniguide/vision/perception.h"
+#include "testing/test_support.h"
+
+namespace omniguide::testing {
+
+/// Frames to skip between those a statistical test uses: 1 normally, more under sanitizers.
+inline int SampleStride() {
+#ifdef OMNIGUIDE_SANITIZED
+  return 7;
+#else
+  return 1;
+#endif
+}
+
+struct CurbPose {
+  Pose2 pose;
+  double curb_distance = 0.0;  ///< m, truth: axle centre to the curb's sidewalk edge
+  double gamma = 0.0;          ///< rad, truth: the curb's direction in the base frame
+  bool curb_visible = true;    ///< false on a disguised stretch
+};
+
+class PerceptionRig {
+ public:
+  explicit PerceptionRig(const std::string& world_name, int camera_scale_down = 1)
+      : camera_(LoadCamera(camera_scale_down)) {
+    world_ = *sim::LoadWorldYaml(SourcePath("config/worlds/" + world_name + ".yaml"));
+    world_.follower.enabled = false;
+    simulator_ = *sim::Simulator::Create(world_, camera_);
+  }
+
+  const optics::TwoMirrorCamera& camera() const { return camera_; }
+  const sim::Simulator& simulator() const { return *simulator_; }
+  const sim::World& world() const { return world_; }
+
+  cv::Mat Render(const Pose2& pose, double gain = 1.0, double exposure = 1.0,
+                 double time = 0.0) const {
+    sim::RenderOptions options;
+    options.gain = gain;
+    options.exposure = exposure;
+    return simulator_->RenderAt(pose, time, options);
+  }
+
+  /// Calibrates perception at the world's start pose (exposure line by Alg. 5.1 when asked).
+  vision::TeachPerception Calibrate(const vision::PerceptionOptions& options = {},
+                                    bool with_exposure = false) const {
+    const Pose2 start{0.0, 0.0, 0.0};
+    std::function<Expected<cv::Mat>(double)> grab;
+    if (with_exposure) {
+      grab = [&](double exposure) -> Expected<cv::Mat> { return Render(start, 1.0, exposure); };
+    }
+    Expected<vision::TeachPerception> p = vision::TeachPerception::Calibrate(
+        Render(start), camera_, world_.route.start_curb_distance, options, grab);
+    if (!p) throw std::runtime_error(p.error().message);
+    return std::move(*p);
+  }
+
+  /// A pose `curb_distance` from the curb at arc length s, heading `heading` off the route.
+  CurbPose PoseAt(double s, double curb_distance, double heading) const {
+    const sim::Scene& scene = simulator_->scene();
+    const double side = world_.curb.side == sim::CurbSide::kRight ? 1.0 : -1.0;
+    const double lateral = scene.curb_inner_lateral() + side * curb_distance;
+    CurbPose p;
+    const Eigen::Vector2d xy = scene.route().PointAt(s, lateral);
+    p.pose = Pose2{xy.x(), xy.y(), WrapAngle(scene.route().HeadingAt(s) + heading)};
+    p.curb_distance = curb_distance;
+    p.gamma = -heading;
+    p.curb_visible = !scene.CurbDisguisedAt(s);
+    return p;
+  }
+
+  /// Arc lengths on straight curb stretches: at least `margin` m from a corner or a route end.
+  std::vector<double> StraightArcLengths(int per_segment, double margin = 3.5) const {
+    std::vector<double> out;
+    const std::vector<Eigen::Vector2d>& pts = simulator_->scene().route().points();
+    double s0 = 0.0;
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      const double length = (pts[i + 1] - pts[i]).norm();
+      const double a = s0 + margin, b = s0 + length - margin;
+      for (int k = 0; k < per_segment && b > a; ++k) {
+        out.push_back(a + (b - a) * (k + 0.5) / per_segment);
+      }
+      s0 += length;
+    }
+    return out;
+  }
+
+ private:
+  static optics::TwoMirrorCamera LoadCamera(int scale_down) {
+    optics::TwoMirrorCameraConfig config =
+        optics::LoadCameraYaml(SourcePath("config/thesis_camera.yaml"))->config();
+    if (scale_down > 1) {
+      config.width /= scale_down;
+      config.height /= scale_down;
+      config.focal_length_px /= scale_down;
+      // Pixel centres: (u + 0.5) / s − 0.5.
+      config.principal_point = (config.principal_point.array() + 0.5) / scale_down - 0.5;
+    }
+    return *optics::TwoMirrorCamera::Create(config);
+  }
+
+  optics::TwoMirrorCamera camera_;
+  sim::World world_;
+  std::unique_ptr<sim::Simulator> simulator_;
+};
+
+inline double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1];
+}
+
+}  // namespace omniguide::testing
