@@ -54,6 +54,29 @@ class PerceptionRig {
     return simulator_->RenderAt(pose, time, options);
   }
 
+  /// A frame with hands on the enclosure at `regions` and extra skin-coloured spheres (world
+  /// frame, e.g. a bystander's arm); `noise_key` picks the sensor noise pattern.
+  cv::Mat RenderWithHands(const Pose2& pose, const std::vector<sim::HandRegion>& regions,
+                          const std::vector<sim::Sphere>& extra, double gain,
+                          std::uint64_t noise_key) const {
+    if (!renderer_) renderer_ = std::make_unique<sim::Renderer>(camera_, simulator_->scene());
+    sim::FrameState frame;
+    frame.noise_key = noise_key;
+    frame.dynamic = simulator_->DynamicAt(pose, 0.0, 0.0);
+    frame.dynamic.hand.clear();
+    const Pose3 T_world_cam = ToPose3(pose) * camera_.T_base_cam();
+    for (const sim::HandRegion region : regions) {
+      for (sim::Sphere sphere : sim::HandSpheresCcs(camera_, region)) {
+        sphere.centre = (T_world_cam * sphere.centre.cast<double>()).cast<float>();
+        frame.dynamic.hand.push_back(sphere);
+      }
+    }
+    for (const sim::Sphere& sphere : extra) frame.dynamic.hand.push_back(sphere);
+    sim::RenderOptions options;
+    options.gain = gain;
+    return renderer_->Render(frame, options);
+  }
+
   /// Calibrates perception at the world's start pose (exposure line by Alg. 5.1 when asked).
   vision::TeachPerception Calibrate(const vision::PerceptionOptions& options = {},
                                     bool with_exposure = false) const {
@@ -115,6 +138,7 @@ class PerceptionRig {
   optics::TwoMirrorCamera camera_;
   sim::World world_;
   std::unique_ptr<sim::Simulator> simulator_;
+  mutable std::unique_ptr<sim::Renderer> renderer_;
 };
 
 inline double Percentile(std::vector<double> v, double q) {

@@ -67,8 +67,9 @@ bool HandDetectorOptions::IsValid(std::string* error) const {
     return fail("hand regions: half width in (0, 45] degrees (regions must not overlap)");
   }
   if (!(sample_spacing > 0.0)) return fail("hand sampling spacing must be > 0");
-  if (!(luminance_threshold > 0.0 && cb_min < cb_max && cr_min < cr_max)) {
-    return fail("skin thresholds: threY > 0, Cb and Cr bounds min < max");
+  if (!(luminance_threshold > luminance_min && luminance_min >= 0.0 &&
+        cb_ratio_min < cb_ratio_max && cr_ratio_min < cr_ratio_max)) {
+    return fail("skin thresholds: threY > Y_min >= 0, Cb and Cr bounds min < max");
   }
   if (!(min_blob_fraction > 0.0 && min_blob_fraction < 1.0) ||
       !(compactness_min >= 0.0 && compactness_max > compactness_min)) {
@@ -141,18 +142,19 @@ Expected<HandDetector> HandDetector::Create(const optics::TwoMirrorCamera& camer
     Region& region = detector.regions_[k];
     int grid_cols = 0, grid_rows = 0;
     const int extent = static_cast<int>(std::ceil(r_outer));
-    for (int dv = -extent; dv <= extent; dv += stride) {
-      for (int du = -extent; du <= extent; du += stride) {
+    const int u0 = static_cast<int>(std::lround(centre.x())) - extent;
+    const int v0 = static_cast<int>(std::lround(centre.y())) - extent;
+    for (int v = v0; v <= v0 + 2 * extent; v += stride) {
+      for (int u = u0; u <= u0 + 2 * extent; u += stride) {
+        const double du = u - centre.x(), dv = v - centre.y();
         const double r = std::hypot(du, dv);
         if (r < r_inner || r > r_outer) continue;
         const double offset = WrapAngle(std::atan2(du, dv) - azimuth);
         if (std::abs(offset) > options.region_half_width) continue;
-        const int u = static_cast<int>(std::lround(centre.x())) + du;
-        const int v = static_cast<int>(std::lround(centre.y())) + dv;
         if (u < 0 || v < 0 || u >= detector.width_ || v >= detector.height_) continue;
         const double elevation = mirror.ElevationFromImageTangent(r / f);
         region.pixels.emplace_back(u, v);
-        region.grid.emplace_back((du + extent) / stride, (dv + extent) / stride);
+        region.grid.emplace_back((u - u0) / stride, (v - v0) / stride);
         region.surface.emplace_back(enclosure * offset, o1.z() + enclosure * std::tan(elevation));
         grid_cols = std::max(grid_cols, region.grid.back().x + 1);
         grid_rows = std::max(grid_rows, region.grid.back().y + 1);
@@ -207,6 +209,8 @@ HandDetection HandDetector::Detect(const cv::Mat& bgr) const {
   out.luminance_threshold =
       base_luminance_ > 0.0 ? thre_y + (out.luminance - base_luminance_) / base_luminance_ * thre_y
                             : thre_y;
+  const double scale = base_luminance_ > 0.0 ? out.luminance / base_luminance_ : 1.0;
+  const double y_min = options_.luminance_min * scale;
   for (int k = 0; k < kEnclosureRegionCount; ++k) {
     const Region& region = regions_[k];
     RegionDetection& det = out.regions[k];
@@ -217,8 +221,11 @@ HandDetection HandDetector::Detect(const cv::Mat& bgr) const {
     for (std::size_t i = 0; i < region.pixels.size(); ++i) {
       const YCbCr c = ToYCbCr(bgr.at<cv::Vec3b>(region.pixels[i]));
       index.at<int>(region.grid[i]) = static_cast<int>(i);
-      if (c.y <= out.luminance_threshold && c.cb > options_.cb_min && c.cb < options_.cb_max &&
-          c.cr > options_.cr_min && c.cr < options_.cr_max) {
+      if (c.y > y_min && c.y <= out.luminance_threshold &&
+          (c.cb - 128.0) > options_.cb_ratio_min * c.y &&
+          (c.cb - 128.0) < options_.cb_ratio_max * c.y &&
+          (c.cr - 128.0) > options_.cr_ratio_min * c.y &&
+          (c.cr - 128.0) < options_.cr_ratio_max * c.y) {
         skin.at<uchar>(region.grid[i]) = 255;
         ++det.skin;
       }
@@ -227,51 +234,70 @@ HandDetection HandDetector::Detect(const cv::Mat& bgr) const {
       det.reason = "no skin-coloured pixels";
       continue;
     }
-    // The largest 8-connected skin blob is the candidate set S.
+    // Every 8-connected skin blob large enough is a candidate set S (Alg. 5.6 input); the
+    // region holds a hand if one passes both strategies. Testing each blob, not only the
+    // largest, keeps a skin-like strip elsewhere in the region (a shaded red curb) from
+    // hiding the hand.
     cv::Mat labels, stats, centroids;
     const int count = cv::connectedComponentsWithStats(skin, labels, stats, centroids, 8);
-    int best = 0;
-    for (int c = 1; c < count; ++c) {
-      if (best == 0 || stats.at<int>(c, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA))
-        best = c;
-    }
-    det.blob = stats.at<int>(best, cv::CC_STAT_AREA);
-    if (det.blob < options_.min_blob_fraction * det.samples) {
-      det.reason = "skin blob too small (" + std::to_string(det.blob) + " of " +
-                   std::to_string(det.samples) + " samples)";
-      continue;
-    }
-    std::vector<cv::Point2d> points;
-    cv::Point2d image_centre(0, 0);
+    std::vector<std::vector<int>> members(count);
     for (int v = 0; v < labels.rows; ++v) {
       for (int u = 0; u < labels.cols; ++u) {
-        if (labels.at<int>(v, u) != best) continue;
-        const int i = index.at<int>(v, u);
-        points.push_back(region.surface[i]);
-        det.blob_pixels.push_back(region.pixels[i]);
-        image_centre += cv::Point2d(region.pixels[i]);
+        const int label = labels.at<int>(v, u);
+        if (label > 0) members[label].push_back(index.at<int>(v, u));
       }
     }
-    det.centre = image_centre / static_cast<double>(points.size());
-    // Alg. 5.6 Steps 1–2 (Eq. 5.15–5.16): centre the points.
-    cv::Point2d mean(0, 0);
-    for (const cv::Point2d& p : points) mean += p;
-    mean /= static_cast<double>(points.size());
-    for (cv::Point2d& p : points) p -= mean;
-    std::tie(det.a, det.b) = FitAxisAlignedEllipse(points);  // Step 3 (Eq. 5.17)
-    // Alg. 5.7 (Eq. 5.18 with ERRATA 13): the mean distance to the centre.
-    for (const cv::Point2d& p : points) det.d_mean += std::hypot(p.x, p.y);
-    det.d_mean /= static_cast<double>(points.size());
-    if (!std::isfinite(det.a) || !(det.b - det.a >= options_.ellipse_threshold)) {  // Step 4
-      det.reason = "not hand-shaped (ellipse a = " + std::to_string(det.a) +
-                   " m, b = " + std::to_string(det.b) + " m)";
-      continue;
+    std::vector<int> order;
+    for (int c = 1; c < count; ++c) order.push_back(c);
+    std::sort(order.begin(), order.end(), [&](int x, int y) {
+      return stats.at<int>(x, cv::CC_STAT_AREA) > stats.at<int>(y, cv::CC_STAT_AREA);
+    });
+    for (const int label : order) {
+      const int area = stats.at<int>(label, cv::CC_STAT_AREA);
+      if (area < options_.min_blob_fraction * det.samples) {
+        if (det.reason.empty()) {
+          det.blob = area;
+          det.reason = "skin blob too small (" + std::to_string(area) + " of " +
+                       std::to_string(det.samples) + " samples)";
+        }
+        break;
+      }
+      RegionDetection candidate = det;
+      candidate.blob = area;
+      candidate.blob_pixels.clear();
+      std::vector<cv::Point2d> points;
+      cv::Point2d image_centre(0, 0), mean(0, 0);
+      for (const int i : members[label]) {
+        points.push_back(region.surface[i]);
+        candidate.blob_pixels.push_back(region.pixels[i]);
+        image_centre += cv::Point2d(region.pixels[i]);
+        mean += region.surface[i];
+      }
+      candidate.centre = image_centre / static_cast<double>(points.size());
+      // Alg. 5.6 Steps 1–2 (Eq. 5.15–5.16): centre the points.
+      mean /= static_cast<double>(points.size());
+      for (cv::Point2d& p : points) p -= mean;
+      std::tie(candidate.a, candidate.b) = FitAxisAlignedEllipse(points);  // Step 3 (Eq. 5.17)
+      // Alg. 5.7 (Eq. 5.18 with ERRATA 13): the mean distance to the centre.
+      candidate.d_mean = 0.0;
+      for (const cv::Point2d& p : points) candidate.d_mean += std::hypot(p.x, p.y);
+      candidate.d_mean /= static_cast<double>(points.size());
+      if (!std::isfinite(candidate.a) ||
+          !(candidate.b - candidate.a >= options_.ellipse_threshold)) {
+        candidate.reason = "not hand-shaped (ellipse a = " + std::to_string(candidate.a) +
+                           " m, b = " + std::to_string(candidate.b) + " m)";  // Step 4
+      } else if (!(candidate.d_mean > options_.compactness_min &&
+                   candidate.d_mean < options_.compactness_max)) {
+        candidate.reason =
+            "not compact like a hand (d_mean = " + std::to_string(candidate.d_mean) + " m)";
+      } else {
+        candidate.reason.clear();
+        candidate.hand = true;
+      }
+      if (candidate.hand || det.reason.empty()) det = candidate;
+      if (det.hand) break;
     }
-    if (!(det.d_mean > options_.compactness_min && det.d_mean < options_.compactness_max)) {
-      det.reason = "not compact like a hand (d_mean = " + std::to_string(det.d_mean) + " m)";
-      continue;  // Eq. 5.19
-    }
-    det.hand = true;
+    if (!det.hand) continue;
   }
   const auto seen = [&](EnclosureRegion r) { return out.regions[static_cast<int>(r)].hand; };
   const int hands = static_cast<int>(seen(EnclosureRegion::kUp)) + seen(EnclosureRegion::kDown) +

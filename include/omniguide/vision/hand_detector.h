@@ -35,10 +35,17 @@ struct HandDetectorOptions {
   double height_min = -0.13;        ///< m: lowest CCS Z of the enclosure a hand covers
   double region_half_width = 0.52;  ///< rad (30°) either side of a region's azimuth
   double sample_spacing = 0.004;    ///< m on the enclosure between sampled pixels
-  // Eq. 5.13–5.14 (8-bit YCbCr, ITU-R BT.601). Cb/Cr bounds: Chai & Ngan's skin cluster.
-  double luminance_threshold = 215.0;  ///< threY at the base luminance: skin is Y ≤ threY
-  double cb_min = 77.0, cb_max = 127.0;
-  double cr_min = 133.0, cr_max = 173.0;
+  // Eq. 5.13 (8-bit YCbCr, ITU-R BT.601): skin is Y ≤ threY, threY scaled by Alg. 5.8.
+  double luminance_threshold = 215.0;  ///< threY at the base luminance
+  /// Below this Y (scaled like threY) chroma is mostly noise: not skin.
+  double luminance_min = 25.0;
+  // Eq. 5.14 on chroma relative to luminance, (C − 128)/Y, not on raw C_b, C_r (deviation,
+  // see the issue note): the chroma offsets scale with the light like Y does, so fixed raw
+  // bounds let a red curb in shade (raw C_r ≈ 150–166) into the skin band while a lit hand
+  // leaves it. As ratios, skin sits at C_r ≈ +0.14…+0.18 and C_b ≈ −0.16…−0.13 however it is
+  // lit; the red curb is at C_r ≈ +0.55, sidewalk and road near 0, sky at C_r < 0.
+  double cb_ratio_min = -0.30, cb_ratio_max = -0.06;
+  double cr_ratio_min = 0.07, cr_ratio_max = 0.32;
   double min_blob_fraction = 0.06;   ///< of a region's samples: smaller blobs are noise
   double ellipse_threshold = 0.004;  ///< m: Alg. 5.6 Step 4, a hand needs b − a ≥ this
   double compactness_min = 0.012;    ///< m: Eq. 5.19 thre₁ < d_mean …
