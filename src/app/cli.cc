@@ -20,9 +20,12 @@
 #include "omniguide/optics/design.h"
 #include "omniguide/optics/profile.h"
 #include "omniguide/report/coverage_figure.h"
+#include "omniguide/report/perception_figure.h"
 #include "omniguide/sim/preview.h"
 #include "omniguide/sim/simulator.h"
 #include "omniguide/sim/world.h"
+#include "omniguide/vision/perception.h"
+#include "omniguide/vision/windows.h"
 
 namespace omniguide::app {
 namespace {
@@ -495,6 +498,183 @@ int RunRender(const SimArgs& args, const Streams& io) {
   return kExitOk;
 }
 
+// ---- perceive -----------------------------------------------------------------------------
+
+struct PerceiveArgs {
+  std::string image_path;              // --image mode
+  std::string calibration_image_path;  // default: the image itself
+  double curb_distance = 1.0;          // m at the calibration frame (--image mode)
+  std::string method = "radial";
+  std::string curb_side = "right";
+  double gain = 1.0;  // global light multiplier (simulator)
+  std::string annotate;
+  std::string thesis_windows;
+};
+
+Json PointsJson(const vision::LineMeasurement& m) {
+  Json points = Json::array();
+  for (const vision::GuideLinePoint& p : m.points) {
+    points.push_back({{"pixel1", {p.pixel1.x(), p.pixel1.y()}},
+                      {"pixel2", {p.pixel2.x(), p.pixel2.y()}},
+                      {"base", {p.base.x(), p.base.y(), p.base.z()}}});
+  }
+  return points;
+}
+
+int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams& io) {
+  const bool from_world = !sim_args.world_path.empty();
+  if (from_world == !args.image_path.empty()) {
+    return Fail(io, Error::InvalidInput("give either --world (a simulator frame) or --image "
+                                        "(a frame from disk, with --camera)"));
+  }
+  if (!args.annotate.empty()) {
+    if (const auto encoding = ImageEncoding(args.annotate); !encoding) {
+      return Fail(io, encoding.error());
+    }
+  }
+  vision::PerceptionOptions options;
+  if (args.method == "radial") {
+    options.guide_line.method = vision::GuideLineMethod::kRadial;
+  } else if (args.method == "window") {
+    options.guide_line.method = vision::GuideLineMethod::kWindow;
+  } else {
+    return Fail(
+        io, Error::InvalidInput("--method must be radial or window, got '" + args.method + "'"));
+  }
+  if (args.curb_side != "right" && args.curb_side != "left") {
+    return Fail(io, Error::InvalidInput("--curb-side must be right or left"));
+  }
+  options.guide_line.curb_on_right = args.curb_side == "right";
+  if (!(args.gain > 0.0) || !std::isfinite(args.gain)) {
+    return Fail(io, Error::InvalidInput("--gain must be > 0"));
+  }
+  if (!(sim_args.exposure > 0.0) || !std::isfinite(sim_args.exposure)) {
+    return Fail(io, Error::InvalidInput("--exposure must be > 0"));
+  }
+  std::vector<vision::ThesisWindow> thesis_windows;
+  if (!args.thesis_windows.empty()) {
+    Expected<std::vector<vision::ThesisWindow>> loaded =
+        vision::LoadThesisWindows(args.thesis_windows);
+    if (!loaded) return Fail(io, loaded.error());
+    thesis_windows = std::move(*loaded);
+  }
+
+  cv::Mat frame;
+  std::optional<vision::TeachPerception> perception;
+  Json source;
+  if (from_world) {
+    Expected<Pose2> pose = ParsePose(sim_args.pose);
+    if (!pose) return Fail(io, pose.error());
+    if (!(sim_args.time >= 0.0)) return Fail(io, Error::InvalidInput("--time must be >= 0 s"));
+    sim::SimulatorOptions sim_options;
+    sim_options.render.threads = sim_args.threads;
+    Expected<std::unique_ptr<sim::Simulator>> simulator = LoadSimulator(sim_args, sim_options);
+    if (!simulator) return Fail(io, simulator.error());
+    const sim::Simulator& sim = **simulator;
+    options.guide_line.curb_on_right = sim.scene().world().curb.side == sim::CurbSide::kRight;
+    // Calibration at the teach start (the world's start pose, time 0), with Alg. 5.1.
+    sim::RenderOptions render = sim_options.render;
+    const auto grab = [&](double exposure) -> Expected<cv::Mat> {
+      sim::RenderOptions r = render;
+      r.exposure = exposure;
+      return sim.RenderAt(Pose2{0.0, 0.0, 0.0}, 0.0, r);
+    };
+    Expected<vision::TeachPerception> calibrated = vision::TeachPerception::Calibrate(
+        sim.RenderAt(Pose2{0.0, 0.0, 0.0}, 0.0, render), sim.camera_model(),
+        sim.scene().world().route.start_curb_distance, options, grab);
+    if (!calibrated) return Fail(io, calibrated.error());
+    perception = std::move(*calibrated);
+    render.exposure = sim_args.exposure;
+    render.gain = args.gain;
+    frame = sim.RenderAt(*pose, sim_args.time, render);
+    source = {{"world", sim_args.world_path},
+              {"pose", {pose->x, pose->y, RadToDeg(pose->yaw)}},
+              {"time", sim_args.time}};
+  } else {
+    if (sim_args.camera_path.empty()) {
+      return Fail(io, Error::InvalidInput("--image needs --camera FILE (the camera that took it)"));
+    }
+    Expected<optics::TwoMirrorCamera> camera = optics::LoadCameraYaml(sim_args.camera_path);
+    if (!camera) return Fail(io, camera.error());
+    frame = cv::imread(args.image_path, cv::IMREAD_COLOR);
+    if (frame.empty()) {
+      return Fail(io, Error::InvalidInput("cannot read image '" + args.image_path + "'"));
+    }
+    cv::Mat calibration_frame = frame;
+    if (!args.calibration_image_path.empty()) {
+      calibration_frame = cv::imread(args.calibration_image_path, cv::IMREAD_COLOR);
+      if (calibration_frame.empty()) {
+        return Fail(io,
+                    Error::InvalidInput("cannot read image '" + args.calibration_image_path + "'"));
+      }
+    }
+    Expected<vision::TeachPerception> calibrated =
+        vision::TeachPerception::Calibrate(calibration_frame, *camera, args.curb_distance, options);
+    if (!calibrated) return Fail(io, calibrated.error());
+    perception = std::move(*calibrated);
+    source = {{"image", args.image_path}};
+  }
+
+  // A frame of another size is no crash: every part reports why it found nothing.
+  const vision::PerceptionResult result = perception->Perceive(frame, sim_args.exposure);
+  const vision::GuideLineResult& g = result.guide_line;
+  if (!args.annotate.empty()) {
+    const cv::Mat figure =
+        report::RenderPerceptionFigure(frame, *perception, result, thesis_windows);
+    if (Status s = WriteImage(args.annotate, figure); !s) return Fail(io, s.error());
+    io.err << "omniguide: wrote " << args.annotate << "\n";
+  }
+  if (sim_args.json) {
+    Json guide = {{"found", g.found},
+                  {"method", args.method},
+                  {"gamma", g.found ? Json(g.gamma) : Json(nullptr)},
+                  {"distance", g.found ? Json(g.distance) : Json(nullptr)},
+                  {"ahead", g.ahead},
+                  {"ahead_distance", g.ahead ? Json(g.ahead_distance) : Json(nullptr)},
+                  {"points", PointsJson(g)},
+                  {"kept", g.kept.size()}};
+    if (!g.found) guide["reason"] = g.reason;
+    Json regions = Json::object();
+    for (const vision::RegionDetection& r : result.hand.regions) {
+      regions[vision::ToString(r.region)] = {{"hand", r.hand},
+                                             {"skin_samples", r.skin},
+                                             {"blob_samples", r.blob},
+                                             {"reason", r.reason}};
+    }
+    Json hand = {{"command", vision::ToString(result.hand.sighting)},
+                 {"regions", regions},
+                 {"luminance", result.hand.luminance},
+                 {"luminance_threshold", result.hand.luminance_threshold}};
+    if (!result.hand.note.empty()) hand["note"] = result.hand.note;
+    const Json exposure = {{"intensity", result.intensity},
+                           {"base_intensity", perception->base_intensity()},
+                           {"exposure", sim_args.exposure},
+                           {"next_exposure", result.next_exposure}};
+    io.out << Json{{"version", 1},
+                   {"source", source},
+                   {"guide_line", guide},
+                   {"hand", hand},
+                   {"exposure", exposure}}
+                  .dump(2)
+           << "\n";
+    return kExitOk;
+  }
+  if (g.found) {
+    io.out << fmt::format(
+        "guide line: gamma {:+.2f} deg, distance {:.3f} m ({} of {} points kept)\n",
+        RadToDeg(g.gamma), g.distance, g.kept.size(), g.points.size());
+  } else {
+    io.out << "guide line: not found (" << g.reason << ")\n";
+  }
+  io.out << "curb ahead: "
+         << (g.ahead ? fmt::format("yes, {:.2f} m (a corner)", g.ahead_distance) : "no") << "\n";
+  io.out << "hand: " << vision::ToString(result.hand.sighting)
+         << (result.hand.note.empty() ? "" : " (" + result.hand.note + ")") << "\n";
+  io.out << fmt::format("exposure: window intensity {:.1f} (base {:.1f}), next exposure {:.3f}\n",
+                        result.intensity, perception->base_intensity(), result.next_exposure);
+  return kExitOk;
+}
+
 int RunSonar(const SimArgs& args, const Streams& io) {
   Expected<Pose2> pose = ParsePose(args.pose);
   if (!pose) return Fail(io, pose.error());
@@ -638,6 +818,7 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       "  omniguide coverage --camera config/thesis_camera.yaml --out coverage.png\n"
       "  echo 0,2,-0.8 | omniguide project --camera config/thesis_camera.yaml\n"
       "  omniguide calibrate-odometer --data data/thesis/odometer_table_4_1.csv\n"
+      "  omniguide perceive --world config/worlds/campus_loop.yaml --pose 6,0,5 --annotate p.png\n"
       "Run 'omniguide <verb> --help' for a verb's flags.");
 
   SimArgs sim_args;
@@ -669,6 +850,56 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   CLI::Option* sonar_seed = add_sim_flags(sonar_cmd);
   sonar_cmd->add_flag("--json", sim_args.json,
                       "print JSON: ranges (m, null = no echo), stamps (s)");
+
+  PerceiveArgs perceive_args;
+  CLI::App* perceive_cmd = app.add_subcommand(
+      "perceive",
+      "One teach-perception cycle (exposure, hand on the enclosure, curb guide line) on a "
+      "simulator frame (--world) or a frame from disk (--image --camera)");
+  CLI::Option* perceive_world =
+      perceive_cmd
+          ->add_option("--world", sim_args.world_path,
+                       "world.yaml: calibrate at its start pose, then render --pose")
+          ->check(CLI::ExistingFile);
+  perceive_cmd
+      ->add_option("--camera", sim_args.camera_path,
+                   "camera.yaml (default with --world: the shipped camera)")
+      ->check(CLI::ExistingFile);
+  perceive_cmd->add_option("--pose", sim_args.pose, "robot pose X,Y,YAW (m, m, deg), --world")
+      ->capture_default_str();
+  perceive_cmd->add_option("--time", sim_args.time, "simulated time (s): light, hands")
+      ->capture_default_str();
+  CLI::Option* perceive_seed =
+      perceive_cmd->add_option("--seed", seed_value, "noise seed (default: the world's)");
+  perceive_cmd->add_option("--gain", perceive_args.gain, "global light multiplier (--world)")
+      ->capture_default_str();
+  perceive_cmd->add_option("--exposure", sim_args.exposure, "exposure of the frame")
+      ->capture_default_str();
+  perceive_cmd->add_option("--threads", sim_args.threads, "render threads")->capture_default_str();
+  perceive_cmd->add_option("--image", perceive_args.image_path, "frame from disk (PNG/JPEG)")
+      ->check(CLI::ExistingFile)
+      ->excludes(perceive_world);
+  perceive_cmd
+      ->add_option("--calibration-image", perceive_args.calibration_image_path,
+                   "frame taken at the teach start (default: --image itself)")
+      ->check(CLI::ExistingFile);
+  perceive_cmd
+      ->add_option("--curb-distance", perceive_args.curb_distance,
+                   "m from the robot to the curb in the calibration frame (--image)")
+      ->capture_default_str();
+  perceive_cmd->add_option("--curb-side", perceive_args.curb_side, "right or left (--image)")
+      ->capture_default_str();
+  perceive_cmd->add_option("--method", perceive_args.method, "guide line: radial or window")
+      ->capture_default_str();
+  perceive_cmd->add_option("--annotate", perceive_args.annotate,
+                           "write the annotated frame (.png or .jpg)");
+  perceive_cmd
+      ->add_option("--thesis-windows", perceive_args.thesis_windows,
+                   "draw the thesis's pixel rectangles too (config/thesis_windows.yaml)")
+      ->check(CLI::ExistingFile);
+  perceive_cmd->add_flag("--json", sim_args.json,
+                         "print JSON: guide_line.{found,gamma,distance,ahead,reason}, "
+                         "hand.command, exposure");
 
   // A clearer message than CLI11's for the commonest slip, a mistyped verb.
   if (args.size() > 1 && !args[1].empty() && args[1][0] != '-') {
@@ -704,6 +935,10 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   if (render_cmd->parsed() || sonar_cmd->parsed()) {
     if (render_seed->count() > 0 || sonar_seed->count() > 0) sim_args.seed = seed_value;
     return render_cmd->parsed() ? RunRender(sim_args, io) : RunSonar(sim_args, io);
+  }
+  if (perceive_cmd->parsed()) {
+    if (perceive_seed->count() > 0) sim_args.seed = seed_value;
+    return RunPerceive(sim_args, perceive_args, io);
   }
   err << "omniguide: error: no verb given (see --help)\n";
   return kExitUsage;
