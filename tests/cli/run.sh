@@ -58,5 +58,25 @@ check "coverage picture" 0 "$cli" coverage --camera "$camera" --cell 0.1 --out "
 if [ -s "$work/cov.png" ] && ! ls "$work"/.cov.png.tmp* >/dev/null 2>&1; then passed=$((passed + 1)); else
   failed=$((failed + 1)); echo "FAIL: coverage png not written atomically"; fi
 
+# perceive: a simulator frame with the curb 1 m to the right, a hand on the UP region, and bad input.
+world="$repo/config/worlds/campus_loop.yaml"
+check "perceive json" 0 "$cli" perceive --world "$world" --pose 6,0,5 --json
+expect_in "perceive found" "$work/out" '"found": true'
+expect_in "perceive exposure" "$work/out" '"next_exposure"'
+check "perceive hand" 0 "$cli" perceive --world "$world" --pose 0,0,0 --time 50.5 --json
+expect_in "perceive hand up" "$work/out" '"command": "up"'
+check "perceive annotate" 0 "$cli" perceive --world "$world" --pose 6,0,5 --annotate "$work/p.png" \
+  --thesis-windows "$repo/config/thesis_windows.yaml"
+if [ -s "$work/p.png" ]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: no annotated png"; fi
+"$cli" render --world "$world" --pose 6,0,5 --out "$work/frame.png" 2>/dev/null
+check "perceive image" 0 "$cli" perceive --image "$work/frame.png" --camera "$camera" --json
+expect_in "perceive image found" "$work/out" '"found": true'
+printf 'P6\n8 6\n255\n' >"$work/small.ppm"; head -c 144 /dev/zero >>"$work/small.ppm"
+check "perceive wrong size" 2 "$cli" perceive --image "$work/small.ppm" --camera "$camera"
+expect_in "perceive wrong size message" "$work/err" "1600x1200"
+check "perceive both sources" 2 "$cli" perceive --world "$world" --image "$work/frame.png"
+check "perceive bad method" 2 "$cli" perceive --world "$world" --method sgbm
+expect_in "perceive bad method message" "$work/err" "radial or window"
+
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

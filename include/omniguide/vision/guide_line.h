@@ -61,7 +61,7 @@ struct GuideLineOptions {
   double front_min_crossing = 0.7;
   int azimuth_samples = 64;        ///< radial lines across the lateral window (kRadial)
   int front_azimuth_samples = 32;  ///< radial lines across the frontal window
-  double radial_step_px = 0.5;
+  double radial_step_px = 1.0;     ///< px between samples along a radial line
   int min_sidewalk_run = 4;        ///< sidewalk samples needed before a transition counts
   int min_curb_run = 3;            ///< curb-coloured samples needed after it
   double max_height_error = 0.08;  ///< m: triangulated points further from the ground are dropped
