@@ -118,10 +118,11 @@ cv::Mat RenderPerceptionFigure(const cv::Mat& frame, const vision::TeachPercepti
       cv::putText(image, vision::ToString(region), cv::boundingRect(det.blob_pixels).tl(),
                   cv::FONT_HERSHEY_SIMPLEX, 0.8 * scale, kHand, thick, cv::LINE_AA);
     }
-    DrawPoints(image, result.guide_line, dot);
-    DrawPoints(image, result.guide_line.front, dot);
+    // Lines first, so the measured points stay visible on top of them.
     DrawLine(image, camera, result.guide_line, options.line_half_length, kLine);
     DrawLine(image, camera, result.guide_line.front, options.line_half_length, kFrontal);
+    DrawPoints(image, result.guide_line, dot);
+    DrawPoints(image, result.guide_line.front, dot);
   }
   for (const vision::ThesisWindow& w : thesis_windows) {
     for (const cv::Rect& r : {w.small, w.big}) {

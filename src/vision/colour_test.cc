@@ -35,6 +35,28 @@ TEST(ColourTest, HueBandWrapsThroughZero) {
   EXPECT_FALSE(bad.IsValid(nullptr));
 }
 
+TEST(ColourTest, CurbBandLearntFromSamplesWrapsThroughZero) {
+  // Red curb pixels from 350° to 10°: the learnt band must wrap (min > max) and contain them,
+  // not the opposite half of the circle.
+  std::vector<Hsi> samples;
+  for (int k = -10; k <= 10; ++k) {
+    samples.push_back({std::fmod(DegToRad(360.0 + k), 2.0 * kPi), 0.5 + 0.01 * k, 0.4});
+  }
+  const Expected<HueSaturationBand> band =
+      HueSaturationBand::FromSamples(samples, DegToRad(5.0), 0.05);
+  ASSERT_TRUE(band) << band.error().message;
+  EXPECT_GT(band->hue_min, band->hue_max);  // wraps
+  EXPECT_TRUE(band->Contains({DegToRad(355.0), 0.5, 0.4}));
+  EXPECT_TRUE(band->Contains({DegToRad(12.0), 0.5, 0.4}));
+  EXPECT_FALSE(band->Contains({DegToRad(180.0), 0.5, 0.4}));
+  EXPECT_FALSE(band->Contains({DegToRad(30.0), 0.5, 0.4}));
+  EXPECT_FALSE(band->Contains({DegToRad(0.0), 0.2, 0.4}));  // greyer than any sample
+  // Grey samples have no hue to learn; too few samples are refused.
+  EXPECT_FALSE(
+      HueSaturationBand::FromSamples(std::vector<Hsi>(10, Hsi{0.0, 0.01, 0.5}), 0.1, 0.05));
+  EXPECT_FALSE(HueSaturationBand::FromSamples({samples[0], samples[1]}, 0.1, 0.05));
+}
+
 TEST(ColourTest, MahalanobisModelHandlesHueWrapAround) {
   // A reddish class straddling 0°: samples at 355° and 5° must give a mean near 0°, and a
   // pixel at 0° is close while one at 180° is far.

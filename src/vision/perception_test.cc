@@ -14,28 +14,33 @@ using testing::PerceptionRig;
 TEST(PerceptionTest, ExposureRecoversFromGlobalLightChanges) {
   // Light ×0.4 … ×1.8 after calibration at ×1: within 3 cycles the window intensity is back
   // within 5 % of the base, and the guide line is as accurate as in the base light.
-  const PerceptionRig rig("straight_short");
-  const TeachPerception perception = rig.Calibrate({}, /*with_exposure=*/true);
-  ASSERT_TRUE(perception.exposure().has_value());
-  const double base = perception.base_intensity();
   std::vector<double> gamma_errors, distance_errors;
-  for (const double gain : {0.4, 0.6, 0.8, 1.25, 1.5, 1.8}) {
-    for (const double heading_deg : {-15.0, 0.0, 15.0}) {
-      const testing::CurbPose truth = rig.PoseAt(8.0, 1.1, DegToRad(heading_deg));
-      double exposure = perception.exposure()->calibration().exposure;
-      int cycles = 0;
-      PerceptionResult r;
-      for (; cycles <= 3; ++cycles) {
-        r = perception.Perceive(rig.Render(truth.pose, gain, exposure), exposure);
-        if (std::abs(r.intensity - base) <= 0.05 * base) break;
-        exposure = r.next_exposure;
+  int index = 0;
+  for (const char* world : {"straight_short", "corner", "campus_loop"}) {
+    const PerceptionRig rig(world);
+    const TeachPerception perception = rig.Calibrate({}, /*with_exposure=*/true);
+    ASSERT_TRUE(perception.exposure().has_value());
+    const double base = perception.base_intensity();
+    const double s = rig.StraightArcLengths(1).front();
+    for (const double gain : {0.4, 0.6, 0.8, 1.25, 1.5, 1.8}) {
+      for (const double heading_deg : {-15.0, 0.0, 15.0}) {
+        if (index++ % testing::SampleStride() != 0) continue;
+        const testing::CurbPose truth = rig.PoseAt(s, 1.1, DegToRad(heading_deg));
+        double exposure = perception.exposure()->calibration().exposure;
+        int cycles = 0;
+        PerceptionResult r;
+        for (; cycles <= 3; ++cycles) {
+          r = perception.Perceive(rig.Render(truth.pose, gain, exposure), exposure);
+          if (std::abs(r.intensity - base) <= 0.05 * base) break;
+          exposure = r.next_exposure;
+        }
+        std::printf("%s gain %.2f heading %+.0f: %d cycles, intensity %.1f (base %.1f), E %.3f\n",
+                    world, gain, heading_deg, cycles, r.intensity, base, exposure);
+        EXPECT_LE(cycles, 3) << world << " gain " << gain;
+        ASSERT_TRUE(r.guide_line.found) << r.guide_line.reason;
+        gamma_errors.push_back(std::abs(RadToDeg(r.guide_line.gamma - truth.gamma)));
+        distance_errors.push_back(std::abs(r.guide_line.distance - truth.curb_distance));
       }
-      std::printf("gain %.2f heading %+.0f: %d cycles, intensity %.1f (base %.1f), E %.3f\n", gain,
-                  heading_deg, cycles, r.intensity, base, exposure);
-      EXPECT_LE(cycles, 3) << "gain " << gain;
-      ASSERT_TRUE(r.guide_line.found) << r.guide_line.reason;
-      gamma_errors.push_back(std::abs(RadToDeg(r.guide_line.gamma - truth.gamma)));
-      distance_errors.push_back(std::abs(r.guide_line.distance - truth.curb_distance));
     }
   }
   std::printf("after recovery: gamma p95 %.3f deg, d p95 %.4f m\n", Percentile(gamma_errors, 0.95),
