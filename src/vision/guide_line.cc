@@ -96,16 +96,29 @@ class Geometry {
   double r2_rim_;
 };
 
+// The sample positions of a radial scan: centre + (from + k·step)·direction, k = 0…samples.
+struct RadialSteps {
+  RadialSteps(const Geometry& geometry, const RadialScan& scan, const GuideLineOptions& options)
+      : step(scan.to > scan.from ? options.radial_step_px : -options.radial_step_px),
+        samples(static_cast<int>(std::abs(scan.to - scan.from) / options.radial_step_px)),
+        direction(geometry.Direction(scan.azimuth)),
+        centre(geometry.camera().principal_point()) {}
+  double step;
+  int samples;
+  Eigen::Vector2d direction, centre;
+};
+
 // Along a radial scan: the first place where a run of sidewalk gives way to curb colour
 // (confirmed over min_curb_run samples), interpolated between the last sidewalk sample and
 // the first non-sidewalk one on the Mahalanobis distance. Returns the radius (px).
 std::optional<double> FindColourTransition(const cv::Mat& image, const Geometry& geometry,
                                            const RadialScan& scan, const CurbColours& colours,
                                            const GuideLineOptions& options) {
-  const double step = scan.to > scan.from ? options.radial_step_px : -options.radial_step_px;
-  const int samples = static_cast<int>(std::abs(scan.to - scan.from) / options.radial_step_px);
-  const Eigen::Vector2d e = geometry.Direction(scan.azimuth);
-  const Eigen::Vector2d centre = geometry.camera().principal_point();
+  const RadialSteps steps(geometry, scan, options);
+  const double step = steps.step;
+  const int samples = steps.samples;
+  const Eigen::Vector2d& e = steps.direction;
+  const Eigen::Vector2d& centre = steps.centre;
   int run = 0;
   double previous_d = 0.0;
   for (int k = 0; k <= samples; ++k) {
@@ -144,10 +157,11 @@ std::optional<double> FindColourTransition(const cv::Mat& image, const Geometry&
 std::optional<double> FindMaskTransition(const cv::Mat& mask, const cv::Rect& bounds,
                                          const Geometry& geometry, const RadialScan& scan,
                                          const GuideLineOptions& options) {
-  const double step = scan.to > scan.from ? options.radial_step_px : -options.radial_step_px;
-  const int samples = static_cast<int>(std::abs(scan.to - scan.from) / options.radial_step_px);
-  const Eigen::Vector2d e = geometry.Direction(scan.azimuth);
-  const Eigen::Vector2d centre = geometry.camera().principal_point();
+  const RadialSteps steps(geometry, scan, options);
+  const double step = steps.step;
+  const int samples = steps.samples;
+  const Eigen::Vector2d& e = steps.direction;
+  const Eigen::Vector2d& centre = steps.centre;
   int run = 0;
   for (int k = 0; k <= samples; ++k) {
     const double r = scan.from + k * step;
