@@ -14,3 +14,5 @@ lighting:
 follower:
   start_gap: 1.0
   speed: [[0, 1.0]]
+hands:                          # the teacher ends the lesson near the end of the sidewalk
+  - {at_distance: 16.0, region: left_right, duration: 1.0}

@@ -12,6 +12,8 @@
 #include <ostream>
 #include <sstream>
 
+#include "app/learn.h"
+#include "app/support.h"
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/core/units.h"
@@ -29,6 +31,10 @@
 
 namespace omniguide::app {
 namespace {
+
+using support::DefaultCameraPath;
+using support::ImageEncoding;
+using support::WriteImage;
 
 using Json = nlohmann::ordered_json;
 
@@ -54,30 +60,6 @@ std::string Exact(double value) {
 }
 
 Json FiniteOrNull(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
-
-/// The encoder parameters for an image path, by its extension (.png, .jpg/.jpeg; any case).
-Expected<std::pair<std::string, std::vector<int>>> ImageEncoding(const std::string& path) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (extension == ".png")
-    return std::pair{extension, std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 6}};
-  if (extension == ".jpg" || extension == ".jpeg") {
-    return std::pair{extension, std::vector<int>{cv::IMWRITE_JPEG_QUALITY, 92}};
-  }
-  return Error::InvalidInput(path + ": unknown image type '" + extension + "' (use .png or .jpg)");
-}
-
-/// Encodes by the file's extension and writes through a temporary file.
-Status WriteImage(const std::string& path, const cv::Mat& image) {
-  Expected<std::pair<std::string, std::vector<int>>> encoding = ImageEncoding(path);
-  if (!encoding) return encoding.error();
-  std::vector<uchar> bytes;
-  if (!cv::imencode(encoding->first, image, bytes, encoding->second)) {
-    return Error::Runtime(path + ": image encoding failed");
-  }
-  return WriteFileAtomically(
-      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-}
 
 /// "WIDTHxHEIGHT" in pixels, both positive.
 Expected<cv::Size> ParseImageSize(const std::string& text) {
@@ -445,27 +427,6 @@ Expected<Pose2> ParsePose(const std::string& text) {
     return Error::InvalidInput("--pose must be X,Y,YAW (m, m, degrees), got '" + text + "'");
   }
   return Pose2{*values[0], *values[1], DegToRad(*values[2])};
-}
-
-/// The shipped camera, for verbs whose --camera is optional: config/thesis_camera.yaml under
-/// the working directory, else under the source tree the executable was built in.
-Expected<std::string> DefaultCameraPath() {
-  const std::filesystem::path relative = "config/thesis_camera.yaml";
-  std::vector<std::filesystem::path> candidates = {relative};
-  std::error_code error;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (!error) {
-    for (std::filesystem::path dir = exe.parent_path(); !dir.empty() && dir != dir.root_path();
-         dir = dir.parent_path()) {
-      candidates.push_back(dir / relative);
-    }
-  }
-  for (const std::filesystem::path& candidate : candidates) {
-    if (std::filesystem::is_regular_file(candidate, error)) return candidate.string();
-  }
-  return Error::InvalidInput(
-      "no --camera given and config/thesis_camera.yaml not found; pass "
-      "--camera FILE");
 }
 
 Expected<std::unique_ptr<sim::Simulator>> LoadSimulator(const SimArgs& args,
@@ -901,6 +862,33 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
                          "print JSON: guide_line.{found,gamma,distance,ahead,reason}, "
                          "hand.command, exposure");
 
+  LearnArgs learn_args;
+  CLI::App* learn_cmd = app.add_subcommand(
+      "learn",
+      "Teach a route on the simulator: follow the curb, obey hand poses on the enclosure, "
+      "record and plan the path, write map.json (thesis Ch. 5)");
+  learn_cmd->add_option("--world", learn_args.world_path, "world.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  learn_cmd->add_option("--camera", learn_args.camera_path, "camera.yaml (default: shipped)")
+      ->check(CLI::ExistingFile);
+  learn_cmd
+      ->add_option("--odometer-data", learn_args.odometer_data,
+                   "odometer deviations CSV (default: data/thesis/odometer_table_4_1.csv)")
+      ->check(CLI::ExistingFile);
+  CLI::Option* learn_seed =
+      learn_cmd->add_option("--seed", seed_value, "noise seed (default: the world's)");
+  learn_cmd->add_option("--out", learn_args.out, "map.json to write")->required();
+  learn_cmd->add_option("--figures", learn_args.figures,
+                        "directory for map_recorded.png and map_planned.png");
+  learn_cmd->add_option("--max-time", learn_args.max_time, "give up after this many s simulated")
+      ->capture_default_str();
+  learn_cmd->add_option("--threads", learn_args.threads, "render threads")->capture_default_str();
+  learn_cmd->add_flag("--json", learn_args.json,
+                      "print the summary as JSON (completed, distance_m, nodes_before_planning, "
+                      "nodes_after_planning, left_sidewalk, curb_contacts, lateral_offset_p95_m, "
+                      "node_error_max_m, node_error_max_uncorrected_m, wall_s, sim_s)");
+
   // A clearer message than CLI11's for the commonest slip, a mistyped verb.
   if (args.size() > 1 && !args[1].empty() && args[1][0] != '-') {
     bool known = false;
@@ -935,6 +923,13 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   if (render_cmd->parsed() || sonar_cmd->parsed()) {
     if (render_seed->count() > 0 || sonar_seed->count() > 0) sim_args.seed = seed_value;
     return render_cmd->parsed() ? RunRender(sim_args, io) : RunSonar(sim_args, io);
+  }
+  if (learn_cmd->parsed()) {
+    if (learn_seed->count() > 0) learn_args.seed = seed_value;
+    if (!(learn_args.max_time > 0.0)) {
+      return Fail(io, Error::InvalidInput("--max-time must be > 0 s"));
+    }
+    return RunLearn(learn_args, out, err);
   }
   if (perceive_cmd->parsed()) {
     if (perceive_seed->count() > 0) sim_args.seed = seed_value;

@@ -92,7 +92,9 @@ double OdometerDriftModel::DeviationAt(double distance) const {
 }
 
 double OdometerDriftModel::HeadingDriftAt(double distance) const {
-  return std::atan(deviation_m_.Derivative(distance));
+  // The body's turn: the slope's growth. Its initial part atan y'(0) is a crab angle of the
+  // path, which DeviationAt already carries.
+  return std::atan(deviation_m_.Derivative(distance)) - std::atan(deviation_m_.Derivative(0.0));
 }
 
 Pose2 OdometerDriftModel::CorrectStraightMove(const Pose2& start, const Pose2& odometry_end) const {

@@ -121,19 +121,26 @@ std::vector<HandRegion> ActiveHands(const World& world, double time, double dist
                                     const std::vector<std::optional<double>>* distance_reached_at) {
   constexpr double kSingleFrameWindow = 0.5;  // m past at_distance, without a time history
   std::vector<HandRegion> active;
+  std::optional<double> previous_start;  // start time of the previous event, when known
   for (std::size_t i = 0; i < world.hands.size(); ++i) {
     const HandEvent& event = world.hands[i];
+    std::optional<double> start;
     bool on = false;
     if (event.start_time) {
-      on = time >= *event.start_time && time < *event.start_time + event.duration;
+      start = event.start_time;
     } else if (distance_reached_at && i < distance_reached_at->size()) {
-      const std::optional<double>& reached = (*distance_reached_at)[i];
-      on = reached && time >= *reached && time < *reached + event.duration;
+      start = (*distance_reached_at)[i];  // live: distance or chain resolved by the simulator
+    } else if (event.after_previous) {
+      if (previous_start) {
+        start = *previous_start + world.hands[i - 1].duration + *event.after_previous;
+      }
     } else {
       on = distance >= *event.start_distance &&
            distance < *event.start_distance + kSingleFrameWindow;
     }
+    if (start) on = time >= *start && time < *start + event.duration;
     if (on) active.push_back(event.region);
+    previous_start = start;
   }
   return active;
 }

@@ -64,39 +64,34 @@ void DriveModel::Step(double dt) {
   distance_ += std::abs(ds);
   odometry_distance_ += std::abs(ds_odometry);
 
-  // Truth: during a straight run, the odometry's displacement along the run, plus the
-  // systematic left drift y(s) − y(0) and heading error atan(y'(s)) (Table 4.1); elsewhere the
-  // true pose integrates the same wheel motion with the heading error it has accumulated.
+  // Truth (Table 4.1): on a straight run the vehicle drifts left by y(s) − y(0) after s metres.
+  // Its slope y'(s) has two parts: y'(0), a constant crab angle (the path runs at atan y'(0)
+  // to the body while driving straight), and the growth atan y'(s) − atan y'(0), a real turn
+  // of the body that stays after the run. Integrating the motion along that direction gives
+  // the lateral drift y(s) − y(0) and keeps slow steering (below the straight threshold)
+  // moving the robot as it should. The random heading error adds on top.
+  double crab = 0.0;
   if (straight && moving) {
     if (!in_run_) {
       in_run_ = true;
-      run_true_start_ = true_pose_;
-      run_odometry_start_ = odometry_pose_;
-      run_heading_error_start_ = heading_error_;
       run_distance_ = 0.0;
-      run_signed_ = 0.0;
-      run_random_lateral_ = 0.0;
     }
     run_distance_ += std::abs(ds);
-    run_signed_ += ds;
-    // The random heading error moves the true path sideways too.
-    run_random_lateral_ += std::sin(heading_error_ - run_heading_error_start_) * ds;
-    const double s = run_distance_;
-    const double lateral = drift_m_(s) - drift_m_(0.0);
-    const double heading = std::atan(drift_m_.Derivative(s));
     const double sign = velocity_.linear >= 0.0 ? 1.0 : -1.0;
-    const Eigen::Vector2d in_run(run_signed_, sign * lateral + run_random_lateral_);  // run frame
-    const Eigen::Vector2d position = run_true_start_ * in_run;
-    true_pose_ = {position.x(), position.y(),
-                  WrapAngle(run_true_start_.yaw + (odometry_pose_.yaw - run_odometry_start_.yaw) +
-                            sign * heading + (heading_error_ - run_heading_error_start_))};
-  } else {
-    if (in_run_) EndStraightRun();
-    const double true_mid = true_pose_.yaw + 0.5 * dtheta;
-    true_pose_.x += ds * std::cos(true_mid);
-    true_pose_.y += ds * std::sin(true_mid);
-    true_pose_.yaw = WrapAngle(true_pose_.yaw + dtheta + heading_error_step);
+    const double slope0 = std::atan(drift_m_.Derivative(0.0));
+    run_drift_heading_ = sign * (std::atan(drift_m_.Derivative(run_distance_)) - slope0);
+    crab = sign * slope0;
+  } else if (in_run_) {
+    committed_drift_heading_ += run_drift_heading_;
+    run_drift_heading_ = 0.0;
+    EndStraightRun();
   }
+  const double true_yaw = WrapAngle(odometry_pose_.yaw + heading_error_ + committed_drift_heading_ +
+                                    run_drift_heading_);
+  const double true_mid = true_pose_.yaw + 0.5 * WrapAngle(true_yaw - true_pose_.yaw) + crab;
+  true_pose_.x += ds * std::cos(true_mid);
+  true_pose_.y += ds * std::sin(true_mid);
+  true_pose_.yaw = true_yaw;
 }
 
 }  // namespace omniguide::sim

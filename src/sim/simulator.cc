@@ -152,11 +152,18 @@ void Simulator::Step() {
   const double t0 = time_;
   drive_model_.Step(options_.time_step);
   time_ += options_.time_step;
+  // When each hand event starts: a fixed time, the time its distance was reached, or the
+  // previous event's end plus its delay.
   for (std::size_t i = 0; i < world_.hands.size(); ++i) {
     const HandEvent& hand = world_.hands[i];
-    if (hand.start_distance && !hand_reached_at_[i] &&
-        drive_model_.distance() >= *hand.start_distance) {
+    if (hand_reached_at_[i]) continue;
+    if (hand.start_time) {
+      hand_reached_at_[i] = hand.start_time;
+    } else if (hand.start_distance && drive_model_.distance() >= *hand.start_distance) {
       hand_reached_at_[i] = time_;
+    } else if (hand.after_previous && i > 0 && hand_reached_at_[i - 1]) {
+      hand_reached_at_[i] =
+          *hand_reached_at_[i - 1] + world_.hands[i - 1].duration + *hand.after_previous;
     }
   }
   // Fire the transducers whose slot falls in (t0, time_].

@@ -304,12 +304,22 @@ Status ReadHands(const Object& root, World& world) {
   std::vector<Object> hands;
   OMNIGUIDE_ASSIGN_OR_RETURN(hands, root.Children("hands"));
   for (const Object& hand : hands) {
-    if (Status s = hand.CheckKeys({"start", "at_distance", "duration", "region"}); !s) return s;
+    if (Status s = hand.CheckKeys({"start", "at_distance", "after", "duration", "region"}); !s)
+      return s;
     HandEvent event;
     OMNIGUIDE_ASSIGN_OR_RETURN(event.start_time, hand.OptionalNumber("start"));
     OMNIGUIDE_ASSIGN_OR_RETURN(event.start_distance, hand.OptionalNumber("at_distance"));
-    if (event.start_time.has_value() == event.start_distance.has_value()) {
-      return hand.Fail("", "give exactly one of start (s) or at_distance (m)");
+    OMNIGUIDE_ASSIGN_OR_RETURN(event.after_previous, hand.OptionalNumber("after"));
+    if (event.start_time.has_value() + event.start_distance.has_value() +
+            event.after_previous.has_value() !=
+        1) {
+      return hand.Fail("", "give exactly one of start (s), at_distance (m) or after (s)");
+    }
+    if (event.after_previous && world.hands.empty()) {
+      return hand.Fail("after", "the first hand event has no previous one");
+    }
+    if (event.after_previous && !(*event.after_previous >= 0.0)) {
+      return hand.Fail("after", "must be >= 0 s");
     }
     OMNIGUIDE_ASSIGN_OR_RETURN(event.duration, ReadPositive(hand, "duration"));
     std::string region;

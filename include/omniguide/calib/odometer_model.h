@@ -48,7 +48,8 @@ class OdometerDriftModel {
   /// deviation at zero distance: the intercept a0 is a measuring offset (a vehicle that has not
   /// moved has not drifted), so DeviationAt(0) = 0.
   double DeviationAt(double distance) const;
-  /// Heading change (rad, positive = left) after a straight move: atan of the slope dy/dx.
+  /// Heading change of the body (rad, positive = left) after a straight move: the growth of
+  /// the path's slope, atan y'(s) − atan y'(0) (atan y'(0) is a constant crab angle).
   double HeadingDriftAt(double distance) const;
   /// Corrects the odometer's end pose of a straight move that started at `start` (both in the
   /// same world frame, Eq. 5.1–5.2 corrected by ERRATA 11): the true vehicle is displaced to the

@@ -100,8 +100,10 @@ enum class HandRegion { kUp, kDown, kLeft, kRight, kLeftRight };
 
 struct HandEvent {
   std::optional<double> start_time;      ///< s; or
-  std::optional<double> start_distance;  ///< m driven
-  double duration = 1.0;                 ///< s
+  std::optional<double> start_distance;  ///< m driven; or
+  /// s after the previous hand event ended (a user's sequence: stop, then turn, then go on).
+  std::optional<double> after_previous;
+  double duration = 1.0;  ///< s
   HandRegion region = HandRegion::kUp;
 };
 

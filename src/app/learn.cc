@@ -1,0 +1,266 @@
+#include "app/learn.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "app/support.h"
+#include "omniguide/calib/odometer_model.h"
+#include "omniguide/core/text_io.h"
+#include "omniguide/mission/teach.h"
+#include "omniguide/optics/camera_io.h"
+#include "omniguide/report/map_figure.h"
+#include "omniguide/sim/simulator.h"
+
+namespace omniguide::app {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+int Fail(std::ostream& err, const Error& error) {
+  err << "omniguide: error: " << error.message << "\n";
+  return error.code == ErrorCode::kInvalidInput ? 2 : 1;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1];
+}
+
+// Ground truth the simulator knows and the mission does not.
+struct Truth {
+  struct Sample {
+    double distance;  // odometer distance at the cycle (matches PathNode::travelled)
+    Eigen::Vector2d true_position, odometry_position;
+  };
+  std::vector<Sample> samples;
+  std::vector<double> lateral_errors;  // |curb distance − set| on straight curb stretches
+  bool left_sidewalk = false;
+  int curb_contacts = 0;
+  bool touching = false;
+  double min_curb_clearance = 1e9;  // m between the robot body and the curb's edge
+};
+
+// The robot body's corners (Pioneer 3-DX, reference/pioneer3dx.md) in the world frame.
+std::vector<Eigen::Vector2d> BodyCorners(const Pose2& pose) {
+  const sim::OrientedBox box = sim::Scene::RobotBody(pose);
+  std::vector<Eigen::Vector2d> corners;
+  for (const double sx : {-1.0, 1.0}) {
+    for (const double sy : {-1.0, 1.0}) {
+      const double hx = sx * box.half.x(), hy = sy * box.half.y();
+      corners.emplace_back(box.centre.x() + hx * box.cos_yaw - hy * box.sin_yaw,
+                           box.centre.y() + hx * box.sin_yaw + hy * box.cos_yaw);
+    }
+  }
+  return corners;
+}
+
+}  // namespace
+
+int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  if (args.out.empty()) return Fail(err, Error::InvalidInput("--out map.json is required"));
+  Expected<sim::World> world = sim::LoadWorldYaml(args.world_path);
+  if (!world) return Fail(err, world.error());
+  std::string camera_path = args.camera_path;
+  if (camera_path.empty()) {
+    Expected<std::string> found = support::DefaultCameraPath();
+    if (!found) return Fail(err, found.error());
+    camera_path = *found;
+  }
+  Expected<optics::TwoMirrorCamera> camera = optics::LoadCameraYaml(camera_path);
+  if (!camera) return Fail(err, camera.error());
+  Expected<std::string> camera_text = ReadFile(camera_path);
+  if (!camera_text) return Fail(err, camera_text.error());
+  std::string odometer_path = args.odometer_data;
+  if (odometer_path.empty()) {
+    Expected<std::string> found =
+        support::ShippedFile("data/thesis/odometer_table_4_1.csv", "--odometer-data");
+    if (!found) return Fail(err, found.error());
+    odometer_path = *found;
+  }
+  Expected<calib::OdometerSamples> samples = calib::ReadOdometerCsv(odometer_path);
+  if (!samples) return Fail(err, samples.error());
+  Expected<calib::OdometerCalibration> odometer = calib::CalibrateOdometer(*samples, {});
+  if (!odometer) return Fail(err, odometer.error());
+  if (!args.figures.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(args.figures, ec);
+    if (ec) return Fail(err, Error::Io("cannot create " + args.figures + ": " + ec.message()));
+  }
+
+  sim::SimulatorOptions sim_options;
+  sim_options.render.threads = args.threads;
+  Expected<std::unique_ptr<sim::Simulator>> created =
+      sim::Simulator::Create(*world, *camera, sim_options, args.seed);
+  if (!created) return Fail(err, created.error());
+  sim::Simulator& sim = **created;
+  const sim::Scene& scene = sim.scene();
+
+  mission::TeachOptions options;
+  options.follower.curb_on_right = world->curb.side == sim::CurbSide::kRight;
+  options.perception.guide_line.curb_on_right = options.follower.curb_on_right;
+  options.follower.set_distance = world->route.start_curb_distance;
+  options.max_time = args.max_time;
+  mission::TeachMission mission(sim.camera(), sim.drive(), sim.clock(), sim.camera_model(),
+                                odometer->model, options);
+
+  const int steps_per_cycle =
+      std::max(1, static_cast<int>(std::lround(options.cycle_period / sim_options.time_step)));
+  const bool show_progress = args.progress && isatty(STDERR_FILENO);
+  Truth truth;
+  double next_progress = 0.0;
+  const double side = world->curb.side == sim::CurbSide::kRight ? 1.0 : -1.0;
+  const auto observe = [&](const mission::CycleRecord& r) {
+    const Pose2& pose = sim.true_pose();
+    truth.samples.push_back(
+        {r.odometry.distance, pose.translation(), r.odometry.pose.translation()});
+    const sim::RouteLocation at = scene.route().Locate(pose.translation());
+    // Curb clearance of the body: the smallest lateral distance of a corner to the curb edge.
+    for (const Eigen::Vector2d& c : BodyCorners(pose)) {
+      const sim::RouteLocation ca = scene.route().Locate(c);
+      const double clearance = side * (ca.lateral - scene.curb_inner_lateral());
+      truth.min_curb_clearance = std::min(truth.min_curb_clearance, clearance);
+      if (std::abs(ca.lateral) > 0.5 * world->route.width + 0.05) truth.left_sidewalk = true;
+      if (clearance <= 0.0 && !truth.touching) ++truth.curb_contacts;
+      truth.touching = clearance <= 0.0;
+    }
+    // Lateral offset on straight curb stretches while following the line.
+    const double length = scene.route().length();
+    double to_corner = std::min(at.s, length - at.s);
+    const std::vector<Eigen::Vector2d>& pts = scene.route().points();
+    double s_vertex = 0.0;
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      s_vertex += (pts[i + 1] - pts[i]).norm();
+      if (i + 2 < pts.size()) to_corner = std::min(to_corner, std::abs(at.s - s_vertex));
+    }
+    if (r.mode == mission::TeachMode::kGuideLine && r.follower == nav::FollowerState::kFollowing &&
+        to_corner > 3.0 && !scene.CurbDisguisedAt(at.s) && !scene.CurbDisguisedAt(at.s + 2.0) &&
+        !scene.CurbDisguisedAt(at.s - 2.0)) {
+      const double curb_distance = side * (at.lateral - scene.curb_inner_lateral());
+      truth.lateral_errors.push_back(std::abs(curb_distance - options.follower.set_distance));
+    }
+    if (show_progress && r.time >= next_progress) {
+      err << fmt::format("\r  t {:6.1f} s  {:6.1f} m  {:<10}  nodes so far: cycle {}   ", r.time,
+                         r.odometry.distance,
+                         r.mode == mission::TeachMode::kBlind ? "hand-guided" : "curb",
+                         truth.samples.size())
+          << std::flush;
+      next_progress = r.time + 1.0;
+    }
+  };
+  const auto advance = [&](double) {
+    for (int k = 0; k < steps_per_cycle; ++k) sim.Step();
+  };
+  Expected<mission::TeachResult> taught =
+      mission.Run(world->route.start_curb_distance, advance, observe);
+  if (show_progress) err << "\n";
+  if (!taught) return Fail(err, taught.error());
+  mission::TeachResult& result = *taught;
+  result.map.camera_yaml = *camera_text;
+  result.map.world = args.world_path;
+  result.map.seed = args.seed ? *args.seed : world->seed;
+  if (Status s = nav::SaveMap(result.map, args.out); !s) return Fail(err, s.error());
+
+  // Node errors against ground truth (nearest cycle by odometer distance).
+  double node_error = 0.0, node_error_uncorrected = 0.0;
+  for (const nav::PathNode& n : result.map.nodes) {
+    const auto it = std::min_element(truth.samples.begin(), truth.samples.end(),
+                                     [&](const Truth::Sample& a, const Truth::Sample& b) {
+                                       return std::abs(a.distance - n.travelled) <
+                                              std::abs(b.distance - n.travelled);
+                                     });
+    if (it == truth.samples.end()) continue;
+    node_error = std::max(node_error, (n.position - it->true_position).norm());
+    node_error_uncorrected =
+        std::max(node_error_uncorrected, (it->odometry_position - it->true_position).norm());
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  if (!args.figures.empty()) {
+    report::MapFigureScene picture;
+    const std::vector<Eigen::Vector2d>& pts = scene.route().points();
+    for (const double lateral : {-0.5 * world->route.width, 0.5 * world->route.width}) {
+      std::vector<Eigen::Vector2d> edge;
+      for (double s = 0.0; s <= scene.route().length(); s += 0.25) {
+        edge.push_back(scene.route().PointAt(s, lateral));
+      }
+      picture.outlines.push_back(edge);
+    }
+    (void)pts;
+    std::vector<Eigen::Vector2d> curb;
+    for (double s = 0.0; s <= scene.route().length(); s += 0.25) {
+      if (!scene.CurbDisguisedAt(s)) {
+        curb.push_back(scene.route().PointAt(s, scene.curb_inner_lateral()));
+      } else if (!curb.empty()) {
+        picture.curbs.push_back(curb);
+        curb.clear();
+      }
+    }
+    picture.curbs.push_back(curb);
+    for (const Truth::Sample& t : truth.samples) {
+      picture.true_path.push_back(t.true_position);
+      picture.odometry_path.push_back(t.odometry_position);
+    }
+    report::MapFigureOptions fig;
+    fig.title = fmt::format("recorded: {} nodes", result.map.nodes.size());
+    for (const auto& [name, nodes, title] :
+         {std::tuple{"map_recorded.png", &result.map.nodes,
+                     fmt::format("recorded (S): {} nodes", result.map.nodes.size())},
+          std::tuple{"map_planned.png", &result.map.planned,
+                     fmt::format("planned (T): {} nodes", result.map.planned.size())}}) {
+      fig.title = title;
+      const std::string path = (std::filesystem::path(args.figures) / name).string();
+      if (Status s = support::WriteImage(path, report::RenderMapFigure(*nodes, picture, fig)); !s) {
+        return Fail(err, s.error());
+      }
+    }
+  }
+
+  const Json summary = {{"version", 1},
+                        {"world", args.world_path},
+                        {"seed", *result.map.seed},
+                        {"completed", result.completed},
+                        {"reason", result.reason},
+                        {"distance_m", result.distance},
+                        {"nodes_before_planning", result.map.nodes.size()},
+                        {"nodes_after_planning", result.map.planned.size()},
+                        {"left_sidewalk", truth.left_sidewalk},
+                        {"curb_contacts", truth.curb_contacts},
+                        {"min_curb_clearance_m", truth.min_curb_clearance},
+                        {"lateral_offset_p95_m", Percentile(truth.lateral_errors, 0.95)},
+                        {"lateral_samples", truth.lateral_errors.size()},
+                        {"node_error_max_m", node_error},
+                        {"node_error_max_uncorrected_m", node_error_uncorrected},
+                        {"wall_s", wall},
+                        {"sim_s", result.sim_time},
+                        {"cycles", result.cycles},
+                        {"map", args.out}};
+  if (args.json) {
+    out << summary.dump(2) << "\n";
+  } else {
+    out << fmt::format(
+        "{}: {:.1f} m in {:.0f} s simulated ({:.1f} s wall, {:.1f}x real time)\n"
+        "nodes: {} recorded, {} after planning\n"
+        "curb: lateral offset p95 {:.3f} m on straight stretches, {} contacts, min clearance "
+        "{:.2f} m; left the sidewalk: {}\n"
+        "node error vs truth: max {:.3f} m corrected, {:.3f} m odometry alone\n"
+        "map: {}\n",
+        result.completed ? "taught" : "NOT completed (" + result.reason + ")", result.distance,
+        result.sim_time, wall, result.sim_time / std::max(wall, 1e-9), result.map.nodes.size(),
+        result.map.planned.size(), Percentile(truth.lateral_errors, 0.95), truth.curb_contacts,
+        truth.min_curb_clearance, truth.left_sidewalk ? "yes" : "no", node_error,
+        node_error_uncorrected, args.out);
+    for (const std::string& line : result.log) err << "  " << line << "\n";
+  }
+  return result.completed ? 0 : 1;
+}
+
+}  // namespace omniguide::app

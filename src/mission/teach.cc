@@ -1,0 +1,270 @@
+#include "omniguide/mission/teach.h"
+
+#include <fmt/format.h>
+#include <cmath>
+
+#include "omniguide/core/units.h"
+
+namespace omniguide::mission {
+namespace {
+
+// Records the route's nodes from odometry corrected by the odometer model (§4.2 / Table 4.1):
+// the model describes straight runs, so a run restarts whenever the robot turns.
+class PathRecorder {
+ public:
+  PathRecorder(const calib::OdometerDriftModel& model, double spacing, double straight_threshold,
+               nav::CurbSide side)
+      : model_(model), spacing_(spacing), straight_threshold_(straight_threshold), side_(side) {}
+
+  Pose2 Correct(const robot::Odometry& odometry) {
+    if (!started_ || std::abs(odometry.velocity.angular) >= straight_threshold_) {
+      // A new straight run starts here, from the corrected pose so far.
+      corrected_start_ = started_ ? last_corrected_ : odometry.pose;
+      odometry_start_ = odometry.pose;
+      started_ = true;
+    }
+    const Pose2 estimate = corrected_start_ * (odometry_start_.inverse() * odometry.pose);
+    last_corrected_ = model_.CorrectStraightMove(corrected_start_, estimate);
+    return last_corrected_;
+  }
+
+  void Add(nav::NodeType type, const Pose2& pose, double travelled,
+           std::optional<double> guide_distance) {
+    nav::PathNode node;
+    node.type = type;
+    node.position = pose.translation();
+    node.heading = pose.yaw;
+    node.guide_distance = guide_distance;
+    node.curb_side = side_;
+    node.travelled = travelled;
+    nodes_.push_back(node);
+    last_travelled_ = travelled;
+  }
+  bool Due(double travelled) const { return travelled - last_travelled_ >= spacing_; }
+  std::vector<nav::PathNode>& nodes() { return nodes_; }
+
+ private:
+  calib::OdometerDriftModel model_;
+  double spacing_, straight_threshold_;
+  nav::CurbSide side_;
+  bool started_ = false;
+  Pose2 corrected_start_, odometry_start_, last_corrected_;
+  std::vector<nav::PathNode> nodes_;
+  double last_travelled_ = 0.0;
+};
+
+}  // namespace
+
+bool TeachOptions::IsValid(std::string* error) const {
+  if (!perception.IsValid(error) || !hands.IsValid() || !follower.IsValid(error) ||
+      !blind.IsValid(error) || !safety.IsValid(error) || !planning.IsValid(error)) {
+    if (error && error->empty()) *error = "hand command options out of range";
+    return false;
+  }
+  if (!(cycle_period > 0.0 && cycle_period <= 1.0 && node_spacing > 0.0 && max_time > 0.0 &&
+        straight_threshold > 0.0)) {
+    if (error) *error = "teach: cycle period in (0, 1] s, node spacing, max time > 0";
+    return false;
+  }
+  return true;
+}
+
+TeachMission::TeachMission(robot::OmniCamera& camera, robot::DriveBase& drive, robot::Clock& clock,
+                           const optics::TwoMirrorCamera& camera_model,
+                           const calib::OdometerDriftModel& odometer, const TeachOptions& options)
+    : camera_(camera),
+      drive_(drive),
+      clock_(clock),
+      camera_model_(camera_model),
+      odometer_(odometer),
+      options_(options) {}
+
+Expected<TeachResult> TeachMission::Run(double start_curb_distance,
+                                        const std::function<void(double)>& advance,
+                                        const std::function<void(const CycleRecord&)>& observer) {
+  std::string reason;
+  if (!options_.IsValid(&reason)) return Error::InvalidInput(reason);
+  TeachResult result;
+  const auto log = [&](const std::string& line) {
+    result.log.push_back(fmt::format("{:8.2f} s  {}", clock_.Now(), line));
+  };
+
+  // Calibration at the start (§5.3.2–5.3.3): colours, base intensity, Alg. 5.1.
+  Expected<robot::OmniFrame> first = camera_.Capture();
+  if (!first) return Error::Runtime("no camera frame at the start: " + first.error().message);
+  std::function<Expected<cv::Mat>(double)> grab;
+  if (options_.calibrate_exposure) {
+    grab = [&](double exposure) -> Expected<cv::Mat> {
+      if (Status s = camera_.SetExposure(exposure); !s) return s.error();
+      Expected<robot::OmniFrame> f = camera_.Capture();
+      if (!f) return f.error();
+      return f->image;
+    };
+  }
+  Expected<vision::TeachPerception> calibrated = vision::TeachPerception::Calibrate(
+      first->image, camera_model_, start_curb_distance, options_.perception, grab);
+  if (!calibrated) return calibrated.error();
+  const vision::TeachPerception& perception = *calibrated;
+  if (perception.exposure()) {
+    (void)camera_.SetExposure(perception.exposure()->calibration().exposure);
+  }
+  log(fmt::format("calibrated: base intensity {:.1f}, exposure {:.3f}", perception.base_intensity(),
+                  camera_.exposure()));
+
+  vision::HandCommandDecoder decoder(options_.hands);
+  nav::CurbFollower follower(options_.follower);
+  nav::BlindNavigator blind(options_.blind);
+  const nav::SafetySupervisor supervisor(options_.safety);
+  const nav::CurbSide side =
+      options_.follower.curb_on_right ? nav::CurbSide::kRight : nav::CurbSide::kLeft;
+  PathRecorder recorder(odometer_, options_.node_spacing, options_.straight_threshold, side);
+
+  robot::Odometry odometry = drive_.ReadOdometry();
+  recorder.Add(nav::NodeType::kStart, recorder.Correct(odometry), odometry.distance,
+               start_curb_distance);
+  TeachMode mode = TeachMode::kGuideLine;
+  std::optional<robot::Time> last_frame_stamp;
+  bool lost_logged = false;
+  std::string last_stop;
+  const double t0 = clock_.Now();
+  while (clock_.Now() - t0 < options_.max_time) {
+    CycleRecord record;
+    record.time = clock_.Now();
+    odometry = drive_.ReadOdometry();
+    record.odometry = odometry;
+    // 1–4: frame, exposure, hand, guide line.
+    Expected<robot::OmniFrame> frame = camera_.Capture();
+    std::optional<vision::PerceptionResult> seen;
+    if (frame) {
+      last_frame_stamp = frame->stamp;
+      seen = perception.Perceive(frame->image, frame->exposure);
+      if (std::abs(seen->next_exposure - frame->exposure) > 1e-9) {
+        (void)camera_.SetExposure(seen->next_exposure);
+      }
+      record.hand = seen->hand.sighting;
+      record.guide = {seen->guide_line.found, seen->guide_line.gamma, seen->guide_line.distance,
+                      seen->guide_line.ahead, seen->guide_line.ahead_distance};
+      record.command = decoder.Update(seen->hand.sighting);
+    } else {
+      log("no frame: " + frame.error().message);
+    }
+    const bool odometry_ok = std::isfinite(odometry.pose.x) && std::isfinite(odometry.pose.y) &&
+                             std::isfinite(odometry.pose.yaw) && std::isfinite(odometry.distance);
+    const Pose2 corrected = odometry_ok ? recorder.Correct(odometry) : record.corrected;
+    record.corrected = corrected;
+
+    // Hand commands (Tables 5.1–5.2).
+    if (record.command) {
+      const vision::CommandEvent& e = *record.command;
+      log(fmt::format("hand command: {}{}", vision::ToString(e.command),
+                      e.confirmation ? " (C = 2: confirms the stop, ERRATA 17)" : ""));
+      switch (e.command) {
+        case vision::GuidanceCommand::kStopAndEndGuideLine:
+          mode = TeachMode::kBlind;
+          blind.Apply(nav::BlindCommand::kStop, odometry.pose.yaw);
+          recorder.Add(nav::NodeType::kBlind, corrected, odometry.distance, std::nullopt);
+          break;
+        case vision::GuidanceCommand::kStop:
+          mode = TeachMode::kBlind;
+          blind.Apply(nav::BlindCommand::kStop, odometry.pose.yaw);
+          break;
+        case vision::GuidanceCommand::kGoForward:
+          mode = TeachMode::kBlind;
+          blind.Apply(nav::BlindCommand::kForward, odometry.pose.yaw);
+          break;
+        case vision::GuidanceCommand::kTurnLeft:
+        case vision::GuidanceCommand::kTurnRight:
+          mode = TeachMode::kBlind;
+          blind.Apply(e.command == vision::GuidanceCommand::kTurnLeft
+                          ? nav::BlindCommand::kTurnLeft
+                          : nav::BlindCommand::kTurnRight,
+                      odometry.pose.yaw);
+          recorder.Add(nav::NodeType::kBlind, corrected, odometry.distance, std::nullopt);
+          break;
+        case vision::GuidanceCommand::kResumeGuideLine:
+          mode = TeachMode::kGuideLine;
+          follower.Reset();
+          lost_logged = false;
+          break;
+        case vision::GuidanceCommand::kFinishLearning:
+          mode = TeachMode::kFinished;
+          break;
+      }
+    }
+    record.mode = mode;
+    if (mode == TeachMode::kFinished) {
+      (void)drive_.Command({});
+      recorder.Add(
+          nav::NodeType::kEnd, corrected, odometry.distance,
+          record.guide.found ? std::optional<double>(record.guide.distance) : std::nullopt);
+      result.completed = true;
+      if (observer) observer(record);
+      ++result.cycles;
+      break;
+    }
+
+    // Decide.
+    robot::VelocityCommand wanted;
+    if (mode == TeachMode::kGuideLine) {
+      const nav::FollowerDecision d = follower.Update(record.guide, odometry.pose.yaw);
+      record.follower = d.state;
+      wanted = d.command;
+      if (d.turning_point) {
+        log(fmt::format("turning point: curb ahead at {:.2f} m", record.guide.ahead_distance));
+        recorder.Add(nav::NodeType::kTurning, corrected, odometry.distance, record.guide.distance);
+      }
+      if (d.state == nav::FollowerState::kLost && !lost_logged) {
+        log(seen ? "guide line lost (" + seen->guide_line.reason +
+                       "): stopped, waiting for the user's hand"
+                 : std::string("guide line lost: no frame"));
+        lost_logged = true;
+      } else if (d.state == nav::FollowerState::kFollowing) {
+        lost_logged = false;
+      }
+      if (record.guide.found && d.state == nav::FollowerState::kFollowing) {
+        result.map.guide_line.push_back(
+            {corrected.translation(), corrected.yaw, record.guide.gamma, record.guide.distance});
+      }
+    } else {
+      wanted = blind.Update(odometry.pose.yaw);
+    }
+    // Safety gate, then the drive.
+    const nav::SafetySupervisor::Verdict verdict =
+        supervisor.Gate(wanted, clock_.Now(), frame ? last_frame_stamp : std::nullopt, odometry);
+    if (verdict.stopped) {
+      record.stop_reason = verdict.reason;
+      if (verdict.reason != last_stop) log("safety stop: " + verdict.reason);
+    }
+    last_stop = verdict.reason;
+    record.sent = verdict.command;
+    if (Status s = drive_.Command(verdict.command); !s) log("drive refused: " + s.error().message);
+
+    // Path nodes at the set spacing.
+    if (odometry_ok && recorder.Due(odometry.distance)) {
+      if (mode == TeachMode::kGuideLine && record.guide.found) {
+        recorder.Add(nav::NodeType::kGeneral, corrected, odometry.distance, record.guide.distance);
+      } else if (mode == TeachMode::kBlind) {
+        recorder.Add(nav::NodeType::kBlind, corrected, odometry.distance, std::nullopt);
+      }
+    }
+    if (observer) observer(record);
+    ++result.cycles;
+    advance(options_.cycle_period);
+  }
+  (void)drive_.Command({});
+  odometry = drive_.ReadOdometry();
+  result.sim_time = clock_.Now() - t0;
+  result.distance = odometry.distance;
+  if (!result.completed) {
+    result.reason = fmt::format("not finished after {:.0f} s (no LEFT + RIGHT from the user)",
+                                options_.max_time);
+    recorder.Add(nav::NodeType::kEnd, recorder.Correct(odometry), odometry.distance, std::nullopt);
+  }
+  result.map.nodes = std::move(recorder.nodes());
+  result.map.planned = nav::PlanPath(result.map.nodes, options_.planning);
+  result.map.set_distance = options_.follower.set_distance;
+  result.map.odometer_coefficients_m = odometer_.polynomial().coefficients;
+  return result;
+}
+
+}  // namespace omniguide::mission
