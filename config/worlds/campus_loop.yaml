@@ -55,10 +55,16 @@ follower:
   shank_diameter: 0.11
   colour: [60, 55, 50]
 
-hands:                          # hand poses on the camera enclosure (the teach phase)
-  - {at_distance: 12.0, region: left, duration: 1.0}
-  - {start: 50.0, region: up, duration: 1.5}
-  - {start: 70.0, region: left_right, duration: 1.0}
+hands:                          # the teacher's hand poses on the camera enclosure (thesis 5.4)
+  # at_distance: m driven; after: s after the previous pose ended; duration: s held.
+  # Before the disguised stretch (arc 52-60 m): UP stops and ends curb following (C = 1),
+  # UP again confirms the stop (C = 2), UP a third time goes forward blind (C = 3); DOWN
+  # past the stretch resumes curb following. LEFT + RIGHT at the end finishes the lesson.
+  - {at_distance: 48.5, region: up, duration: 1.0}
+  - {after: 1.0, region: up, duration: 1.0}
+  - {after: 1.0, region: up, duration: 1.0}
+  - {at_distance: 59.0, region: down, duration: 1.0}
+  - {at_distance: 94.0, region: left_right, duration: 1.0}
 
 noise:
   image_sigma: 2.0              # 8-bit levels

@@ -186,25 +186,37 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
 
   if (!args.figures.empty()) {
     report::MapFigureScene picture;
+    // Per route segment, its edges and the curb's edge offset along the segment's normal,
+    // extended at inner joins by the offset so that corners close (mitred).
     const std::vector<Eigen::Vector2d>& pts = scene.route().points();
-    for (const double lateral : {-0.5 * world->route.width, 0.5 * world->route.width}) {
-      std::vector<Eigen::Vector2d> edge;
-      for (double s = 0.0; s <= scene.route().length(); s += 0.25) {
-        edge.push_back(scene.route().PointAt(s, lateral));
+    double s0 = 0.0;
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      const Eigen::Vector2d u = (pts[i + 1] - pts[i]).normalized();
+      const Eigen::Vector2d n(-u.y(), u.x());  // left
+      const double length = (pts[i + 1] - pts[i]).norm();
+      const auto offset = [&](double lateral, double a, double b) {
+        const double ea = i > 0 ? std::abs(lateral) : 0.0;
+        const double eb = i + 2 < pts.size() ? std::abs(lateral) : 0.0;
+        return std::vector<Eigen::Vector2d>{pts[i] + (a - ea) * u + lateral * n,
+                                            pts[i] + (b + eb) * u + lateral * n};
+      };
+      picture.outlines.push_back(offset(-0.5 * world->route.width, 0.0, length));
+      picture.outlines.push_back(offset(0.5 * world->route.width, 0.0, length));
+      // The curb, where it shows its colour.
+      double start = -1.0;
+      for (double t = 0.0; t <= length + 1e-9; t += 0.25) {
+        const bool shown = !scene.CurbDisguisedAt(s0 + t);
+        if (shown && start < 0.0) start = t;
+        if ((!shown || t + 0.25 > length + 1e-9) && start >= 0.0) {
+          std::vector<Eigen::Vector2d> piece = offset(scene.curb_inner_lateral(), start, t);
+          if (start > 0.0) piece.front() = pts[i] + start * u + scene.curb_inner_lateral() * n;
+          if (!shown) piece.back() = pts[i] + t * u + scene.curb_inner_lateral() * n;
+          picture.curbs.push_back(piece);
+          start = -1.0;
+        }
       }
-      picture.outlines.push_back(edge);
+      s0 += length;
     }
-    (void)pts;
-    std::vector<Eigen::Vector2d> curb;
-    for (double s = 0.0; s <= scene.route().length(); s += 0.25) {
-      if (!scene.CurbDisguisedAt(s)) {
-        curb.push_back(scene.route().PointAt(s, scene.curb_inner_lateral()));
-      } else if (!curb.empty()) {
-        picture.curbs.push_back(curb);
-        curb.clear();
-      }
-    }
-    picture.curbs.push_back(curb);
     for (const Truth::Sample& t : truth.samples) {
       picture.true_path.push_back(t.true_position);
       picture.odometry_path.push_back(t.odometry_position);

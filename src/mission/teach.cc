@@ -17,14 +17,20 @@ class PathRecorder {
       : model_(model), spacing_(spacing), straight_threshold_(straight_threshold), side_(side) {}
 
   Pose2 Correct(const robot::Odometry& odometry) {
-    if (!started_ || std::abs(odometry.velocity.angular) >= straight_threshold_) {
-      // A new straight run starts here, from the corrected pose so far.
-      corrected_start_ = started_ ? last_corrected_ : odometry.pose;
+    if (!started_) {
+      corrected_start_ = last_corrected_ = odometry.pose;
       odometry_start_ = odometry.pose;
       started_ = true;
     }
+    // The motion since the run's start, on the corrected pose it started from, plus the
+    // model's drift for the run so far.
     const Pose2 estimate = corrected_start_ * (odometry_start_.inverse() * odometry.pose);
     last_corrected_ = model_.CorrectStraightMove(corrected_start_, estimate);
+    if (std::abs(odometry.velocity.angular) >= straight_threshold_) {
+      // Turning: the straight run (what the model describes) starts again from here.
+      corrected_start_ = last_corrected_;
+      odometry_start_ = odometry.pose;
+    }
     return last_corrected_;
   }
 
@@ -62,7 +68,7 @@ bool TeachOptions::IsValid(std::string* error) const {
     return false;
   }
   if (!(cycle_period > 0.0 && cycle_period <= 1.0 && node_spacing > 0.0 && max_time > 0.0 &&
-        straight_threshold > 0.0)) {
+        straight_threshold > 0.0 && corner_heading_change > 0.0)) {
     if (error) *error = "teach: cycle period in (0, 1] s, node spacing, max time > 0";
     return false;
   }
@@ -125,6 +131,10 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
   TeachMode mode = TeachMode::kGuideLine;
   std::optional<robot::Time> last_frame_stamp;
   bool lost_logged = false;
+  // A corner also shows as the heading having turned by corner_heading_change since the last
+  // turning point while following the curb (a rounded corner never shows the curb square
+  // ahead).
+  double heading_reference = odometry.pose.yaw;
   std::string last_stop;
   const double t0 = clock_.Now();
   while (clock_.Now() - t0 < options_.max_time) {
@@ -184,6 +194,7 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
         case vision::GuidanceCommand::kResumeGuideLine:
           mode = TeachMode::kGuideLine;
           follower.Reset();
+          heading_reference = odometry.pose.yaw;
           lost_logged = false;
           break;
         case vision::GuidanceCommand::kFinishLearning:
@@ -209,9 +220,19 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
       const nav::FollowerDecision d = follower.Update(record.guide, odometry.pose.yaw);
       record.follower = d.state;
       wanted = d.command;
-      if (d.turning_point) {
-        log(fmt::format("turning point: curb ahead at {:.2f} m", record.guide.ahead_distance));
+      const double turned = WrapAngle(odometry.pose.yaw - heading_reference);
+      if (d.turning_point || (d.state == nav::FollowerState::kFollowing &&
+                              std::abs(turned) >= options_.corner_heading_change)) {
+        log(d.turning_point
+                ? fmt::format("turning point: curb ahead at {:.2f} m", record.guide.ahead_distance)
+                : fmt::format("turning point: heading turned {:.0f} deg along the curb",
+                              RadToDeg(turned)));
         recorder.Add(nav::NodeType::kTurning, corrected, odometry.distance, record.guide.distance);
+        // After a square corner the new heading is 90° on; after a rounded one, here.
+        heading_reference =
+            d.turning_point ? WrapAngle(odometry.pose.yaw +
+                                        (options_.follower.curb_on_right ? 1.0 : -1.0) * kPi / 2.0)
+                            : odometry.pose.yaw;
       }
       if (d.state == nav::FollowerState::kLost && !lost_logged) {
         log(seen ? "guide line lost (" + seen->guide_line.reason +

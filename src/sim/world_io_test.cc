@@ -33,7 +33,7 @@ TEST(WorldIoTest, ShippedWorldsLoad) {
   const World campus = *LoadWorldYaml(testing::SourcePath("config/worlds/campus_loop.yaml"));
   EXPECT_EQ(campus.obstacles.size(), 3u);
   EXPECT_EQ(campus.curb.disguised.size(), 1u);
-  EXPECT_EQ(campus.hands.size(), 3u);
+  EXPECT_EQ(campus.hands.size(), 5u);
   EXPECT_TRUE(campus.lighting.glare.enabled);
 }
 

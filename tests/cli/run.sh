@@ -63,7 +63,9 @@ world="$repo/config/worlds/campus_loop.yaml"
 check "perceive json" 0 "$cli" perceive --world "$world" --pose 6,0,5 --json
 expect_in "perceive found" "$work/out" '"found": true'
 expect_in "perceive exposure" "$work/out" '"next_exposure"'
-check "perceive hand" 0 "$cli" perceive --world "$world" --pose 0,0,0 --time 50.5 --json
+grep -v '^hands:\|^  - {at_distance' "$repo/config/worlds/straight_short.yaml" >"$work/hand_world.yaml"
+printf 'hands:\n  - {start: 0.0, region: up, duration: 5.0}\n' >>"$work/hand_world.yaml"
+check "perceive hand" 0 "$cli" perceive --world "$work/hand_world.yaml" --pose 0,0,0 --time 1 --json
 expect_in "perceive hand up" "$work/out" '"command": "up"'
 check "perceive annotate" 0 "$cli" perceive --world "$world" --pose 6,0,5 --annotate "$work/p.png" \
   --thesis-windows "$repo/config/thesis_windows.yaml"

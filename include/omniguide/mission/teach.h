@@ -34,6 +34,9 @@ struct TeachOptions {
   /// rad/s: below this measured turn rate the robot is on a straight run, the motion the
   /// odometer model (Table 4.1) describes; a faster turn starts a new run.
   double straight_threshold = 0.02;
+  /// rad: following the curb round this much heading change since the last turning point is
+  /// a corner (a turning node, Table 5.3), as is the frontal window's curb ahead.
+  double corner_heading_change = 1.0;
   bool calibrate_exposure = true;
   bool IsValid(std::string* error) const;
 };
