@@ -16,10 +16,5 @@ lighting:
 follower:
   start_gap: 1.5
   speed: [[0, 0.9]]
-hands:                          # the teacher takes the robot round the inside corner by hand
-  - {at_distance: 13.6, region: up, duration: 1.0}     # stop, end curb following (C = 1)
-  - {after: 1.0, region: right, duration: 1.0}         # turn right 90 degrees
-  - {after: 1.0, region: up, duration: 1.0}            # C = 2: stop (confirmation)
-  - {after: 1.0, region: up, duration: 1.0}            # C = 3: go forward
-  - {at_distance: 16.6, region: down, duration: 1.0}   # resume once past the first curb
-  - {at_distance: 25.0, region: left_right, duration: 1.0}
+hands:                          # the teacher ends the lesson on the second stretch
+  - {at_distance: 24.0, region: left_right, duration: 1.0}

@@ -12,6 +12,7 @@
 #include "app/support.h"
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/text_io.h"
+#include "omniguide/core/units.h"
 #include "omniguide/mission/teach.h"
 #include "omniguide/optics/camera_io.h"
 #include "omniguide/report/map_figure.h"
@@ -194,9 +195,17 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
       const Eigen::Vector2d u = (pts[i + 1] - pts[i]).normalized();
       const Eigen::Vector2d n(-u.y(), u.x());  // left
       const double length = (pts[i + 1] - pts[i]).norm();
+      // Mitred joins: at a turn of angle φ an offset line on the outside of the turn runs on by
+      // |lateral|·tan(φ/2), one on the inside stops that much short.
+      const auto join = [&](std::size_t k, double lateral) {  // at pts[k], 0 < k < n − 1
+        const Eigen::Vector2d a = (pts[k] - pts[k - 1]).normalized();
+        const Eigen::Vector2d b = (pts[k + 1] - pts[k]).normalized();
+        const double turn = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));  // left > 0
+        return -lateral * std::tan(0.5 * turn);
+      };
       const auto offset = [&](double lateral, double a, double b) {
-        const double ea = i > 0 ? std::abs(lateral) : 0.0;
-        const double eb = i + 2 < pts.size() ? std::abs(lateral) : 0.0;
+        const double ea = i > 0 ? join(i, lateral) : 0.0;
+        const double eb = i + 2 < pts.size() ? join(i + 1, lateral) : 0.0;
         return std::vector<Eigen::Vector2d>{pts[i] + (a - ea) * u + lateral * n,
                                             pts[i] + (b + eb) * u + lateral * n};
       };

@@ -20,7 +20,18 @@ namespace omniguide::testing {
 /// Frames to skip between those a statistical test uses: 1 normally, more under sanitizers.
 inline int SampleStride() {
 #ifdef OMNIGUIDE_SANITIZED
-  return 7;
+  return 10;
+#else
+  return 1;
+#endif
+}
+
+/// How much smaller the sensor is in the perception tests: 1 normally; under the sanitizers
+/// the same scenes on a half-resolution sensor (the code paths are the same, the renders 4×
+/// cheaper). The camera model describes either, so nothing else changes.
+inline int SanitizerScaleDown() {
+#if defined(OMNIGUIDE_SANITIZED) || defined(OMNIGUIDE_TRY_SCALE)
+  return 2;
 #else
   return 1;
 #endif
@@ -36,7 +47,7 @@ struct CurbPose {
 class PerceptionRig {
  public:
   explicit PerceptionRig(const std::string& world_name, int camera_scale_down = 1)
-      : camera_(LoadCamera(camera_scale_down)) {
+      : camera_(LoadCamera(camera_scale_down * SanitizerScaleDown())) {
     world_ = *sim::LoadWorldYaml(SourcePath("config/worlds/" + world_name + ".yaml"));
     world_.follower.enabled = false;
     simulator_ = *sim::Simulator::Create(world_, camera_);

@@ -89,10 +89,11 @@ TEST(GuideLineTest, NoLineWithoutCurbColour) {
   // from the curb (planting, not curb colour).
   const PerceptionRig rig("campus_loop");
   const TeachPerception perception = rig.Calibrate();
-  int frames = 0, reported = 0;
+  int frames = 0, reported = 0, index = 0;
   for (double s = 53.5; s <= 57.5; s += 0.25) {
     for (const double distance : {0.85, 1.0, 1.3}) {
       for (const double heading_deg : {-15.0, 0.0, 15.0}) {
+        if (index++ % testing::SampleStride() != 0) continue;
         const CurbPose truth = rig.PoseAt(s, distance, DegToRad(heading_deg));
         ASSERT_FALSE(truth.curb_visible);
         const GuideLineResult r = DetectGuideLine(rig.Render(truth.pose), rig.camera(),
@@ -108,6 +109,7 @@ TEST(GuideLineTest, NoLineWithoutCurbColour) {
   GuideLineOptions left;
   left.curb_on_right = false;
   for (const double s : rig.StraightArcLengths(3)) {
+    if (index++ % testing::SampleStride() != 0) continue;
     const CurbPose truth = rig.PoseAt(s, 1.0, 0.0);
     const GuideLineResult r =
         DetectGuideLine(rig.Render(truth.pose), rig.camera(), perception.colours(), left);
