@@ -77,6 +77,10 @@ if(OMNIGUIDE_BUILD_TESTS)
   add_test(NAME cli_end_to_end
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/run.sh $<TARGET_FILE:omniguide_cli>
                    ${PROJECT_SOURCE_DIR})
+  if(OMNIGUIDE_SANITIZE)
+    # The script leaves out its slowest rendering runs there (the unit tests cover that code).
+    set_tests_properties(cli_end_to_end PROPERTIES ENVIRONMENT "OMNIGUIDE_SANITIZED=1")
+  endif()
 endif()
 
 # ---- benchmarks --------------------------------------------------------------------------

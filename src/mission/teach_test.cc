@@ -115,6 +115,11 @@ TeachRun Teach(double camera_fault_from = -1, double camera_fault_to = -1,
 }
 
 TEST(TeachMissionTest, TeachesStraightShortToTheEnd) {
+  if (testing::SanitizerScaleDown() > 1) {
+    // The accuracy figures need the half-resolution sensor; under the sanitizers the rig's
+    // sensor is smaller still. The fault test below runs the same mission code there.
+    GTEST_SKIP() << "accuracy is checked in the release build";
+  }
   const TeachRun run = Teach();
   const TeachResult& r = run.result;
   ASSERT_TRUE(r.completed) << r.reason;

@@ -26,8 +26,11 @@ TEST(PerceptionFigureTest, DrawsWhatPerceptionFound) {
   EXPECT_GT(at[2], 200);
   EXPECT_LT(at[1], 60);
   // The thesis rectangles' corners are white, the hand's blob is marked.
+  // (They belong to the thesis's 1600×1200 image; on a smaller sensor they may fall outside.)
   const cv::Point corner = thesis.front().big.tl();
-  EXPECT_EQ(figure.at<cv::Vec3b>(corner), cv::Vec3b(255, 255, 255));
+  if (cv::Rect(0, 0, figure.cols, figure.rows).contains(corner)) {
+    EXPECT_EQ(figure.at<cv::Vec3b>(corner), cv::Vec3b(255, 255, 255));
+  }
   const vision::RegionDetection& up =
       result.hand.regions[static_cast<int>(vision::EnclosureRegion::kUp)];
   ASSERT_TRUE(up.hand);

@@ -62,8 +62,11 @@ TEST(GuideLineTest, RadialVariantMeetsTheAccuracyOnEveryShippedWorld) {
     std::printf("[radial] %s: %s\n", world, acc.Summary().c_str());
     ASSERT_GT(acc.found, 0);
     EXPECT_GE(acc.found, 0.99 * acc.frames) << world;
-    EXPECT_LT(Percentile(acc.gamma_deg, 0.95), 1.0) << world;
-    EXPECT_LT(Percentile(acc.distance_m, 0.95), 0.03) << world;
+    // The acceptance bounds hold for the shipped 1600×1200 sensor (the release build); under
+    // the sanitizers the sensor has half the resolution and the bounds twice the size.
+    const double scale = testing::SanitizerScaleDown();
+    EXPECT_LT(Percentile(acc.gamma_deg, 0.95), 1.0 * scale) << world;
+    EXPECT_LT(Percentile(acc.distance_m, 0.95), 0.03 * scale) << world;
   }
 }
 

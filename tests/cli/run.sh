@@ -67,16 +67,21 @@ grep -v '^hands:\|^  - {at_distance' "$repo/config/worlds/straight_short.yaml" >
 printf 'hands:\n  - {start: 0.0, region: up, duration: 5.0}\n' >>"$work/hand_world.yaml"
 check "perceive hand" 0 "$cli" perceive --world "$work/hand_world.yaml" --pose 0,0,0 --time 1 --json
 expect_in "perceive hand up" "$work/out" '"command": "up"'
-check "perceive annotate" 0 "$cli" perceive --world "$world" --pose 6,0,5 --annotate "$work/p.png" \
-  --thesis-windows "$repo/config/thesis_windows.yaml"
-if [ -s "$work/p.png" ]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: no annotated png"; fi
-"$cli" render --world "$world" --pose 6,0,5 --out "$work/frame.png" 2>/dev/null
-check "perceive image" 0 "$cli" perceive --image "$work/frame.png" --camera "$camera" --json
-expect_in "perceive image found" "$work/out" '"found": true'
+if [ -z "${OMNIGUIDE_SANITIZED:-}" ]; then  # each run renders a dozen frames
+  check "perceive annotate" 0 "$cli" perceive --world "$world" --pose 6,0,5 --annotate "$work/p.png" \
+    --thesis-windows "$repo/config/thesis_windows.yaml"
+  if [ -s "$work/p.png" ]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: no annotated png"; fi
+  "$cli" render --world "$world" --pose 6,0,5 --out "$work/frame.png" 2>/dev/null
+  check "perceive image" 0 "$cli" perceive --image "$work/frame.png" --camera "$camera" --json
+  expect_in "perceive image found" "$work/out" '"found": true'
+fi
 printf 'P6\n8 6\n255\n' >"$work/small.ppm"; head -c 144 /dev/zero >>"$work/small.ppm"
 check "perceive wrong size" 2 "$cli" perceive --image "$work/small.ppm" --camera "$camera"
 expect_in "perceive wrong size message" "$work/err" "1600x1200"
-check "perceive both sources" 2 "$cli" perceive --world "$world" --image "$work/frame.png"
+check "perceive both sources" 2 "$cli" perceive --world "$world" --image "$work/small.ppm"
+check "learn needs --out" 2 "$cli" learn --world "$world"
+check "learn bad max time" 2 "$cli" learn --world "$world" --out "$work/m.json" --max-time -1
+if [ ! -e "$work/m.json" ]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: map written on bad input"; fi
 check "perceive bad method" 2 "$cli" perceive --world "$world" --method sgbm
 expect_in "perceive bad method message" "$work/err" "radial or window"
 
