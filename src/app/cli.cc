@@ -880,7 +880,7 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       learn_cmd->add_option("--seed", seed_value, "noise seed (default: the world's)");
   learn_cmd->add_option("--out", learn_args.out, "map.json to write")->required();
   learn_cmd->add_option("--figures", learn_args.figures,
-                        "directory for map_recorded.png and map_planned.png");
+                        "directory for map_recorded.png, map_uncorrected.png, map_planned.png");
   learn_cmd->add_option("--max-time", learn_args.max_time, "give up after this many s simulated")
       ->capture_default_str();
   learn_cmd->add_option("--threads", learn_args.threads, "render threads")->capture_default_str();

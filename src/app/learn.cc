@@ -232,9 +232,22 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
     }
     report::MapFigureOptions fig;
     fig.title = fmt::format("recorded: {} nodes", result.map.nodes.size());
+    // The same nodes where the odometer alone put them (no Table 4.1 correction).
+    std::vector<nav::PathNode> uncorrected = result.map.nodes;
+    for (nav::PathNode& n : uncorrected) {
+      const auto it = std::min_element(truth.samples.begin(), truth.samples.end(),
+                                       [&](const Truth::Sample& a, const Truth::Sample& b) {
+                                         return std::abs(a.distance - n.travelled) <
+                                                std::abs(b.distance - n.travelled);
+                                       });
+      if (it != truth.samples.end()) n.position = it->odometry_position;
+    }
     for (const auto& [name, nodes, title] :
-         {std::tuple{"map_recorded.png", &result.map.nodes,
-                     fmt::format("recorded (S): {} nodes", result.map.nodes.size())},
+         {std::tuple{
+              "map_recorded.png", &result.map.nodes,
+              fmt::format("recorded (S): {} nodes, odometer-corrected", result.map.nodes.size())},
+          std::tuple{"map_uncorrected.png", &uncorrected,
+                     fmt::format("the same nodes from odometry alone")},
           std::tuple{"map_planned.png", &result.map.planned,
                      fmt::format("planned (T): {} nodes", result.map.planned.size())}}) {
       fig.title = title;
