@@ -16,22 +16,37 @@ class PathRecorder {
                nav::CurbSide side)
       : model_(model), spacing_(spacing), straight_threshold_(straight_threshold), side_(side) {}
 
+  // One cycle's motion (from the last reading to this one) added to the estimate, with the
+  // model's drift (the same reading of Table 4.1 as the simulator's, docs/simulator.md): on a
+  // straight run the path runs at the crab angle atan y'(0) to the body, and the body turns by
+  // HeadingDriftAt(s) as the run goes on; a turn (or a stop) ends the run. The reading's
+  // measured turn rate is that of the cycle just driven.
   Pose2 Correct(const robot::Odometry& odometry) {
     if (!started_) {
-      corrected_start_ = last_corrected_ = odometry.pose;
-      odometry_start_ = odometry.pose;
+      estimate_ = previous_ = odometry.pose;
+      previous_distance_ = odometry.distance;
       started_ = true;
+      return estimate_;
     }
-    // The motion since the run's start, on the corrected pose it started from, plus the
-    // model's drift for the run so far.
-    const Pose2 estimate = corrected_start_ * (odometry_start_.inverse() * odometry.pose);
-    last_corrected_ = model_.CorrectStraightMove(corrected_start_, estimate);
-    if (std::abs(odometry.velocity.angular) >= straight_threshold_) {
-      // Turning: the straight run (what the model describes) starts again from here.
-      corrected_start_ = last_corrected_;
-      odometry_start_ = odometry.pose;
+    const Pose2 motion = previous_.inverse() * odometry.pose;
+    const double ds = std::max(0.0, odometry.distance - previous_distance_);
+    const double yaw_before = estimate_.yaw;
+    estimate_ = estimate_ * motion;
+    if (std::abs(odometry.velocity.angular) < straight_threshold_ && ds > 0.0) {
+      const double s0 = run_distance_, s1 = run_distance_ + ds;
+      const double sideways = std::sin(std::atan(model_.polynomial().Derivative(0.0))) * ds;
+      const Eigen::Vector2d left(-std::sin(yaw_before), std::cos(yaw_before));
+      const Eigen::Vector2d moved = estimate_.translation() + sideways * left;
+      estimate_ = {
+          moved.x(), moved.y(),
+          WrapAngle(estimate_.yaw + model_.HeadingDriftAt(s1) - model_.HeadingDriftAt(s0))};
+      run_distance_ = s1;
+    } else {
+      run_distance_ = 0.0;
     }
-    return last_corrected_;
+    previous_ = odometry.pose;
+    previous_distance_ = odometry.distance;
+    return estimate_;
   }
 
   void Add(nav::NodeType type, const Pose2& pose, double travelled,
@@ -54,7 +69,9 @@ class PathRecorder {
   double spacing_, straight_threshold_;
   nav::CurbSide side_;
   bool started_ = false;
-  Pose2 corrected_start_, odometry_start_, last_corrected_;
+  Pose2 estimate_, previous_;
+  double previous_distance_ = 0.0;
+  double run_distance_ = 0.0;  // m into the current straight run
   std::vector<nav::PathNode> nodes_;
   double last_travelled_ = 0.0;
 };

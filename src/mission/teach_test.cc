@@ -136,7 +136,7 @@ TEST(TeachMissionTest, TeachesStraightShortToTheEnd) {
       "max %.3f m\n",
       r.distance, r.map.nodes.size(), r.map.planned.size(), p95, run.node_error_max);
   EXPECT_LT(p95, 0.05);
-  EXPECT_LT(run.node_error_max, 0.15);
+  EXPECT_LT(run.node_error_max, 0.10);
   // The map is a valid map.json.
   std::string error;
   EXPECT_TRUE(r.map.IsValid(&error)) << error;
