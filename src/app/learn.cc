@@ -169,14 +169,18 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   result.map.seed = args.seed ? *args.seed : world->seed;
   if (Status s = nav::SaveMap(result.map, args.out); !s) return Fail(err, s.error());
 
-  // Node errors against ground truth (nearest cycle by odometer distance).
+  // The cycle a node was recorded in: the nearest by odometer distance.
+  const auto sample_at = [&](double travelled) {
+    return std::min_element(truth.samples.begin(), truth.samples.end(),
+                            [&](const Truth::Sample& a, const Truth::Sample& b) {
+                              return std::abs(a.distance - travelled) <
+                                     std::abs(b.distance - travelled);
+                            });
+  };
+  // Node errors against ground truth.
   double node_error = 0.0, node_error_uncorrected = 0.0;
   for (const nav::PathNode& n : result.map.nodes) {
-    const auto it = std::min_element(truth.samples.begin(), truth.samples.end(),
-                                     [&](const Truth::Sample& a, const Truth::Sample& b) {
-                                       return std::abs(a.distance - n.travelled) <
-                                              std::abs(b.distance - n.travelled);
-                                     });
+    const auto it = sample_at(n.travelled);
     if (it == truth.samples.end()) continue;
     node_error = std::max(node_error, (n.position - it->true_position).norm());
     node_error_uncorrected =
@@ -231,15 +235,10 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
       picture.odometry_path.push_back(t.odometry_position);
     }
     report::MapFigureOptions fig;
-    fig.title = fmt::format("recorded: {} nodes", result.map.nodes.size());
     // The same nodes where the odometer alone put them (no Table 4.1 correction).
     std::vector<nav::PathNode> uncorrected = result.map.nodes;
     for (nav::PathNode& n : uncorrected) {
-      const auto it = std::min_element(truth.samples.begin(), truth.samples.end(),
-                                       [&](const Truth::Sample& a, const Truth::Sample& b) {
-                                         return std::abs(a.distance - n.travelled) <
-                                                std::abs(b.distance - n.travelled);
-                                       });
+      const auto it = sample_at(n.travelled);
       if (it != truth.samples.end()) n.position = it->odometry_position;
     }
     for (const auto& [name, nodes, title] :

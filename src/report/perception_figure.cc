@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "omniguide/core/units.h"
+
 namespace omniguide::report {
 namespace {
 
@@ -137,7 +139,7 @@ cv::Mat RenderPerceptionFigure(const cv::Mat& frame, const vision::TeachPercepti
   const vision::GuideLineResult& g = result.guide_line;
   if (g.found) {
     std::snprintf(buffer, sizeof buffer, "guide line: gamma %.2f deg, d %.3f m (%zu/%zu points)",
-                  g.gamma * 180.0 / 3.14159265358979, g.distance, g.kept.size(), g.points.size());
+                  RadToDeg(g.gamma), g.distance, g.kept.size(), g.points.size());
   } else {
     std::snprintf(buffer, sizeof buffer, "no guide line: %s", g.reason.c_str());
   }

@@ -101,10 +101,14 @@ struct RadialSteps {
   RadialSteps(const Geometry& geometry, const RadialScan& scan, const GuideLineOptions& options)
       : step(scan.to > scan.from ? options.radial_step_px : -options.radial_step_px),
         samples(static_cast<int>(std::abs(scan.to - scan.from) / options.radial_step_px)),
+        from(scan.from),
         direction(geometry.Direction(scan.azimuth)),
         centre(geometry.camera().principal_point()) {}
+  double Radius(int k) const { return from + k * step; }
+  Eigen::Vector2d Pixel(double radius) const { return centre + radius * direction; }
   double step;
   int samples;
+  double from;
   Eigen::Vector2d direction, centre;
 };
 
@@ -116,14 +120,11 @@ std::optional<double> FindColourTransition(const cv::Mat& image, const Geometry&
                                            const GuideLineOptions& options) {
   const RadialSteps steps(geometry, scan, options);
   const double step = steps.step;
-  const int samples = steps.samples;
-  const Eigen::Vector2d& e = steps.direction;
-  const Eigen::Vector2d& centre = steps.centre;
   int run = 0;
   double previous_d = 0.0;
-  for (int k = 0; k <= samples; ++k) {
-    const double r = scan.from + k * step;
-    const Eigen::Vector2d p = centre + r * e;
+  for (int k = 0; k <= steps.samples; ++k) {
+    const double r = steps.Radius(k);
+    const Eigen::Vector2d p = steps.Pixel(r);
     const std::optional<cv::Vec3b> colour = Sample(image, p.x(), p.y());
     if (!colour) return std::nullopt;
     const Hsi hsi = ToHsi(*colour);
@@ -137,8 +138,8 @@ std::optional<double> FindColourTransition(const cv::Mat& image, const Geometry&
       // Confirm the curb's colour over the next samples; the first one or two may blend
       // sidewalk and curb (the edge falls inside a pixel), so allow two extra.
       int curb = 0;
-      for (int j = 0; j < options.min_curb_run + 2 && k + j <= samples; ++j) {
-        const Eigen::Vector2d q = centre + (r + j * step) * e;
+      for (int j = 0; j < options.min_curb_run + 2 && k + j <= steps.samples; ++j) {
+        const Eigen::Vector2d q = steps.Pixel(steps.Radius(k + j));
         const std::optional<cv::Vec3b> c = Sample(image, q.x(), q.y());
         if (c && colours.IsCurb(ToHsi(*c))) ++curb;
       }
@@ -159,13 +160,10 @@ std::optional<double> FindMaskTransition(const cv::Mat& mask, const cv::Rect& bo
                                          const GuideLineOptions& options) {
   const RadialSteps steps(geometry, scan, options);
   const double step = steps.step;
-  const int samples = steps.samples;
-  const Eigen::Vector2d& e = steps.direction;
-  const Eigen::Vector2d& centre = steps.centre;
   int run = 0;
-  for (int k = 0; k <= samples; ++k) {
-    const double r = scan.from + k * step;
-    const Eigen::Vector2d p = centre + r * e;
+  for (int k = 0; k <= steps.samples; ++k) {
+    const double r = steps.Radius(k);
+    const Eigen::Vector2d p = steps.Pixel(r);
     const int u = static_cast<int>(std::lround(p.x())) - bounds.x;
     const int v = static_cast<int>(std::lround(p.y())) - bounds.y;
     if (u < 0 || v < 0 || u >= bounds.width || v >= bounds.height) {
