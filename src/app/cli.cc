@@ -880,14 +880,22 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       learn_cmd->add_option("--seed", seed_value, "noise seed (default: the world's)");
   learn_cmd->add_option("--out", learn_args.out, "map.json to write")->required();
   learn_cmd->add_option("--figures", learn_args.figures,
-                        "directory for map_recorded.png, map_uncorrected.png, map_planned.png");
+                        "directory for map_recorded.png, map_model_only.png, "
+                        "map_uncorrected.png, map_planned.png");
+  learn_cmd->add_option("--trace", learn_args.trace,
+                        "CSV of every cycle: mode, odometry, model-only and corrected poses, "
+                        "ground truth, guide line");
+  bool no_curb_anchor = false;
+  learn_cmd->add_flag("--no-curb-anchor", no_curb_anchor,
+                      "record the nodes from the odometer model alone (no guide-line anchoring)");
   learn_cmd->add_option("--max-time", learn_args.max_time, "give up after this many s simulated")
       ->capture_default_str();
   learn_cmd->add_option("--threads", learn_args.threads, "render threads")->capture_default_str();
   learn_cmd->add_flag("--json", learn_args.json,
                       "print the summary as JSON (completed, distance_m, nodes_before_planning, "
                       "nodes_after_planning, left_sidewalk, curb_contacts, lateral_offset_p95_m, "
-                      "node_error_max_m, node_error_max_uncorrected_m, wall_s, sim_s)");
+                      "node_error_max_m, node_error_max_model_only_m, "
+                      "node_error_max_uncorrected_m, wall_s, sim_s)");
 
   // A clearer message than CLI11's for the commonest slip, a mistyped verb.
   if (args.size() > 1 && !args[1].empty() && args[1][0] != '-') {
@@ -926,6 +934,7 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   }
   if (learn_cmd->parsed()) {
     if (learn_seed->count() > 0) learn_args.seed = seed_value;
+    learn_args.curb_anchor = !no_curb_anchor;
     if (!(learn_args.max_time > 0.0)) {
       return Fail(io, Error::InvalidInput("--max-time must be > 0 s"));
     }

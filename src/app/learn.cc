@@ -38,7 +38,7 @@ double Percentile(std::vector<double> v, double q) {
 struct Truth {
   struct Sample {
     double distance;  // odometer distance at the cycle (matches PathNode::travelled)
-    Eigen::Vector2d true_position, odometry_position;
+    Eigen::Vector2d true_position, odometry_position, model_only_position;
   };
   std::vector<Sample> samples;
   std::vector<double> lateral_errors;  // |curb distance − set| on straight curb stretches
@@ -109,6 +109,7 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   options.perception.guide_line.curb_on_right = options.follower.curb_on_right;
   options.follower.set_distance = world->route.start_curb_distance;
   options.max_time = args.max_time;
+  options.anchor.enabled = args.curb_anchor;
   mission::TeachMission mission(sim.camera(), sim.drive(), sim.clock(), sim.camera_model(),
                                 odometer->model, options);
 
@@ -116,13 +117,40 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
       std::max(1, static_cast<int>(std::lround(options.cycle_period / sim_options.time_step)));
   const bool show_progress = args.progress && isatty(STDERR_FILENO);
   Truth truth;
+  std::string trace =
+      "time_s,mode,follower,odometry_x,odometry_y,odometry_yaw,model_x,model_y,model_yaw,"
+      "corrected_x,corrected_y,corrected_yaw,anchored,true_x,true_y,true_yaw,guide_found,"
+      "guide_gamma,guide_distance,curb_ahead,route_s,route_lateral\n";
   double next_progress = 0.0;
   const double side = world->curb.side == sim::CurbSide::kRight ? 1.0 : -1.0;
+  // m along the route to the nearest corner or end: "straight stretch" statistics keep this
+  // far from them.
+  constexpr double kStraightMargin = 3.0;
+  const auto to_corner = [&](double s) {
+    double nearest = std::min(s, scene.route().length() - s);
+    const std::vector<Eigen::Vector2d>& pts = scene.route().points();
+    double s_vertex = 0.0;
+    for (std::size_t i = 0; i + 2 < pts.size(); ++i) {
+      s_vertex += (pts[i + 1] - pts[i]).norm();
+      nearest = std::min(nearest, std::abs(s - s_vertex));
+    }
+    return nearest;
+  };
   const auto observe = [&](const mission::CycleRecord& r) {
     const Pose2& pose = sim.true_pose();
-    truth.samples.push_back(
-        {r.odometry.distance, pose.translation(), r.odometry.pose.translation()});
+    truth.samples.push_back({r.odometry.distance, pose.translation(), r.odometry.pose.translation(),
+                             r.model_only.translation()});
     const sim::RouteLocation at = scene.route().Locate(pose.translation());
+    if (!args.trace.empty()) {
+      trace += fmt::format(
+          "{:.2f},{},{},{:.5f},{:.5f},{:.6f},{:.5f},{:.5f},{:.6f},{:.5f},{:.5f},{:.6f},{},{:.5f},"
+          "{:.5f},{:.6f},{},{:.6f},{:.5f},{},{:.3f},{:.4f}\n",
+          r.time, ToString(r.mode), ToString(r.follower), r.odometry.pose.x, r.odometry.pose.y,
+          r.odometry.pose.yaw, r.model_only.x, r.model_only.y, r.model_only.yaw, r.corrected.x,
+          r.corrected.y, r.corrected.yaw, r.anchored ? 1 : 0, pose.x, pose.y, pose.yaw,
+          r.guide.found ? 1 : 0, r.guide.gamma, r.guide.distance, r.guide.ahead ? 1 : 0, at.s,
+          at.lateral);
+    }
     // Curb clearance of the body: the smallest lateral distance of a corner to the curb edge.
     for (const Eigen::Vector2d& c : BodyCorners(pose)) {
       const sim::RouteLocation ca = scene.route().Locate(c);
@@ -133,17 +161,9 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
       truth.touching = clearance <= 0.0;
     }
     // Lateral offset on straight curb stretches while following the line.
-    const double length = scene.route().length();
-    double to_corner = std::min(at.s, length - at.s);
-    const std::vector<Eigen::Vector2d>& pts = scene.route().points();
-    double s_vertex = 0.0;
-    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-      s_vertex += (pts[i + 1] - pts[i]).norm();
-      if (i + 2 < pts.size()) to_corner = std::min(to_corner, std::abs(at.s - s_vertex));
-    }
     if (r.mode == mission::TeachMode::kGuideLine && r.follower == nav::FollowerState::kFollowing &&
-        to_corner > 3.0 && !scene.CurbDisguisedAt(at.s) && !scene.CurbDisguisedAt(at.s + 2.0) &&
-        !scene.CurbDisguisedAt(at.s - 2.0)) {
+        to_corner(at.s) > kStraightMargin && !scene.CurbDisguisedAt(at.s) &&
+        !scene.CurbDisguisedAt(at.s + 2.0) && !scene.CurbDisguisedAt(at.s - 2.0)) {
       const double curb_distance = side * (at.lateral - scene.curb_inner_lateral());
       truth.lateral_errors.push_back(std::abs(curb_distance - options.follower.set_distance));
     }
@@ -168,6 +188,9 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   result.map.world = args.world_path;
   result.map.seed = args.seed ? *args.seed : world->seed;
   if (Status s = nav::SaveMap(result.map, args.out); !s) return Fail(err, s.error());
+  if (!args.trace.empty()) {
+    if (Status s = WriteFileAtomically(args.trace, trace); !s) return Fail(err, s.error());
+  }
 
   // The cycle a node was recorded in: the nearest by odometer distance.
   const auto sample_at = [&](double travelled) {
@@ -178,11 +201,29 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
                             });
   };
   // Node errors against ground truth.
-  double node_error = 0.0, node_error_uncorrected = 0.0;
+  double node_error = 0.0, node_error_uncorrected = 0.0, node_error_model_only = 0.0;
+  // The corrected error split along the route (what the odometer's distance error makes; the
+  // curb cannot see it) and across it (what heading errors make), where both lie on the same
+  // segment; and the recorded guide distance against the true one on straight stretches.
+  double node_error_along = 0.0, node_error_across = 0.0, node_guide_distance_error = 0.0;
   for (const nav::PathNode& n : result.map.nodes) {
     const auto it = sample_at(n.travelled);
     if (it == truth.samples.end()) continue;
     node_error = std::max(node_error, (n.position - it->true_position).norm());
+    const sim::RouteLocation at_truth = scene.route().Locate(it->true_position);
+    const sim::RouteLocation at_node = scene.route().Locate(n.position);
+    if (at_truth.segment == at_node.segment) {
+      node_error_along = std::max(node_error_along, std::abs(at_node.s - at_truth.s));
+      node_error_across = std::max(node_error_across, std::abs(at_node.lateral - at_truth.lateral));
+    }
+    if (n.guide_distance && n.type == nav::NodeType::kGeneral &&
+        to_corner(at_truth.s) > kStraightMargin) {
+      const double true_distance = side * (at_truth.lateral - scene.curb_inner_lateral());
+      node_guide_distance_error =
+          std::max(node_guide_distance_error, std::abs(*n.guide_distance - true_distance));
+    }
+    node_error_model_only =
+        std::max(node_error_model_only, (it->model_only_position - it->true_position).norm());
     node_error_uncorrected =
         std::max(node_error_uncorrected, (it->odometry_position - it->true_position).norm());
   }
@@ -236,10 +277,12 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
     }
     report::MapFigureOptions fig;
     // The same nodes where the odometer alone put them (no Table 4.1 correction).
-    std::vector<nav::PathNode> uncorrected = result.map.nodes;
-    for (nav::PathNode& n : uncorrected) {
-      const auto it = sample_at(n.travelled);
-      if (it != truth.samples.end()) n.position = it->odometry_position;
+    std::vector<nav::PathNode> uncorrected = result.map.nodes, model_only = result.map.nodes;
+    for (std::size_t k = 0; k < uncorrected.size(); ++k) {
+      const auto it = sample_at(uncorrected[k].travelled);
+      if (it == truth.samples.end()) continue;
+      uncorrected[k].position = it->odometry_position;
+      model_only[k].position = it->model_only_position;
     }
     for (const auto& [name, nodes, title] :
          {std::tuple{
@@ -247,6 +290,8 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
               fmt::format("recorded (S): {} nodes, odometer-corrected", result.map.nodes.size())},
           std::tuple{"map_uncorrected.png", &uncorrected,
                      fmt::format("the same nodes from odometry alone")},
+          std::tuple{"map_model_only.png", &model_only,
+                     fmt::format("the same nodes, odometer model without the curb anchor")},
           std::tuple{"map_planned.png", &result.map.planned,
                      fmt::format("planned (T): {} nodes", result.map.planned.size())}}) {
       fig.title = title;
@@ -272,6 +317,11 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
                         {"lateral_samples", truth.lateral_errors.size()},
                         {"node_error_max_m", node_error},
                         {"node_error_max_uncorrected_m", node_error_uncorrected},
+                        {"node_error_max_model_only_m", node_error_model_only},
+                        {"node_error_along_route_max_m", node_error_along},
+                        {"node_error_across_route_max_m", node_error_across},
+                        {"node_guide_distance_error_max_m", node_guide_distance_error},
+                        {"curb_anchor", args.curb_anchor},
                         {"wall_s", wall},
                         {"sim_s", result.sim_time},
                         {"cycles", result.cycles},
@@ -284,13 +334,16 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
         "nodes: {} recorded, {} after planning\n"
         "curb: lateral offset p95 {:.3f} m on straight stretches, {} contacts, min clearance "
         "{:.2f} m; left the sidewalk: {}\n"
-        "node error vs truth: max {:.3f} m corrected, {:.3f} m odometry alone\n"
+        "node error vs truth: max {:.3f} m corrected, {:.3f} m odometer model alone, {:.3f} m "
+        "odometry alone\n"
+        "  corrected, split: along the route {:.3f} m, across {:.3f} m; guide distance {:.3f} m\n"
         "map: {}\n",
         result.completed ? "taught" : "NOT completed (" + result.reason + ")", result.distance,
         result.sim_time, wall, result.sim_time / std::max(wall, 1e-9), result.map.nodes.size(),
         result.map.planned.size(), Percentile(truth.lateral_errors, 0.95), truth.curb_contacts,
         truth.min_curb_clearance, truth.left_sidewalk ? "yes" : "no", node_error,
-        node_error_uncorrected, args.out);
+        node_error_model_only, node_error_uncorrected, node_error_along, node_error_across,
+        node_guide_distance_error, args.out);
     for (const std::string& line : result.log) err << "  " << line << "\n";
   }
   return result.completed ? 0 : 1;

@@ -13,8 +13,10 @@ struct LearnArgs {
   std::string camera_path;    ///< empty: the shipped camera
   std::string odometer_data;  ///< empty: data/thesis/odometer_table_4_1.csv
   std::optional<std::uint64_t> seed;
-  std::string out;      ///< map.json
-  std::string figures;  ///< directory for the map figures (empty: none)
+  std::string out;          ///< map.json
+  std::string figures;      ///< directory for the map figures (empty: none)
+  std::string trace;        ///< CSV of every cycle with ground truth (empty: none)
+  bool curb_anchor = true;  ///< false: the odometer model alone places the nodes
   bool json = false;
   bool progress = true;  ///< on a terminal
   int threads = 2;

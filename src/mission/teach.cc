@@ -13,8 +13,12 @@ namespace {
 class PathRecorder {
  public:
   PathRecorder(const calib::OdometerDriftModel& model, double spacing, double straight_threshold,
-               nav::CurbSide side)
-      : model_(model), spacing_(spacing), straight_threshold_(straight_threshold), side_(side) {}
+               nav::CurbSide side, const nav::CurbAnchorOptions& anchor)
+      : model_(model),
+        spacing_(spacing),
+        straight_threshold_(straight_threshold),
+        side_(side),
+        anchor_(anchor, side == nav::CurbSide::kRight) {}
 
   // One cycle's motion (from the last reading to this one) added to the estimate, with the
   // model's drift (the same reading of Table 4.1 as the simulator's, docs/simulator.md): on a
@@ -32,6 +36,8 @@ class PathRecorder {
     const double ds = std::max(0.0, odometry.distance - previous_distance_);
     const double yaw_before = estimate_.yaw;
     estimate_ = estimate_ * motion;
+    pending_travelled_ += ds;
+    pending_turned_ += std::abs(WrapAngle(motion.yaw));
     if (std::abs(odometry.velocity.angular) < straight_threshold_ && ds > 0.0) {
       const double s0 = run_distance_, s1 = run_distance_ + ds;
       const double sideways = std::sin(std::atan(model_.polynomial().Derivative(0.0))) * ds;
@@ -48,6 +54,16 @@ class PathRecorder {
     previous_distance_ = odometry.distance;
     return estimate_;
   }
+
+  // Every cycle with good odometry: the guide line corrects the estimate (nav::CurbAnchor) for
+  // the motion since the last call, when `following` the curb.
+  Pose2 Anchor(const nav::GuideObservation& observation, bool following) {
+    estimate_ =
+        anchor_.Update(estimate_, pending_travelled_, pending_turned_, observation, following);
+    pending_travelled_ = pending_turned_ = 0.0;
+    return estimate_;
+  }
+  const nav::CurbAnchor& anchor() const { return anchor_; }
 
   void Add(nav::NodeType type, const Pose2& pose, double travelled,
            std::optional<double> guide_distance) {
@@ -72,15 +88,30 @@ class PathRecorder {
   Pose2 estimate_, previous_;
   double previous_distance_ = 0.0;
   double run_distance_ = 0.0;  // m into the current straight run
+  nav::CurbAnchor anchor_;
+  double pending_travelled_ = 0.0, pending_turned_ = 0.0;  // since the last Anchor()
   std::vector<nav::PathNode> nodes_;
   double last_travelled_ = 0.0;
 };
 
 }  // namespace
 
+const char* ToString(TeachMode mode) {
+  switch (mode) {
+    case TeachMode::kGuideLine:
+      return "curb";
+    case TeachMode::kBlind:
+      return "blind";
+    case TeachMode::kFinished:
+      return "finished";
+  }
+  return "?";
+}
+
 bool TeachOptions::IsValid(std::string* error) const {
   if (!perception.IsValid(error) || !hands.IsValid() || !follower.IsValid(error) ||
-      !blind.IsValid(error) || !safety.IsValid(error) || !planning.IsValid(error)) {
+      !blind.IsValid(error) || !safety.IsValid(error) || !planning.IsValid(error) ||
+      !anchor.IsValid(error)) {
     if (error && error->empty()) *error = "hand command options out of range";
     return false;
   }
@@ -140,11 +171,19 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
   const nav::SafetySupervisor supervisor(options_.safety);
   const nav::CurbSide side =
       options_.follower.curb_on_right ? nav::CurbSide::kRight : nav::CurbSide::kLeft;
-  PathRecorder recorder(odometer_, options_.node_spacing, options_.straight_threshold, side);
+  PathRecorder recorder(odometer_, options_.node_spacing, options_.straight_threshold, side,
+                        options_.anchor);
+  // The same dead reckoning without the curb anchor: what the odometer model alone gives.
+  nav::CurbAnchorOptions no_anchor = options_.anchor;
+  no_anchor.enabled = false;
+  PathRecorder model_only(odometer_, options_.node_spacing, options_.straight_threshold, side,
+                          no_anchor);
 
   robot::Odometry odometry = drive_.ReadOdometry();
-  recorder.Add(nav::NodeType::kStart, recorder.Correct(odometry), odometry.distance,
-               start_curb_distance);
+  // The last good estimates: a cycle with unusable odometry keeps them.
+  Pose2 corrected = recorder.Correct(odometry);
+  Pose2 model_only_pose = model_only.Correct(odometry);
+  recorder.Add(nav::NodeType::kStart, corrected, odometry.distance, start_curb_distance);
   TeachMode mode = TeachMode::kGuideLine;
   std::optional<robot::Time> last_frame_stamp;
   bool lost_logged = false;
@@ -177,8 +216,12 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
     }
     const bool odometry_ok = std::isfinite(odometry.pose.x) && std::isfinite(odometry.pose.y) &&
                              std::isfinite(odometry.pose.yaw) && std::isfinite(odometry.distance);
-    const Pose2 corrected = odometry_ok ? recorder.Correct(odometry) : record.corrected;
+    if (odometry_ok) {
+      corrected = recorder.Correct(odometry);
+      model_only_pose = model_only.Correct(odometry);
+    }
     record.corrected = corrected;
+    record.model_only = model_only_pose;
 
     // Hand commands (Tables 5.1–5.2).
     if (record.command) {
@@ -237,6 +280,14 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
       const nav::FollowerDecision d = follower.Update(record.guide, odometry.pose.yaw);
       record.follower = d.state;
       wanted = d.command;
+      // Following a curb: the guide line anchors the estimate. Turning in place or lost: the
+      // anchor only keeps its uncertainty up to date.
+      if (odometry_ok) {
+        corrected = recorder.Anchor(record.guide,
+                                    d.state == nav::FollowerState::kFollowing && !d.turning_point);
+        record.anchored = recorder.anchor().state() == nav::CurbAnchor::State::kAnchored;
+      }
+      record.corrected = corrected;
       const double turned = WrapAngle(odometry.pose.yaw - heading_reference);
       if (d.turning_point || (d.state == nav::FollowerState::kFollowing &&
                               std::abs(turned) >= options_.corner_heading_change)) {
@@ -264,6 +315,7 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
             {corrected.translation(), corrected.yaw, record.guide.gamma, record.guide.distance});
       }
     } else {
+      if (odometry_ok) corrected = record.corrected = recorder.Anchor(record.guide, false);
       wanted = blind.Update(odometry.pose.yaw);
     }
     // Safety gate, then the drive.

@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 
 #include "omniguide/core/text_io.h"
@@ -76,9 +77,12 @@ struct TeachRun {
 // Teaches straight_short on a half-resolution sensor (the mission does not care; it keeps
 // the test fast, also under the sanitizers).
 TeachRun Teach(double camera_fault_from = -1, double camera_fault_to = -1,
-               double odo_fault_from = -1, double odo_fault_to = -1) {
+               double odo_fault_from = -1, double odo_fault_to = -1,
+               const std::function<void(const CycleRecord&, const Pose2&)>& watch = {},
+               double heading_walk = -1) {
   testing::PerceptionRig rig("straight_short", 2);
   sim::World world = rig.world();
+  if (heading_walk >= 0.0) world.noise.odometry_heading = heading_walk;
   std::unique_ptr<sim::Simulator> sim = *sim::Simulator::Create(world, rig.camera());
   FlakyCamera camera(sim->camera(), sim->clock(), camera_fault_from, camera_fault_to);
   FlakyDrive drive(sim->drive(), sim->clock(), odo_fault_from, odo_fault_to);
@@ -96,6 +100,7 @@ TeachRun Teach(double camera_fault_from = -1, double camera_fault_to = -1,
       run.lateral_errors.push_back(std::abs(curb_distance - options.follower.set_distance));
     }
     if (!r.stop_reason.empty()) run.stop_reasons.push_back(r.stop_reason);
+    if (watch) watch(r, pose);
   };
   const auto advance = [&](double dt) {
     for (int k = 0; k < static_cast<int>(std::lround(dt / 0.01)); ++k) sim->Step();
@@ -140,6 +145,29 @@ TEST(TeachMissionTest, TeachesStraightShortToTheEnd) {
   // The map is a valid map.json.
   std::string error;
   EXPECT_TRUE(r.map.IsValid(&error)) << error;
+}
+
+TEST(TeachMissionTest, TheCurbAnchorKeepsThePathOnTheCurbWhenTheOdometerWalks) {
+  if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "accuracy is checked in the release build";
+  // An odometer whose heading walks 4× the reference's: the odometer model alone lets the
+  // recorded path wander off sideways; anchored on the guide line it stays beside the curb.
+  double worst_anchored = 0.0, worst_model_only = 0.0;
+  int anchored_cycles = 0;
+  const TeachRun run = Teach(
+      -1, -1, -1, -1,
+      [&](const CycleRecord& r, const Pose2& truth) {
+        worst_anchored = std::max(worst_anchored, std::abs(r.corrected.y - truth.y));
+        worst_model_only = std::max(worst_model_only, std::abs(r.model_only.y - truth.y));
+        anchored_cycles += r.anchored ? 1 : 0;
+      },
+      4.0 * 0.0075);
+  ASSERT_TRUE(run.result.completed) << run.result.reason;
+  std::printf("cross-track error max: anchored %.3f m, odometer model alone %.3f m\n",
+              worst_anchored, worst_model_only);
+  EXPECT_GT(anchored_cycles, 100);
+  // What is left is the first line's direction error (its readings' odometer walked too).
+  EXPECT_LT(worst_anchored, 0.08);
+  EXPECT_LT(worst_anchored, 0.4 * worst_model_only);
 }
 
 TEST(TeachMissionTest, MissingFramesAndNanOdometryStopSafelyAndSayWhy) {

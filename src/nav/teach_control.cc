@@ -7,6 +7,18 @@
 
 namespace omniguide::nav {
 
+const char* ToString(FollowerState state) {
+  switch (state) {
+    case FollowerState::kFollowing:
+      return "following";
+    case FollowerState::kTurningCorner:
+      return "turning";
+    case FollowerState::kLost:
+      return "lost";
+  }
+  return "?";
+}
+
 bool CurbFollowerOptions::IsValid(std::string* error) const {
   const auto fail = [&](const char* reason) {
     if (error) *error = reason;

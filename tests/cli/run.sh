@@ -82,6 +82,16 @@ check "perceive both sources" 2 "$cli" perceive --world "$world" --image "$work/
 check "learn needs --out" 2 "$cli" learn --world "$world"
 check "learn bad max time" 2 "$cli" learn --world "$world" --out "$work/m.json" --max-time -1
 if [ ! -e "$work/m.json" ]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: map written on bad input"; fi
+if [ -z "${OMNIGUIDE_SANITIZED:-}" ]; then  # a whole 16 m lesson, ≈ 12 s in release
+  check "learn straight_short" 0 "$cli" learn --world "$repo/config/worlds/straight_short.yaml" \
+    --seed 3 --out "$work/m.json" --trace "$work/trace.csv" --figures "$work/figs" --json
+  expect_in "learn completed" "$work/out" '"completed": true'
+  expect_in "learn model-only error" "$work/out" '"node_error_max_model_only_m"'
+  expect_in "learn map version" "$work/m.json" '"version": 1'
+  expect_in "learn trace header" "$work/trace.csv" 'corrected_x,corrected_y'
+  if [ -s "$work/figs/map_model_only.png" ]; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAIL: no map_model_only.png"; fi
+fi
 check "perceive bad method" 2 "$cli" perceive --world "$world" --method sgbm
 expect_in "perceive bad method message" "$work/err" "radial or window"
 

@@ -12,6 +12,7 @@
 
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/expected.h"
+#include "omniguide/nav/curb_anchor.h"
 #include "omniguide/nav/path_map.h"
 #include "omniguide/nav/path_planning.h"
 #include "omniguide/nav/teach_control.h"
@@ -28,9 +29,10 @@ struct TeachOptions {
   nav::BlindNavigatorOptions blind;
   nav::SafetyOptions safety;
   nav::PathPlanningOptions planning;
-  double cycle_period = 0.2;  ///< s between perception cycles (5 Hz; the thesis's was slower)
-  double node_spacing = 0.5;  ///< m between general points
-  double max_time = 900.0;    ///< s: give up (not completed) after this long
+  nav::CurbAnchorOptions anchor;  ///< the guide line corrects the recorded path on a curb
+  double cycle_period = 0.2;      ///< s between perception cycles (5 Hz; the thesis's was slower)
+  double node_spacing = 0.5;      ///< m between general points
+  double max_time = 900.0;        ///< s: give up (not completed) after this long
   /// rad/s: below this measured turn rate the robot is on a straight run, the motion the
   /// odometer model (Table 4.1) describes; a faster turn starts a new run.
   double straight_threshold = 0.02;
@@ -42,13 +44,16 @@ struct TeachOptions {
 };
 
 enum class TeachMode { kGuideLine, kBlind, kFinished };
+const char* ToString(TeachMode mode);  ///< "curb", "blind", "finished"
 
 /// One cycle, for logs, progress and ground-truth checks in simulation.
 struct CycleRecord {
   robot::Time time = 0.0;
   TeachMode mode = TeachMode::kGuideLine;
   robot::Odometry odometry;
-  Pose2 corrected;  ///< odometry corrected by the odometer model
+  Pose2 corrected;        ///< odometry corrected by the odometer model and anchored on the curb
+  bool anchored = false;  ///< the curb anchor had a line this cycle
+  Pose2 model_only;       ///< odometry corrected by the odometer model alone (for comparison)
   nav::GuideObservation guide;
   nav::FollowerState follower = nav::FollowerState::kFollowing;
   vision::HandSighting hand = vision::HandSighting::kNone;

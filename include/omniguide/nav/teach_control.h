@@ -40,6 +40,7 @@ struct CurbFollowerOptions {
 };
 
 enum class FollowerState { kFollowing, kTurningCorner, kLost };
+const char* ToString(FollowerState state);  ///< "following", "turning", "lost"
 
 struct FollowerDecision {
   robot::VelocityCommand command;
