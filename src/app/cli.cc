@@ -881,7 +881,7 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   learn_cmd->add_option("--out", learn_args.out, "map.json to write")->required();
   learn_cmd->add_option("--figures", learn_args.figures,
                         "directory for map_recorded.png, map_model_only.png, "
-                        "map_uncorrected.png, map_planned.png");
+                        "map_uncorrected.png, map_planned.png, map_errors.png");
   learn_cmd->add_option("--trace", learn_args.trace,
                         "CSV of every cycle: mode, odometry, model-only and corrected poses, "
                         "ground truth, guide line");

@@ -15,6 +15,7 @@
 #include "omniguide/core/units.h"
 #include "omniguide/mission/teach.h"
 #include "omniguide/optics/camera_io.h"
+#include "omniguide/report/error_figure.h"
 #include "omniguide/report/map_figure.h"
 #include "omniguide/sim/simulator.h"
 
@@ -201,15 +202,22 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
                             });
   };
   // Node errors against ground truth.
-  double node_error = 0.0, node_error_uncorrected = 0.0, node_error_model_only = 0.0;
+  double node_error_uncorrected = 0.0, node_error_model_only = 0.0;
   // The corrected error split along the route (what the odometer's distance error makes; the
   // curb cannot see it) and across it (what heading errors make), where both lie on the same
   // segment; and the recorded guide distance against the true one on straight stretches.
+  double node_error = 0.0;
   double node_error_along = 0.0, node_error_across = 0.0, node_guide_distance_error = 0.0;
+  report::ErrorSeries anchored_errors{"odometer model + curb anchor (map)", {200, 110, 20}, {}, {}};
+  report::ErrorSeries model_only_errors{"odometer model alone", {0, 140, 255}, {}, {}};
   for (const nav::PathNode& n : result.map.nodes) {
     const auto it = sample_at(n.travelled);
     if (it == truth.samples.end()) continue;
     node_error = std::max(node_error, (n.position - it->true_position).norm());
+    anchored_errors.x.push_back(n.travelled);
+    anchored_errors.y.push_back((n.position - it->true_position).norm());
+    model_only_errors.x.push_back(n.travelled);
+    model_only_errors.y.push_back((it->model_only_position - it->true_position).norm());
     const sim::RouteLocation at_truth = scene.route().Locate(it->true_position);
     const sim::RouteLocation at_node = scene.route().Locate(n.position);
     if (at_truth.segment == at_node.segment) {
@@ -284,10 +292,24 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
       uncorrected[k].position = it->odometry_position;
       model_only[k].position = it->model_only_position;
     }
+    report::ErrorFigureOptions error_figure;
+    error_figure.title = fmt::format(
+        "node position error against the truth (odometry alone: up to {:.2f} m, off the chart)",
+        node_error_uncorrected);
+    error_figure.target = 0.10;  // issue 5's acceptance: within 10 cm
+    error_figure.y_label = "error (m); dashed: 0.10 m";
+    const std::string error_path =
+        (std::filesystem::path(args.figures) / "map_errors.png").string();
+    if (Status s = support::WriteImage(
+            error_path,
+            report::RenderErrorFigure({anchored_errors, model_only_errors}, error_figure));
+        !s) {
+      return Fail(err, s.error());
+    }
     for (const auto& [name, nodes, title] :
-         {std::tuple{
-              "map_recorded.png", &result.map.nodes,
-              fmt::format("recorded (S): {} nodes, odometer-corrected", result.map.nodes.size())},
+         {std::tuple{"map_recorded.png", &result.map.nodes,
+                     fmt::format("recorded (S): {} nodes, odometer model + curb anchor",
+                                 result.map.nodes.size())},
           std::tuple{"map_uncorrected.png", &uncorrected,
                      fmt::format("the same nodes from odometry alone")},
           std::tuple{"map_model_only.png", &model_only,
