@@ -108,13 +108,16 @@ int RunDesign(const DesignArgs& args, const Streams& io) {
   if (!design) return Fail(io, design.error());
   const optics::DesignSummary& d = *design;
 
-  if (!args.camera_out.empty()) {
+  // The camera the design makes on the --image sensor (for --camera-out and --preview).
+  const auto camera_config = [&]() -> Expected<optics::TwoMirrorCameraConfig> {
     const Expected<cv::Size> size = ParseImageSize(args.image);
-    if (!size) return Fail(io, size.error());
-    const int width = size->width, height = size->height;
-    Expected<optics::TwoMirrorCameraConfig> config =
-        optics::CameraConfigFromDesign(d, args.pixel_pitch, width, height);
+    if (!size) return size.error();
+    return optics::CameraConfigFromDesign(d, args.pixel_pitch, size->width, size->height);
+  };
+  if (!args.camera_out.empty()) {
+    Expected<optics::TwoMirrorCameraConfig> config = camera_config();
     if (!config) return Fail(io, config.error());
+    const int width = config->width, height = config->height;
     const double rim_px = d.mirror1.rim_image_radius / args.pixel_pitch;
     if (rim_px > 0.5 * std::min(width, height)) {
       io.err << fmt::format(
@@ -159,11 +162,7 @@ int RunDesign(const DesignArgs& args, const Streams& io) {
            << args.profile_dir << "\n";
   }
   if (!args.preview_dir.empty()) {
-    const Expected<cv::Size> size = ParseImageSize(args.image);
-    if (!size) return Fail(io, size.error());
-    const int width = size->width, height = size->height;
-    Expected<optics::TwoMirrorCameraConfig> config =
-        optics::CameraConfigFromDesign(d, args.pixel_pitch, width, height);
+    Expected<optics::TwoMirrorCameraConfig> config = camera_config();
     if (!config) return Fail(io, config.error());
     Expected<optics::TwoMirrorCamera> camera = optics::TwoMirrorCamera::Create(*config);
     if (!camera) return Fail(io, camera.error());
