@@ -344,6 +344,9 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
                         {"node_error_across_route_max_m", node_error_across},
                         {"node_guide_distance_error_max_m", node_guide_distance_error},
                         {"curb_anchor", args.curb_anchor},
+                        {"curb_lines", result.curb_lines},
+                        {"anchor_readings_used", result.anchor_readings_used},
+                        {"anchor_readings_rejected", result.anchor_readings_rejected},
                         {"wall_s", wall},
                         {"sim_s", result.sim_time},
                         {"cycles", result.cycles},
@@ -359,13 +362,15 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
         "node error vs truth: max {:.3f} m corrected, {:.3f} m odometer model alone, {:.3f} m "
         "odometry alone\n"
         "  corrected, split: along the route {:.3f} m, across {:.3f} m; guide distance {:.3f} m\n"
+        "curb anchor: {} lines, {} readings used, {} rejected by the gate\n"
         "map: {}\n",
         result.completed ? "taught" : "NOT completed (" + result.reason + ")", result.distance,
         result.sim_time, wall, result.sim_time / std::max(wall, 1e-9), result.map.nodes.size(),
         result.map.planned.size(), Percentile(truth.lateral_errors, 0.95), truth.curb_contacts,
         truth.min_curb_clearance, truth.left_sidewalk ? "yes" : "no", node_error,
         node_error_model_only, node_error_uncorrected, node_error_along, node_error_across,
-        node_guide_distance_error, args.out);
+        node_guide_distance_error, result.curb_lines, result.anchor_readings_used,
+        result.anchor_readings_rejected, args.out);
     for (const std::string& line : result.log) err << "  " << line << "\n";
   }
   return result.completed ? 0 : 1;

@@ -283,9 +283,16 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
       // Following a curb: the guide line anchors the estimate. Turning in place or lost: the
       // anchor only keeps its uncertainty up to date.
       if (odometry_ok) {
+        const std::size_t lines_before = recorder.anchor().lines().size();
         corrected = recorder.Anchor(record.guide,
                                     d.state == nav::FollowerState::kFollowing && !d.turning_point);
         record.anchored = recorder.anchor().state() == nav::CurbAnchor::State::kAnchored;
+        if (recorder.anchor().lines().size() > lines_before) {
+          const nav::CurbLine& line = recorder.anchor().line();
+          log(fmt::format("curb line {} placed through ({:.2f}, {:.2f}) m at {:.2f} deg",
+                          recorder.anchor().lines().size(), line.point.x(), line.point.y(),
+                          RadToDeg(line.direction)));
+        }
       }
       record.corrected = corrected;
       const double turned = WrapAngle(odometry.pose.yaw - heading_reference);
@@ -350,6 +357,9 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
                                 options_.max_time);
     recorder.Add(nav::NodeType::kEnd, recorder.Correct(odometry), odometry.distance, std::nullopt);
   }
+  result.curb_lines = static_cast<int>(recorder.anchor().lines().size());
+  result.anchor_readings_used = recorder.anchor().readings_used();
+  result.anchor_readings_rejected = recorder.anchor().readings_rejected();
   result.map.nodes = std::move(recorder.nodes());
   result.map.planned = nav::PlanPath(result.map.nodes, options_.planning);
   result.map.set_distance = options_.follower.set_distance;

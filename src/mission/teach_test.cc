@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -142,6 +144,14 @@ TEST(TeachMissionTest, TeachesStraightShortToTheEnd) {
       r.distance, r.map.nodes.size(), r.map.planned.size(), p95, run.node_error_max);
   EXPECT_LT(p95, 0.05);
   EXPECT_LT(run.node_error_max, 0.10);
+  // One straight curb: one anchor line, placed at the start and kept to the end.
+  EXPECT_EQ(r.curb_lines, 1);
+  EXPECT_GT(r.anchor_readings_used, 100);
+  EXPECT_NE(std::find_if(r.log.begin(), r.log.end(),
+                         [](const std::string& l) {
+                           return l.find("curb line 1 placed") != std::string::npos;
+                         }),
+            r.log.end());
   // The map is a valid map.json.
   std::string error;
   EXPECT_TRUE(r.map.IsValid(&error)) << error;

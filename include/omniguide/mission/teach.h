@@ -70,6 +70,8 @@ struct TeachResult {
   int cycles = 0;
   double sim_time = 0.0;
   double distance = 0.0;
+  /// The curb anchor: straight-stretch lines placed, readings used and rejected by the gate.
+  int curb_lines = 0, anchor_readings_used = 0, anchor_readings_rejected = 0;
 };
 
 class TeachMission {
