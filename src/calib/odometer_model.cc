@@ -97,13 +97,14 @@ double OdometerDriftModel::HeadingDriftAt(double distance) const {
   return std::atan(deviation_m_.Derivative(distance)) - std::atan(deviation_m_.Derivative(0.0));
 }
 
-Pose2 OdometerDriftModel::CorrectStraightMove(const Pose2& start, const Pose2& odometry_end) const {
-  const Eigen::Vector2d heading(std::cos(start.yaw), std::sin(start.yaw));
-  const Eigen::Vector2d left(-heading.y(), heading.x());
-  const Eigen::Vector2d moved = odometry_end.translation() - start.translation();
-  const double along = std::max(0.0, moved.dot(heading));
-  const Eigen::Vector2d corrected = odometry_end.translation() + DeviationAt(along) * left;
-  return {corrected.x(), corrected.y(), WrapAngle(odometry_end.yaw + HeadingDriftAt(along))};
+Pose2 OdometerDriftModel::CorrectStraightStep(const Pose2& moved, double heading_before,
+                                              double run_from, double step) const {
+  step = std::max(0.0, step);
+  const double sideways = std::sin(std::atan(deviation_m_.Derivative(0.0))) * step;
+  const Eigen::Vector2d left(-std::sin(heading_before), std::cos(heading_before));
+  const Eigen::Vector2d corrected = moved.translation() + sideways * left;
+  return {corrected.x(), corrected.y(),
+          WrapAngle(moved.yaw + HeadingDriftAt(run_from + step) - HeadingDriftAt(run_from))};
 }
 
 Expected<OdometerCalibration> CalibrateOdometer(const OdometerSamples& samples,

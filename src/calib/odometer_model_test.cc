@@ -42,13 +42,23 @@ TEST(OdometerModelTest, SiModelAndPoseCorrection) {
   EXPECT_DOUBLE_EQ(c.model.DeviationAt(0.0), 0.0);
   EXPECT_FALSE(c.model.IsExtrapolating(5.0));
   EXPECT_TRUE(c.model.IsExtrapolating(6.0));
-  // A straight move along +y of the world: the true robot is displaced to the left (−x).
-  const Pose2 start{1.0, 2.0, M_PI / 2};
+  // A straight move along +y of the world: the true robot is displaced to the left (−x) by
+  // the crab angle and turned left by the slope's growth.
   const Pose2 odometry{1.0, 2.0 + 5.185, M_PI / 2};
-  const Pose2 corrected = c.model.CorrectStraightMove(start, odometry);
-  EXPECT_NEAR(corrected.x, 1.0 - c.model.DeviationAt(5.185), 1e-12);
+  const double crab = std::atan(c.model.polynomial().Derivative(0.0));
+  const Pose2 corrected = c.model.CorrectStraightStep(odometry, M_PI / 2, 0.0, 5.185);
+  EXPECT_NEAR(corrected.x, 1.0 - std::sin(crab) * 5.185, 1e-12);
   EXPECT_NEAR(corrected.y, odometry.y, 1e-12);
+  EXPECT_NEAR(corrected.yaw, odometry.yaw + c.model.HeadingDriftAt(5.185), 1e-12);
   EXPECT_GT(corrected.yaw, odometry.yaw);  // turned left too
+  // Step by step the body's turns add up to the whole run's (the steps telescope).
+  Pose2 stepped = {1.0, 2.0, M_PI / 2};
+  for (int k = 0; k < 100; ++k) {
+    const double before = stepped.yaw;
+    stepped = stepped * Pose2{0.05185, 0.0, 0.0};
+    stepped = c.model.CorrectStraightStep(stepped, before, 0.05185 * k, 0.05185);
+  }
+  EXPECT_NEAR(WrapAngle(stepped.yaw - M_PI / 2), c.model.HeadingDriftAt(5.185), 1e-12);
 }
 
 TEST(OdometerModelTest, RefusesMalformedCsv) {

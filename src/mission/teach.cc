@@ -39,14 +39,8 @@ class PathRecorder {
     pending_travelled_ += ds;
     pending_turned_ += std::abs(WrapAngle(motion.yaw));
     if (std::abs(odometry.velocity.angular) < straight_threshold_ && ds > 0.0) {
-      const double s0 = run_distance_, s1 = run_distance_ + ds;
-      const double sideways = std::sin(std::atan(model_.polynomial().Derivative(0.0))) * ds;
-      const Eigen::Vector2d left(-std::sin(yaw_before), std::cos(yaw_before));
-      const Eigen::Vector2d moved = estimate_.translation() + sideways * left;
-      estimate_ = {
-          moved.x(), moved.y(),
-          WrapAngle(estimate_.yaw + model_.HeadingDriftAt(s1) - model_.HeadingDriftAt(s0))};
-      run_distance_ = s1;
+      estimate_ = model_.CorrectStraightStep(estimate_, yaw_before, run_distance_, ds);
+      run_distance_ += ds;
     } else {
       run_distance_ = 0.0;
     }
@@ -294,7 +288,6 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
                           RadToDeg(line.direction)));
         }
       }
-      record.corrected = corrected;
       const double turned = WrapAngle(odometry.pose.yaw - heading_reference);
       if (d.turning_point || (d.state == nav::FollowerState::kFollowing &&
                               std::abs(turned) >= options_.corner_heading_change)) {
@@ -322,9 +315,10 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
             {corrected.translation(), corrected.yaw, record.guide.gamma, record.guide.distance});
       }
     } else {
-      if (odometry_ok) corrected = record.corrected = recorder.Anchor(record.guide, false);
+      if (odometry_ok) corrected = recorder.Anchor(record.guide, false);
       wanted = blind.Update(odometry.pose.yaw);
     }
+    record.corrected = corrected;
     // Safety gate, then the drive.
     const nav::SafetySupervisor::Verdict verdict =
         supervisor.Gate(wanted, clock_.Now(), frame ? last_frame_stamp : std::nullopt, odometry);

@@ -51,11 +51,14 @@ class OdometerDriftModel {
   /// Heading change of the body (rad, positive = left) after a straight move: the growth of
   /// the path's slope, atan y'(s) − atan y'(0) (atan y'(0) is a constant crab angle).
   double HeadingDriftAt(double distance) const;
-  /// Corrects the odometer's end pose of a straight move that started at `start` (both in the
-  /// same world frame, Eq. 5.1–5.2 corrected by ERRATA 11): the true vehicle is displaced to the
-  /// left of the start heading by DeviationAt(s) and turned by HeadingDriftAt(s), s = the
-  /// distance travelled along the start heading.
-  Pose2 CorrectStraightMove(const Pose2& start, const Pose2& odometry_end) const;
+  /// Corrects one step of a straight run, `step` metres driven from `run_from` metres into it
+  /// (Eq. 5.1–5.2 corrected by ERRATA 11, applied step by step as dead reckoning needs):
+  /// `moved` is the estimate after the odometer's motion of the step, `heading_before` the
+  /// heading the step started at. The path runs at the crab angle atan y'(0) to the body, so
+  /// the vehicle is sin(atan y'(0))·step further left of heading_before, and the body turns by
+  /// HeadingDriftAt(run_from + step) − HeadingDriftAt(run_from).
+  Pose2 CorrectStraightStep(const Pose2& moved, double heading_before, double run_from,
+                            double step) const;
   /// Whether `distance` lies beyond the fitted data (the polynomial extrapolates there).
   bool IsExtrapolating(double distance) const { return distance > fitted_range_m_; }
 
