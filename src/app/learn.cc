@@ -201,23 +201,29 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
                                      std::abs(b.distance - travelled);
                             });
   };
-  // Node errors against ground truth.
-  double node_error_uncorrected = 0.0, node_error_model_only = 0.0;
+  // Node errors against ground truth, each node's cycle looked up once (figures reuse it).
   // The corrected error split along the route (what the odometer's distance error makes; the
   // curb cannot see it) and across it (what heading errors make), where both lie on the same
   // segment; and the recorded guide distance against the true one on straight stretches.
-  double node_error = 0.0;
+  std::vector<const Truth::Sample*> node_samples;
+  double node_error = 0.0, node_error_uncorrected = 0.0, node_error_model_only = 0.0;
   double node_error_along = 0.0, node_error_across = 0.0, node_guide_distance_error = 0.0;
   report::ErrorSeries anchored_errors{"odometer model + curb anchor (map)", {200, 110, 20}, {}, {}};
   report::ErrorSeries model_only_errors{"odometer model alone", {0, 140, 255}, {}, {}};
   for (const nav::PathNode& n : result.map.nodes) {
     const auto it = sample_at(n.travelled);
+    node_samples.push_back(it == truth.samples.end() ? nullptr : &*it);
     if (it == truth.samples.end()) continue;
-    node_error = std::max(node_error, (n.position - it->true_position).norm());
+    const double error = (n.position - it->true_position).norm();
+    const double model_only_error = (it->model_only_position - it->true_position).norm();
+    node_error = std::max(node_error, error);
+    node_error_model_only = std::max(node_error_model_only, model_only_error);
+    node_error_uncorrected =
+        std::max(node_error_uncorrected, (it->odometry_position - it->true_position).norm());
     anchored_errors.x.push_back(n.travelled);
-    anchored_errors.y.push_back((n.position - it->true_position).norm());
+    anchored_errors.y.push_back(error);
     model_only_errors.x.push_back(n.travelled);
-    model_only_errors.y.push_back((it->model_only_position - it->true_position).norm());
+    model_only_errors.y.push_back(model_only_error);
     const sim::RouteLocation at_truth = scene.route().Locate(it->true_position);
     const sim::RouteLocation at_node = scene.route().Locate(n.position);
     if (at_truth.segment == at_node.segment) {
@@ -230,10 +236,6 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
       node_guide_distance_error =
           std::max(node_guide_distance_error, std::abs(*n.guide_distance - true_distance));
     }
-    node_error_model_only =
-        std::max(node_error_model_only, (it->model_only_position - it->true_position).norm());
-    node_error_uncorrected =
-        std::max(node_error_uncorrected, (it->odometry_position - it->true_position).norm());
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -287,10 +289,9 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
     // The same nodes where the odometer alone put them (no Table 4.1 correction).
     std::vector<nav::PathNode> uncorrected = result.map.nodes, model_only = result.map.nodes;
     for (std::size_t k = 0; k < uncorrected.size(); ++k) {
-      const auto it = sample_at(uncorrected[k].travelled);
-      if (it == truth.samples.end()) continue;
-      uncorrected[k].position = it->odometry_position;
-      model_only[k].position = it->model_only_position;
+      if (!node_samples[k]) continue;
+      uncorrected[k].position = node_samples[k]->odometry_position;
+      model_only[k].position = node_samples[k]->model_only_position;
     }
     report::ErrorFigureOptions error_figure;
     error_figure.title = fmt::format(
