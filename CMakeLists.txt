@@ -13,6 +13,20 @@ option(OMNIGUIDE_BUILD_TESTS "Build the unit tests" ON)
 option(OMNIGUIDE_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(OMNIGUIDE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# Debian's ccache as the compiler launcher when present (scripts/install-deps.sh installs it):
+# a clean clone on a machine that has built before reuses its objects. OMNIGUIDE_CCACHE=OFF
+# turns it off; an explicit CMAKE_CXX_COMPILER_LAUNCHER wins.
+option(OMNIGUIDE_CCACHE "Use ccache as the compiler launcher when it is installed" ON)
+if(OMNIGUIDE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(OMNIGUIDE_CCACHE_PROGRAM ccache)
+  if(OMNIGUIDE_CCACHE_PROGRAM)
+    # base_dir makes paths under the clone relative in the hash and nohashdir leaves the build
+    # directory out of it, so two clones in different folders share their objects.
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+        CCACHE_NOHASHDIR=1 ${OMNIGUIDE_CCACHE_PROGRAM})
+  endif()
+endif()
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -43,6 +57,7 @@ find_package(Threads REQUIRED)
 file(GLOB_RECURSE OMNIGUIDE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cc)
 list(FILTER OMNIGUIDE_SOURCES EXCLUDE REGEX "_test\\.cc$")
 list(FILTER OMNIGUIDE_SOURCES EXCLUDE REGEX "/src/app/main\\.cc$")
+list(FILTER OMNIGUIDE_SOURCES EXCLUDE REGEX "/src/testing/")
 
 add_library(omniguide ${OMNIGUIDE_SOURCES})
 target_include_directories(omniguide PUBLIC ${PROJECT_SOURCE_DIR}/include
@@ -62,13 +77,14 @@ if(OMNIGUIDE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE OMNIGUIDE_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*_test.cc)
-  add_executable(omniguide_tests ${OMNIGUIDE_TESTS})
+  add_executable(omniguide_tests ${OMNIGUIDE_TESTS} ${PROJECT_SOURCE_DIR}/src/testing/source_dir.cc)
   target_include_directories(omniguide_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(omniguide_tests PRIVATE omniguide GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json yaml-cpp)
-  target_compile_definitions(omniguide_tests PRIVATE
-    OMNIGUIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    OMNIGUIDE_CLI_PATH="$<TARGET_FILE:omniguide_cli>")
+  # The clone's path is compiled into one small file only, so every other test object is the
+  # same in any clone (and ccache serves it).
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/testing/source_dir.cc PROPERTIES
+    COMPILE_DEFINITIONS "OMNIGUIDE_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
   add_dependencies(omniguide_tests omniguide_cli)
   include(GoogleTest)
   gtest_discover_tests(omniguide_tests DISCOVERY_TIMEOUT 60

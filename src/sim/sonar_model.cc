@@ -8,23 +8,6 @@
 
 namespace omniguide::sim {
 
-const std::array<SonarUnit, robot::kSonarCount>& PioneerSonarRing() {
-  // reference/pioneer3dx.md, "SonarUnit n x_mm y_mm heading_deg".
-  static const std::array<SonarUnit, robot::kSonarCount> ring = [] {
-    const double table[robot::kSonarCount][3] = {
-        {69, 136, 90},     {114, 119, 50},     {148, 78, 30},     {166, 27, 10},
-        {166, -27, -10},   {148, -78, -30},    {114, -119, -50},  {69, -136, -90},
-        {-157, -136, -90}, {-203, -119, -130}, {-237, -78, -150}, {-255, -27, -170},
-        {-255, 27, 170},   {-237, 78, 150},    {-203, 119, 130},  {-157, 136, 90}};
-    std::array<SonarUnit, robot::kSonarCount> units;
-    for (int i = 0; i < robot::kSonarCount; ++i) {
-      units[i] = {Eigen::Vector2d(table[i][0], table[i][1]) * 1e-3, DegToRad(table[i][2])};
-    }
-    return units;
-  }();
-  return ring;
-}
-
 bool SonarOptions::IsValid(std::string* error) const {
   if (!(beam_width > 0.0 && beam_width < kPi / 2) || !(min_range > 0.0 && max_range > min_range) ||
       !(firing_period > 0.0) || azimuth_samples < 1 || elevation_samples < 1 ||
@@ -49,7 +32,7 @@ std::optional<double> SonarModel::LastFiring(int transducer, double time) const 
 }
 
 std::optional<double> SonarModel::TrueRange(int transducer, const DynamicState& dynamic) const {
-  const SonarUnit& unit = PioneerSonarRing()[transducer];
+  const robot::SonarMount& unit = robot::PioneerSonarRing()[transducer];
   const Pose2& T = dynamic.T_world_base;
   const Eigen::Vector2d origin_xy = T * unit.position_base;
   const Eigen::Vector3f origin(origin_xy.x(), origin_xy.y(), options_.height);

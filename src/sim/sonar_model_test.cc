@@ -32,7 +32,7 @@ TEST(SonarModelTest, AWallReadsItsDistanceOnTheSonarsFacingIt) {
   dynamic.T_world_base = {0.0, 0.0, 0.0};
   dynamic.robot_body = Scene::RobotBody(dynamic.T_world_base);
   for (const int i : {3, 4}) {  // ±10°, facing the wall
-    const SonarUnit& unit = PioneerSonarRing()[i];
+    const robot::SonarMount& unit = robot::PioneerSonarRing()[i];
     const double expected = (wall_x - unit.position_base.x()) / std::cos(unit.heading) *
                             std::cos(7.5 * M_PI / 180.0);  // the cone's nearest ray
     const std::optional<double> truth = sonar.TrueRange(i, dynamic);

@@ -12,10 +12,11 @@
 
 namespace omniguide::testing {
 
-/// The repository root (set by CMake), for shipped data and configs.
-inline std::string SourcePath(const std::string& relative) {
-  return std::string(OMNIGUIDE_SOURCE_DIR) + "/" + relative;
-}
+/// The repository root (compiled into src/testing/source_dir.cc by CMake).
+std::string SourceDir();
+
+/// A path under the repository root, for shipped data and configs.
+inline std::string SourcePath(const std::string& relative) { return SourceDir() + "/" + relative; }
 
 /// The thesis camera (Table 3.1 read as ERRATA 4) on the 1600×1200 sensor, default mount.
 inline optics::TwoMirrorCamera ThesisCamera() {

@@ -86,4 +86,17 @@ class SonarRing {
   virtual SonarScan Read() = 0;
 };
 
+/// Where a transducer sits on the base and where it points.
+struct SonarMount {
+  Eigen::Vector2d position_base = Eigen::Vector2d::Zero();  ///< m, x forward, y left of the axle
+  double heading = 0.0;                                     ///< rad, counter-clockwise from +x
+};
+
+/// The Pioneer 3-DX ring, sonars 0–15 (reference/pioneer3dx.md, from ARIA's p3dx.p); the
+/// rear array is 8–15 and the thesis's guided-person sonars are 9–14.
+const std::array<SonarMount, kSonarCount>& PioneerSonarRing();
+
+/// Pioneer 3-DX body (reference/pioneer3dx.md): the rear edge is this far behind the axle (m).
+constexpr double kPioneerRearOffset = 0.301;
+
 }  // namespace omniguide::robot

@@ -15,13 +15,7 @@
 
 namespace omniguide::sim {
 
-struct SonarUnit {
-  Eigen::Vector2d position_base;  ///< m, x forward, y left of the axle centre
-  double heading = 0.0;           ///< rad
-};
-
-/// The reference geometry (ARIA p3dx.p), sonars 0–15.
-const std::array<SonarUnit, robot::kSonarCount>& PioneerSonarRing();
+// The transducer geometry is robot::PioneerSonarRing() (the mission code needs it too).
 
 struct SonarOptions {
   double beam_width = DegToRad(15.0);       ///< full cone angle (rad)
