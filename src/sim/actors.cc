@@ -57,25 +57,164 @@ Eigen::Vector2d FollowerModel::PositionAt(double time) const {
   return route_.PointAt(ArcLengthAt(time), lateral_);
 }
 
+std::vector<VerticalCylinder> WalkerLegs(const Follower& gait, const Eigen::Vector2d& centre,
+                                         double heading, double walked) {
+  const Eigen::Vector2d forward(std::cos(heading), std::sin(heading)),
+      left(-forward.y(), forward.x());
+  // One stride (two steps) per 2·step_length walked; the legs swing in opposite phase.
+  const double phase = kPi * walked / gait.step_length;
+  const double swing = 0.5 * gait.step_length * std::sin(phase);
+  std::vector<VerticalCylinder> legs;
+  for (const double side : {1.0, -1.0}) {
+    const Eigen::Vector2d foot =
+        centre + side * 0.5 * gait.leg_separation * left + side * swing * forward;
+    legs.push_back({foot.cast<float>(), static_cast<float>(0.5 * gait.shank_diameter), 0.0f,
+                    static_cast<float>(gait.leg_height)});
+  }
+  return legs;
+}
+
 std::vector<VerticalCylinder> FollowerModel::LegsAt(double time) const {
   if (!follower_.enabled) return {};
   const double s = ArcLengthAt(time);
   const double walked = s - start_s_ + follower_.start_gap;
-  const double heading = route_.HeadingAt(std::max(0.0, s));
-  const Eigen::Vector2d forward(std::cos(heading), std::sin(heading)),
-      left(-forward.y(), forward.x());
-  const Eigen::Vector2d centre = route_.PointAt(s, lateral_);
-  // One stride (two steps) per 2·step_length walked; the legs swing in opposite phase.
-  const double phase = kPi * walked / follower_.step_length;
-  const double swing = 0.5 * follower_.step_length * std::sin(phase);
-  std::vector<VerticalCylinder> legs;
-  for (const double side : {1.0, -1.0}) {
-    const Eigen::Vector2d foot =
-        centre + side * 0.5 * follower_.leg_separation * left + side * swing * forward;
-    legs.push_back({foot.cast<float>(), static_cast<float>(0.5 * follower_.shank_diameter), 0.0f,
-                    static_cast<float>(follower_.leg_height)});
+  return WalkerLegs(follower_, route_.PointAt(s, lateral_), route_.HeadingAt(std::max(0.0, s)),
+                    walked);
+}
+
+const char* ToString(PersonActivity activity) {
+  switch (activity) {
+    case PersonActivity::kWalking:
+      return "walking";
+    case PersonActivity::kPaused:
+      return "paused";
+    case PersonActivity::kSteppingAside:
+      return "stepping aside";
+    case PersonActivity::kAside:
+      return "aside";
+    case PersonActivity::kReturning:
+      return "returning";
   }
-  return legs;
+  return "?";
+}
+
+namespace {
+constexpr double kTrackSpacing = 0.02;  // m between recorded points of the robot's track
+// s: how quickly a walker closes on the comfort gap behind a slower robot.
+constexpr double kGapTimeConstant = 0.8;
+constexpr double kStandingSlack = 0.03;  // m
+}  // namespace
+
+GuidedPersonModel::GuidedPersonModel(const GuidedPerson& person, const Follower& gait,
+                                     const Pose2& start, double rear_offset)
+    : person_(person), gait_(gait), rear_offset_(rear_offset), done_(person.events.size()) {
+  // The track starts behind the robot along its start heading, where the person stands.
+  const Eigen::Vector2d forward(std::cos(start.yaw), std::sin(start.yaw));
+  const double behind = rear_offset + person.start_gap + 1.0;
+  track_ = {start.translation() - behind * forward, start.translation()};
+  track_s_ = {0.0, behind};
+  s_ = 1.0;
+}
+
+Eigen::Vector2d GuidedPersonModel::TrackPoint(double s) const {
+  s = std::clamp(s, 0.0, track_s_.back());
+  const auto it = std::upper_bound(track_s_.begin(), track_s_.end(), s);
+  const std::size_t i = std::min<std::size_t>(
+      track_s_.size() - 2, it == track_s_.begin() ? 0 : (it - track_s_.begin()) - 1);
+  const double length = track_s_[i + 1] - track_s_[i];
+  const double f = length > 0.0 ? (s - track_s_[i]) / length : 0.0;
+  return track_[i] + f * (track_[i + 1] - track_[i]);
+}
+
+double GuidedPersonModel::TrackHeading(double s) const {
+  // The direction over the next 0.3 m of track (smooths the robot's small wiggles).
+  const Eigen::Vector2d a = TrackPoint(s - 0.15), b = TrackPoint(s + 0.15);
+  const Eigen::Vector2d d = b - a;
+  if (d.norm() < 1e-6) {
+    const Eigen::Vector2d e = track_.back() - track_[track_.size() - 2];
+    return std::atan2(e.y(), e.x());
+  }
+  return std::atan2(d.y(), d.x());
+}
+
+double GuidedPersonModel::gap() const { return track_s_.back() - s_ - rear_offset_; }
+
+Eigen::Vector2d GuidedPersonModel::position() const {
+  const double heading = TrackHeading(s_);
+  return TrackPoint(s_) + side_ * aside_ * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
+}
+
+std::vector<VerticalCylinder> GuidedPersonModel::Legs() const {
+  return WalkerLegs(gait_, position(), TrackHeading(s_), walked_);
+}
+
+void GuidedPersonModel::Step(double dt, double time, const Pose2& robot) {
+  time_ = time;
+  if ((robot.translation() - track_.back()).norm() >= kTrackSpacing) {
+    track_s_.push_back(track_s_.back() + (robot.translation() - track_.back()).norm());
+    track_.push_back(robot.translation());
+  }
+  // The script: start the next event that is due (one at a time, in order of the file).
+  if (!event_) {
+    for (std::size_t i = 0; i < person_.events.size(); ++i) {
+      const PersonEvent& e = person_.events[i];
+      if (done_[i]) continue;
+      if ((e.at_time && time >= *e.at_time) || (e.at_walked && walked_ >= *e.at_walked)) {
+        event_ = i;
+        done_[i] = true;
+        event_end_ = time + e.duration;
+        if (e.type == PersonEventType::kStepAside) activity_ = PersonActivity::kSteppingAside;
+        break;
+      }
+    }
+  }
+  double preferred = person_.speed;
+  if (event_) {
+    const PersonEvent& e = person_.events[*event_];
+    switch (e.type) {
+      case PersonEventType::kPause:
+        preferred = 0.0;
+        if (time >= event_end_) event_.reset();
+        break;
+      case PersonEventType::kSlow:
+        preferred = e.speed;
+        if (time >= event_end_) event_.reset();
+        break;
+      case PersonEventType::kStepAside:
+        preferred = 0.0;
+        if (activity_ == PersonActivity::kSteppingAside) {
+          aside_ = std::min(e.offset, aside_ + person_.side_speed * dt);
+          if (aside_ >= e.offset) {
+            activity_ = PersonActivity::kAside;
+            event_end_ = time + e.duration;  // stands there this long
+          }
+        } else if (activity_ == PersonActivity::kAside) {
+          if (time >= event_end_) activity_ = PersonActivity::kReturning;
+        } else {
+          aside_ = std::max(0.0, aside_ - person_.side_speed * dt);
+          if (aside_ <= 0.0) event_.reset();
+        }
+        break;
+    }
+  }
+  if (!event_) activity_ = PersonActivity::kWalking;
+  // Never closer than the comfort gap: behind a slower robot the walker keeps a time headway
+  // (kGapTimeConstant) beyond it, and stops at it behind a stopped robot.
+  const double room = gap() - person_.comfort_gap;
+  // A walker does not creep up the last few centimetres: within kStandingSlack of the comfort
+  // gap they stand.
+  const double allowed = room > kStandingSlack ? room / kGapTimeConstant : 0.0;
+  const double wanted = std::min(preferred, allowed);
+  if (wanted > speed_) {
+    speed_ = std::min(wanted, speed_ + person_.acceleration * dt);
+  } else {
+    speed_ = std::max(wanted, speed_ - person_.deceleration * dt);
+  }
+  if (event_ && person_.events[*event_].type == PersonEventType::kPause) {
+    activity_ = PersonActivity::kPaused;
+  }
+  s_ += speed_ * dt;
+  walked_ += speed_ * dt;
 }
 
 std::vector<Sphere> HandSpheresCcs(const optics::TwoMirrorCamera& camera, HandRegion region) {

@@ -24,6 +24,11 @@ bool SimulatorOptions::IsValid(std::string* error) const {
     if (error) *error = "time_step must be in (0, 0.1] s";
     return false;
   }
+  if (!std::isfinite(start_pose.x) || !std::isfinite(start_pose.y) ||
+      !std::isfinite(start_pose.yaw)) {
+    if (error) *error = "start_pose must be finite";
+    return false;
+  }
   if (!(exposure_range.first > 0.0 && exposure_range.second > exposure_range.first)) {
     if (error) *error = "exposure_range must be 0 < min < max";
     return false;
@@ -123,7 +128,13 @@ Simulator::Simulator(const World& world, const optics::TwoMirrorCamera& camera,
       drive_(std::make_unique<Drive>(*this)),
       sonar_(std::make_unique<Sonar>(*this)),
       clock_(std::make_unique<SimClock>(*this)),
-      hand_reached_at_(world_.hands.size()) {}
+      hand_reached_at_(world_.hands.size()) {
+  drive_model_.PlaceTruth(options_.start_pose);
+  if (options_.guided_person) {
+    person_ = std::make_unique<GuidedPersonModel>(world_.guided_person, world_.follower,
+                                                  options_.start_pose, robot::kPioneerRearOffset);
+  }
+}
 
 Simulator::~Simulator() = default;
 robot::OmniCamera& Simulator::camera() { return *camera_; }
@@ -136,7 +147,14 @@ DynamicState Simulator::DynamicAt(const Pose2& pose, double time, double distanc
   DynamicState dynamic;
   dynamic.T_world_base = pose;
   dynamic.robot_body = Scene::RobotBody(pose);
-  if (follower_.enabled()) dynamic.legs = follower_.LegsAt(time);
+  if (person_) {
+    dynamic.legs = person_->Legs();  // the present only: the person reacts, no replay
+  } else if (follower_.enabled()) {
+    dynamic.legs = follower_.LegsAt(time);
+  }
+  // The world's hand script is the teacher's (teach phase); nobody touches the enclosure
+  // while a person is being guided.
+  if (person_) return dynamic;
   const Pose3 T_world_cam = ToPose3(pose) * camera_model_.T_base_cam();
   for (const HandRegion region :
        ActiveHands(world_, time, distance_driven, live ? &hand_reached_at_ : nullptr)) {
@@ -152,6 +170,7 @@ void Simulator::Step() {
   const double t0 = time_;
   drive_model_.Step(options_.time_step);
   time_ += options_.time_step;
+  if (person_) person_->Step(options_.time_step, time_, true_pose());
   // When each hand event starts: a fixed time, the time its distance was reached, or the
   // previous event's end plus its delay.
   for (std::size_t i = 0; i < world_.hands.size(); ++i) {

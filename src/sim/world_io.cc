@@ -299,6 +299,76 @@ Status ReadFollower(const Object& root, World& world) {
   return Status::Ok();
 }
 
+Status ReadGuidedPerson(const Object& root, World& world) {
+  if (!root.Has("guided_person")) return Status::Ok();
+  Expected<Object> person = root.Child("guided_person");
+  if (!person) return person.error();
+  if (Status s = person->CheckKeys({"speed", "start_gap", "comfort_gap", "acceleration",
+                                    "deceleration", "side_speed", "events"});
+      !s) {
+    return s;
+  }
+  GuidedPerson& p = world.guided_person;
+  OMNIGUIDE_ASSIGN_OR_RETURN(p.speed, ReadNonNegativeOr(*person, "speed", p.speed));
+  if (p.speed < 0.3 || p.speed > 2.0) {
+    return person->Fail("speed", "preferred walking speed must be in [0.3, 2.0] m/s");
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(p.start_gap, ReadNonNegativeOr(*person, "start_gap", p.start_gap));
+  OMNIGUIDE_ASSIGN_OR_RETURN(p.comfort_gap,
+                             ReadNonNegativeOr(*person, "comfort_gap", p.comfort_gap));
+  if (p.comfort_gap < 0.1 || p.start_gap < p.comfort_gap || p.start_gap > 3.0) {
+    return person->Fail("start_gap", "need 0.1 m <= comfort_gap <= start_gap <= 3 m");
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(p.acceleration,
+                             ReadNonNegativeOr(*person, "acceleration", p.acceleration));
+  OMNIGUIDE_ASSIGN_OR_RETURN(p.deceleration,
+                             ReadNonNegativeOr(*person, "deceleration", p.deceleration));
+  OMNIGUIDE_ASSIGN_OR_RETURN(p.side_speed, ReadNonNegativeOr(*person, "side_speed", p.side_speed));
+  if (p.acceleration <= 0.0 || p.deceleration <= 0.0 || p.side_speed <= 0.0) {
+    return person->Fail("", "acceleration, deceleration and side_speed must be > 0");
+  }
+  if (!person->Has("events")) return Status::Ok();
+  std::vector<Object> events;
+  OMNIGUIDE_ASSIGN_OR_RETURN(events, person->Children("events"));
+  for (const Object& e : events) {
+    if (Status s = e.CheckKeys({"at_time", "at_walked", "type", "duration", "speed", "offset"});
+        !s) {
+      return s;
+    }
+    PersonEvent event;
+    OMNIGUIDE_ASSIGN_OR_RETURN(event.at_time, e.OptionalNumber("at_time"));
+    OMNIGUIDE_ASSIGN_OR_RETURN(event.at_walked, e.OptionalNumber("at_walked"));
+    if (event.at_time.has_value() == event.at_walked.has_value()) {
+      return e.Fail("", "give exactly one of at_time (s) and at_walked (m)");
+    }
+    if ((event.at_time && *event.at_time < 0.0) || (event.at_walked && *event.at_walked < 0.0)) {
+      return e.Fail(event.at_time ? "at_time" : "at_walked", "must be >= 0");
+    }
+    std::string type;
+    OMNIGUIDE_ASSIGN_OR_RETURN(type, e.String("type"));
+    if (type == "pause") {
+      event.type = PersonEventType::kPause;
+    } else if (type == "slow") {
+      event.type = PersonEventType::kSlow;
+    } else if (type == "step_aside") {
+      event.type = PersonEventType::kStepAside;
+    } else {
+      return e.Fail("type", "unknown event '" + type + "' (pause, slow, step_aside)");
+    }
+    OMNIGUIDE_ASSIGN_OR_RETURN(event.duration, ReadPositive(e, "duration"));
+    OMNIGUIDE_ASSIGN_OR_RETURN(event.speed, ReadNonNegativeOr(e, "speed", event.speed));
+    if (event.type == PersonEventType::kSlow && (event.speed < 0.2 || event.speed > 2.0)) {
+      return e.Fail("speed", "a slow stretch's speed must be in [0.2, 2.0] m/s");
+    }
+    OMNIGUIDE_ASSIGN_OR_RETURN(event.offset, ReadNonNegativeOr(e, "offset", event.offset));
+    if (event.type == PersonEventType::kStepAside && (event.offset < 0.6 || event.offset > 3.0)) {
+      return e.Fail("offset", "stepping aside must be 0.6-3 m (out of the rear sonars' lane)");
+    }
+    p.events.push_back(event);
+  }
+  return Status::Ok();
+}
+
 Status ReadHands(const Object& root, World& world) {
   if (!root.Has("hands")) return Status::Ok();
   std::vector<Object> hands;
@@ -402,7 +472,7 @@ Status CheckStartPose(const Object& root, const World& world) {
 Expected<World> ReadWorld(const Object& root) {
   if (Status s = root.CheckKeys({"version", "name", "seed", "route", "curb", "sidewalk", "road",
                                  "planting", "obstacles", "markers", "lighting", "follower",
-                                 "hands", "noise", "drift_cm"});
+                                 "guided_person", "hands", "noise", "drift_cm"});
       !s) {
     return s.error();
   }
@@ -454,6 +524,7 @@ Expected<World> ReadWorld(const Object& root) {
   }
   if (Status s = ReadLighting(root, world); !s) return s.error();
   if (Status s = ReadFollower(root, world); !s) return s.error();
+  if (Status s = ReadGuidedPerson(root, world); !s) return s.error();
   if (Status s = ReadHands(root, world); !s) return s.error();
   if (Status s = ReadNoise(root, world); !s) return s.error();
   if (root.Has("drift_cm")) {

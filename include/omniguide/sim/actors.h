@@ -36,6 +36,55 @@ class FollowerModel {
   std::vector<double> walked_;  // m walked at each grid time
 };
 
+/// A walker's two shanks at sonar height and below: centred on `centre`, facing `heading`,
+/// swinging in opposite phase with one stride (two steps) per 2·step_length `walked`.
+std::vector<VerticalCylinder> WalkerLegs(const Follower& gait, const Eigen::Vector2d& centre,
+                                         double heading, double walked);
+
+/// What the guided person is doing (simulator truth).
+enum class PersonActivity { kWalking, kPaused, kSteppingAside, kAside, kReturning };
+const char* ToString(PersonActivity activity);
+
+/// The person the robot guides (World::guided_person): walks the robot's own track behind it
+/// and reacts to it, stepped with the simulation. The track is the robot's true path, so the
+/// person follows wherever the robot really went.
+class GuidedPersonModel {
+ public:
+  /// `start` is the robot's true start pose; `rear_offset` its rear edge behind the axle (m).
+  GuidedPersonModel(const GuidedPerson& person, const Follower& gait, const Pose2& start,
+                    double rear_offset);
+
+  /// Advances by dt (s) with the robot now at `robot` (true pose), `time` the new time.
+  void Step(double dt, double time, const Pose2& robot);
+
+  std::vector<VerticalCylinder> Legs() const;
+  Eigen::Vector2d position() const;
+  double speed() const { return speed_; }  ///< m/s along the track
+  double walked() const { return walked_; }
+  /// m from the robot's rear edge to the body centre, along the track.
+  double gap() const;
+  PersonActivity activity() const { return activity_; }
+  /// The script event running now (index into events), if any.
+  std::optional<std::size_t> current_event() const { return event_; }
+
+ private:
+  Eigen::Vector2d TrackPoint(double s) const;
+  double TrackHeading(double s) const;
+
+  GuidedPerson person_;
+  Follower gait_;
+  double rear_offset_;
+  std::vector<Eigen::Vector2d> track_;  // the robot's true path, from behind its start
+  std::vector<double> track_s_;         // arc length at each point
+  double s_ = 0.0;                      // the person's arc length on the track
+  double speed_ = 0.0, walked_ = 0.0, aside_ = 0.0, time_ = 0.0;
+  double side_ = 1.0;  // +1: steps to the left of the track
+  PersonActivity activity_ = PersonActivity::kWalking;
+  std::vector<bool> done_;
+  std::optional<std::size_t> event_;
+  double event_end_ = 0.0;
+};
+
 /// The spheres of a hand touching the camera enclosure at `region` (CCS): a palm and two
 /// fingers at the enclosure's radius, at the height Mirror 1 sees. Image up is region UP.
 std::vector<Sphere> HandSpheresCcs(const optics::TwoMirrorCamera& camera, HandRegion region);

@@ -28,6 +28,9 @@ class DriveModel {
 
   /// Sets the velocity target (clamped to the limits).
   void SetTarget(const robot::VelocityCommand& command);
+  /// Places the true vehicle before the first Step (a start off the taught pose); the odometer
+  /// still starts at the origin, as a real one does.
+  void PlaceTruth(const Pose2& pose) { true_pose_ = pose; }
   /// Advances by dt (s): accelerates toward the target, integrates truth and odometry.
   void Step(double dt);
 

@@ -21,6 +21,12 @@ struct SimulatorOptions {
   RenderOptions render;
   SonarOptions sonar;
   DriveModelOptions drive;
+  /// The guide phase: the world's guided_person walks behind the robot and reacts to it,
+  /// instead of the teach phase's scripted follower.
+  bool guided_person = false;
+  /// Where the robot truly starts (the world's start pose is the origin); its odometer starts
+  /// at the origin regardless.
+  Pose2 start_pose;
   bool IsValid(std::string* error) const;
 };
 
@@ -46,6 +52,8 @@ class Simulator {
   // Ground truth: only through this API.
   const Pose2& true_pose() const { return drive_model_.true_pose(); }
   Eigen::Vector2d follower_position() const { return follower_.PositionAt(time_); }
+  /// The guided person (guide phase; nullptr in the teach phase).
+  const GuidedPersonModel* guided_person() const { return person_.get(); }
   const Scene& scene() const { return scene_; }
   const optics::TwoMirrorCamera& camera_model() const { return camera_model_; }
 
@@ -75,6 +83,7 @@ class Simulator {
   SonarModel sonar_model_;
   DriveModel drive_model_;
   FollowerModel follower_;
+  std::unique_ptr<GuidedPersonModel> person_;
   double time_ = 0.0;
   double exposure_ = 1.0;
   std::uint64_t frame_count_ = 0;

@@ -96,6 +96,37 @@ struct Follower {
   Colour colour{0.25f, 0.22f, 0.2f};
 };
 
+/// What the guided person does at a point of the walk (the guide phase's script).
+enum class PersonEventType {
+  kPause,      ///< stands still for `duration`
+  kSlow,       ///< walks at `speed` for `duration`
+  kStepAside,  ///< lets go, steps `offset` m sideways out of the rear sonars' view, stands
+               ///< there for `duration`, then comes back to the track and walks on
+};
+
+struct PersonEvent {
+  std::optional<double> at_time;    ///< s from the start; or
+  std::optional<double> at_walked;  ///< m the person has walked
+  PersonEventType type = PersonEventType::kPause;
+  double duration = 3.0;  ///< s
+  double speed = 0.6;     ///< m/s (kSlow)
+  double offset = 1.2;    ///< m (kStepAside), away from the curb
+};
+
+/// The person the robot guides (guide phase): walks behind the robot along its track and
+/// reacts to it — at their own preferred speed, never closer than the comfort gap, stopping
+/// when the robot stops, falling behind when it is faster than they walk. The legs (gait, shank
+/// size) are the follower's.
+struct GuidedPerson {
+  double speed = 0.9;  ///< preferred walking speed (m/s), 0.6–1.3 (reference/pioneer3dx.md)
+  /// m from the robot's rear edge to the person's body centre at the start, and the closest
+  /// they come (a guided person's arm and a handle).
+  double start_gap = 0.6, comfort_gap = 0.35;
+  double acceleration = 0.8, deceleration = 1.5;  ///< m/s², a walker's
+  double side_speed = 0.6;                        ///< m/s stepping aside and back
+  std::vector<PersonEvent> events;
+};
+
 enum class HandRegion { kUp, kDown, kLeft, kRight, kLeftRight };
 
 struct HandEvent {
@@ -136,6 +167,7 @@ struct World {
   std::vector<Marker> markers;
   Lighting lighting;
   Follower follower;
+  GuidedPerson guided_person;
   std::vector<HandEvent> hands;
   Noise noise;
   Drift drift;

@@ -1,0 +1,114 @@
+#include "omniguide/sim/actors.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "omniguide/robot/interfaces.h"
+
+namespace omniguide::sim {
+namespace {
+
+constexpr double kDt = 0.01;
+
+// Drives a robot straight along +x at `speed` (m/s) for `seconds`, stepping the person.
+void Drive(GuidedPersonModel& person, Pose2& robot, double& time, double speed, double seconds,
+           double* min_gap = nullptr) {
+  for (double t = 0.0; t < seconds - 1e-9; t += kDt) {
+    robot.x += speed * kDt;
+    time += kDt;
+    person.Step(kDt, time, robot);
+    if (min_gap) *min_gap = std::min(*min_gap, person.gap());
+  }
+}
+
+TEST(GuidedPersonTest, WalksBehindASlowerRobotNeverCloserThanTheComfortGap) {
+  GuidedPerson p;
+  p.speed = 1.0;
+  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerRearOffset);
+  EXPECT_NEAR(person.gap(), p.start_gap, 1e-9);
+  Pose2 robot;
+  double time = 0.0, min_gap = 1e9;
+  Drive(person, robot, time, 0.5, 30.0, &min_gap);
+  EXPECT_GE(min_gap, p.comfort_gap - 1e-6);
+  EXPECT_NEAR(person.speed(), 0.5, 0.01);  // matches the robot's pace
+  EXPECT_EQ(person.activity(), PersonActivity::kWalking);
+  // The robot stops: so does the person, short of it.
+  Drive(person, robot, time, 0.0, 5.0, &min_gap);
+  EXPECT_NEAR(person.speed(), 0.0, 1e-9);
+  EXPECT_GE(min_gap, p.comfort_gap - 1e-6);
+  // Walking along the robot's own track: on the line it drove.
+  EXPECT_NEAR(person.position().y(), 0.0, 1e-9);
+}
+
+TEST(GuidedPersonTest, FallsBehindARobotFasterThanTheyWalk) {
+  GuidedPerson p;
+  p.speed = 0.7;
+  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerRearOffset);
+  Pose2 robot;
+  double time = 0.0;
+  Drive(person, robot, time, 1.0, 10.0);
+  EXPECT_NEAR(person.speed(), 0.7, 1e-9);
+  EXPECT_GT(person.gap(), p.start_gap + 2.5);
+}
+
+TEST(GuidedPersonTest, ThePauseSlowAndStepAsideEventsRunAsScripted) {
+  GuidedPerson p;
+  p.speed = 0.9;
+  p.events = {{std::nullopt, 2.0, PersonEventType::kPause, 3.0, 0.0, 0.0},
+              {std::nullopt, 6.0, PersonEventType::kSlow, 4.0, 0.5, 0.0},
+              {20.0, std::nullopt, PersonEventType::kStepAside, 4.0, 0.0, 1.2}};
+  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerRearOffset);
+  Pose2 robot;
+  double time = 0.0;
+  bool paused = false, slowed = false, aside = false, returned = false;
+  double slow_from = -1.0;
+  double max_aside = 0.0;
+  // A robot that keeps 0.8 m/s whatever happens (so the person is never held back by it).
+  while (time < 40.0) {
+    Drive(person, robot, time, 0.8, 0.1);
+    if (person.activity() == PersonActivity::kPaused) {
+      paused = true;
+      EXPECT_LE(person.speed(), 0.9);
+    }
+    if (person.current_event() == std::size_t{1}) {
+      if (slow_from < 0.0) slow_from = time;
+      // Down to the slow stretch's pace within a second (a walker's deceleration).
+      if (time - slow_from > 1.0) {
+        EXPECT_NEAR(person.speed(), 0.5, 1e-9);
+      }
+      slowed = true;
+    }
+    if (person.activity() == PersonActivity::kAside) aside = true;
+    if (aside && person.activity() == PersonActivity::kWalking) returned = true;
+    max_aside = std::max(max_aside, person.position().y());
+  }
+  EXPECT_TRUE(paused);
+  EXPECT_TRUE(slowed);
+  EXPECT_TRUE(aside);
+  EXPECT_TRUE(returned);
+  EXPECT_NEAR(max_aside, 1.2, 1e-6);  // to the left of the track, out of the rear lane
+  EXPECT_NEAR(person.position().y(), 0.0, 1e-6);
+}
+
+TEST(GuidedPersonTest, TwoShanksAtThePersonSwingingWithTheGait) {
+  GuidedPerson p;
+  const Follower gait;
+  GuidedPersonModel person(p, gait, Pose2{}, robot::kPioneerRearOffset);
+  Pose2 robot;
+  double time = 0.0;
+  double spread_max = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    Drive(person, robot, time, 0.8, 0.05);
+    const std::vector<VerticalCylinder> legs = person.Legs();
+    ASSERT_EQ(legs.size(), 2u);
+    const Eigen::Vector2d mid = 0.5 * (legs[0].centre + legs[1].centre).cast<double>();
+    EXPECT_NEAR((mid - person.position()).norm(), 0.0, 1e-4);
+    spread_max = std::max(spread_max, double{std::abs(legs[0].centre.x() - legs[1].centre.x())});
+    EXPECT_NEAR(legs[0].radius, 0.5 * gait.shank_diameter, 1e-6);
+  }
+  EXPECT_NEAR(spread_max, gait.step_length, 0.02);  // ± half a step each
+}
+
+}  // namespace
+}  // namespace omniguide::sim
