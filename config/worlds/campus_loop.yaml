@@ -55,6 +55,22 @@ follower:
   shank_diameter: 0.11
   colour: [60, 55, 50]
 
+# The guide phase's person (omniguide guide / demo): walks behind the robot on its own track
+# and reacts to it, unlike the teach phase's scripted follower above. Body and gait are the
+# follower's. Events run in order, each at_walked (m the person has walked) or at_time (s).
+guided_person:
+  speed: 0.9                    # preferred walking speed (m/s), 0.6-1.3
+  start_gap: 0.6                # m from the robot's rear edge to the body centre at the start
+  comfort_gap: 0.35             # m: never closer than this
+  acceleration: 0.8             # m/s^2, a walker's
+  deceleration: 1.5
+  side_speed: 0.6               # m/s stepping aside and back
+  events:
+    - {at_walked: 15, type: pause, duration: 4}          # stands still (ties a shoelace)
+    - {at_walked: 28, type: slow, duration: 15, speed: 0.6}   # a slow stretch
+    - {at_walked: 70, type: step_aside, duration: 6, offset: 1.2}   # lets go, steps aside
+    - {at_walked: 82, type: pause, duration: 3}
+
 hands:                          # the teacher's hand poses on the camera enclosure (thesis 5.4)
   # at_distance: m driven; after: s after the previous pose ended; duration: s held.
   # Before the disguised stretch (arc 52-60 m): UP stops and ends curb following (C = 1),

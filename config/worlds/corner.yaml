@@ -18,3 +18,4 @@ follower:
   speed: [[0, 0.9]]
 hands:                          # the teacher ends the lesson on the second stretch
   - {at_distance: 24.0, region: left_right, duration: 1.0}
+guided_person: {speed: 0.8}     # the guide phase: the person walks behind at 0.8 m/s

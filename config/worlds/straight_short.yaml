@@ -16,3 +16,4 @@ follower:
   speed: [[0, 1.0]]
 hands:                          # the teacher ends the lesson near the end of the sidewalk
   - {at_distance: 16.0, region: left_right, duration: 1.0}
+guided_person: {speed: 0.9}     # the guide phase: the person walks behind at 0.9 m/s

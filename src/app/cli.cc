@@ -12,6 +12,8 @@
 #include <ostream>
 #include <sstream>
 
+#include "app/demo.h"
+#include "app/guide.h"
 #include "app/learn.h"
 #include "app/support.h"
 #include "omniguide/calib/odometer_model.h"
@@ -416,14 +418,14 @@ struct SimArgs {
   bool json = false;
 };
 
-Expected<Pose2> ParsePose(const std::string& text) {
+Expected<Pose2> ParsePose(const std::string& text, const std::string& flag = "--pose") {
   const std::vector<std::string> fields = SplitCsvLine(text);
   std::optional<double> values[3];
   if (fields.size() == 3) {
     for (int i = 0; i < 3; ++i) values[i] = ParseFiniteDouble(fields[i]);
   }
   if (fields.size() != 3 || !values[0] || !values[1] || !values[2]) {
-    return Error::InvalidInput("--pose must be X,Y,YAW (m, m, degrees), got '" + text + "'");
+    return Error::InvalidInput(flag + " must be X,Y,YAW (m, m, degrees), got '" + text + "'");
   }
   return Pose2{*values[0], *values[1], DegToRad(*values[2])};
 }
@@ -896,6 +898,58 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
                       "node_error_max_m, node_error_max_model_only_m, "
                       "node_error_max_uncorrected_m, wall_s, sim_s)");
 
+  GuideArgs guide_args;
+  CLI::App* guide_cmd = app.add_subcommand(
+      "guide",
+      "Guide a person along a taught route on the simulator: speed sync from the rear sonars "
+      "(Alg. 6.1), route following on map.json (Alg. 6.2) with the curb as lateral reference "
+      "(thesis Ch. 6)");
+  guide_cmd->add_option("--world", guide_args.world_path, "world.yaml (its guided_person)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  guide_cmd->add_option("--map", guide_args.map_path, "map.json written by `omniguide learn`")
+      ->required();
+  guide_cmd->add_option("--camera", guide_args.camera_path, "camera.yaml (default: shipped)")
+      ->check(CLI::ExistingFile);
+  guide_cmd
+      ->add_option("--odometer-data", guide_args.odometer_data,
+                   "odometer deviations CSV (default: data/thesis/odometer_table_4_1.csv)")
+      ->check(CLI::ExistingFile);
+  CLI::Option* guide_seed = guide_cmd->add_option(
+      "--seed", seed_value, "noise seed (default: the map's teach seed + 100, a different run)");
+  guide_cmd->add_option("--figures", guide_args.figures,
+                        "directory for guide_path.png, guide_gap.png, guide_speed.png");
+  guide_cmd->add_option("--trace", guide_args.trace,
+                        "CSV of every cycle: estimate, truth, lateral error, gap, region, "
+                        "command, speeds, the person");
+  std::string start_offset;
+  guide_cmd->add_option("--start-offset", start_offset,
+                        "DX,DY,YAW_DEG: start this far off the taught start (m, m, degrees in "
+                        "the start's frame; within 0.2 m and 5 deg is what a user manages)");
+  guide_cmd->add_option("--max-time", guide_args.max_time, "give up after this many s simulated")
+      ->capture_default_str();
+  guide_cmd->add_option("--threads", guide_args.threads, "render threads")->capture_default_str();
+  guide_cmd->add_flag("--json", guide_args.json,
+                      "print the summary as JSON (completed, reason, distance_m, "
+                      "arrival_error_m, lateral_error_rms_m, lateral_error_p95_m, "
+                      "blind_lateral_error_max_m, left_sidewalk, curb_contacts, "
+                      "min_curb_clearance_m, gap_middle_fraction, gap_max_m, "
+                      "stop_reaction_max_s, person_lost_events, wall_s, sim_s, ...)");
+
+  DemoArgs demo_args;
+  CLI::App* demo_cmd = app.add_subcommand(
+      "demo",
+      "Teach a route, plan it, then guide a person along it (another noise seed); the map, "
+      "both summaries and all figures go into --out");
+  demo_cmd->add_option("--world", demo_args.world_path, "world.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  demo_cmd->add_option("--out", demo_args.out, "directory to write into")->required();
+  CLI::Option* demo_seed =
+      demo_cmd->add_option("--seed", seed_value, "the teach run's noise seed (guide: +100)");
+  demo_cmd->add_option("--threads", demo_args.threads, "render threads")->capture_default_str();
+  demo_cmd->add_flag("--json", demo_args.json, "print both summaries as JSON");
+
   // A clearer message than CLI11's for the commonest slip, a mistyped verb.
   if (args.size() > 1 && !args[1].empty() && args[1][0] != '-') {
     bool known = false;
@@ -938,6 +992,22 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       return Fail(io, Error::InvalidInput("--max-time must be > 0 s"));
     }
     return RunLearn(learn_args, out, err);
+  }
+  if (guide_cmd->parsed()) {
+    if (guide_seed->count() > 0) guide_args.seed = seed_value;
+    if (!(guide_args.max_time > 0.0)) {
+      return Fail(io, Error::InvalidInput("--max-time must be > 0 s"));
+    }
+    if (!start_offset.empty()) {
+      Expected<Pose2> offset = ParsePose(start_offset, "--start-offset");
+      if (!offset) return Fail(io, offset.error());
+      guide_args.start_offset = *offset;
+    }
+    return RunGuide(guide_args, out, err);
+  }
+  if (demo_cmd->parsed()) {
+    if (demo_seed->count() > 0) demo_args.seed = seed_value;
+    return RunDemo(demo_args, out, err);
   }
   if (perceive_cmd->parsed()) {
     if (perceive_seed->count() > 0) sim_args.seed = seed_value;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "app/mission_setup.h"
 #include "app/support.h"
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/text_io.h"
@@ -29,12 +30,6 @@ int Fail(std::ostream& err, const Error& error) {
   return error.code == ErrorCode::kInvalidInput ? 2 : 1;
 }
 
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1];
-}
-
 // Ground truth the simulator knows and the mission does not.
 struct Truth {
   struct Sample {
@@ -43,64 +38,24 @@ struct Truth {
   };
   std::vector<Sample> samples;
   std::vector<double> lateral_errors;  // |curb distance − set| on straight curb stretches
-  bool left_sidewalk = false;
-  int curb_contacts = 0;
-  bool touching = false;
-  double min_curb_clearance = 1e9;  // m between the robot body and the curb's edge
 };
-
-// The robot body's corners (Pioneer 3-DX, reference/pioneer3dx.md) in the world frame.
-std::vector<Eigen::Vector2d> BodyCorners(const Pose2& pose) {
-  const sim::OrientedBox box = sim::Scene::RobotBody(pose);
-  std::vector<Eigen::Vector2d> corners;
-  for (const double sx : {-1.0, 1.0}) {
-    for (const double sy : {-1.0, 1.0}) {
-      const double hx = sx * box.half.x(), hy = sy * box.half.y();
-      corners.emplace_back(box.centre.x() + hx * box.cos_yaw - hy * box.sin_yaw,
-                           box.centre.y() + hx * box.sin_yaw + hy * box.cos_yaw);
-    }
-  }
-  return corners;
-}
 
 }  // namespace
 
 int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   const auto wall_start = std::chrono::steady_clock::now();
   if (args.out.empty()) return Fail(err, Error::InvalidInput("--out map.json is required"));
-  Expected<sim::World> world = sim::LoadWorldYaml(args.world_path);
-  if (!world) return Fail(err, world.error());
-  std::string camera_path = args.camera_path;
-  if (camera_path.empty()) {
-    Expected<std::string> found = support::DefaultCameraPath();
-    if (!found) return Fail(err, found.error());
-    camera_path = *found;
-  }
-  Expected<optics::TwoMirrorCamera> camera = optics::LoadCameraYaml(camera_path);
-  if (!camera) return Fail(err, camera.error());
-  Expected<std::string> camera_text = ReadFile(camera_path);
-  if (!camera_text) return Fail(err, camera_text.error());
-  std::string odometer_path = args.odometer_data;
-  if (odometer_path.empty()) {
-    Expected<std::string> found =
-        support::ShippedFile("data/thesis/odometer_table_4_1.csv", "--odometer-data");
-    if (!found) return Fail(err, found.error());
-    odometer_path = *found;
-  }
-  Expected<calib::OdometerSamples> samples = calib::ReadOdometerCsv(odometer_path);
-  if (!samples) return Fail(err, samples.error());
-  Expected<calib::OdometerCalibration> odometer = calib::CalibrateOdometer(*samples, {});
-  if (!odometer) return Fail(err, odometer.error());
-  if (!args.figures.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(args.figures, ec);
-    if (ec) return Fail(err, Error::Io("cannot create " + args.figures + ": " + ec.message()));
-  }
+  Expected<MissionInputs> inputs =
+      LoadMissionInputs(args.world_path, args.camera_path, args.odometer_data);
+  if (!inputs) return Fail(err, inputs.error());
+  const sim::World* world = &inputs->world;
+  const calib::OdometerCalibration* odometer = &inputs->odometer;
+  if (Status s = MakeDirectory(args.figures); !s) return Fail(err, s.error());
 
   sim::SimulatorOptions sim_options;
   sim_options.render.threads = args.threads;
   Expected<std::unique_ptr<sim::Simulator>> created =
-      sim::Simulator::Create(*world, *camera, sim_options, args.seed);
+      sim::Simulator::Create(*world, inputs->camera, sim_options, args.seed);
   if (!created) return Fail(err, created.error());
   sim::Simulator& sim = **created;
   const sim::Scene& scene = sim.scene();
@@ -118,25 +73,15 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
       std::max(1, static_cast<int>(std::lround(options.cycle_period / sim_options.time_step)));
   const bool show_progress = args.progress && isatty(STDERR_FILENO);
   Truth truth;
+  RouteTruth route_truth(scene, *world);
   std::string trace =
       "time_s,mode,follower,odometry_x,odometry_y,odometry_yaw,model_x,model_y,model_yaw,"
       "corrected_x,corrected_y,corrected_yaw,anchored,true_x,true_y,true_yaw,guide_found,"
       "guide_gamma,guide_distance,curb_ahead,route_s,route_lateral\n";
   double next_progress = 0.0;
-  const double side = world->curb.side == sim::CurbSide::kRight ? 1.0 : -1.0;
   // m along the route to the nearest corner or end: "straight stretch" statistics keep this
   // far from them.
   constexpr double kStraightMargin = 3.0;
-  const auto to_corner = [&](double s) {
-    double nearest = std::min(s, scene.route().length() - s);
-    const std::vector<Eigen::Vector2d>& pts = scene.route().points();
-    double s_vertex = 0.0;
-    for (std::size_t i = 0; i + 2 < pts.size(); ++i) {
-      s_vertex += (pts[i + 1] - pts[i]).norm();
-      nearest = std::min(nearest, std::abs(s - s_vertex));
-    }
-    return nearest;
-  };
   const auto observe = [&](const mission::CycleRecord& r) {
     const Pose2& pose = sim.true_pose();
     truth.samples.push_back({r.odometry.distance, pose.translation(), r.odometry.pose.translation(),
@@ -152,21 +97,12 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
           r.guide.found ? 1 : 0, r.guide.gamma, r.guide.distance, r.guide.ahead ? 1 : 0, at.s,
           at.lateral);
     }
-    // Curb clearance of the body: the smallest lateral distance of a corner to the curb edge.
-    for (const Eigen::Vector2d& c : BodyCorners(pose)) {
-      const sim::RouteLocation ca = scene.route().Locate(c);
-      const double clearance = side * (ca.lateral - scene.curb_inner_lateral());
-      truth.min_curb_clearance = std::min(truth.min_curb_clearance, clearance);
-      if (std::abs(ca.lateral) > 0.5 * world->route.width + 0.05) truth.left_sidewalk = true;
-      if (clearance <= 0.0 && !truth.touching) ++truth.curb_contacts;
-      truth.touching = clearance <= 0.0;
-    }
+    route_truth.ObserveBody(pose);
     // Lateral offset on straight curb stretches while following the line.
     if (r.mode == mission::TeachMode::kGuideLine && r.follower == nav::FollowerState::kFollowing &&
-        to_corner(at.s) > kStraightMargin && !scene.CurbDisguisedAt(at.s) &&
-        !scene.CurbDisguisedAt(at.s + 2.0) && !scene.CurbDisguisedAt(at.s - 2.0)) {
-      const double curb_distance = side * (at.lateral - scene.curb_inner_lateral());
-      truth.lateral_errors.push_back(std::abs(curb_distance - options.follower.set_distance));
+        route_truth.StraightCurbAt(at.s, kStraightMargin)) {
+      truth.lateral_errors.push_back(
+          std::abs(route_truth.CurbDistance(pose.translation()) - options.follower.set_distance));
     }
     if (show_progress && r.time >= next_progress) {
       err << fmt::format("\r  t {:6.1f} s  {:6.1f} m  {:<10}  nodes so far: cycle {}   ", r.time,
@@ -185,9 +121,17 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   if (show_progress) err << "\n";
   if (!taught) return Fail(err, taught.error());
   mission::TeachResult& result = *taught;
-  result.map.camera_yaml = *camera_text;
+  result.map.camera_yaml = inputs->camera_yaml;
   result.map.world = args.world_path;
   result.map.seed = args.seed ? *args.seed : world->seed;
+  // Where the robot truly went, every ≈ 0.1 m: what a guide run on this map is measured
+  // against (evaluation only).
+  for (const Truth::Sample& t : truth.samples) {
+    if (result.map.truth_path.empty() ||
+        (t.true_position - result.map.truth_path.back()).norm() >= 0.1) {
+      result.map.truth_path.push_back(t.true_position);
+    }
+  }
   if (Status s = nav::SaveMap(result.map, args.out); !s) return Fail(err, s.error());
   if (!args.trace.empty()) {
     if (Status s = WriteFileAtomically(args.trace, trace); !s) return Fail(err, s.error());
@@ -231,8 +175,8 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
       node_error_across = std::max(node_error_across, std::abs(at_node.lateral - at_truth.lateral));
     }
     if (n.guide_distance && n.type == nav::NodeType::kGeneral &&
-        to_corner(at_truth.s) > kStraightMargin) {
-      const double true_distance = side * (at_truth.lateral - scene.curb_inner_lateral());
+        route_truth.ToCorner(at_truth.s) > kStraightMargin) {
+      const double true_distance = route_truth.CurbDistance(it->true_position);
       node_guide_distance_error =
           std::max(node_guide_distance_error, std::abs(*n.guide_distance - true_distance));
     }
@@ -241,50 +185,14 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   if (!args.figures.empty()) {
-    report::MapFigureScene picture;
-    // Per route segment, its edges and the curb's edge offset along the segment's normal,
-    // extended at inner joins by the offset so that corners close (mitred).
-    const std::vector<Eigen::Vector2d>& pts = scene.route().points();
-    double s0 = 0.0;
-    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-      const Eigen::Vector2d u = (pts[i + 1] - pts[i]).normalized();
-      const Eigen::Vector2d n(-u.y(), u.x());  // left
-      const double length = (pts[i + 1] - pts[i]).norm();
-      // Mitred joins: at a turn of angle φ an offset line on the outside of the turn runs on by
-      // |lateral|·tan(φ/2), one on the inside stops that much short.
-      const auto join = [&](std::size_t k, double lateral) {  // at pts[k], 0 < k < n − 1
-        const Eigen::Vector2d a = (pts[k] - pts[k - 1]).normalized();
-        const Eigen::Vector2d b = (pts[k + 1] - pts[k]).normalized();
-        const double turn = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));  // left > 0
-        return -lateral * std::tan(0.5 * turn);
-      };
-      const auto offset = [&](double lateral, double a, double b) {
-        const double ea = i > 0 ? join(i, lateral) : 0.0;
-        const double eb = i + 2 < pts.size() ? join(i + 1, lateral) : 0.0;
-        return std::vector<Eigen::Vector2d>{pts[i] + (a - ea) * u + lateral * n,
-                                            pts[i] + (b + eb) * u + lateral * n};
-      };
-      picture.outlines.push_back(offset(-0.5 * world->route.width, 0.0, length));
-      picture.outlines.push_back(offset(0.5 * world->route.width, 0.0, length));
-      // The curb, where it shows its colour.
-      double start = -1.0;
-      for (double t = 0.0; t <= length + 1e-9; t += 0.25) {
-        const bool shown = !scene.CurbDisguisedAt(s0 + t);
-        if (shown && start < 0.0) start = t;
-        if ((!shown || t + 0.25 > length + 1e-9) && start >= 0.0) {
-          std::vector<Eigen::Vector2d> piece = offset(scene.curb_inner_lateral(), start, t);
-          if (start > 0.0) piece.front() = pts[i] + start * u + scene.curb_inner_lateral() * n;
-          if (!shown) piece.back() = pts[i] + t * u + scene.curb_inner_lateral() * n;
-          picture.curbs.push_back(piece);
-          start = -1.0;
-        }
-      }
-      s0 += length;
-    }
+    report::MapFigureScene picture = route_truth.FigureScene();
+    report::MapPath odometry_path{{}, cv::Scalar(170, 170, 170), 1, "odometry alone"};
+    report::MapPath true_path{{}, cv::Scalar(40, 40, 40), 1, "true path"};
     for (const Truth::Sample& t : truth.samples) {
-      picture.true_path.push_back(t.true_position);
-      picture.odometry_path.push_back(t.odometry_position);
+      true_path.points.push_back(t.true_position);
+      odometry_path.points.push_back(t.odometry_position);
     }
+    picture.paths = {odometry_path, true_path};
     report::MapFigureOptions fig;
     // The same nodes where the odometer alone put them (no Table 4.1 correction).
     std::vector<nav::PathNode> uncorrected = result.map.nodes, model_only = result.map.nodes;
@@ -333,9 +241,9 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
                         {"distance_m", result.distance},
                         {"nodes_before_planning", result.map.nodes.size()},
                         {"nodes_after_planning", result.map.planned.size()},
-                        {"left_sidewalk", truth.left_sidewalk},
-                        {"curb_contacts", truth.curb_contacts},
-                        {"min_curb_clearance_m", truth.min_curb_clearance},
+                        {"left_sidewalk", route_truth.left_sidewalk()},
+                        {"curb_contacts", route_truth.curb_contacts()},
+                        {"min_curb_clearance_m", route_truth.min_curb_clearance()},
                         {"lateral_offset_p95_m", Percentile(truth.lateral_errors, 0.95)},
                         {"lateral_samples", truth.lateral_errors.size()},
                         {"node_error_max_m", node_error},
@@ -352,6 +260,11 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
                         {"sim_s", result.sim_time},
                         {"cycles", result.cycles},
                         {"map", args.out}};
+  if (!args.summary_out.empty()) {
+    if (Status s = WriteFileAtomically(args.summary_out, summary.dump(2) + "\n"); !s) {
+      return Fail(err, s.error());
+    }
+  }
   if (args.json) {
     out << summary.dump(2) << "\n";
   } else {
@@ -367,11 +280,11 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
         "map: {}\n",
         result.completed ? "taught" : "NOT completed (" + result.reason + ")", result.distance,
         result.sim_time, wall, result.sim_time / std::max(wall, 1e-9), result.map.nodes.size(),
-        result.map.planned.size(), Percentile(truth.lateral_errors, 0.95), truth.curb_contacts,
-        truth.min_curb_clearance, truth.left_sidewalk ? "yes" : "no", node_error,
-        node_error_model_only, node_error_uncorrected, node_error_along, node_error_across,
-        node_guide_distance_error, result.curb_lines, result.anchor_readings_used,
-        result.anchor_readings_rejected, args.out);
+        result.map.planned.size(), Percentile(truth.lateral_errors, 0.95),
+        route_truth.curb_contacts(), route_truth.min_curb_clearance(),
+        route_truth.left_sidewalk() ? "yes" : "no", node_error, node_error_model_only,
+        node_error_uncorrected, node_error_along, node_error_across, node_guide_distance_error,
+        result.curb_lines, result.anchor_readings_used, result.anchor_readings_rejected, args.out);
     for (const std::string& line : result.log) err << "  " << line << "\n";
   }
   return result.completed ? 0 : 1;

@@ -16,6 +16,7 @@ struct LearnArgs {
   std::string out;          ///< map.json
   std::string figures;      ///< directory for the map figures (empty: none)
   std::string trace;        ///< CSV of every cycle with ground truth (empty: none)
+  std::string summary_out;  ///< also write the JSON summary here (empty: no)
   bool curb_anchor = true;  ///< false: the odometer model alone places the nodes
   bool json = false;
   bool progress = true;  ///< on a terminal

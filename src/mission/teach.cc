@@ -4,60 +4,25 @@
 #include <cmath>
 
 #include "omniguide/core/units.h"
+#include "omniguide/mission/dead_reckoning.h"
 
 namespace omniguide::mission {
 namespace {
 
-// Records the route's nodes from odometry corrected by the odometer model (§4.2 / Table 4.1):
-// the model describes straight runs, so a run restarts whenever the robot turns.
+// Records the route's nodes from the dead-reckoned estimate (odometer model + curb anchor).
 class PathRecorder {
  public:
   PathRecorder(const calib::OdometerDriftModel& model, double spacing, double straight_threshold,
                nav::CurbSide side, const nav::CurbAnchorOptions& anchor)
-      : model_(model),
+      : reckoner_(model, straight_threshold, anchor, side == nav::CurbSide::kRight),
         spacing_(spacing),
-        straight_threshold_(straight_threshold),
-        side_(side),
-        anchor_(anchor, side == nav::CurbSide::kRight) {}
+        side_(side) {}
 
-  // One cycle's motion (from the last reading to this one) added to the estimate, with the
-  // model's drift (the same reading of Table 4.1 as the simulator's, docs/simulator.md): on a
-  // straight run the path runs at the crab angle atan y'(0) to the body, and the body turns by
-  // HeadingDriftAt(s) as the run goes on; a turn (or a stop) ends the run. The reading's
-  // measured turn rate is that of the cycle just driven.
-  Pose2 Correct(const robot::Odometry& odometry) {
-    if (!started_) {
-      estimate_ = previous_ = odometry.pose;
-      previous_distance_ = odometry.distance;
-      started_ = true;
-      return estimate_;
-    }
-    const Pose2 motion = previous_.inverse() * odometry.pose;
-    const double ds = std::max(0.0, odometry.distance - previous_distance_);
-    const double yaw_before = estimate_.yaw;
-    estimate_ = estimate_ * motion;
-    pending_travelled_ += ds;
-    pending_turned_ += std::abs(WrapAngle(motion.yaw));
-    if (std::abs(odometry.velocity.angular) < straight_threshold_ && ds > 0.0) {
-      estimate_ = model_.CorrectStraightStep(estimate_, yaw_before, run_distance_, ds);
-      run_distance_ += ds;
-    } else {
-      run_distance_ = 0.0;
-    }
-    previous_ = odometry.pose;
-    previous_distance_ = odometry.distance;
-    return estimate_;
-  }
-
-  // Every cycle with good odometry: the guide line corrects the estimate (nav::CurbAnchor) for
-  // the motion since the last call, when `following` the curb.
+  Pose2 Correct(const robot::Odometry& odometry) { return reckoner_.Correct(odometry); }
   Pose2 Anchor(const nav::GuideObservation& observation, bool following) {
-    estimate_ =
-        anchor_.Update(estimate_, pending_travelled_, pending_turned_, observation, following);
-    pending_travelled_ = pending_turned_ = 0.0;
-    return estimate_;
+    return reckoner_.Anchor(observation, following);
   }
-  const nav::CurbAnchor& anchor() const { return anchor_; }
+  const nav::CurbAnchor& anchor() const { return reckoner_.anchor(); }
 
   void Add(nav::NodeType type, const Pose2& pose, double travelled,
            std::optional<double> guide_distance) {
@@ -75,15 +40,9 @@ class PathRecorder {
   std::vector<nav::PathNode>& nodes() { return nodes_; }
 
  private:
-  calib::OdometerDriftModel model_;
-  double spacing_, straight_threshold_;
+  DeadReckoner reckoner_;
+  double spacing_;
   nav::CurbSide side_;
-  bool started_ = false;
-  Pose2 estimate_, previous_;
-  double previous_distance_ = 0.0;
-  double run_distance_ = 0.0;  // m into the current straight run
-  nav::CurbAnchor anchor_;
-  double pending_travelled_ = 0.0, pending_turned_ = 0.0;  // since the last Anchor()
   std::vector<nav::PathNode> nodes_;
   double last_travelled_ = 0.0;
 };

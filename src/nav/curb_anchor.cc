@@ -37,6 +37,20 @@ void CurbAnchor::EndStretch() {
   rejected_in_row_ = 0;
 }
 
+void CurbAnchor::AnchorTo(const CurbLine& line, double offset_sigma, double heading_sigma) {
+  line_ = line;
+  covariance_ =
+      Eigen::Vector2d(offset_sigma * offset_sigma, heading_sigma * heading_sigma).asDiagonal();
+  state_ = State::kAnchored;
+  settle_.clear();
+  rejected_in_row_ = 0;
+}
+
+void CurbAnchor::SwitchLine(const CurbLine& line) {
+  if (state_ != State::kAnchored) return;
+  line_ = line;
+}
+
 double CurbAnchor::heading_sigma() const { return std::sqrt(std::max(0.0, covariance_(1, 1))); }
 
 void CurbAnchor::TryPlaceLine() {

@@ -103,6 +103,11 @@ bool PathMap::IsValid(std::string* error) const {
       (planned.front().type != NodeType::kStart || planned.back().type != NodeType::kEnd)) {
     return fail("the planned path must start and end like the recorded one");
   }
+  for (std::size_t i = 1; i < planned.size(); ++i) {
+    if (planned[i].travelled < planned[i - 1].travelled) {
+      return fail("planned[" + std::to_string(i) + "]: travelled distance goes backwards");
+    }
+  }
   if (!(set_distance > 0.0)) return fail("set_distance must be > 0 m");
   return true;
 }
@@ -123,7 +128,11 @@ std::string ToJson(const PathMap& map) {
             {"odometer_coefficients_m", map.odometer_coefficients_m},
             {"camera_yaml", map.camera_yaml}};
   if (!map.world.empty()) {
-    j["simulation"] = {{"world", map.world}, {"seed", map.seed ? Json(*map.seed) : Json(nullptr)}};
+    Json truth = Json::array();
+    for (const Eigen::Vector2d& p : map.truth_path) truth.push_back({p.x(), p.y()});
+    j["simulation"] = {{"world", map.world},
+                       {"seed", map.seed ? Json(*map.seed) : Json(nullptr)},
+                       {"truth_path", truth}};
   }
   return j.dump(1) + "\n";
 }
@@ -202,6 +211,19 @@ Expected<PathMap> ParseMapJson(const std::string& text, const std::string& sourc
     if (s.contains("seed") && !s["seed"].is_null()) {
       if (!s["seed"].is_number_unsigned()) return r.Fail("simulation.seed", "must be >= 0");
       map.seed = s["seed"].get<std::uint64_t>();
+    }
+    if (s.contains("truth_path")) {
+      const Json& truth = s["truth_path"];
+      if (!truth.is_array()) return r.Fail("simulation.truth_path", "must be an array");
+      for (std::size_t i = 0; i < truth.size(); ++i) {
+        const Json& p = truth[i];
+        if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number() ||
+            !std::isfinite(p[0].get<double>()) || !std::isfinite(p[1].get<double>())) {
+          return r.Fail("simulation.truth_path[" + std::to_string(i) + "]",
+                        "must be 2 finite numbers");
+        }
+        map.truth_path.emplace_back(p[0].get<double>(), p[1].get<double>());
+      }
     }
   }
   std::string reason;

@@ -62,7 +62,8 @@ bool SpeedSyncOptions::IsValid(std::string* error) const {
     return fail("speed sync: ranges, lane, reading age and window must be > 0 (min < detect)");
   }
   if (!(near_below > 0.0 && near_below < far_above && far_above < too_far_above &&
-        hysteresis >= 0.0 && hysteresis < far_above - near_below && dwell >= 0.0)) {
+        hysteresis >= 0.0 && hysteresis < far_above - near_below && dwell >= 0.0 &&
+        confirm >= 0.0)) {
     return fail("speed sync: regions need 0 < near < far < too far, hysteresis below the middle");
   }
   if (!(min_speed > 0.0 && min_speed <= default_speed && default_speed <= max_speed)) {
@@ -71,6 +72,9 @@ bool SpeedSyncOptions::IsValid(std::string* error) const {
   if (!(gap_target > near_below && gap_target < far_above && gap_gain >= 0.0 && adapt_rate >= 0.0 &&
         accelerate_by >= 0.0 && slow_fraction > 0.0 && slow_fraction < 1.0)) {
     return fail("speed sync: gap target inside the middle, gains >= 0, slow fraction in (0, 1)");
+  }
+  if (!(fast_window > 0.0 && fast_window < window && growing_rate > 0.0)) {
+    return fail("speed sync: fast window in (0, window), growing rate > 0");
   }
   if (!(max_acceleration > 0.0 && max_deceleration > 0.0 && max_jerk > 0.0 && lost_timeout > 0.0 &&
         resume_after >= 0.0)) {
@@ -131,15 +135,38 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
 
   state_.readings = static_cast<int>(window_.size());
   const GapRegion before = state_.region;
-  if (window_.empty()) {
-    state_.gap.reset();
-  } else {
+  state_.gap.reset();
+  state_.gap_fast.reset();
+  if (!window_.empty()) {
     std::vector<double> gaps;
-    for (const Reading& r : window_) gaps.push_back(r.gap);
+    int fast_count = 0;
+    double fast = 1e9;
+    for (const Reading& r : window_) {
+      gaps.push_back(r.gap);
+      if (now - r.stamp <= options_.fast_window) {
+        ++fast_count;
+        fast = std::min(fast, r.gap);
+      }
+    }
     std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
     state_.gap = gaps[gaps.size() / 2];
+    if (fast_count >= 2) state_.gap_fast = fast;
   }
-  state_.person_lost = !last_seen_ || now - *last_seen_ > options_.lost_timeout;
+  // How fast the nearest recent echo moves away (m/s), over about the fast window.
+  state_.gap_rate = 0.0;
+  if (state_.gap_fast) {
+    fast_history_.emplace_back(now, *state_.gap_fast);
+    while (fast_history_.size() > 1 &&
+           now - fast_history_[1].first >= options_.fast_window + 0.05) {
+      fast_history_.pop_front();
+    }
+    const auto& [t_then, gap_then] = fast_history_.front();
+    if (now - t_then > 1e-6) state_.gap_rate = (*state_.gap_fast - gap_then) / (now - t_then);
+  } else {
+    fast_history_.clear();
+  }
+  // Nobody seen yet is not "lost": the robot waits for its person to step up.
+  state_.person_lost = last_seen_ && now - *last_seen_ > options_.lost_timeout;
 
   // Step 3 (6): the region, with hysteresis; a faster region only after `dwell` in this one.
   // Nobody in view (yet not lost) counts as far: slow down while waiting for an echo.
@@ -150,8 +177,21 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
     region = std::max(state_.region, GapRegion::kFar);
   } else {
     region = Classify(*state_.gap);
+    if (state_.gap_fast) region = std::max(region, Classify(*state_.gap_fast));
   }
-  if (region < state_.region && now - region_since_ < options_.dwell) region = state_.region;
+  // Farther than now, from the fast check: at once (it can only be the person moving away).
+  const bool fast_farther =
+      state_.gap_fast && region > state_.region && Classify(*state_.gap_fast) >= region;
+  // A change must hold for `confirm` and come `dwell` after the last one (a swinging leg's
+  // single short reading does not flip the command); only "too far" acts at once.
+  if (region != candidate_) {
+    candidate_ = region;
+    candidate_since_ = now;
+  }
+  if (region != state_.region && region != GapRegion::kTooFar && !fast_farther &&
+      (now - candidate_since_ < options_.confirm || now - region_since_ < options_.dwell)) {
+    region = state_.region;
+  }
   state_.region_changed = region != before;
   if (state_.region_changed) region_since_ = now;
   state_.region = region;
@@ -182,7 +222,10 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
       break;
     }
     case SyncCommand::kSlowDown:
-      target = options_.slow_fraction * state_.default_speed;
+      // Still falling back (the person stopped): slow down to a stand; else ease off.
+      target = state_.gap_rate > options_.growing_rate
+                   ? 0.0
+                   : options_.slow_fraction * state_.default_speed;
       break;
     case SyncCommand::kStop:
       target = 0.0;

@@ -105,13 +105,20 @@ TEST(SpeedSyncTest, AFasterRegionWaitsForTheDwellTime) {
   SpeedSync sync(options);
   robot::Time now = 0.0;
   Hold(sync, 0.8, 6.0, now);
-  Hold(sync, 1.35, 0.4, now);  // far now
-  ASSERT_EQ(sync.state().region, GapRegion::kFar);
-  // Back in the middle at once, but the region holds until the dwell has passed.
+  // Far for one cycle: no change (the confirmation time).
   now += kDt;
-  EXPECT_EQ(sync.Update(PersonAt(0.8, now), now, kDt).region, GapRegion::kFar);
-  const SpeedSyncState s = Hold(sync, 0.8, options.dwell + 0.4, now);
-  EXPECT_EQ(s.region, GapRegion::kMiddle);
+  EXPECT_EQ(sync.Update(PersonAt(1.35, now), now, kDt).region, GapRegion::kMiddle);
+  Hold(sync, 1.35, options.confirm + 0.4, now);  // far now
+  ASSERT_EQ(sync.state().region, GapRegion::kFar);
+  const double changed = now;
+  // Back in the middle at once, but the region holds until the dwell has passed.
+  double back_at = -1.0;
+  for (int k = 0; k < 20 && back_at < 0.0; ++k) {
+    now += kDt;
+    if (sync.Update(PersonAt(0.8, now), now, kDt).region == GapRegion::kMiddle) back_at = now;
+  }
+  ASSERT_GT(back_at, 0.0);
+  EXPECT_GE(back_at - changed, options.dwell - 1e-9);
 }
 
 TEST(SpeedSyncTest, NobodyBehindStopsAfterTheTimeoutAndResumesInTheMiddle) {

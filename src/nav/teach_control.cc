@@ -128,8 +128,8 @@ robot::VelocityCommand BlindNavigator::Update(double heading) {
 }
 
 bool SafetyOptions::IsValid(std::string* error) const {
-  if (!(max_frame_age > 0.0 && max_odometry_age > 0.0)) {
-    if (error) *error = "safety: ages must be > 0 s";
+  if (!(max_frame_age > 0.0 && max_odometry_age > 0.0 && max_sonar_age >= 0.0)) {
+    if (error) *error = "safety: frame and odometry ages must be > 0 s, sonar age >= 0 s";
     return false;
   }
   return true;
@@ -138,7 +138,8 @@ bool SafetyOptions::IsValid(std::string* error) const {
 SafetySupervisor::Verdict SafetySupervisor::Gate(const robot::VelocityCommand& wanted,
                                                  robot::Time now,
                                                  std::optional<robot::Time> frame_stamp,
-                                                 const robot::Odometry& odometry) const {
+                                                 const robot::Odometry& odometry,
+                                                 std::optional<robot::Time> sonar_stamp) const {
   Verdict v;
   const auto stop = [&](std::string reason) {
     v.stopped = true;
@@ -156,6 +157,10 @@ SafetySupervisor::Verdict SafetySupervisor::Gate(const robot::VelocityCommand& w
     return stop("odometry reading is not finite");
   }
   if (now - odometry.stamp > options_.max_odometry_age) return stop("odometry is stale");
+  if (options_.max_sonar_age > 0.0 &&
+      (!sonar_stamp || now - *sonar_stamp > options_.max_sonar_age)) {
+    return stop("sonar is silent");
+  }
   v.command = wanted;
   return v;
 }

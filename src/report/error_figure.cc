@@ -45,6 +45,13 @@ cv::Mat RenderErrorFigure(const std::vector<ErrorSeries>& series,
   };
   const cv::Scalar grid(225, 225, 225), ink(40, 40, 40);
   const int font = cv::FONT_HERSHEY_SIMPLEX;
+  for (const ChartBand& band : options.bands) {
+    const double y0 = std::clamp(band.y0, 0.0, y_max), y1 = std::clamp(band.y1, 0.0, y_max);
+    if (!(y1 > y0)) continue;
+    cv::rectangle(image, px(0.0, y1), px(x_max, y0), band.colour, cv::FILLED);
+    cv::putText(image, band.label, px(x_max, y1) + cv::Point(-90, 14), font, 0.4, ink, 1,
+                cv::LINE_AA);
+  }
   const double x_step = NiceStep(x_max, 10), y_step = NiceStep(y_max, 5);
   for (double x = 0.0; x <= x_max + 1e-9; x += x_step) {
     cv::line(image, px(x, 0.0), px(x, y_max), grid, 1);
@@ -83,6 +90,17 @@ cv::Mat RenderErrorFigure(const std::vector<ErrorSeries>& series,
     cv::putText(image, s.label, {legend_x + 30, 41}, font, 0.45, ink, 1, cv::LINE_AA);
     int baseline = 0;
     legend_x += 30 + cv::getTextSize(s.label, font, 0.45, 1, &baseline).width + 30;
+  }
+  // Marks: a tick down from the top edge, labels staggered over three rows so that close
+  // marks stay readable.
+  int row = 0;
+  for (const ChartMark& mark : options.marks) {
+    if (!(mark.x >= 0.0 && mark.x <= x_max)) continue;
+    const cv::Point at = px(mark.x, y_max);
+    cv::line(image, at, at + cv::Point(0, 10 + 12 * row), mark.colour, 2, cv::LINE_AA);
+    cv::putText(image, mark.label, at + cv::Point(3, 20 + 12 * row), font, 0.35, mark.colour, 1,
+                cv::LINE_AA);
+    row = (row + 1) % 3;
   }
   cv::putText(image, options.title, {left, 20}, font, 0.55, ink, 1, cv::LINE_AA);
   return image;

@@ -1,5 +1,7 @@
 #include "omniguide/report/map_figure.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -36,7 +38,9 @@ cv::Mat RenderMapFigure(const std::vector<nav::PathNode>& nodes, const MapFigure
   };
   for (const auto& line : scene.outlines) std::for_each(line.begin(), line.end(), extend);
   for (const auto& line : scene.curbs) std::for_each(line.begin(), line.end(), extend);
-  std::for_each(scene.true_path.begin(), scene.true_path.end(), extend);
+  for (const MapPath& path : scene.paths) {
+    std::for_each(path.points.begin(), path.points.end(), extend);
+  }
   for (const nav::PathNode& n : nodes) extend(n.position);
   if (!(hi.x() >= lo.x())) lo = hi = Eigen::Vector2d::Zero();
   lo -= Eigen::Vector2d::Constant(options.margin_m);
@@ -44,12 +48,13 @@ cv::Mat RenderMapFigure(const std::vector<nav::PathNode>& nodes, const MapFigure
   const double span = std::max(hi.x() - lo.x(), hi.y() - lo.y());
   const double scale = options.width_px / span;  // px per m
   const int width = static_cast<int>(std::ceil((hi.x() - lo.x()) * scale));
-  const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) * scale)) + 40;
+  constexpr int kHeader = 64;  // two legend rows
+  const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) * scale)) + kHeader;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   // World x right, y up.
   const auto px = [&](const Eigen::Vector2d& p) {
     return cv::Point(static_cast<int>(std::lround((p.x() - lo.x()) * scale)),
-                     static_cast<int>(std::lround((hi.y() - p.y()) * scale)) + 40);
+                     static_cast<int>(std::lround((hi.y() - p.y()) * scale)) + kHeader);
   };
   const auto polyline = [&](const std::vector<Eigen::Vector2d>& line, const cv::Scalar& colour,
                             int thickness) {
@@ -66,8 +71,7 @@ cv::Mat RenderMapFigure(const std::vector<nav::PathNode>& nodes, const MapFigure
   }
   for (const auto& line : scene.outlines) polyline(line, cv::Scalar(150, 150, 150), 2);
   for (const auto& line : scene.curbs) polyline(line, cv::Scalar(60, 60, 200), 3);
-  polyline(scene.odometry_path, cv::Scalar(170, 170, 170), 1);
-  polyline(scene.true_path, cv::Scalar(40, 40, 40), 1);
+  for (const MapPath& path : scene.paths) polyline(path.points, path.colour, path.thickness);
   const int r = std::max(1, static_cast<int>(std::lround(options.node_radius_px)));
   for (const nav::PathNode& n : nodes) {
     const bool extreme = n.type != nav::NodeType::kGeneral && n.type != nav::NodeType::kInserted;
@@ -87,6 +91,33 @@ cv::Mat RenderMapFigure(const std::vector<nav::PathNode>& nodes, const MapFigure
   }
   cv::putText(image, options.title, {x + 10, 26}, cv::FONT_HERSHEY_SIMPLEX, 0.6,
               cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
+  // Second row: every line drawn.
+  const auto line_entry = [&](int& at, const cv::Scalar& colour, int thickness,
+                              const std::string& label) {
+    cv::line(image, {at, 46}, {at + 24, 46}, colour, std::max(2, thickness), cv::LINE_AA);
+    cv::putText(image, label, {at + 30, 51}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(30, 30, 30),
+                1, cv::LINE_AA);
+    int baseline = 0;
+    at += 50 + cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline).width;
+  };
+  x = 10;
+  if (!scene.outlines.empty()) line_entry(x, cv::Scalar(150, 150, 150), 2, "sidewalk edge");
+  if (!scene.curbs.empty()) line_entry(x, cv::Scalar(60, 60, 200), 3, "curb");
+  for (const MapPath& path : scene.paths) line_entry(x, path.colour, path.thickness, path.label);
+  // A metre scale at the bottom left: the largest 1-2-5 length under a fifth of the width.
+  double bar = 1.0;
+  for (const double candidate : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}) {
+    if (candidate * scale <= 0.2 * width) bar = candidate;
+  }
+  const int bar_px = static_cast<int>(std::lround(bar * scale));
+  const cv::Point b0(12, height - 14), b1(12 + bar_px, height - 14);
+  cv::rectangle(image, b0 + cv::Point(-4, -22), b1 + cv::Point(60, 6), cv::Scalar(255, 255, 255),
+                cv::FILLED);
+  cv::line(image, b0, b1, cv::Scalar(30, 30, 30), 3);
+  cv::line(image, b0 + cv::Point(0, -6), b0 + cv::Point(0, 6), cv::Scalar(30, 30, 30), 2);
+  cv::line(image, b1 + cv::Point(0, -6), b1 + cv::Point(0, 6), cv::Scalar(30, 30, 30), 2);
+  cv::putText(image, fmt::format("{:g} m", bar), b1 + cv::Point(6, 5), cv::FONT_HERSHEY_SIMPLEX,
+              0.5, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
   return image;
 }
 

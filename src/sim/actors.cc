@@ -100,8 +100,9 @@ const char* ToString(PersonActivity activity) {
 
 namespace {
 constexpr double kTrackSpacing = 0.02;  // m between recorded points of the robot's track
-// s: how quickly a walker closes on the comfort gap behind a slower robot.
-constexpr double kGapTimeConstant = 0.8;
+// s: the time headway a guided walker keeps beyond the comfort gap behind a slower robot (they
+// hold a handle or walk at arm's length: about a step).
+constexpr double kGapTimeConstant = 0.4;
 constexpr double kStandingSlack = 0.03;  // m
 }  // namespace
 

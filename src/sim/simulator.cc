@@ -1,6 +1,7 @@
 #include "omniguide/sim/simulator.h"
 
 #include <cmath>
+#include <limits>
 
 #include "omniguide/core/hash.h"
 
@@ -49,6 +50,9 @@ class Simulator::Camera : public robot::OmniCamera {
  public:
   explicit Camera(Simulator& sim) : sim_(sim) {}
   Expected<robot::OmniFrame> Capture() override {
+    if (Faults::Active(sim_.world_.faults.frames_lost, sim_.time_)) {
+      return Error::Runtime("camera timed out (world fault frames_lost)");
+    }
     RenderOptions options = sim_.options_.render;
     options.exposure = sim_.exposure_;
     FrameState frame;
@@ -85,8 +89,12 @@ class Simulator::Drive : public robot::DriveBase {
     return Status::Ok();
   }
   robot::Odometry ReadOdometry() const override {
-    return {sim_.time_, sim_.drive_model_.odometry_pose(), sim_.drive_model_.distance(),
-            sim_.drive_model_.velocity()};
+    robot::Odometry odometry{sim_.time_, sim_.drive_model_.odometry_pose(),
+                             sim_.drive_model_.distance(), sim_.drive_model_.velocity()};
+    if (Faults::Active(sim_.world_.faults.odometry_nan, sim_.time_)) {
+      odometry.pose.x = odometry.pose.y = std::numeric_limits<double>::quiet_NaN();
+    }
+    return odometry;
   }
   const robot::DriveLimits& limits() const override { return sim_.drive_model_.limits(); }
 
@@ -185,8 +193,9 @@ void Simulator::Step() {
           *hand_reached_at_[i - 1] + world_.hands[i - 1].duration + *hand.after_previous;
     }
   }
-  // Fire the transducers whose slot falls in (t0, time_].
-  for (int i = 0; i < robot::kSonarCount; ++i) {
+  // Fire the transducers whose slot falls in (t0, time_] (none while the sonar is silent).
+  const bool sonar_silent = Faults::Active(world_.faults.sonar_silent, time_);
+  for (int i = 0; i < robot::kSonarCount && !sonar_silent; ++i) {
     const std::optional<double> fired = sonar_model_.LastFiring(i, time_);
     if (!fired || *fired <= t0 - 1e-12) continue;
     latest_scan_.stamps[i] = *fired;

@@ -472,7 +472,7 @@ Status CheckStartPose(const Object& root, const World& world) {
 Expected<World> ReadWorld(const Object& root) {
   if (Status s = root.CheckKeys({"version", "name", "seed", "route", "curb", "sidewalk", "road",
                                  "planting", "obstacles", "markers", "lighting", "follower",
-                                 "guided_person", "hands", "noise", "drift_cm"});
+                                 "guided_person", "hands", "noise", "drift_cm", "faults"});
       !s) {
     return s.error();
   }
@@ -533,6 +533,23 @@ Expected<World> ReadWorld(const Object& root) {
     if (drift->empty() || drift->size() > 6)
       return root.Fail("drift_cm", "needs 1 to 6 coefficients");
     world.drift.coefficients_cm = *drift;
+  }
+  if (root.Has("faults")) {
+    Expected<Object> faults = root.Child("faults");
+    if (!faults) return faults.error();
+    if (Status s = faults->CheckKeys({"frames_lost", "odometry_nan", "sonar_silent"}); !s) {
+      return s.error();
+    }
+    for (const auto& [key, list] : {std::pair{"frames_lost", &world.faults.frames_lost},
+                                    std::pair{"odometry_nan", &world.faults.odometry_nan},
+                                    std::pair{"sonar_silent", &world.faults.sonar_silent}}) {
+      OMNIGUIDE_ASSIGN_OR_RETURN(*list, ReadPairs(*faults, key));
+      for (const auto& [t0, t1] : *list) {
+        if (!(t0 >= 0.0 && t1 > t0)) {
+          return faults->Fail(key, "each interval must be [start, end] s with 0 <= start < end");
+        }
+      }
+    }
   }
   if (Status s = CheckStartPose(root, world); !s) return s.error();
   return world;

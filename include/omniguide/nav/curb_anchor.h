@@ -84,6 +84,12 @@ class CurbAnchor {
                const GuideObservation& observation, bool use_reading = true);
   /// Drops the line; the next readings place a new one after settle_distance.
   void EndStretch();
+  /// Anchors on a line known beforehand (the guide phase's taught curb, from the map), with
+  /// the 1-σ uncertainty (m, rad) of the estimate's offset from it and heading relative to it.
+  void AnchorTo(const CurbLine& line, double offset_sigma, double heading_sigma);
+  /// Swaps to the next known line and keeps the present uncertainty (consecutive segments of
+  /// one taught curb).
+  void SwitchLine(const CurbLine& line);
 
   State state() const { return state_; }
   /// The current stretch's line (meaningful when anchored).

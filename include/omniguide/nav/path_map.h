@@ -57,6 +57,9 @@ struct PathMap {
   std::vector<double> odometer_coefficients_m;  ///< drift y(x) = Σ c_i x^i, x and y in m
   std::string world;                            ///< simulation: the world file …
   std::optional<std::uint64_t> seed;            ///< … and its seed
+  /// Simulation: where the teach run's robot truly went (m, world frame), every ≈ 0.1 m; for
+  /// evaluating a guide run against the taught path only, never for navigation.
+  std::vector<Eigen::Vector2d> truth_path;
   bool IsValid(std::string* error) const;
 };
 

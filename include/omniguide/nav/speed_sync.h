@@ -8,9 +8,10 @@
 // - a reading counts only if its echo lies in the lane behind the robot (the side-looking
 //   transducers 9 and 14 otherwise report the curb or a wall), and its gap is measured along
 //   the robot's axis from the rear edge;
-// - d is the median of the readings of the last `window` seconds, about one step of the walker:
+// - d is the median of the readings of the last `window` seconds, a step or more of the walker:
 //   a swinging shank hides the other one and each step moves the nearer leg by half a step;
-// - the regions have hysteresis and a dwell time, so the command does not chatter;
+// - the regions have hysteresis, a confirmation time and a dwell time, so the command does
+//   not chatter;
 // - the middle region's "default speed" starts at `default_speed` and then adapts to the
 //   person (an integral term on the gap): with a fixed default the gap drifts out of the middle
 //   for anyone who does not walk at exactly that speed;
@@ -44,15 +45,23 @@ struct SpeedSyncOptions {
   double lane_half_width = 0.55;
   /// A reading older than this (s) is not used (the rear array fires each sonar every 0.32 s).
   double max_reading_age = 0.5;
-  /// s of readings in the median: about one step of a walker (0.55–0.75 m at 0.8–1.2 m/s).
-  double window = 0.6;
+  /// s of readings in the median: a step or more of a walker (0.55–0.75 m at 0.8–1.2 m/s).
+  double window = 0.8;
   /// Region bounds on d (m from the robot's rear edge to the nearer leg). A walker's legs are
   /// 0.10–0.20 m apart and each step swings the front leg ≈ 0.3 m ahead of the body: "near"
   /// means the front foot is about to reach the robot; a guided person holding a 0.6–0.8 m
   /// handle walks 0.5–1.1 m behind; past 1.6 m they have let go or stopped.
   double near_below = 0.45, far_above = 1.1, too_far_above = 1.6;
   double hysteresis = 0.08;  ///< m past a bound before the region changes
-  double dwell = 1.0;        ///< s in a region before moving to a faster one
+  /// s a new region must hold before the command changes, and s since the last change
+  /// (only "too far" acts at once: a stop never waits).
+  double confirm = 0.4, dwell = 1.0;
+  /// The fast check: when even the nearest echo of the last `fast_window` s (≥ 2 readings)
+  /// lies in a farther region than the median's, the farther region applies at once — a
+  /// swinging leg only ever brings an echo nearer, so this cannot be the gait. In the far
+  /// region a gap growing faster than `growing_rate` (m/s over the fast window) means the
+  /// person has stopped or fallen back: "slow down" then goes all the way to a stop.
+  double fast_window = 0.35, growing_rate = 0.25;
   /// Speeds (m/s): the middle region's starting default (guided blind walkers 0.8–1.2 m/s),
   /// the range it may adapt over, and the fastest the robot guides at.
   double default_speed = 0.8, min_speed = 0.3, max_speed = 1.2;
@@ -70,8 +79,10 @@ struct SpeedSyncOptions {
 };
 
 struct SpeedSyncState {
-  std::optional<double> gap;  ///< d (m), when someone is behind
-  int readings = 0;           ///< readings in the window
+  std::optional<double> gap;       ///< d (m), when someone is behind
+  std::optional<double> gap_fast;  ///< the nearest echo of the fast window (m)
+  double gap_rate = 0.0;           ///< m/s the fast gap grows (+) or shrinks
+  int readings = 0;                ///< readings in the window
   GapRegion region = GapRegion::kMiddle;
   SyncCommand command = SyncCommand::kStop;
   bool person_lost = false;     ///< nobody behind for longer than lost_timeout
@@ -112,7 +123,9 @@ class SpeedSync {
   std::deque<Reading> window_;
   std::array<robot::Time, robot::kSonarCount> used_stamp_{};
   std::optional<robot::Time> last_seen_;
-  robot::Time region_since_ = 0.0, middle_since_ = 0.0;
+  std::deque<std::pair<robot::Time, double>> fast_history_;  // (time, gap_fast)
+  robot::Time region_since_ = 0.0, middle_since_ = 0.0, candidate_since_ = 0.0;
+  GapRegion candidate_ = GapRegion::kMiddle;
   bool in_middle_ = false;
   SpeedSyncState state_;
 };

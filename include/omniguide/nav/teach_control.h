@@ -97,6 +97,9 @@ class BlindNavigator {
 struct SafetyOptions {
   double max_frame_age = 0.5;     ///< s: an older frame stops the robot
   double max_odometry_age = 0.5;  ///< s
+  /// s: a newest sonar reading older than this stops the robot (0: not checked). The rear
+  /// array fires each transducer every 0.32 s, so 1 s is three missed rounds.
+  double max_sonar_age = 0.0;
   bool IsValid(std::string* error) const;
 };
 
@@ -110,8 +113,10 @@ class SafetySupervisor {
     bool stopped = false;
     std::string reason;  ///< why it stopped (empty if it let the command through)
   };
+  /// `sonar_stamp`: the newest sonar reading's firing time, where sonar matters (guide).
   Verdict Gate(const robot::VelocityCommand& wanted, robot::Time now,
-               std::optional<robot::Time> frame_stamp, const robot::Odometry& odometry) const;
+               std::optional<robot::Time> frame_stamp, const robot::Odometry& odometry,
+               std::optional<robot::Time> sonar_stamp = std::nullopt) const;
 
  private:
   SafetyOptions options_;

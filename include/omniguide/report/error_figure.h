@@ -14,13 +14,29 @@ struct ErrorSeries {
   std::vector<double> x, y;  ///< same length; non-finite points are skipped
 };
 
+/// A shaded horizontal band (y0 ≤ y < y1) with its label at the right edge.
+struct ChartBand {
+  double y0 = 0.0, y1 = 0.0;
+  cv::Scalar colour;  ///< BGR, light
+  std::string label;
+};
+
+/// A mark at x on the time axis (a command, an event), drawn as a short tick with a label.
+struct ChartMark {
+  double x = 0.0;
+  cv::Scalar colour;
+  std::string label;
+};
+
 struct ErrorFigureOptions {
   int width_px = 1000, height_px = 420;
   std::string title;
   std::string x_label = "distance travelled (m)";
   std::string y_label = "error (m)";
-  double target = 0.0;  ///< drawn as a dashed line when > 0
-  double y_max = 0.0;   ///< 0: from the data (and the target)
+  double target = 0.0;           ///< drawn as a dashed line when > 0
+  double y_max = 0.0;            ///< 0: from the data (and the target)
+  std::vector<ChartBand> bands;  ///< drawn under the series
+  std::vector<ChartMark> marks;  ///< drawn along the top of the plot
 };
 
 /// Draws the series; points above y_max are clipped to the top edge.

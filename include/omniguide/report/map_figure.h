@@ -1,6 +1,7 @@
 // The taught map as a picture (thesis Figs. 5.17/5.18): path nodes coloured as Table 5.3 over
 // the true route (simulation) — general blue, start/end red, turning green, blind navigation
-// black, inserted yellow — with the true and the odometer-only paths as thin lines.
+// black, inserted yellow — with paths as labelled lines, a legend for everything drawn and a
+// metre scale.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,11 +13,20 @@
 
 namespace omniguide::report {
 
+/// A path drawn as a line, with its legend entry.
+struct MapPath {
+  std::vector<Eigen::Vector2d> points;  ///< world, m
+  cv::Scalar colour;                    ///< BGR
+  int thickness = 1;
+  std::string label;
+};
+
 struct MapFigureScene {
   std::vector<std::vector<Eigen::Vector2d>> outlines;  ///< sidewalk edges, grey (world, m)
   std::vector<std::vector<Eigen::Vector2d>> curbs;     ///< the curb's sidewalk edge, red
-  std::vector<Eigen::Vector2d> true_path;              ///< where the robot really went, black
-  std::vector<Eigen::Vector2d> odometry_path;          ///< what the odometer alone said, grey
+  /// Paths over the route (where the robot really went, what the odometer said, …), each in
+  /// the legend.
+  std::vector<MapPath> paths;
 };
 
 struct MapFigureOptions {

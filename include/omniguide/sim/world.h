@@ -149,6 +149,19 @@ struct Noise {
   double odometry_heading = 0.0075;
 };
 
+/// Sensor faults to inject, each a list of [start, end] s intervals (fault tests and demos).
+struct Faults {
+  std::vector<std::pair<double, double>> frames_lost;   ///< the camera returns no frame
+  std::vector<std::pair<double, double>> odometry_nan;  ///< odometry reads NaN
+  std::vector<std::pair<double, double>> sonar_silent;  ///< no transducer fires
+  static bool Active(const std::vector<std::pair<double, double>>& intervals, double time) {
+    for (const auto& [t0, t1] : intervals) {
+      if (time >= t0 && time < t1) return true;
+    }
+    return false;
+  }
+};
+
 struct Drift {
   /// Lateral drift to the left on a straight move, y(x) = Σ c_i x^i with x and y in cm
   /// (thesis Table 4.1 / ERRATA 7).
@@ -171,6 +184,7 @@ struct World {
   std::vector<HandEvent> hands;
   Noise noise;
   Drift drift;
+  Faults faults;
 };
 
 /// Parses world.yaml text; errors name `source`, the key path, the line and the reason.

@@ -1,0 +1,110 @@
+// The guide cycle (thesis Ch. 6 without obstacles; DESIGN.md "One cycle of the repeat phase"):
+// sonar → SpeedSync (Alg. 6.1, Table 6.1); odometry → DeadReckoner (odometer model, Table
+// 4.1) → RouteTracker (Alg. 6.2); frame → guide line → curb following at each node's taught
+// d_node2line, which also anchors the estimate on the taught curb; blind stretches drive node
+// to node on the corrected estimate; turning nodes turn in place; → SafetySupervisor → drive.
+// An obstacle stage slots in between the route's command and the supervisor (issue 11): the
+// cycle's `wanted` command is the one place it would change.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omniguide/calib/odometer_model.h"
+#include "omniguide/core/expected.h"
+#include "omniguide/nav/curb_anchor.h"
+#include "omniguide/nav/path_map.h"
+#include "omniguide/nav/route_tracker.h"
+#include "omniguide/nav/speed_sync.h"
+#include "omniguide/nav/teach_control.h"
+#include "omniguide/optics/two_mirror_camera.h"
+#include "omniguide/robot/interfaces.h"
+#include "omniguide/vision/perception.h"
+
+namespace omniguide::mission {
+
+struct GuideOptions {
+  vision::PerceptionOptions perception;
+  nav::CurbFollowerOptions follower;  ///< steering on curb stretches; set distance per node
+  nav::SpeedSyncOptions sync;
+  nav::RouteTrackerOptions route;
+  nav::SafetyOptions safety;
+  nav::CurbAnchorOptions anchor;
+  double cycle_period = 0.2;         ///< s (5 Hz, as teach)
+  double max_time = 900.0;           ///< s: give up (not completed) after this long
+  double straight_threshold = 0.02;  ///< rad/s, as TeachOptions
+  /// 1-σ of the start pose against the taught one (m, rad): the robot is put down by hand,
+  /// within 0.2 m and 5°.
+  double start_offset_sigma = 0.15, start_heading_sigma = 0.09;
+  /// 1-σ assumed when the curb comes back into view after a turn or a blind stretch.
+  double reacquire_offset_sigma = 0.1, reacquire_heading_sigma = 0.05;
+  /// m/s: below this speed steering is scaled down (a robot waiting for its person does not
+  /// turn on the spot to chase the line).
+  double steer_full_speed = 0.2;
+  /// Coming to a turning node or the end: the speed it can stop from at this deceleration
+  /// (m/s², gentler than the drive's 0.6), never below the creep speed (m/s) so it gets there.
+  double arrival_deceleration = 0.4, arrival_creep_speed = 0.08;
+  /// m either side of a turning node where the taught segment steers instead of the curb (the
+  /// lateral window reaches ≈ 1.5 m along the curb and sees it bend there).
+  double corner_zone = 1.5;
+  bool calibrate_exposure = true;
+  bool IsValid(std::string* error) const;
+};
+
+enum class GuideMode { kCurb, kBlind, kTurning, kArrived };
+const char* ToString(GuideMode mode);  ///< "curb", "blind", "turning", "arrived"
+
+/// One cycle, for logs, figures and ground-truth checks in simulation.
+struct GuideCycle {
+  robot::Time time = 0.0;
+  GuideMode mode = GuideMode::kCurb;
+  robot::Odometry odometry;
+  Pose2 estimate;         ///< T_map_base: odometer model + taught-curb anchor
+  bool anchored = false;  ///< the taught curb corrected the estimate this cycle
+  nav::GuideObservation guide;
+  int segment = 0;  ///< the route segment N_i → N_{i+1}
+  nav::SpeedSyncState sync;
+  robot::VelocityCommand sent;
+  std::string stop_reason;  ///< the supervisor's, when it stopped the robot
+};
+
+struct GuideResult {
+  bool completed = false;  ///< arrived at the end node
+  std::string reason;      ///< why not
+  std::vector<std::string> log;
+  int cycles = 0;
+  double sim_time = 0.0;
+  double distance = 0.0;
+  Pose2 end_estimate;
+  int person_lost_events = 0;
+  int region_changes = 0;
+  int safety_stops = 0;
+};
+
+class GuideMission {
+ public:
+  /// `map` must hold planned nodes (T).
+  GuideMission(robot::OmniCamera& camera, robot::DriveBase& drive, robot::SonarRing& sonar,
+               robot::Clock& clock, const optics::TwoMirrorCamera& camera_model,
+               const calib::OdometerDriftModel& odometer, const nav::PathMap& map,
+               const GuideOptions& options);
+
+  /// Calibrates perception at the start (the robot the start node's guide distance from the
+  /// curb), then runs cycles until the end node or max_time. `advance(dt)` lets dt pass.
+  Expected<GuideResult> Run(const std::function<void(double)>& advance,
+                            const std::function<void(const GuideCycle&)>& observer = {});
+
+ private:
+  robot::OmniCamera& camera_;
+  robot::DriveBase& drive_;
+  robot::SonarRing& sonar_;
+  robot::Clock& clock_;
+  const optics::TwoMirrorCamera& camera_model_;
+  calib::OdometerDriftModel odometer_;
+  nav::PathMap map_;
+  GuideOptions options_;
+};
+
+}  // namespace omniguide::mission

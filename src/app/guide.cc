@@ -1,0 +1,400 @@
+#include "app/guide.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <sstream>
+
+#include "app/mission_setup.h"
+#include "app/support.h"
+#include "omniguide/core/text_io.h"
+#include "omniguide/core/units.h"
+#include "omniguide/mission/guide.h"
+#include "omniguide/nav/path_map.h"
+#include "omniguide/report/error_figure.h"
+#include "omniguide/report/map_figure.h"
+#include "omniguide/sim/simulator.h"
+
+namespace omniguide::app {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+int Fail(std::ostream& err, const Error& error) {
+  err << "omniguide: error: " << error.message << "\n";
+  return error.code == ErrorCode::kInvalidInput ? 2 : 1;
+}
+
+// The first line (comments and blank lines aside) where two camera.yaml texts differ.
+std::optional<std::string> CameraDifference(const std::string& taught, const std::string& now) {
+  const auto lines = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+      const std::size_t hash = line.find('#');
+      if (hash != std::string::npos) line.erase(hash);
+      while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) {
+        line.pop_back();
+      }
+      if (!line.empty()) out.push_back(line);
+    }
+    return out;
+  };
+  const std::vector<std::string> a = lines(taught), b = lines(now);
+  for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
+    const std::string x = i < a.size() ? a[i] : "(nothing)";
+    const std::string y = i < b.size() ? b[i] : "(nothing)";
+    if (x != y) return "taught with '" + x + "', now '" + y + "'";
+  }
+  return std::nullopt;
+}
+
+// Distance from p to the polyline (m).
+double DistanceToPath(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& p,
+                      std::size_t& hint) {
+  // Search near the last match first (the run moves along the path), then widen.
+  double best = 1e18;
+  std::size_t best_i = hint;
+  const std::size_t window = 400;
+  const std::size_t lo = hint > window ? hint - window : 0;
+  const std::size_t hi = std::min(path.size() - 1, hint + window);
+  for (std::size_t i = lo; i < hi; ++i) {
+    const Eigen::Vector2d a = path[i], b = path[i + 1];
+    const Eigen::Vector2d ab = b - a;
+    const double t =
+        ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    const double d = (a + t * ab - p).norm();
+    if (d < best) {
+      best = d;
+      best_i = i;
+    }
+  }
+  hint = best_i;
+  return best;
+}
+
+bool SameWorldFile(const std::string& a, const std::string& b) {
+  std::error_code ec1, ec2;
+  const auto ca = std::filesystem::weakly_canonical(a, ec1);
+  const auto cb = std::filesystem::weakly_canonical(b, ec2);
+  if (!ec1 && !ec2 && ca == cb) return true;
+  return std::filesystem::path(a).filename() == std::filesystem::path(b).filename();
+}
+
+}  // namespace
+
+int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  Expected<MissionInputs> inputs =
+      LoadMissionInputs(args.world_path, args.camera_path, args.odometer_data);
+  if (!inputs) return Fail(err, inputs.error());
+  Expected<nav::PathMap> loaded = nav::LoadMap(args.map_path);
+  if (!loaded) return Fail(err, loaded.error());
+  const nav::PathMap& map = *loaded;
+  if (map.planned.size() < 2) {
+    return Fail(err,
+                Error::InvalidInput(args.map_path + ": planned: no planned nodes (T); teach with "
+                                                    "`omniguide learn`, which plans the path"));
+  }
+  if (!map.camera_yaml.empty()) {
+    if (const std::optional<std::string> diff =
+            CameraDifference(map.camera_yaml, inputs->camera_yaml)) {
+      err << "omniguide: warning: " << args.map_path << " was taught with another camera than "
+          << inputs->camera_path << ": " << *diff << "\n";
+    }
+  }
+  if (!map.world.empty() && !SameWorldFile(map.world, args.world_path)) {
+    err << "omniguide: warning: " << args.map_path << " was taught in " << map.world
+        << ", guiding in " << args.world_path << "\n";
+  }
+  if (Status s = MakeDirectory(args.figures); !s) return Fail(err, s.error());
+  const sim::World& world = inputs->world;
+  const std::uint64_t seed = args.seed ? *args.seed : map.seed.value_or(world.seed) + 100;
+
+  sim::SimulatorOptions sim_options;
+  sim_options.render.threads = args.threads;
+  sim_options.guided_person = true;
+  sim_options.start_pose = args.start_offset;
+  Expected<std::unique_ptr<sim::Simulator>> created =
+      sim::Simulator::Create(world, inputs->camera, sim_options, seed);
+  if (!created) return Fail(err, created.error());
+  sim::Simulator& sim = **created;
+  const sim::Scene& scene = sim.scene();
+
+  mission::GuideOptions options;
+  options.follower.set_distance = map.set_distance;
+  options.max_time = args.max_time;
+  options.safety.max_sonar_age = 1.0;
+  mission::GuideMission mission(sim.camera(), sim.drive(), sim.sonar(), sim.clock(),
+                                sim.camera_model(), inputs->odometer.model, map, options);
+
+  const int steps_per_cycle =
+      std::max(1, static_cast<int>(std::lround(options.cycle_period / sim_options.time_step)));
+  const bool show_progress = args.progress && isatty(STDERR_FILENO);
+  RouteTruth route_truth(scene, world);
+  const std::vector<Eigen::Vector2d>& taught = map.truth_path;
+  std::size_t hint = 0;
+
+  // Per-cycle truth for the summary and the figures.
+  struct Sample {
+    double time, gap_measured, gap_true, robot_speed, person_speed, target_speed, lateral;
+    nav::GapRegion region;
+    bool person_walking, waiting, region_changed;
+    mission::GuideMode mode;
+    Eigen::Vector2d position;
+  };
+  std::vector<Sample> samples;
+  std::vector<double> curb_lateral;
+  double blind_lateral_max = 0.0;
+  std::string trace =
+      "time_s,mode,segment,estimate_x,estimate_y,estimate_yaw,anchored,true_x,true_y,true_yaw,"
+      "lateral_error,guide_found,guide_gamma,guide_distance,gap_m,region,command,target_mps,"
+      "speed_mps,person_x,person_y,person_gap_true_m,person_speed_mps,person_activity,stop\n";
+  double next_progress = 0.0;
+  const auto observe = [&](const mission::GuideCycle& r) {
+    const Pose2& pose = sim.true_pose();
+    route_truth.ObserveBody(pose);
+    const double lateral =
+        taught.size() >= 2 ? DistanceToPath(taught, pose.translation(), hint) : 0.0;
+    const sim::RouteLocation at = scene.route().Locate(pose.translation());
+    if (r.mode == mission::GuideMode::kCurb && route_truth.StraightCurbAt(at.s)) {
+      curb_lateral.push_back(lateral);
+    }
+    if (r.mode == mission::GuideMode::kBlind)
+      blind_lateral_max = std::max(blind_lateral_max, lateral);
+    const sim::GuidedPersonModel& person = *sim.guided_person();
+    const bool walking = person.activity() == sim::PersonActivity::kWalking;
+    samples.push_back({r.time, r.sync.gap.value_or(std::nan("")), person.gap(),
+                       r.odometry.velocity.linear, person.speed(), r.sync.target_speed, lateral,
+                       r.sync.region, walking, r.sync.waiting, r.sync.region_changed, r.mode,
+                       pose.translation()});
+    if (!args.trace.empty()) {
+      const Eigen::Vector2d pp = person.position();
+      trace += fmt::format(
+          "{:.2f},{},{},{:.5f},{:.5f},{:.6f},{},{:.5f},{:.5f},{:.6f},{:.4f},{},{:.6f},{:.5f},{},{},"
+          "{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.3f},{},{}\n",
+          r.time, ToString(r.mode), r.segment, r.estimate.x, r.estimate.y, r.estimate.yaw,
+          r.anchored ? 1 : 0, pose.x, pose.y, pose.yaw, lateral, r.guide.found ? 1 : 0,
+          r.guide.gamma, r.guide.distance, r.sync.gap ? fmt::format("{:.3f}", *r.sync.gap) : "",
+          nav::ToString(r.sync.region), nav::ToString(r.sync.command), r.sync.target_speed,
+          r.sync.speed, pp.x(), pp.y(), person.gap(), person.speed(),
+          sim::ToString(person.activity()), r.stop_reason);
+    }
+    if (show_progress && r.time >= next_progress) {
+      err << fmt::format(
+                 "\r  t {:6.1f} s  {:6.1f} m  {:<8} segment {:3}/{}  gap {:4.2f} m {:<8} "
+                 "{:4.2f} m/s   ",
+                 r.time, r.odometry.distance, ToString(r.mode), r.segment + 1,
+                 map.planned.size() - 1, r.sync.gap.value_or(0.0), nav::ToString(r.sync.region),
+                 r.odometry.velocity.linear)
+          << std::flush;
+      next_progress = r.time + 1.0;
+    }
+  };
+  const auto advance = [&](double) {
+    for (int k = 0; k < steps_per_cycle; ++k) sim.Step();
+  };
+  Expected<mission::GuideResult> guided = mission.Run(advance, observe);
+  if (show_progress) err << "\n";
+  if (!guided) return Fail(err, guided.error());
+  const mission::GuideResult& result = *guided;
+  if (!args.trace.empty()) {
+    if (Status s = WriteFileAtomically(args.trace, trace); !s) return Fail(err, s.error());
+  }
+
+  // Speed synchronisation, from the truth: the share of walking time in the middle region,
+  // how fast the robot stopped after the person did, chatter, accelerations.
+  int walking_cycles = 0, walking_middle = 0;
+  double gap_max = 0.0, stop_reaction_max = 0.0, accel_max = 0.0, decel_max = 0.0;
+  std::vector<double> change_times;
+  double person_stopped_at = -1.0;  // s; < 0: the person is not standing with the robot moving
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Sample& s = samples[i];
+    if (s.person_walking && s.person_speed > 0.1) {
+      ++walking_cycles;
+      if (s.region == nav::GapRegion::kMiddle) ++walking_middle;
+    }
+    if (std::isfinite(s.gap_measured)) gap_max = std::max(gap_max, s.gap_measured);
+    if (s.region_changed) change_times.push_back(s.time);
+    if (i > 0) {
+      const double a =
+          (s.robot_speed - samples[i - 1].robot_speed) / (s.time - samples[i - 1].time);
+      accel_max = std::max(accel_max, a);
+      decel_max = std::max(decel_max, -a);
+      // The person came to a stand (a pause): how long until the robot stood too.
+      if (samples[i - 1].person_speed > 0.05 && s.person_speed <= 1e-6 && person_stopped_at < 0.0 &&
+          s.robot_speed > 0.02) {
+        person_stopped_at = s.time;
+      }
+    }
+    if (person_stopped_at >= 0.0 && s.robot_speed <= 0.02) {
+      stop_reaction_max = std::max(stop_reaction_max, s.time - person_stopped_at);
+      person_stopped_at = -1.0;
+    }
+  }
+  int max_changes_per_s = 0;
+  for (std::size_t i = 0; i < change_times.size(); ++i) {
+    int n = 0;
+    for (std::size_t j = i; j < change_times.size() && change_times[j] < change_times[i] + 1.0;
+         ++j) {
+      ++n;
+    }
+    max_changes_per_s = std::max(max_changes_per_s, n);
+  }
+  // Recovery from an off-start: the distance driven until the lateral error stays under 5 cm.
+  double settle_distance = 0.0;
+  {
+    double driven = 0.0;
+    for (std::size_t i = 1; i < samples.size(); ++i) {
+      driven += (samples[i].position - samples[i - 1].position).norm();
+      if (samples[i].lateral >= 0.05 && samples[i].mode == mission::GuideMode::kCurb &&
+          driven < 20.0) {
+        settle_distance = driven;
+      }
+    }
+  }
+  const double arrival_error =
+      taught.empty() ? std::nan("") : (sim.true_pose().translation() - taught.back()).norm();
+  const double rms = curb_lateral.empty()
+                         ? 0.0
+                         : std::sqrt(std::accumulate(curb_lateral.begin(), curb_lateral.end(), 0.0,
+                                                     [](double a, double b) { return a + b * b; }) /
+                                     curb_lateral.size());
+  const double minutes = std::max(result.sim_time / 60.0, 1e-9);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  if (!args.figures.empty()) {
+    const auto write = [&](const std::string& name, const cv::Mat& image) -> Status {
+      return support::WriteImage((std::filesystem::path(args.figures) / name).string(), image);
+    };
+    report::MapFigureScene picture = route_truth.FigureScene();
+    report::MapPath taught_path{taught, cv::Scalar(200, 160, 60), 3, "taught path (teach truth)"};
+    report::MapPath guided_path{{}, cv::Scalar(30, 30, 30), 1, "guided path (truth)"};
+    for (const Sample& s : samples) guided_path.points.push_back(s.position);
+    picture.paths = {taught_path, guided_path};
+    report::MapFigureOptions fig;
+    fig.title = fmt::format("guided: lateral RMS {:.1f} cm on curb, arrival {:.2f} m", 100.0 * rms,
+                            arrival_error);
+    if (Status s = write("guide_path.png", report::RenderMapFigure(map.planned, picture, fig));
+        !s) {
+      return Fail(err, s.error());
+    }
+    const nav::SpeedSyncOptions& so = options.sync;
+    report::ErrorSeries measured{"gap d (sonar median)", {200, 90, 20}, {}, {}};
+    report::ErrorSeries body{"person's body (truth)", {150, 150, 150}, {}, {}};
+    report::ErrorSeries robot_speed{"robot speed", {30, 30, 30}, {}, {}};
+    report::ErrorSeries person_speed{"person speed (truth)", {60, 160, 60}, {}, {}};
+    report::ErrorSeries target{"speed sync target", {200, 90, 20}, {}, {}};
+    for (const Sample& s : samples) {
+      measured.x.push_back(s.time);
+      measured.y.push_back(s.gap_measured);
+      body.x.push_back(s.time);
+      body.y.push_back(s.gap_true);
+      robot_speed.x.push_back(s.time);
+      robot_speed.y.push_back(s.robot_speed);
+      person_speed.x.push_back(s.time);
+      person_speed.y.push_back(s.person_speed);
+      target.x.push_back(s.time);
+      target.y.push_back(s.target_speed);
+    }
+    report::ErrorFigureOptions gap_figure;
+    gap_figure.width_px = 1400;
+    gap_figure.title = fmt::format(
+        "gap to the person: middle {:.0f} % of walking time, {:.1f} region changes/min",
+        100.0 * walking_middle / std::max(walking_cycles, 1), change_times.size() / minutes);
+    gap_figure.x_label = "time (s)";
+    gap_figure.y_label = "gap (m) from the robot's rear";
+    gap_figure.y_max = so.too_far_above + 0.8;
+    gap_figure.bands = {{0.0, so.near_below, {225, 235, 255}, "near: accelerate"},
+                        {so.near_below, so.far_above, {225, 250, 225}, "middle: default"},
+                        {so.far_above, so.too_far_above, {215, 240, 250}, "far: slow down"},
+                        {so.too_far_above, gap_figure.y_max, {220, 220, 245}, "too far: stop"}};
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      if (!samples[i].region_changed) continue;
+      gap_figure.marks.push_back(
+          {samples[i].time,
+           {90, 40, 160},
+           nav::ToString(samples[i].waiting ? nav::SyncCommand::kStop
+                                            : nav::CommandFor(samples[i].region))});
+    }
+    if (Status s = write("guide_gap.png", report::RenderErrorFigure({body, measured}, gap_figure));
+        !s) {
+      return Fail(err, s.error());
+    }
+    report::ErrorFigureOptions speed_figure;
+    speed_figure.width_px = 1400;
+    speed_figure.title = "speed profile";
+    speed_figure.x_label = "time (s)";
+    speed_figure.y_label = "speed (m/s)";
+    if (Status s = write("guide_speed.png", report::RenderErrorFigure(
+                                                {target, person_speed, robot_speed}, speed_figure));
+        !s) {
+      return Fail(err, s.error());
+    }
+  }
+
+  const Json summary = {
+      {"version", 1},
+      {"world", args.world_path},
+      {"map", args.map_path},
+      {"seed", seed},
+      {"completed", result.completed},
+      {"reason", result.reason},
+      {"distance_m", result.distance},
+      {"arrival_error_m", arrival_error},
+      {"lateral_error_rms_m", rms},
+      {"lateral_error_p95_m", Percentile(curb_lateral, 0.95)},
+      {"lateral_samples", curb_lateral.size()},
+      {"blind_lateral_error_max_m", blind_lateral_max},
+      {"start_settle_distance_m", settle_distance},
+      {"left_sidewalk", route_truth.left_sidewalk()},
+      {"curb_contacts", route_truth.curb_contacts()},
+      {"min_curb_clearance_m", route_truth.min_curb_clearance()},
+      {"gap_middle_fraction", walking_cycles > 0 ? double(walking_middle) / walking_cycles : 0.0},
+      {"gap_max_m", gap_max},
+      {"stop_reaction_max_s", stop_reaction_max},
+      {"person_lost_events", result.person_lost_events},
+      {"region_changes_per_min", change_times.size() / minutes},
+      {"region_changes_max_per_s", max_changes_per_s},
+      {"acceleration_max_mps2", accel_max},
+      {"deceleration_max_mps2", decel_max},
+      {"safety_stops", result.safety_stops},
+      {"wall_s", wall},
+      {"sim_s", result.sim_time},
+      {"cycles", result.cycles}};
+  if (!args.summary_out.empty()) {
+    if (Status s = WriteFileAtomically(args.summary_out, summary.dump(2) + "\n"); !s) {
+      return Fail(err, s.error());
+    }
+  }
+  if (args.json) {
+    out << summary.dump(2) << "\n";
+  } else {
+    out << fmt::format(
+        "{}: {:.1f} m in {:.0f} s simulated ({:.1f} s wall, {:.1f}x real time)\n"
+        "arrival: {:.3f} m from the taught end; lateral error on curb stretches RMS {:.3f} m, "
+        "p95 {:.3f} m; blind max {:.3f} m\n"
+        "curb: {} contacts, min clearance {:.2f} m; left the sidewalk: {}\n"
+        "person: middle region {:.0f} % of walking time, gap max {:.2f} m, stop reaction max "
+        "{:.2f} s, lost {} times; {:.1f} region changes/min (max {} in 1 s)\n"
+        "drive: acceleration max {:.2f} m/s^2, deceleration max {:.2f} m/s^2; {} safety stops\n",
+        result.completed ? "arrived" : "NOT arrived (" + result.reason + ")", result.distance,
+        result.sim_time, wall, result.sim_time / std::max(wall, 1e-9), arrival_error, rms,
+        Percentile(curb_lateral, 0.95), blind_lateral_max, route_truth.curb_contacts(),
+        route_truth.min_curb_clearance(), route_truth.left_sidewalk() ? "yes" : "no",
+        100.0 * walking_middle / std::max(walking_cycles, 1), gap_max, stop_reaction_max,
+        result.person_lost_events, change_times.size() / minutes, max_changes_per_s, accel_max,
+        decel_max, result.safety_stops);
+    for (const std::string& line : result.log) err << "  " << line << "\n";
+  }
+  return result.completed ? 0 : 1;
+}
+
+}  // namespace omniguide::app

@@ -1,0 +1,347 @@
+#include "omniguide/mission/guide.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "omniguide/core/units.h"
+#include "omniguide/mission/dead_reckoning.h"
+
+namespace omniguide::mission {
+namespace {
+
+bool Finite(const robot::Odometry& o) {
+  return std::isfinite(o.pose.x) && std::isfinite(o.pose.y) && std::isfinite(o.pose.yaw) &&
+         std::isfinite(o.distance);
+}
+
+// The newest firing among the transducers speed sync listens to.
+std::optional<robot::Time> NewestRearReading(const robot::SonarScan& scan,
+                                             const nav::SpeedSyncOptions& sync) {
+  std::optional<robot::Time> newest;
+  for (int i = sync.first_transducer; i <= sync.last_transducer; ++i) {
+    if (scan.stamps[i] > 0.0 && (!newest || scan.stamps[i] > *newest)) newest = scan.stamps[i];
+  }
+  return newest;
+}
+
+}  // namespace
+
+const char* ToString(GuideMode mode) {
+  switch (mode) {
+    case GuideMode::kCurb:
+      return "curb";
+    case GuideMode::kBlind:
+      return "blind";
+    case GuideMode::kTurning:
+      return "turning";
+    case GuideMode::kArrived:
+      return "arrived";
+  }
+  return "?";
+}
+
+bool GuideOptions::IsValid(std::string* error) const {
+  if (!perception.IsValid(error) || !follower.IsValid(error) || !sync.IsValid(error) ||
+      !route.IsValid(error) || !safety.IsValid(error) || !anchor.IsValid(error)) {
+    return false;
+  }
+  if (!(cycle_period > 0.0 && cycle_period <= 1.0 && max_time > 0.0 && arrival_deceleration > 0.0 &&
+        arrival_creep_speed > 0.0 && corner_zone >= 0.0 && straight_threshold > 0.0 &&
+        start_offset_sigma > 0.0 && start_heading_sigma > 0.0 && reacquire_offset_sigma > 0.0 &&
+        reacquire_heading_sigma > 0.0 && steer_full_speed > 0.0)) {
+    if (error) *error = "guide: cycle period in (0, 1] s; max time, sigmas and speeds > 0";
+    return false;
+  }
+  return true;
+}
+
+GuideMission::GuideMission(robot::OmniCamera& camera, robot::DriveBase& drive,
+                           robot::SonarRing& sonar, robot::Clock& clock,
+                           const optics::TwoMirrorCamera& camera_model,
+                           const calib::OdometerDriftModel& odometer, const nav::PathMap& map,
+                           const GuideOptions& options)
+    : camera_(camera),
+      drive_(drive),
+      sonar_(sonar),
+      clock_(clock),
+      camera_model_(camera_model),
+      odometer_(odometer),
+      map_(map),
+      options_(options) {}
+
+Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advance,
+                                        const std::function<void(const GuideCycle&)>& observer) {
+  std::string reason;
+  if (!options_.IsValid(&reason)) return Error::InvalidInput(reason);
+  if (map_.planned.size() < 2) {
+    return Error::InvalidInput("the map has no planned nodes (T): plan it before guiding");
+  }
+  GuideResult result;
+  const auto log = [&](const std::string& line) {
+    result.log.push_back(fmt::format("{:8.2f} s  {}", clock_.Now(), line));
+  };
+  const nav::PathNode& start = map_.planned.front();
+  const double start_curb_distance = start.guide_distance.value_or(map_.set_distance);
+  const bool curb_on_right = start.curb_side == nav::CurbSide::kRight;
+
+  // Calibration at the start, as in teach (§5.3.2–5.3.3): the robot stands beside the curb.
+  Expected<robot::OmniFrame> first = camera_.Capture();
+  if (!first) return Error::Runtime("no camera frame at the start: " + first.error().message);
+  std::function<Expected<cv::Mat>(double)> grab;
+  if (options_.calibrate_exposure) {
+    grab = [&](double exposure) -> Expected<cv::Mat> {
+      if (Status s = camera_.SetExposure(exposure); !s) return s.error();
+      Expected<robot::OmniFrame> f = camera_.Capture();
+      if (!f) return f.error();
+      return f->image;
+    };
+  }
+  vision::PerceptionOptions perception_options = options_.perception;
+  perception_options.guide_line.curb_on_right = curb_on_right;
+  Expected<vision::TeachPerception> calibrated = vision::TeachPerception::Calibrate(
+      first->image, camera_model_, start_curb_distance, perception_options, grab);
+  if (!calibrated) return calibrated.error();
+  const vision::TeachPerception& perception = *calibrated;
+  if (perception.exposure()) {
+    (void)camera_.SetExposure(perception.exposure()->calibration().exposure);
+  }
+  log(fmt::format("calibrated: base intensity {:.1f}, exposure {:.3f}; route of {} nodes",
+                  perception.base_intensity(), camera_.exposure(), map_.planned.size()));
+
+  nav::CurbFollowerOptions follower_options = options_.follower;
+  follower_options.curb_on_right = curb_on_right;
+  nav::SpeedSync sync(options_.sync);
+  nav::RouteTracker tracker(map_.planned, options_.route);
+  const nav::SafetySupervisor supervisor(options_.safety);
+  // The map frame is the taught start: the robot believes it stands on the start node.
+  DeadReckoner reckoner(odometer_, options_.straight_threshold, options_.anchor, curb_on_right,
+                        Pose2{start.position.x(), start.position.y(), start.heading});
+  const auto anchor_segment = [&](double offset_sigma, double heading_sigma) {
+    if (tracker.arrived() || tracker.kind() != nav::SegmentKind::kCurb) return;
+    reckoner.anchor().AnchorTo(tracker.CurbLineOf(tracker.segment()), offset_sigma, heading_sigma);
+  };
+  anchor_segment(options_.start_offset_sigma, options_.start_heading_sigma);
+
+  robot::Odometry odometry = drive_.ReadOdometry();
+  Pose2 estimate = reckoner.Correct(odometry);
+  GuideMode mode = tracker.kind() == nav::SegmentKind::kCurb ? GuideMode::kCurb : GuideMode::kBlind;
+  std::optional<robot::Time> last_frame_stamp;
+  std::string last_stop;
+  bool lost_logged = false, waiting_logged = false;
+  const double t0 = clock_.Now();
+  double last_time = t0;
+  while (clock_.Now() - t0 < options_.max_time) {
+    GuideCycle record;
+    record.time = clock_.Now();
+    const double dt = record.time - last_time;
+    last_time = record.time;
+    odometry = drive_.ReadOdometry();
+    record.odometry = odometry;
+    Expected<robot::OmniFrame> frame = camera_.Capture();
+    std::optional<vision::PerceptionResult> seen;
+    if (frame) {
+      last_frame_stamp = frame->stamp;
+      seen = perception.Perceive(frame->image, frame->exposure);
+      if (std::abs(seen->next_exposure - frame->exposure) > 1e-9) {
+        (void)camera_.SetExposure(seen->next_exposure);
+      }
+      record.guide = {seen->guide_line.found, seen->guide_line.gamma, seen->guide_line.distance,
+                      seen->guide_line.ahead, seen->guide_line.ahead_distance};
+    } else {
+      log("no frame: " + frame.error().message);
+    }
+    const robot::SonarScan scan = sonar_.Read();
+    const bool odometry_ok = Finite(odometry);
+    if (odometry_ok) estimate = reckoner.Correct(odometry);
+
+    // Speed synchronisation (Alg. 6.1): the pace the person sets.
+    record.sync = sync.Update(scan, record.time, dt);
+    if (record.sync.region_changed) ++result.region_changes;
+    if (record.sync.person_lost && !lost_logged) {
+      ++result.person_lost_events;
+      log("nobody behind for " + fmt::format("{:.1f}", options_.sync.lost_timeout) +
+          " s: stopped, waiting for the person");
+      lost_logged = true;
+      waiting_logged = true;
+    } else if (!record.sync.person_lost && lost_logged && !record.sync.waiting) {
+      log(fmt::format("person back at {:.2f} m: going on", record.sync.gap.value_or(0.0)));
+      lost_logged = false;
+      waiting_logged = false;
+    }
+    if (!lost_logged) {
+      if (record.sync.waiting && record.sync.region == nav::GapRegion::kTooFar && !waiting_logged) {
+        log(fmt::format("person too far ({:.2f} m): stopped, waiting",
+                        record.sync.gap.value_or(0.0)));
+        waiting_logged = true;
+      } else if (!record.sync.waiting && waiting_logged) {
+        log(fmt::format("person back at {:.2f} m: going on", record.sync.gap.value_or(0.0)));
+        waiting_logged = false;
+      }
+    }
+
+    // Route (Alg. 6.2) and steering.
+    robot::VelocityCommand wanted;
+    bool anchored = false;
+    if (mode == GuideMode::kTurning) {
+      wanted = tracker.TurnCommand(estimate.yaw);
+      if (odometry_ok) estimate = reckoner.Anchor(record.guide, false);
+      if (tracker.TurnDone(estimate.yaw)) {
+        tracker.FinishTurn();
+        log(fmt::format("turned to {:.1f} deg at node {}", RadToDeg(estimate.yaw),
+                        tracker.segment()));
+        mode = tracker.arrived()                           ? GuideMode::kArrived
+               : tracker.kind() == nav::SegmentKind::kCurb ? GuideMode::kCurb
+                                                           : GuideMode::kBlind;
+        anchor_segment(options_.reacquire_offset_sigma, options_.reacquire_heading_sigma);
+        wanted = {};
+      }
+      sync.HoldSpeed(std::max(0.0, odometry.velocity.linear));
+    } else {
+      const nav::SegmentKind kind_before = tracker.kind();
+      const int passed = odometry_ok ? tracker.Advance(estimate) : 0;
+      if (passed > 0 && !tracker.arrived()) {
+        if (tracker.kind() == nav::SegmentKind::kCurb) {
+          if (kind_before == nav::SegmentKind::kCurb &&
+              reckoner.anchor().state() == nav::CurbAnchor::State::kAnchored) {
+            reckoner.anchor().SwitchLine(tracker.CurbLineOf(tracker.segment()));
+          } else {
+            anchor_segment(options_.reacquire_offset_sigma, options_.reacquire_heading_sigma);
+          }
+        }
+        if (tracker.kind() != kind_before) {
+          log(fmt::format("node {}: {} stretch", tracker.segment(), ToString(tracker.kind())));
+        }
+      }
+      if (tracker.arrived()) {
+        mode = GuideMode::kArrived;
+      } else {
+        mode = tracker.kind() == nav::SegmentKind::kCurb ? GuideMode::kCurb : GuideMode::kBlind;
+        // A turn at the end of this segment: at the projection test, or earlier where the
+        // frontal window sees the taught corner's curb across the path (a fix along the
+        // route: the robot is where the teacher's robot was when it saw it).
+        if (tracker.TurnAtEnd()) {
+          const bool corner_seen =
+              record.guide.found && record.guide.ahead &&
+              record.guide.ahead_distance <=
+                  follower_options.set_distance + follower_options.corner_margin &&
+              tracker.Remaining(estimate) <= options_.route.corner_window;
+          if (corner_seen || tracker.Remaining(estimate) <= 0.0) {
+            if (corner_seen) {
+              const double direction = tracker.Direction(tracker.segment());
+              const Eigen::Vector2d fixed =
+                  estimate.translation() +
+                  tracker.Remaining(estimate) *
+                      Eigen::Vector2d(std::cos(direction), std::sin(direction));
+              estimate = {fixed.x(), fixed.y(), estimate.yaw};
+              reckoner.SetEstimate(estimate);
+            }
+            log(fmt::format("turning node {}{}: turning to {:.1f} deg", tracker.segment() + 1,
+                            corner_seen ? " (curb seen ahead)" : "",
+                            RadToDeg(tracker.TurnHeading())));
+            mode = GuideMode::kTurning;
+          }
+        }
+      }
+      if (mode == GuideMode::kCurb) {
+        follower_options.set_distance = tracker.SetDistance(estimate);
+        nav::CurbFollower follower(follower_options);
+        nav::GuideObservation steer_on = record.guide;
+        steer_on.ahead = false;  // corners come from the map here
+        const double speed = record.sync.speed;
+        // Near a corner the lateral window sees the curb bend: the taught segment steers there.
+        const bool near_corner = (tracker.from().type == nav::NodeType::kTurning &&
+                                  tracker.Along(estimate) < options_.corner_zone) ||
+                                 (tracker.to().type == nav::NodeType::kTurning &&
+                                  tracker.Remaining(estimate) < options_.corner_zone);
+        if (record.guide.found && !near_corner) {
+          const nav::FollowerDecision d = follower.Update(steer_on, estimate.yaw);
+          wanted.angular = d.command.angular;
+          wanted.linear = d.in_damage_zone ? std::min(speed, follower_options.damage_speed) : speed;
+          if (odometry_ok) {
+            estimate = reckoner.Anchor(record.guide, true);
+            anchored = reckoner.anchor().state() == nav::CurbAnchor::State::kAnchored;
+          }
+        } else {
+          // The line is out of view (a shadow, a parked bicycle) or bends at a corner: keep to
+          // the taught segment.
+          wanted.angular = tracker.SteerAlongSegment(estimate);
+          wanted.linear = speed;
+          if (odometry_ok) estimate = reckoner.Anchor(record.guide, false);
+        }
+      } else if (mode == GuideMode::kBlind) {
+        // Node to node on the corrected estimate: the odometer model's predicted drift is in
+        // the estimate, so steering it back onto the segment compensates the drift.
+        wanted.angular = tracker.SteerAlongSegment(estimate);
+        wanted.linear = record.sync.speed;
+        if (odometry_ok) estimate = reckoner.Anchor(record.guide, false);
+      } else if (mode == GuideMode::kTurning) {
+        wanted = {};
+        sync.HoldSpeed(std::max(0.0, odometry.velocity.linear));
+      }
+      // Where the robot must stand at the segment's end (a turn in place, the end node), it
+      // comes in at a speed it can stop from there: v ≤ √(2·a·remaining).
+      if ((mode == GuideMode::kCurb || mode == GuideMode::kBlind) &&
+          (tracker.TurnAtEnd() || tracker.segment() + 2 >= static_cast<int>(map_.planned.size()))) {
+        const double remaining = std::max(0.0, tracker.Remaining(estimate));
+        const double cap = std::max(options_.arrival_creep_speed,
+                                    std::sqrt(2.0 * options_.arrival_deceleration * remaining));
+        if (wanted.linear > cap) {
+          wanted.linear = cap;
+          sync.HoldSpeed(cap);
+        }
+      }
+      // Steering fades out with speed: a waiting robot does not swing round on the spot.
+      if (mode == GuideMode::kCurb || mode == GuideMode::kBlind) {
+        wanted.angular *= std::min(1.0, wanted.linear / options_.steer_full_speed);
+      }
+    }
+    record.mode = mode;
+    record.estimate = estimate;
+    record.anchored = anchored;
+    record.segment = tracker.segment();
+    if (mode == GuideMode::kArrived) {
+      (void)drive_.Command({});
+      result.completed = true;
+      log(fmt::format("arrived at the end node ({:.1f} m driven)", odometry.distance));
+      if (observer) observer(record);
+      ++result.cycles;
+      break;
+    }
+
+    // Safety gate, then the drive. (An obstacle stage, issue 11, acts on `wanted` here.)
+    // Before the rear array's first round, the start counts as its last reading.
+    const nav::SafetySupervisor::Verdict verdict =
+        supervisor.Gate(wanted, clock_.Now(), frame ? last_frame_stamp : std::nullopt, odometry,
+                        NewestRearReading(scan, options_.sync).value_or(t0));
+    if (verdict.stopped) {
+      record.stop_reason = verdict.reason;
+      if (verdict.reason != last_stop) {
+        log("safety stop: " + verdict.reason);
+        ++result.safety_stops;
+      }
+      sync.HoldSpeed(0.0);
+    } else if (!last_stop.empty()) {
+      log("safety: clear (" + last_stop + " over), going on");
+    }
+    last_stop = verdict.reason;
+    record.sent = verdict.command;
+    if (Status s = drive_.Command(verdict.command); !s) log("drive refused: " + s.error().message);
+    if (observer) observer(record);
+    ++result.cycles;
+    advance(options_.cycle_period);
+  }
+  (void)drive_.Command({});
+  odometry = drive_.ReadOdometry();
+  result.sim_time = clock_.Now() - t0;
+  result.distance = odometry.distance;
+  result.end_estimate = estimate;
+  if (!result.completed) {
+    result.reason = fmt::format("not at the end node after {:.0f} s (segment {} of {})",
+                                options_.max_time, tracker.segment() + 1, map_.planned.size() - 1);
+  }
+  return result;
+}
+
+}  // namespace omniguide::mission

@@ -1,0 +1,134 @@
+#include "omniguide/nav/route_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "omniguide/core/units.h"
+
+namespace omniguide::nav {
+namespace {
+
+// m: a segment shorter than this has no direction of its own (a stop and a turn recorded at
+// one place); it takes the next real segment's.
+constexpr double kShortSegment = 0.05;
+
+Eigen::Vector2d LeftOf(double direction) { return {-std::sin(direction), std::cos(direction)}; }
+
+}  // namespace
+
+const char* ToString(SegmentKind kind) { return kind == SegmentKind::kCurb ? "curb" : "blind"; }
+
+bool RouteTrackerOptions::IsValid(std::string* error) const {
+  if (!(lookahead > 0.0 && heading_gain > 0.0 && max_angular > 0.0 && max_approach > 0.0 &&
+        max_approach < kPi / 2.0 && turn_threshold > 0.0 && turn_rate > 0.0 &&
+        turn_tolerance > 0.0 && turn_tolerance < turn_threshold && corner_window >= 0.0)) {
+    if (error) {
+      *error = "route tracker: gains, rates and distances must be > 0, tolerance < threshold";
+    }
+    return false;
+  }
+  return true;
+}
+
+RouteTracker::RouteTracker(std::vector<PathNode> planned, const RouteTrackerOptions& options)
+    : nodes_(std::move(planned)), options_(options) {
+  arrived_ = nodes_.size() < 2;
+}
+
+SegmentKind RouteTracker::KindOf(int segment) const {
+  const PathNode& a = nodes_[segment];
+  const PathNode& b = nodes_[segment + 1];
+  return a.guide_distance && b.guide_distance ? SegmentKind::kCurb : SegmentKind::kBlind;
+}
+
+double RouteTracker::Direction(int segment) const {
+  const int last = static_cast<int>(nodes_.size()) - 2;
+  for (int i = std::clamp(segment, 0, last); i <= last; ++i) {
+    const Eigen::Vector2d v = nodes_[i + 1].position - nodes_[i].position;
+    if (v.norm() >= kShortSegment) return std::atan2(v.y(), v.x());
+  }
+  return nodes_.back().heading;
+}
+
+double RouteTracker::length() const { return (to().position - from().position).norm(); }
+
+double RouteTracker::Along(const Pose2& estimate) const {
+  // Alg. 6.2 Steps 1, 3, 4: L_wv = W·V/|V|.
+  const double d = Direction(segment_);
+  return (estimate.translation() - from().position).dot(Eigen::Vector2d(std::cos(d), std::sin(d)));
+}
+
+double RouteTracker::CrossTrack(const Pose2& estimate) const {
+  return (estimate.translation() - from().position).dot(LeftOf(Direction(segment_)));
+}
+
+bool RouteTracker::TurnAtEnd() const {
+  if (arrived_ || segment_ + 2 >= static_cast<int>(nodes_.size())) return false;
+  return std::abs(WrapAngle(Direction(segment_ + 1) - Direction(segment_))) >
+         options_.turn_threshold;
+}
+
+int RouteTracker::Advance(const Pose2& estimate) {
+  int passed = 0;
+  while (!arrived_) {
+    if (Along(estimate) < length()) break;  // Step 4: not there yet
+    if (TurnAtEnd()) break;                 // the caller turns first, then FinishTurn()
+    ++segment_;
+    ++passed;
+    if (segment_ + 1 >= static_cast<int>(nodes_.size())) {
+      arrived_ = true;
+      segment_ = static_cast<int>(nodes_.size()) - 2;
+    }
+  }
+  return passed;
+}
+
+void RouteTracker::FinishTurn() {
+  if (arrived_) return;
+  ++segment_;
+  if (segment_ + 1 >= static_cast<int>(nodes_.size())) {
+    arrived_ = true;
+    segment_ = static_cast<int>(nodes_.size()) - 2;
+  }
+}
+
+double RouteTracker::SetDistance(const Pose2& estimate) const {
+  const double da = from().guide_distance.value_or(0.0);
+  const double db = to().guide_distance.value_or(da);
+  const double f = length() > 0.0 ? std::clamp(Along(estimate) / length(), 0.0, 1.0) : 1.0;
+  return da + f * (db - da);
+}
+
+CurbLine RouteTracker::CurbLineOf(int segment) const {
+  const PathNode& a = nodes_[segment];
+  const PathNode& b = nodes_[segment + 1];
+  const double side = a.curb_side == CurbSide::kRight ? 1.0 : -1.0;
+  const double direction = Direction(segment);
+  // Each node lies d_node2line from the guide line, on the sidewalk side.
+  const Eigen::Vector2d toward_sidewalk = side * LeftOf(direction);
+  const Eigen::Vector2d ca = a.position - a.guide_distance.value_or(0.0) * toward_sidewalk;
+  const Eigen::Vector2d cb = b.position - b.guide_distance.value_or(0.0) * toward_sidewalk;
+  const Eigen::Vector2d along = cb - ca;
+  return {ca, along.norm() >= kShortSegment ? std::atan2(along.y(), along.x()) : direction};
+}
+
+double RouteTracker::SteerAlongSegment(const Pose2& estimate) const {
+  const double direction = Direction(segment_);
+  const double approach = std::clamp(-std::atan2(CrossTrack(estimate), options_.lookahead),
+                                     -options_.max_approach, options_.max_approach);
+  const double error = WrapAngle(direction + approach - estimate.yaw);
+  return std::clamp(options_.heading_gain * error, -options_.max_angular, options_.max_angular);
+}
+
+robot::VelocityCommand RouteTracker::TurnCommand(double heading) const {
+  const double remaining = WrapAngle(TurnHeading() - heading);
+  robot::VelocityCommand c;
+  c.angular = std::copysign(std::min(options_.turn_rate, 2.0 * std::abs(remaining)), remaining);
+  return c;
+}
+
+bool RouteTracker::TurnDone(double heading) const {
+  return std::abs(WrapAngle(TurnHeading() - heading)) <= options_.turn_tolerance;
+}
+
+}  // namespace omniguide::nav
