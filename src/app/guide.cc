@@ -145,7 +145,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   struct Sample {
     double time, gap_measured, gap_true, robot_speed, person_speed, target_speed, lateral;
     nav::GapRegion region;
-    bool person_walking, waiting, region_changed;
+    bool person_walking, person_paused, waiting, region_changed;
     mission::GuideMode mode;
     Eigen::Vector2d position;
   };
@@ -172,8 +172,8 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     const bool walking = person.activity() == sim::PersonActivity::kWalking;
     samples.push_back({r.time, r.sync.gap.value_or(std::nan("")), person.gap(),
                        r.odometry.velocity.linear, person.speed(), r.sync.target_speed, lateral,
-                       r.sync.region, walking, r.sync.waiting, r.sync.region_changed, r.mode,
-                       pose.translation()});
+                       r.sync.region, walking, person.activity() == sim::PersonActivity::kPaused,
+                       r.sync.waiting, r.sync.region_changed, r.mode, pose.translation()});
     if (!args.trace.empty()) {
       const Eigen::Vector2d pp = person.position();
       trace += fmt::format(
@@ -227,9 +227,9 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
           (s.robot_speed - samples[i - 1].robot_speed) / (s.time - samples[i - 1].time);
       accel_max = std::max(accel_max, a);
       decel_max = std::max(decel_max, -a);
-      // The person came to a stand (a pause): how long until the robot stood too.
-      if (samples[i - 1].person_speed > 0.05 && s.person_speed <= 1e-6 && person_stopped_at < 0.0 &&
-          s.robot_speed > 0.02) {
+      // The person came to a stand (a scripted pause): how long until the robot stood too.
+      if (s.person_paused && samples[i - 1].person_speed > 0.05 && s.person_speed <= 1e-6 &&
+          person_stopped_at < 0.0 && s.robot_speed > 0.02) {
         person_stopped_at = s.time;
       }
     }

@@ -157,7 +157,15 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
     if (odometry_ok) estimate = reckoner.Correct(odometry);
 
     // Speed synchronisation (Alg. 6.1): the pace the person sets.
-    record.sync = sync.Update(scan, record.time, dt);
+    // While the robot turns in place the person stands and the rear array sweeps round them:
+    // the sync holds (it restarts after the turn, StartOff).
+    if (mode == GuideMode::kTurning) {
+      record.sync = sync.state();
+      record.sync.region_changed = false;
+    } else {
+      record.sync = sync.Update(scan, record.time, dt,
+                                odometry_ok ? odometry.velocity.linear : record.sync.speed);
+    }
     if (record.sync.region_changed) ++result.region_changes;
     if (record.sync.person_lost && !lost_logged) {
       ++result.person_lost_events;
@@ -196,6 +204,7 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
                                                            : GuideMode::kBlind;
         anchor_segment(options_.reacquire_offset_sigma, options_.reacquire_heading_sigma);
         wanted = {};
+        sync.StartOff(record.time);  // the person stood while the robot turned: off together
       }
       sync.HoldSpeed(std::max(0.0, odometry.velocity.linear));
     } else {
@@ -324,6 +333,7 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       sync.HoldSpeed(0.0);
     } else if (!last_stop.empty()) {
       log("safety: clear (" + last_stop + " over), going on");
+      sync.StartOff(record.time);
     }
     last_stop = verdict.reason;
     record.sent = verdict.command;

@@ -58,27 +58,29 @@ bool SpeedSyncOptions::IsValid(std::string* error) const {
     return fail("speed sync: transducers must be 0-15, first <= last");
   }
   if (!(min_range > 0.0 && detect_range > min_range && lane_half_width > 0.0 &&
-        max_reading_age > 0.0 && window > 0.0)) {
-    return fail("speed sync: ranges, lane, reading age and window must be > 0 (min < detect)");
+        max_reading_age > 0.0)) {
+    return fail("speed sync: ranges, lane and reading age must be > 0 (min < detect)");
+  }
+  if (!(reading_sigma > 0.0 && person_acceleration_sigma > 0.0 && gate_sigmas > 0.0 &&
+        max_jump > 0.0 && reseed_after >= 1)) {
+    return fail("speed sync: filter sigmas, gate and jump must be > 0, reseed after >= 1");
   }
   if (!(near_below > 0.0 && near_below < far_above && far_above < too_far_above &&
         hysteresis >= 0.0 && hysteresis < far_above - near_below && dwell >= 0.0 &&
         confirm >= 0.0)) {
     return fail("speed sync: regions need 0 < near < far < too far, hysteresis below the middle");
   }
-  if (!(min_speed > 0.0 && min_speed <= default_speed && default_speed <= max_speed)) {
-    return fail("speed sync: speeds need 0 < min <= default <= max");
+  if (!(default_speed > 0.0 && default_speed <= max_speed && standing_below >= 0.0 &&
+        standing_below < default_speed)) {
+    return fail("speed sync: speeds need 0 <= standing < default <= max");
   }
-  if (!(gap_target > near_below && gap_target < far_above && gap_gain >= 0.0 && adapt_rate >= 0.0 &&
+  if (!(gap_target > near_below && gap_target < far_above && gap_gain >= 0.0 &&
         accelerate_by >= 0.0 && slow_fraction > 0.0 && slow_fraction < 1.0)) {
     return fail("speed sync: gap target inside the middle, gains >= 0, slow fraction in (0, 1)");
   }
-  if (!(fast_window > 0.0 && fast_window < window && growing_rate > 0.0)) {
-    return fail("speed sync: fast window in (0, window), growing rate > 0");
-  }
-  if (!(max_acceleration > 0.0 && max_deceleration > 0.0 && max_jerk > 0.0 && lost_timeout > 0.0 &&
-        resume_after >= 0.0)) {
-    return fail("speed sync: acceleration, jerk and timeouts must be > 0");
+  if (!(max_acceleration > 0.0 && max_deceleration > 0.0 && max_jerk > 0.0 && view_timeout > 0.0 &&
+        lost_timeout >= view_timeout && resume_after >= 0.0 && start_grace >= 0.0)) {
+    return fail("speed sync: acceleration, jerk and timeouts > 0, lost timeout >= view timeout");
   }
   return true;
 }
@@ -88,7 +90,6 @@ SpeedSync::SpeedSync(const SpeedSyncOptions& options,
                      double rear_offset)
     : options_(options), ring_(ring), rear_offset_(rear_offset) {
   used_stamp_.fill(-1.0);
-  state_.default_speed = options_.default_speed;
 }
 
 GapRegion SpeedSync::Classify(double gap) const {
@@ -110,10 +111,52 @@ void SpeedSync::HoldSpeed(double speed) {
   state_.acceleration = 0.0;
 }
 
-const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Time now, double dt) {
+void SpeedSync::StartOff(robot::Time now) {
+  // The route stopped the robot, and a turn in place moves the person out of the lane behind
+  // it: the next readings start a fresh track.
+  tracking_ = false;
+  state_.region = candidate_ = GapRegion::kMiddle;
+  region_since_ = candidate_since_ = now;
+  Resume(now);
+}
+
+void SpeedSync::Resume(robot::Time now) {
+  if (tracking_ && x_.y() < options_.default_speed) x_.y() = options_.default_speed;
+  started_off_at_ = now;
+  state_.waiting = false;
+  // Wherever the person stood while the robot stopped (beside it after a turn in place), they
+  // follow once it moves: the lost timer starts again.
+  last_seen_ = now;
+}
+
+void SpeedSync::Seed(double gap, double person_speed) {
+  tracking_ = true;
+  x_ = {gap, person_speed};
+  P_ = Eigen::Vector2d(options_.reading_sigma * options_.reading_sigma, 0.5 * 0.5).asDiagonal();
+}
+
+void SpeedSync::Predict(robot::Time to, double robot_speed) {
+  const double dt = to - filter_time_;
+  if (dt <= 0.0) return;
+  filter_time_ = to;
+  // The gap grows by what the robot drives and shrinks by what the person walks; the person's
+  // speed is a random walk (white acceleration of spectral density q²).
+  x_.x() += (robot_speed - x_.y()) * dt;
+  Eigen::Matrix2d F;
+  F << 1.0, -dt, 0.0, 1.0;
+  const double q2 = options_.person_acceleration_sigma * options_.person_acceleration_sigma;
+  Eigen::Matrix2d Q;
+  Q << q2 * dt * dt * dt / 3.0, -q2 * dt * dt / 2.0, -q2 * dt * dt / 2.0, q2 * dt;
+  P_ = F * P_ * F.transpose() + Q;
+}
+
+const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Time now, double dt,
+                                        double robot_speed) {
   dt = std::max(dt, 0.0);
-  // Alg. 6.1 Steps 1–2 (4–5): new readings of sonars 9–14 in the detectable range, in the lane
-  // behind the robot, as gaps from the rear edge along the robot's axis.
+  robot_speed = std::isfinite(robot_speed) ? std::max(0.0, robot_speed) : state_.speed;
+  // Alg. 6.1 Steps 1 (4): new readings of sonars 9–14 in the detectable range, in the lane
+  // behind the robot, as gaps from the rear edge along the robot's axis; in firing order.
+  std::vector<std::pair<robot::Time, double>> readings;
   for (int i = options_.first_transducer; i <= options_.last_transducer; ++i) {
     const robot::Time stamp = scan.stamps[i];
     if (stamp <= used_stamp_[i] || now - stamp > options_.max_reading_age) continue;
@@ -127,49 +170,75 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
     const Eigen::Vector2d echo =
         mount.position_base +
         *range * Eigen::Vector2d(std::cos(mount.heading), std::sin(mount.heading));
-    if (std::abs(echo.y()) > options_.lane_half_width || echo.x() > -rear_offset_ * 0.5) continue;
-    window_.push_back({stamp, std::max(0.0, -echo.x() - rear_offset_)});
-    last_seen_ = stamp;
+    if (std::abs(echo.y()) > options_.lane_half_width || echo.x() > -0.5 * rear_offset_) continue;
+    readings.emplace_back(stamp, std::max(0.0, -echo.x() - rear_offset_));
   }
-  while (!window_.empty() && now - window_.front().stamp > options_.window) window_.pop_front();
+  std::sort(readings.begin(), readings.end());
 
-  state_.readings = static_cast<int>(window_.size());
-  const GapRegion before = state_.region;
-  state_.gap.reset();
-  state_.gap_fast.reset();
-  if (!window_.empty()) {
-    std::vector<double> gaps;
-    int fast_count = 0;
-    double fast = 1e9;
-    for (const Reading& r : window_) {
-      gaps.push_back(r.gap);
-      if (now - r.stamp <= options_.fast_window) {
-        ++fast_count;
-        fast = std::min(fast, r.gap);
+  // Step 2 (5): the filter instead of one round's average.
+  state_.readings = 0;
+  if (tracking_ && last_seen_ && now - *last_seen_ > options_.lost_timeout) tracking_ = false;
+  if (!tracking_ && !readings.empty()) {
+    // A new track (the person back, or after a turn in place) starts at the nearest echo: the
+    // person is nearer than whatever else lies in the lane (a curb corner behind the robot),
+    // at the speed the robot drives, as if keeping up.
+    const auto nearest =
+        std::min_element(readings.begin(), readings.end(),
+                         [](const auto& a, const auto& b) { return a.second < b.second; });
+    Seed(nearest->second, robot_speed);
+    filter_time_ = nearest->first;
+    readings.erase(readings.begin(), nearest + 1);
+    last_seen_ = filter_time_;
+    ++state_.readings;
+  }
+  for (const auto& [stamp, gap] : readings) {
+    {
+      Predict(stamp, robot_speed);
+      const double innovation = gap - x_.x();
+      const double s = P_(0, 0) + options_.reading_sigma * options_.reading_sigma;
+      // Not the person: too far off the track for the filter's spread, or a jump no walker
+      // makes between two readings (the curb or a wall at a corner, a passer-by). Readings
+      // that keep disagreeing mean the track is lost: they start a new one.
+      if (innovation * innovation > options_.gate_sigmas * options_.gate_sigmas * s ||
+          std::abs(innovation) > options_.max_jump) {
+        if (++rejected_in_row_ >= options_.reseed_after) {
+          Seed(gap, robot_speed);
+          filter_time_ = stamp;
+          rejected_in_row_ = 0;
+          last_seen_ = stamp;
+          ++state_.readings;
+        }
+        continue;
       }
+      rejected_in_row_ = 0;
+      const Eigen::Vector2d k = P_.col(0) / s;
+      x_ += k * innovation;
+      P_ -= k * P_.row(0);
     }
-    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-    state_.gap = gaps[gaps.size() / 2];
-    if (fast_count >= 2) state_.gap_fast = fast;
+    last_seen_ = stamp;
+    ++state_.readings;
   }
-  // How fast the nearest recent echo moves away (m/s), over about the fast window.
-  state_.gap_rate = 0.0;
-  if (state_.gap_fast) {
-    fast_history_.emplace_back(now, *state_.gap_fast);
-    while (fast_history_.size() > 1 &&
-           now - fast_history_[1].first >= options_.fast_window + 0.05) {
-      fast_history_.pop_front();
-    }
-    const auto& [t_then, gap_then] = fast_history_.front();
-    if (now - t_then > 1e-6) state_.gap_rate = (*state_.gap_fast - gap_then) / (now - t_then);
-  } else {
-    fast_history_.clear();
-  }
-  // Nobody seen yet is not "lost": the robot waits for its person to step up.
-  state_.person_lost = last_seen_ && now - *last_seen_ > options_.lost_timeout;
+  if (tracking_) Predict(now, robot_speed);
 
-  // Step 3 (6): the region, with hysteresis; a faster region only after `dwell` in this one.
-  // Nobody in view (yet not lost) counts as far: slow down while waiting for an echo.
+  // Nobody seen yet is not "lost": the robot waits for its person to step up.
+  // Just after starting off (after a turn in place the person steps in behind, possibly
+  // through the beams' blind spots) the timers count from the end of the grace.
+  const bool getting_going = started_off_at_ && now - *started_off_at_ < options_.start_grace;
+  std::optional<robot::Time> seen = last_seen_;
+  if (seen && started_off_at_) seen = std::max(*seen, *started_off_at_ + options_.start_grace);
+  state_.person_lost = seen && now - *seen > options_.lost_timeout;
+  state_.in_view = seen && now - *seen <= options_.view_timeout;
+  if (tracking_) {
+    state_.gap = std::max(0.0, x_.x());
+    state_.person_speed = std::max(0.0, x_.y());
+  } else {
+    state_.gap.reset();
+    state_.person_speed = 0.0;
+  }
+
+  // Step 3 (6): the region, with hysteresis; a change must hold for `confirm` and come
+  // `dwell` after the last one; "too far" (and losing the person) acts at once.
+  const GapRegion before = state_.region;
   GapRegion region = state_.region;
   if (state_.person_lost) {
     region = GapRegion::kTooFar;
@@ -177,19 +246,18 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
     region = std::max(state_.region, GapRegion::kFar);
   } else {
     region = Classify(*state_.gap);
-    if (state_.gap_fast) region = std::max(region, Classify(*state_.gap_fast));
   }
-  // Farther than now, from the fast check: at once (it can only be the person moving away).
-  const bool fast_farther =
-      state_.gap_fast && region > state_.region && Classify(*state_.gap_fast) >= region;
-  // A change must hold for `confirm` and come `dwell` after the last one (a swinging leg's
-  // single short reading does not flip the command); only "too far" acts at once.
+  // (In the grace the robot goes on: only losing the person stops it.)
+  if (getting_going && region > GapRegion::kMiddle && !state_.person_lost) {
+    region = state_.region;
+  }
   if (region != candidate_) {
     candidate_ = region;
     candidate_since_ = now;
   }
-  if (region != state_.region && region != GapRegion::kTooFar && !fast_farther &&
-      (now - candidate_since_ < options_.confirm || now - region_since_ < options_.dwell)) {
+  if (region != state_.region && !state_.person_lost &&
+      (now - candidate_since_ < options_.confirm ||
+       (region != GapRegion::kTooFar && now - region_since_ < options_.dwell))) {
     region = state_.region;
   }
   state_.region_changed = region != before;
@@ -199,41 +267,43 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   // Stop and wait at too far (or lost); go again once the person is back within the middle
   // region's far bound (near counts: someone standing close behind a waiting robot is there).
   if (region == GapRegion::kTooFar) state_.waiting = true;
-  const bool middle = region <= GapRegion::kMiddle && state_.gap;
-  if (middle && !in_middle_) middle_since_ = now;
-  in_middle_ = middle;
-  if (state_.waiting && middle && now - middle_since_ >= options_.resume_after) {
+  const bool within = region <= GapRegion::kMiddle && state_.gap && state_.in_view;
+  if (within && !in_middle_) middle_since_ = now;
+  in_middle_ = within;
+  if (state_.waiting && within && now - middle_since_ >= options_.resume_after) {
     state_.waiting = false;
+    Resume(now);  // they stood because the robot did: off at the default speed
   }
 
-  // Table 6.1.
+  // Table 6.1, with the person's own speed as the middle region's default.
   state_.command = state_.waiting ? SyncCommand::kStop : CommandFor(region);
+  const double walking = tracking_ ? std::max(0.0, x_.y()) : 0.0;
   double target = 0.0;
   switch (state_.command) {
     case SyncCommand::kAccelerate:
-      target = state_.default_speed + options_.accelerate_by;
+      // Faster than the person, and than the robot is going: they are pressing on.
+      target = std::max(walking, robot_speed) + options_.accelerate_by;
       break;
-    case SyncCommand::kDefaultSpeed: {
-      // The default adapts to the person: a gap that stays long (short) lowers (raises) it.
-      const double error = *state_.gap - options_.gap_target;
-      state_.default_speed = std::clamp(state_.default_speed - options_.adapt_rate * error * dt,
-                                        options_.min_speed, options_.max_speed);
-      target = state_.default_speed - options_.gap_gain * error;
+    case SyncCommand::kDefaultSpeed:
+      target = walking - options_.gap_gain * (*state_.gap - options_.gap_target);
       break;
-    }
     case SyncCommand::kSlowDown:
-      // Still falling back (the person stopped): slow down to a stand; else ease off.
-      target = state_.gap_rate > options_.growing_rate
-                   ? 0.0
-                   : options_.slow_fraction * state_.default_speed;
+      target = options_.slow_fraction * walking;
       break;
     case SyncCommand::kStop:
       target = 0.0;
       break;
   }
+  // A person standing, or out of the sonars' view, is not followed at any speed.
+  // (Someone close behind — near, or short of the target gap — is not standing back.)
+  const bool close =
+      region == GapRegion::kNear || (state_.gap && *state_.gap < options_.gap_target);
+  if ((walking < options_.standing_below && !close) || !state_.in_view) target = 0.0;
+  // Just after starting off the person is still getting going (or stepping in behind after a
+  // turn): the default speed, unless they are too far or lost; the filter learns their pace.
+  if (getting_going && !state_.waiting) target = std::max(target, options_.default_speed);
   target = std::clamp(target, 0.0, options_.max_speed);
   state_.target_speed = target;
-
   // Jerk-limited approach: the acceleration that can still fall to zero, under the jerk
   // limit, by the time the speed reaches the target (a = √(2·J·|e|)), capped by the comfort
   // limits, reached from the present acceleration at most J·dt away.

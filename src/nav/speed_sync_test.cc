@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace omniguide::nav {
@@ -28,15 +29,38 @@ robot::SonarScan Nobody(robot::Time now) {
   return scan;
 }
 
-// Runs `seconds` with the person at `gap`; returns the last state.
-SpeedSyncState Hold(SpeedSync& sync, double gap, double seconds, robot::Time& now) {
+// Runs `seconds` with the person at a constant `gap` behind a robot driving at `robot_speed`
+// (so the person walks at that speed too); returns the last state.
+SpeedSyncState Hold(SpeedSync& sync, double gap, double seconds, robot::Time& now,
+                    double robot_speed = 0.8) {
   SpeedSyncState last;
   for (double t = 0.0; t < seconds - 1e-9; t += kDt) {
     now += kDt;
-    last = sync.Update(PersonAt(gap, now), now, kDt);
+    last = sync.Update(PersonAt(gap, now), now, kDt, robot_speed);
   }
   return last;
 }
+
+// A walker behind a robot that drives at the speed sync's command (through the drive's
+// acceleration limits): the gap grows by what the robot drives and shrinks by what the walker
+// walks; readings see the nearer leg, which swings up to 0.15 m nearer each step.
+struct Walk {
+  SpeedSync sync;
+  double gap = 0.7, robot = 0.0, walker = 0.0, now = 0.0, walked = 0.0;
+  explicit Walk(const SpeedSyncOptions& options) : sync(options) {}
+  const SpeedSyncState& Step(double walker_target, double walker_acceleration = 1.5) {
+    walker = walker_target > walker ? std::min(walker_target, walker + 0.8 * kDt)
+                                    : std::max(walker_target, walker - walker_acceleration * kDt);
+    const double command = sync.state().speed;
+    robot = command > robot ? std::min(command, robot + 0.3 * kDt)
+                            : std::max(command, robot - 0.6 * kDt);
+    gap = std::max(0.3, gap + (robot - walker) * kDt);
+    walked += walker * kDt;
+    now += kDt;
+    const double swing = 0.15 * std::abs(std::sin(M_PI * walked / 0.65));
+    return sync.Update(PersonAt(gap - swing, now), now, kDt, robot);
+  }
+};
 
 TEST(SpeedSyncTest, EachRowOfTable61GivesItsCommand) {
   EXPECT_EQ(CommandFor(GapRegion::kNear), SyncCommand::kAccelerate);
@@ -47,38 +71,41 @@ TEST(SpeedSyncTest, EachRowOfTable61GivesItsCommand) {
   const SpeedSyncOptions options;
   SpeedSync sync(options);
   robot::Time now = 0.0;
-  // Starts waiting; the person in the middle region starts it at the default speed.
+  // Starts waiting; someone keeping 0.75 m behind a robot at 0.8 m/s walks at 0.8 m/s: the
+  // middle region's default is their speed.
   SpeedSyncState s = Hold(sync, options.gap_target, 6.0, now);
   EXPECT_EQ(s.region, GapRegion::kMiddle);
   EXPECT_EQ(s.command, SyncCommand::kDefaultSpeed);
   EXPECT_FALSE(s.waiting);
-  EXPECT_NEAR(s.speed, options.default_speed, 1e-6);
-  EXPECT_NEAR(*s.gap, options.gap_target, 1e-9);
+  EXPECT_NEAR(s.person_speed, 0.8, 0.02);
+  EXPECT_NEAR(s.target_speed, 0.8, 0.03);
+  EXPECT_NEAR(*s.gap, options.gap_target, 0.02);
 
-  s = Hold(sync, 0.3, 3.0, now);  // near: faster than the default
+  s = Hold(sync, 0.3, 3.0, now);  // near: faster than the person
   EXPECT_EQ(s.region, GapRegion::kNear);
   EXPECT_EQ(s.command, SyncCommand::kAccelerate);
-  EXPECT_NEAR(s.target_speed, s.default_speed + options.accelerate_by, 1e-9);
-  EXPECT_GT(s.speed, options.default_speed);
+  EXPECT_NEAR(s.target_speed, s.person_speed + options.accelerate_by, 1e-9);
 
-  s = Hold(sync, 1.35, 3.0, now);  // far: slower than the default
+  s = Hold(sync, 1.35, 3.0, now);  // far: slower than the person
   EXPECT_EQ(s.region, GapRegion::kFar);
   EXPECT_EQ(s.command, SyncCommand::kSlowDown);
-  EXPECT_NEAR(s.target_speed, options.slow_fraction * s.default_speed, 1e-9);
-  EXPECT_LT(s.speed, options.default_speed);
+  EXPECT_NEAR(s.target_speed, options.slow_fraction * s.person_speed, 1e-9);
 
   s = Hold(sync, 1.9, 3.0, now);  // too far: stop
   EXPECT_EQ(s.region, GapRegion::kTooFar);
   EXPECT_EQ(s.command, SyncCommand::kStop);
+  EXPECT_EQ(s.target_speed, 0.0);
   EXPECT_EQ(s.speed, 0.0);
 
-  // Back to far: still waiting (stopped) until the person is in the middle again.
-  s = Hold(sync, 1.35, 2.0, now);
+  // Back to far: still waiting (stopped) until the person is within the middle again; then
+  // it starts off at the default speed.
+  s = Hold(sync, 1.35, 2.0, now, 0.0);
   EXPECT_TRUE(s.waiting);
   EXPECT_EQ(s.speed, 0.0);
-  s = Hold(sync, 0.8, 3.0, now);
+  s = Hold(sync, 0.8, 2.4, now, 0.0);
   EXPECT_FALSE(s.waiting);
   EXPECT_GT(s.speed, 0.0);
+  EXPECT_GT(s.target_speed, 0.5 * options.default_speed);
 }
 
 TEST(SpeedSyncTest, HysteresisKeepsTheRegionWhileTheGapWobblesAcrossABound) {
@@ -91,31 +118,37 @@ TEST(SpeedSyncTest, HysteresisKeepsTheRegionWhileTheGapWobblesAcrossABound) {
     now += kDt;
     // ±3 cm about the middle/far bound, inside the hysteresis band.
     const double gap = options.far_above + (k % 2 ? 0.03 : -0.03);
-    changes += sync.Update(PersonAt(gap, now), now, kDt).region_changed ? 1 : 0;
+    changes += sync.Update(PersonAt(gap, now), now, kDt, 0.8).region_changed ? 1 : 0;
   }
   EXPECT_EQ(changes, 0);
   EXPECT_EQ(sync.state().region, GapRegion::kMiddle);
   // Clearly past the bound: it changes, once.
-  const SpeedSyncState s = Hold(sync, options.far_above + 0.1, 2.0, now);
+  const SpeedSyncState s = Hold(sync, options.far_above + 0.15, 2.0, now);
   EXPECT_EQ(s.region, GapRegion::kFar);
 }
 
-TEST(SpeedSyncTest, AFasterRegionWaitsForTheDwellTime) {
+TEST(SpeedSyncTest, AChangeWaitsForItsConfirmationAndTheDwellTime) {
   const SpeedSyncOptions options;
   SpeedSync sync(options);
   robot::Time now = 0.0;
   Hold(sync, 0.8, 6.0, now);
   // Far for one cycle: no change (the confirmation time).
-  now += kDt;
-  EXPECT_EQ(sync.Update(PersonAt(1.35, now), now, kDt).region, GapRegion::kMiddle);
-  Hold(sync, 1.35, options.confirm + 0.4, now);  // far now
-  ASSERT_EQ(sync.state().region, GapRegion::kFar);
-  const double changed = now;
+  Hold(sync, 1.4, kDt, now);
+  EXPECT_EQ(sync.state().region, GapRegion::kMiddle);
+  double changed = -1.0;
+  for (int k = 0; k < 20 && changed < 0.0; ++k) {
+    now += kDt;
+    if (sync.Update(PersonAt(1.4, now), now, kDt, 0.8).region == GapRegion::kFar) changed = now;
+  }
+  ASSERT_GT(changed, 0.0);
+  EXPECT_GE(changed - (now - 20 * kDt), options.confirm - 1e-9);
   // Back in the middle at once, but the region holds until the dwell has passed.
   double back_at = -1.0;
-  for (int k = 0; k < 20 && back_at < 0.0; ++k) {
+  for (int k = 0; k < 30 && back_at < 0.0; ++k) {
     now += kDt;
-    if (sync.Update(PersonAt(0.8, now), now, kDt).region == GapRegion::kMiddle) back_at = now;
+    if (sync.Update(PersonAt(0.8, now), now, kDt, 0.8).region == GapRegion::kMiddle) {
+      back_at = now;
+    }
   }
   ASSERT_GT(back_at, 0.0);
   EXPECT_GE(back_at - changed, options.dwell - 1e-9);
@@ -131,17 +164,22 @@ TEST(SpeedSyncTest, NobodyBehindStopsAfterTheTimeoutAndResumesInTheMiddle) {
   const double gone = now;
   for (int k = 0; k < 25; ++k) {
     now += kDt;
-    s = sync.Update(Nobody(now), now, kDt);
+    s = sync.Update(Nobody(now), now, kDt, s.speed);
     if (s.person_lost && lost_at < 0.0) lost_at = now;
+    if (now - gone > options.view_timeout + kDt) {
+      EXPECT_EQ(s.target_speed, 0.0);
+    }
   }
   EXPECT_TRUE(s.person_lost);
   EXPECT_NEAR(lost_at - gone, options.lost_timeout, kDt + 1e-9);
   EXPECT_EQ(s.command, SyncCommand::kStop);
   EXPECT_EQ(s.speed, 0.0);
-  s = Hold(sync, 0.8, 3.0, now);
+  // Back: seen standing behind the stopped robot, it starts off at the default speed.
+  s = Hold(sync, 0.6, options.resume_after + 1.0, now, 0.0);
   EXPECT_FALSE(s.person_lost);
   EXPECT_FALSE(s.waiting);
-  EXPECT_GT(s.speed, 0.3);
+  EXPECT_GT(s.speed, 0.0);
+  EXPECT_GT(s.target_speed, 0.5 * options.default_speed);
 }
 
 TEST(SpeedSyncTest, EchoesOutsideTheLaneOrRangeAreNotThePerson) {
@@ -156,40 +194,44 @@ TEST(SpeedSyncTest, EchoesOutsideTheLaneOrRangeAreNotThePerson) {
     scan.ranges[14] = 1.15;  // a wall on the left
     scan.ranges[11] = 4.0;   // beyond the detectable range
     scan.ranges[12] = std::nan("");
-    sync.Update(scan, now, kDt);
+    sync.Update(scan, now, kDt, 0.8);
   }
   EXPECT_FALSE(sync.state().gap.has_value());
   EXPECT_TRUE(sync.state().person_lost);
 }
 
-TEST(SpeedSyncTest, TheMedianRidesOutSwingingLegsAndDropOuts) {
+TEST(SpeedSyncTest, SwingingLegsAndDropOutsNeitherStopNorChatter) {
   const SpeedSyncOptions options;
-  SpeedSync sync(options);
-  robot::Time now = 0.0;
-  Hold(sync, 0.8, 6.0, now);
-  // The nearer leg swings 0–0.3 m closer than the body's 1.0 m every step; one reading in
-  // seven is lost.
-  int k = 0;
-  for (double t = 0.0; t < 20.0; t += kDt, ++k) {
-    now += kDt;
-    const double gap = 1.0 - 0.3 * std::abs(std::sin(3.0 * now));
-    const SpeedSyncState s =
-        k % 7 == 3 ? sync.Update(Nobody(now), now, kDt) : sync.Update(PersonAt(gap, now), now, kDt);
-    EXPECT_NE(s.region, GapRegion::kTooFar) << "t " << now;
+  Walk walk(options);
+  int middle = 0, cycles = 0, changes = 0;
+  for (int k = 0; k < 400; ++k) {
+    SpeedSyncState s;
+    if (k % 7 == 3) {
+      walk.now += kDt;  // a cycle whose readings all dropped out
+      s = walk.sync.Update(Nobody(walk.now), walk.now, kDt, walk.robot);
+    } else {
+      s = walk.Step(0.9);
+    }
+    if (k < 50) continue;  // starting off
+    ++cycles;
+    middle += s.region == GapRegion::kMiddle ? 1 : 0;
+    changes += s.region_changed ? 1 : 0;
+    EXPECT_NE(s.region, GapRegion::kTooFar) << "t " << walk.now;
     EXPECT_FALSE(s.person_lost);
   }
+  EXPECT_GE(middle, 0.95 * cycles);
+  EXPECT_LE(changes, 2);
+  EXPECT_NEAR(walk.robot, 0.9, 0.1);  // keeping the walker's pace
 }
 
 TEST(SpeedSyncTest, TheCommandKeepsItsAccelerationAndJerkLimits) {
   const SpeedSyncOptions options;
-  SpeedSync sync(options);
-  robot::Time now = 0.0;
+  Walk walk(options);
   double previous_speed = 0.0, previous_a = 0.0;
-  const double gaps[] = {0.8, 0.3, 0.8, 1.9, 0.8, 1.3, 0.3};
-  for (const double gap : gaps) {
-    for (int k = 0; k < 25; ++k) {
-      now += kDt;
-      const SpeedSyncState& s = sync.Update(PersonAt(gap, now), now, kDt);
+  const double paces[] = {0.9, 1.2, 0.0, 0.6, 1.0, 0.0, 0.8};
+  for (const double pace : paces) {
+    for (int k = 0; k < 40; ++k) {
+      const SpeedSyncState& s = walk.Step(pace);
       const double a = (s.speed - previous_speed) / kDt;
       EXPECT_LE(a, options.max_acceleration + 1e-9);
       EXPECT_GE(a, -options.max_deceleration - 1e-9);
@@ -202,23 +244,53 @@ TEST(SpeedSyncTest, TheCommandKeepsItsAccelerationAndJerkLimits) {
   }
 }
 
-TEST(SpeedSyncTest, TheDefaultSpeedAdaptsToTheWalker) {
-  // A walker slower than the default: in the middle the gap grows, so the default comes down
-  // toward the walker's speed and the gap settles at the target.
-  const SpeedSyncOptions options;
-  SpeedSync sync(options);
-  robot::Time now = 0.0;
-  double gap = options.gap_target;
-  const double walker = 0.6;
-  for (int k = 0; k < 600; ++k) {
-    now += kDt;
-    const SpeedSyncState& s = sync.Update(PersonAt(gap, now), now, kDt);
-    // The walker keeps a comfort gap of 0.35 m behind a slower robot.
-    gap = std::max(0.35, gap + (s.speed - walker) * kDt);
+TEST(SpeedSyncTest, TheDefaultSpeedBecomesTheWalkersAndTheGapSettles) {
+  for (const double pace : {0.6, 1.1}) {
+    const SpeedSyncOptions options;
+    Walk walk(options);
+    double estimate = 0.0, robot = 0.0, gap = 0.0;
+    int middle = 0;
+    for (int k = 0; k < 400; ++k) {
+      const SpeedSyncState& s = walk.Step(pace);
+      if (k < 300) continue;  // the last 20 s
+      estimate += s.person_speed / 100.0;
+      robot += walk.robot / 100.0;
+      gap += walk.gap / 100.0;
+      middle += s.region == GapRegion::kMiddle ? 1 : 0;
+    }
+    EXPECT_NEAR(estimate, pace, 0.05) << pace;
+    EXPECT_NEAR(robot, pace, 0.05) << pace;
+    // The body keeps well inside the middle region (the readings see the nearer leg).
+    EXPECT_GT(gap, options.near_below + 0.1) << pace;
+    EXPECT_LT(gap, options.far_above) << pace;
+    EXPECT_EQ(middle, 100) << pace;
   }
-  EXPECT_NEAR(sync.state().default_speed, walker, 0.05);
-  EXPECT_NEAR(gap, options.gap_target, 0.05);
-  EXPECT_EQ(sync.state().region, GapRegion::kMiddle);
+}
+
+TEST(SpeedSyncTest, AStoppingWalkerStopsTheRobotSoon) {
+  // A walker at 0.9 m/s stops (in about a step, 1.5 m/s²): the command follows their speed
+  // down, and the robot stands within 1.8 s of them — braking from 0.9 m/s at the drive's
+  // 0.6 m/s² alone takes 1.5 s, and the filter needs a few readings to see the stop.
+  const SpeedSyncOptions options;
+  Walk walk(options);
+  double robot = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    walk.Step(0.9);
+    if (k >= 250) robot += walk.robot / 50.0;
+  }
+  ASSERT_NEAR(robot, 0.9, 0.05);
+  double stood = -1.0, robot_stood = -1.0;
+  for (int k = 0; k < 60 && robot_stood < 0.0; ++k) {
+    walk.Step(0.0);
+    if (walk.walker == 0.0 && stood < 0.0) stood = walk.now;
+    if (walk.robot == 0.0 && robot_stood < 0.0) robot_stood = walk.now;
+  }
+  ASSERT_GT(robot_stood, 0.0);
+  EXPECT_LE(robot_stood - stood, 1.8);
+  EXPECT_LT(walk.gap, options.too_far_above + 0.3);
+  // They walk on: so does the robot.
+  for (int k = 0; k < 50; ++k) walk.Step(0.9);
+  EXPECT_GT(walk.robot, 0.5);
 }
 
 TEST(SpeedSyncTest, BadOptionsAreNamed) {
@@ -236,6 +308,9 @@ TEST(SpeedSyncTest, BadOptionsAreNamed) {
   EXPECT_FALSE(o.IsValid(&error));
   o = {};
   o.default_speed = 2.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  o = {};
+  o.reading_sigma = 0.0;
   EXPECT_FALSE(o.IsValid(&error));
 }
 

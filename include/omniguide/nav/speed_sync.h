@@ -8,19 +8,21 @@
 // - a reading counts only if its echo lies in the lane behind the robot (the side-looking
 //   transducers 9 and 14 otherwise report the curb or a wall), and its gap is measured along
 //   the robot's axis from the rear edge;
-// - d is the median of the readings of the last `window` seconds, a step or more of the walker:
-//   a swinging shank hides the other one and each step moves the nearer leg by half a step;
+// - instead of averaging one round, d comes from a two-state Kalman filter on (gap, the
+//   person's walking speed), fed every reading at its firing time and the robot's own speed:
+//   the legs' swing is the readings' noise, a swing or a hidden shank cannot flip the region,
+//   and the filter sees the person slow down before the gap has grown much (a robot at
+//   0.9 m/s needs 1.5 s to stop at the reference 0.6 m/s²);
+// - the middle region's "default speed" is the person's estimated walking speed (the thesis's
+//   initial default seeds it whenever the robot starts off), with a pull toward the target gap:
+//   a fixed default makes the gap drift out of the middle for anyone who does not walk at it;
 // - the regions have hysteresis, a confirmation time and a dwell time, so the command does
 //   not chatter;
-// - the middle region's "default speed" starts at `default_speed` and then adapts to the
-//   person (an integral term on the gap): with a fixed default the gap drifts out of the middle
-//   for anyone who does not walk at exactly that speed;
 // - the speed command is limited in acceleration and jerk;
-// - nobody behind for longer than `lost_timeout` stops the robot ("person lost"); it starts
-//   again only when the person is back in the middle region.
+// - nobody in view for longer than `lost_timeout` stops the robot ("person lost"); it starts
+//   again only when the person is back within the middle region's far bound.
 #pragma once
 
-#include <deque>
 #include <optional>
 #include <string>
 
@@ -45,52 +47,56 @@ struct SpeedSyncOptions {
   double lane_half_width = 0.55;
   /// A reading older than this (s) is not used (the rear array fires each sonar every 0.32 s).
   double max_reading_age = 0.5;
-  /// s of readings in the median: a step or more of a walker (0.55–0.75 m at 0.8–1.2 m/s).
-  double window = 0.8;
+  /// The filter: 1-σ of one reading about the nearer leg (m; the front foot swings ≈ 0.3 m
+  /// ahead of the body and back each step), the person's speed changes (m/s² per √s: a
+  /// walker stops from 1 m/s in about a step), and the innovation gate (σ) for readings that
+  /// are not the person.
+  double reading_sigma = 0.3, person_acceleration_sigma = 1.0, gate_sigmas = 4.0;
+  /// m a reading may differ from the track at most (a swing is ≈ 0.3 m), and the readings in
+  /// a row that, all refused, start a new track.
+  double max_jump = 0.7;
+  int reseed_after = 4;
   /// Region bounds on d (m from the robot's rear edge to the nearer leg). A walker's legs are
   /// 0.10–0.20 m apart and each step swings the front leg ≈ 0.3 m ahead of the body: "near"
   /// means the front foot is about to reach the robot; a guided person holding a 0.6–0.8 m
-  /// handle walks 0.5–1.1 m behind; past 1.6 m they have let go or stopped.
-  double near_below = 0.45, far_above = 1.1, too_far_above = 1.6;
+  /// handle walks 0.5–1.1 m behind; past 1.6 m they have let go or stopped (and the ±170°
+  /// transducers, whose beams miss the axis behind the robot, lose them beyond ≈ 2 m).
+  double near_below = 0.4, far_above = 1.1, too_far_above = 1.6;
   double hysteresis = 0.08;  ///< m past a bound before the region changes
   /// s a new region must hold before the command changes, and s since the last change
-  /// (only "too far" acts at once: a stop never waits).
+  /// ("too far" needs only the confirmation, losing the person acts at once).
   double confirm = 0.4, dwell = 1.0;
-  /// The fast check: when even the nearest echo of the last `fast_window` s (≥ 2 readings)
-  /// lies in a farther region than the median's, the farther region applies at once — a
-  /// swinging leg only ever brings an echo nearer, so this cannot be the gait. In the far
-  /// region a gap growing faster than `growing_rate` (m/s over the fast window) means the
-  /// person has stopped or fallen back: "slow down" then goes all the way to a stop.
-  double fast_window = 0.35, growing_rate = 0.25;
-  /// Speeds (m/s): the middle region's starting default (guided blind walkers 0.8–1.2 m/s),
-  /// the range it may adapt over, and the fastest the robot guides at.
-  double default_speed = 0.8, min_speed = 0.3, max_speed = 1.2;
-  /// Middle region: the gap it steers toward (m), its proportional gain (1/s) and the rate the
-  /// default adapts to the person ((m/s)/(m·s)).
-  double gap_target = 0.75, gap_gain = 0.8, adapt_rate = 0.15;
-  /// Near: how much faster than the default (m/s). Far: the fraction of the default.
+  /// Speeds (m/s): the default the robot starts off at (guided blind walkers 0.8–1.2 m/s;
+  /// the filter then learns the person's own), and the fastest the robot guides at. A person
+  /// estimated slower than `standing_below` is standing.
+  double default_speed = 0.8, max_speed = 1.2, standing_below = 0.15;
+  /// Middle region: the gap it steers toward (m) and the pull toward it (1/s).
+  double gap_target = 0.7, gap_gain = 0.5;
+  /// Near: how much faster than the person (m/s). Far: the fraction of the person's speed.
   double accelerate_by = 0.25, slow_fraction = 0.6;
   /// Comfort limits on the command the person feels (m/s², m/s³); the drive's own limits cap
   /// them too.
   double max_acceleration = 0.3, max_deceleration = 0.6, max_jerk = 2.0;
-  /// s with no reading before the person counts as lost; s back in the middle to resume.
-  double lost_timeout = 1.0, resume_after = 0.6;
+  /// s with no reading before the person is out of view (stop: slow down to a stand), and
+  /// before they count as lost; s back within the middle's far bound to resume.
+  double view_timeout = 0.6, lost_timeout = 1.0, resume_after = 0.6;
+  /// s after starting off in which a person not yet walking does not stop the robot again.
+  double start_grace = 2.0;
   bool IsValid(std::string* error) const;
 };
 
 struct SpeedSyncState {
-  std::optional<double> gap;       ///< d (m), when someone is behind
-  std::optional<double> gap_fast;  ///< the nearest echo of the fast window (m)
-  double gap_rate = 0.0;           ///< m/s the fast gap grows (+) or shrinks
-  int readings = 0;                ///< readings in the window
+  std::optional<double> gap;  ///< d (m, the filter's gap to the nearer leg), once seen
+  double person_speed = 0.0;  ///< m/s, the filter's walking speed of the person
+  int readings = 0;           ///< readings used this update
+  bool in_view = false;       ///< a reading within view_timeout
   GapRegion region = GapRegion::kMiddle;
   SyncCommand command = SyncCommand::kStop;
   bool person_lost = false;     ///< nobody behind for longer than lost_timeout
-  bool waiting = true;          ///< stopped until the person is in the middle region
+  bool waiting = true;          ///< stopped until the person is back within the middle
   double target_speed = 0.0;    ///< m/s, what the region asks for
   double speed = 0.0;           ///< m/s, the limited command
   double acceleration = 0.0;    ///< m/s², of the limited command
-  double default_speed = 0.0;   ///< m/s, the middle region's (adapted) default
   bool region_changed = false;  ///< this update changed the region
 };
 
@@ -101,32 +107,42 @@ class SpeedSync {
       const std::array<robot::SonarMount, robot::kSonarCount>& ring = robot::PioneerSonarRing(),
       double rear_offset = robot::kPioneerRearOffset);
 
-  /// One cycle at `now` (s): the latest scan, and dt (s) since the last update. Returns the
-  /// speed to drive at (before steering and safety). Starts waiting for the person.
-  const SpeedSyncState& Update(const robot::SonarScan& scan, robot::Time now, double dt);
-  /// Stops where the route ends (or the safety supervisor stopped the robot): the command
-  /// restarts from the speed the robot really has.
+  /// One cycle at `now` (s): the latest scan, dt (s) since the last update and the robot's
+  /// measured speed (m/s). Returns the speed to drive at (before steering and safety). Starts
+  /// waiting for the person.
+  const SpeedSyncState& Update(const robot::SonarScan& scan, robot::Time now, double dt,
+                               double robot_speed);
+  /// The route stopped the robot (a turn in place, a safety stop): the command restarts from
+  /// the speed the robot really has.
   void HoldSpeed(double speed);
+  /// The route lets the robot go again after it stopped it (at `now`, s): a person standing
+  /// behind or beside it (they stopped because the robot did) walks off with it at the
+  /// default speed for start_grace, while the filter learns their pace.
+  void StartOff(robot::Time now);
   const SpeedSyncState& state() const { return state_; }
   const SpeedSyncOptions& options() const { return options_; }
 
  private:
-  struct Reading {
-    robot::Time stamp;
-    double gap;
-  };
   GapRegion Classify(double gap) const;
+  void Predict(robot::Time to, double robot_speed);
+  void Seed(double gap, double person_speed);
+  void Resume(robot::Time now);
 
   SpeedSyncOptions options_;
   std::array<robot::SonarMount, robot::kSonarCount> ring_;
   double rear_offset_;
-  std::deque<Reading> window_;
   std::array<robot::Time, robot::kSonarCount> used_stamp_{};
   std::optional<robot::Time> last_seen_;
-  std::deque<std::pair<robot::Time, double>> fast_history_;  // (time, gap_fast)
+  // The filter: x = (gap, person speed), its covariance, and the time it stands at.
+  bool tracking_ = false;
+  Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d P_ = Eigen::Matrix2d::Identity();
+  robot::Time filter_time_ = 0.0;
+  int rejected_in_row_ = 0;
   robot::Time region_since_ = 0.0, middle_since_ = 0.0, candidate_since_ = 0.0;
   GapRegion candidate_ = GapRegion::kMiddle;
   bool in_middle_ = false;
+  std::optional<robot::Time> started_off_at_;
   SpeedSyncState state_;
 };
 
