@@ -94,8 +94,9 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   Expected<MissionInputs> inputs =
       LoadMissionInputs(args.world_path, args.camera_path, args.odometer_data);
   if (!inputs) return Fail(err, inputs.error());
+  // A map that cannot be read is bad input to this verb, whatever the reason (exit 2).
   Expected<nav::PathMap> loaded = nav::LoadMap(args.map_path);
-  if (!loaded) return Fail(err, loaded.error());
+  if (!loaded) return Fail(err, Error::InvalidInput(loaded.error().message));
   const nav::PathMap& map = *loaded;
   if (map.planned.size() < 2) {
     return Fail(err,

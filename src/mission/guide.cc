@@ -100,8 +100,21 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   }
   vision::PerceptionOptions perception_options = options_.perception;
   perception_options.guide_line.curb_on_right = curb_on_right;
+  // The robot is put down by hand near the taught start: where the curb is not at the taught
+  // distance, the curb colour is looked for nearer and farther, in steps (up to the start
+  // uncertainty's 3 σ).
   Expected<vision::TeachPerception> calibrated = vision::TeachPerception::Calibrate(
       first->image, camera_model_, start_curb_distance, perception_options, grab);
+  for (int k = 1; !calibrated && k <= 6; ++k) {
+    const double offset = (k % 2 ? 1.0 : -1.0) * ((k + 1) / 2) * 0.5 * options_.start_offset_sigma;
+    if (start_curb_distance + offset <= 0.3) continue;
+    Expected<vision::TeachPerception> retry = vision::TeachPerception::Calibrate(
+        first->image, camera_model_, start_curb_distance + offset, perception_options, grab);
+    if (retry) {
+      log(fmt::format("calibrated with the curb {:+.2f} m off the taught distance", offset));
+      calibrated = std::move(retry);
+    }
+  }
   if (!calibrated) return calibrated.error();
   const vision::TeachPerception& perception = *calibrated;
   if (perception.exposure()) {

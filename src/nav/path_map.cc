@@ -142,7 +142,8 @@ Expected<PathMap> ParseMapJson(const std::string& text, const std::string& sourc
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
+    // Malformed text, and numbers JSON can write but a double cannot hold (1e999).
     return Error::InvalidInput(source + ": not JSON (" + e.what() + ")");
   }
   if (!j.is_object()) return r.Fail("(root)", "must be an object");

@@ -92,6 +92,55 @@ if [ -z "${OMNIGUIDE_SANITIZED:-}" ]; then  # a whole 16 m lesson, ≈ 12 s in r
   if [ -s "$work/figs/map_model_only.png" ]; then passed=$((passed + 1)); else
     failed=$((failed + 1)); echo "FAIL: no map_model_only.png"; fi
 fi
+# guide: bad maps are refused with the file, the field and the reason (exit 2).
+ss="$repo/config/worlds/straight_short.yaml"
+node() { echo "{\"type\": \"$1\", \"x\": $2, \"y\": 0, \"heading\": 0, \"guide_distance\": 1.0, \"curb_side\": \"right\", \"travelled\": $2}"; }
+good_nodes="[$(node start 0), $(node end 16)]"
+printf '{"version": 1, "set_distance": 1.0, "nodes": %s, "planned": %s}\n' "$good_nodes" "$good_nodes" >"$work/good.json"
+check "guide needs --map" 2 "$cli" guide --world "$ss"
+check "guide missing map" 2 "$cli" guide --world "$ss" --map "$work/none.json"
+expect_in "guide missing map message" "$work/err" "none.json"
+printf '{"version": 1, "set_distance": 1.0, "nodes": [' >"$work/broken.json"
+check "guide truncated map" 2 "$cli" guide --world "$ss" --map "$work/broken.json"
+expect_in "guide truncated map message" "$work/err" "not JSON"
+sed 's/"version": 1/"version": 2/' "$work/good.json" >"$work/v2.json"
+check "guide map version 2" 2 "$cli" guide --world "$ss" --map "$work/v2.json"
+expect_in "guide map version message" "$work/err" "version"
+printf '{"version": 1, "set_distance": 1.0, "nodes": %s, "planned": []}\n' "$good_nodes" >"$work/unplanned.json"
+check "guide unplanned map" 2 "$cli" guide --world "$ss" --map "$work/unplanned.json"
+expect_in "guide unplanned message" "$work/err" "no planned nodes"
+sed 's/"x": 16/"x": 1e999/g' "$work/good.json" >"$work/inf.json"
+check "guide non-finite node" 2 "$cli" guide --world "$ss" --map "$work/inf.json"
+expect_in "guide non-finite message" "$work/err" "inf.json"
+printf '{"version": 1, "set_distance": 1.0, "nodes": %s, "planned": [%s, %s, %s]}\n' "$good_nodes" \
+  "$(node start 0)" "$(node inserted 9 | sed 's/"travelled": 9/"travelled": 20/')" "$(node end 16)" \
+  >"$work/order.json"
+check "guide nodes out of order" 2 "$cli" guide --world "$ss" --map "$work/order.json"
+expect_in "guide order message" "$work/err" "goes backwards"
+check "guide bad start offset" 2 "$cli" guide --world "$ss" --map "$work/good.json" --start-offset 0.1,x
+if [ -z "${OMNIGUIDE_SANITIZED:-}" ]; then  # guided runs on the map learn wrote above (≈ 8 s)
+  check "guide straight_short" 0 "$cli" guide --world "$ss" --map "$work/m.json" --json \
+    --figures "$work/gfigs" --trace "$work/gtrace.csv"
+  expect_in "guide arrived" "$work/out" '"completed": true'
+  expect_in "guide lateral key" "$work/out" '"lateral_error_rms_m"'
+  expect_in "guide gap key" "$work/out" '"gap_middle_fraction"'
+  expect_in "guide trace header" "$work/gtrace.csv" 'gap_m,region,command'
+  for f in guide_path.png guide_gap.png guide_speed.png; do
+    if [ -s "$work/gfigs/$f" ]; then passed=$((passed + 1)); else
+      failed=$((failed + 1)); echo "FAIL: no $f"; fi
+  done
+  # Taught in another world, or with another camera: warned, named, still run (cut short).
+  check "guide other world" 1 "$cli" guide --world "$repo/config/worlds/corner.yaml" \
+    --map "$work/m.json" --max-time 1
+  expect_in "guide other world warning" "$work/err" "was taught in"
+  expect_in "guide other world names both" "$work/err" "corner.yaml"
+  sed 's/^\(focal_length_px:\).*/\1 1400.0/' "$camera" >"$work/other_camera.yaml"
+  if ! cmp -s "$camera" "$work/other_camera.yaml"; then
+    check "guide other camera" 1 "$cli" guide --world "$ss" --map "$work/m.json" \
+      --camera "$work/other_camera.yaml" --max-time 1
+    expect_in "guide other camera warning" "$work/err" "another camera"
+  fi
+fi
 check "perceive bad method" 2 "$cli" perceive --world "$world" --method sgbm
 expect_in "perceive bad method message" "$work/err" "radial or window"
 

@@ -1,0 +1,159 @@
+#include "omniguide/mission/guide.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "omniguide/core/units.h"
+#include "omniguide/sim/simulator.h"
+#include "testing/perception_rig.h"
+
+namespace omniguide::mission {
+namespace {
+
+calib::OdometerDriftModel OdometerModel() {
+  const calib::OdometerSamples samples =
+      *calib::ReadOdometerCsv(testing::SourcePath("data/thesis/odometer_table_4_1.csv"));
+  return calib::CalibrateOdometer(samples, {})->model;
+}
+
+// straight_short's route as a perfect teach run would have planned it: the robot's start line
+// y = 0 (the curb's edge is at y = −1), a node every 3 m with d_node2line 1 m, the end at 16 m.
+nav::PathMap StraightShortMap() {
+  nav::PathMap map;
+  for (double x = 0.0; x <= 16.0 + 1e-9; x += 3.2) {
+    nav::PathNode n;
+    n.type = x == 0.0 ? nav::NodeType::kStart
+                      : (x >= 16.0 - 1e-9 ? nav::NodeType::kEnd : nav::NodeType::kInserted);
+    n.position = {x, 0.0};
+    n.guide_distance = 1.0;
+    n.travelled = x;
+    map.planned.push_back(n);
+  }
+  map.nodes = map.planned;
+  map.nodes.front().type = nav::NodeType::kStart;
+  return map;
+}
+
+struct GuideRun {
+  GuideResult result;
+  std::vector<std::pair<double, double>> lateral;  // (m driven, |true y|) on the curb
+  std::vector<std::string> stops;
+  double end_x = 0.0, end_y = 0.0;
+  double min_gap = 1e9;
+};
+
+// Guides the simulated person along straight_short on the half-resolution sensor (the mission
+// does not care; it keeps the test fast, also under the sanitizers).
+GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {}) {
+  testing::PerceptionRig rig("straight_short", 2);
+  sim::World world = rig.world();
+  world.faults = faults;
+  sim::SimulatorOptions sim_options;
+  sim_options.guided_person = true;
+  sim_options.start_pose = start;
+  std::unique_ptr<sim::Simulator> sim =
+      *sim::Simulator::Create(world, rig.camera(), sim_options, 7);
+  GuideOptions options;
+  options.max_time = 120.0;
+  options.safety.max_sonar_age = 1.0;
+  GuideMission mission(sim->camera(), sim->drive(), sim->sonar(), sim->clock(), rig.camera(),
+                       OdometerModel(), StraightShortMap(), options);
+  GuideRun run;
+  const auto observe = [&](const GuideCycle& r) {
+    const Pose2& pose = sim->true_pose();
+    if (r.mode == GuideMode::kCurb) run.lateral.emplace_back(pose.x - start.x, std::abs(pose.y));
+    if (!r.stop_reason.empty()) run.stops.push_back(r.stop_reason);
+    run.min_gap = std::min(run.min_gap, sim->guided_person()->gap());
+  };
+  const auto advance = [&](double dt) {
+    for (int k = 0; k < static_cast<int>(std::lround(dt / 0.01)); ++k) sim->Step();
+  };
+  Expected<GuideResult> result = mission.Run(advance, observe);
+  EXPECT_TRUE(result) << result.error().message;
+  if (result) run.result = *result;
+  run.end_x = sim->true_pose().x;
+  run.end_y = sim->true_pose().y;
+  return run;
+}
+
+TEST(GuideMissionTest, GuidesThePersonAlongTheTaughtLineAndStopsAtTheEnd) {
+  if (testing::SanitizerScaleDown() > 1) {
+    GTEST_SKIP() << "accuracy is checked in the release build; the fault test runs there";
+  }
+  const GuideRun run = Guide();
+  ASSERT_TRUE(run.result.completed) << run.result.reason;
+  double sum = 0.0;
+  std::vector<double> errors;
+  for (const auto& [x, e] : run.lateral) {
+    if (x < 3.0) continue;  // settling in from the start
+    sum += e * e;
+    errors.push_back(e);
+  }
+  ASSERT_GT(errors.size(), 20u);
+  const double rms = std::sqrt(sum / errors.size());
+  std::printf("straight_short guide: %.1f m in %.0f s, lateral RMS %.3f m, end (%.2f, %.2f)\n",
+              run.result.distance, run.result.sim_time, rms, run.end_x, run.end_y);
+  EXPECT_LT(rms, 0.03);
+  EXPECT_LT(testing::Percentile(errors, 0.95), 0.05);
+  EXPECT_NEAR(run.end_x, 16.0, 0.2);  // arrival at the end node
+  EXPECT_GE(run.min_gap, sim::GuidedPerson{}.comfort_gap - 1e-6);  // never walked into
+  EXPECT_EQ(run.result.person_lost_events, 0);
+  EXPECT_TRUE(run.stops.empty());
+}
+
+TEST(GuideMissionTest, FaultsStopTheRobotWithTheirReasonAndTheRunGoesOn) {
+  sim::Faults faults;
+  faults.frames_lost = {{6.0, 7.0}};
+  faults.odometry_nan = {{10.0, 11.0}};
+  faults.sonar_silent = {{14.0, 16.0}};
+  const GuideRun run = Guide(faults);
+  ASSERT_TRUE(run.result.completed) << run.result.reason;
+  const auto stopped_for = [&](const std::string& what) {
+    return std::any_of(run.stops.begin(), run.stops.end(),
+                       [&](const std::string& s) { return s.find(what) != std::string::npos; });
+  };
+  EXPECT_TRUE(stopped_for("no camera frame"));
+  EXPECT_TRUE(stopped_for("odometry reading is not finite"));
+  EXPECT_TRUE(stopped_for("sonar is silent"));
+  EXPECT_GE(run.result.safety_stops, 3);
+  const auto logged = [&](const std::string& what) {
+    return std::any_of(run.result.log.begin(), run.result.log.end(),
+                       [&](const std::string& s) { return s.find(what) != std::string::npos; });
+  };
+  EXPECT_TRUE(logged("safety stop: sonar is silent"));
+  EXPECT_TRUE(logged("going on"));
+}
+
+TEST(GuideMissionTest, AStartOffTheTaughtPoseIsPulledBackWithinThreeMetres) {
+  if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
+  for (const Pose2& start : {Pose2{0.0, 0.2, DegToRad(5.0)}, Pose2{0.0, -0.2, DegToRad(-5.0)}}) {
+    const GuideRun run = Guide({}, start);
+    ASSERT_TRUE(run.result.completed) << run.result.reason;
+    for (const auto& [x, e] : run.lateral) {
+      if (x >= 3.0) {
+        EXPECT_LT(e, 0.05) << "start y " << start.y << ", x " << x;
+      }
+    }
+  }
+}
+
+TEST(GuideMissionTest, AMapWithoutPlannedNodesIsRefused) {
+  testing::PerceptionRig rig("straight_short", 2);
+  sim::SimulatorOptions sim_options;
+  sim_options.guided_person = true;
+  std::unique_ptr<sim::Simulator> sim = *sim::Simulator::Create(rig.world(), rig.camera(),
+                                                                sim_options);
+  nav::PathMap map = StraightShortMap();
+  map.planned.clear();
+  GuideMission mission(sim->camera(), sim->drive(), sim->sonar(), sim->clock(), rig.camera(),
+                       OdometerModel(), map, GuideOptions{});
+  const Expected<GuideResult> result = mission.Run([&](double) { sim->Step(); });
+  ASSERT_FALSE(result);
+  EXPECT_NE(result.error().message.find("no planned nodes"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace omniguide::mission
