@@ -98,7 +98,7 @@ TEST(GuideMissionTest, GuidesThePersonAlongTheTaughtLineAndStopsAtTheEnd) {
               run.result.distance, run.result.sim_time, rms, run.end_x, run.end_y);
   EXPECT_LT(rms, 0.03);
   EXPECT_LT(testing::Percentile(errors, 0.95), 0.05);
-  EXPECT_NEAR(run.end_x, 16.0, 0.2);  // arrival at the end node
+  EXPECT_NEAR(run.end_x, 16.0, 0.2);                               // arrival at the end node
   EXPECT_GE(run.min_gap, sim::GuidedPerson{}.comfort_gap - 1e-6);  // never walked into
   EXPECT_EQ(run.result.person_lost_events, 0);
   EXPECT_TRUE(run.stops.empty());
@@ -144,8 +144,8 @@ TEST(GuideMissionTest, AMapWithoutPlannedNodesIsRefused) {
   testing::PerceptionRig rig("straight_short", 2);
   sim::SimulatorOptions sim_options;
   sim_options.guided_person = true;
-  std::unique_ptr<sim::Simulator> sim = *sim::Simulator::Create(rig.world(), rig.camera(),
-                                                                sim_options);
+  std::unique_ptr<sim::Simulator> sim =
+      *sim::Simulator::Create(rig.world(), rig.camera(), sim_options);
   nav::PathMap map = StraightShortMap();
   map.planned.clear();
   GuideMission mission(sim->camera(), sim->drive(), sim->sonar(), sim->clock(), rig.camera(),
