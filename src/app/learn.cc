@@ -74,6 +74,8 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   const bool show_progress = args.progress && isatty(STDERR_FILENO);
   Truth truth;
   RouteTruth route_truth(scene, *world);
+  std::optional<double> blind_start_lateral;
+  double blind_drift = 0.0;
   std::string trace =
       "time_s,mode,follower,odometry_x,odometry_y,odometry_yaw,model_x,model_y,model_yaw,"
       "corrected_x,corrected_y,corrected_yaw,anchored,true_x,true_y,true_yaw,guide_found,"
@@ -98,6 +100,14 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
           at.lateral);
     }
     route_truth.ObserveBody(pose);
+    // Driven blind on the teacher's hand: how far the truth moved sideways from where the
+    // blind stretch began (the drift the odometer model compensates).
+    if (r.mode == mission::TeachMode::kBlind) {
+      if (!blind_start_lateral) blind_start_lateral = at.lateral;
+      blind_drift = std::max(blind_drift, std::abs(at.lateral - *blind_start_lateral));
+    } else {
+      blind_start_lateral.reset();
+    }
     // Lateral offset on straight curb stretches while following the line.
     if (r.mode == mission::TeachMode::kGuideLine && r.follower == nav::FollowerState::kFollowing &&
         route_truth.StraightCurbAt(at.s, kStraightMargin)) {
@@ -246,6 +256,7 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
                         {"min_curb_clearance_m", route_truth.min_curb_clearance()},
                         {"lateral_offset_p95_m", Percentile(truth.lateral_errors, 0.95)},
                         {"lateral_samples", truth.lateral_errors.size()},
+                        {"blind_lateral_drift_m", blind_drift},
                         {"node_error_max_m", node_error},
                         {"node_error_max_uncorrected_m", node_error_uncorrected},
                         {"node_error_max_model_only_m", node_error_model_only},

@@ -184,16 +184,21 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
       switch (e.command) {
         case vision::GuidanceCommand::kStopAndEndGuideLine:
           mode = TeachMode::kBlind;
-          blind.Apply(nav::BlindCommand::kStop, odometry.pose.yaw);
+          blind.Apply(nav::BlindCommand::kStop, corrected);
           recorder.Add(nav::NodeType::kBlind, corrected, odometry.distance, std::nullopt);
           break;
         case vision::GuidanceCommand::kStop:
           mode = TeachMode::kBlind;
-          blind.Apply(nav::BlindCommand::kStop, odometry.pose.yaw);
+          blind.Apply(nav::BlindCommand::kStop, corrected);
           break;
         case vision::GuidanceCommand::kGoForward:
           mode = TeachMode::kBlind;
-          blind.Apply(nav::BlindCommand::kForward, odometry.pose.yaw);
+          // On along the sidewalk: parallel to the curb line the anchor holds, if any (the
+          // robot's own heading after following is off it by the follower's last correction).
+          blind.Apply(nav::BlindCommand::kForward, corrected,
+                      recorder.anchor().state() == nav::CurbAnchor::State::kAnchored
+                          ? std::optional<double>(recorder.anchor().line().direction)
+                          : std::nullopt);
           break;
         case vision::GuidanceCommand::kTurnLeft:
         case vision::GuidanceCommand::kTurnRight:
@@ -201,7 +206,7 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
           blind.Apply(e.command == vision::GuidanceCommand::kTurnLeft
                           ? nav::BlindCommand::kTurnLeft
                           : nav::BlindCommand::kTurnRight,
-                      odometry.pose.yaw);
+                      corrected);
           recorder.Add(nav::NodeType::kBlind, corrected, odometry.distance, std::nullopt);
           break;
         case vision::GuidanceCommand::kResumeGuideLine:
@@ -275,7 +280,7 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
       }
     } else {
       if (odometry_ok) corrected = recorder.Anchor(record.guide, false);
-      wanted = blind.Update(odometry.pose.yaw);
+      wanted = blind.Update(corrected);
     }
     record.corrected = corrected;
     // Safety gate, then the drive.

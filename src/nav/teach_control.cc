@@ -81,41 +81,50 @@ FollowerDecision CurbFollower::Update(const GuideObservation& observation, doubl
 
 bool BlindNavigatorOptions::IsValid(std::string* error) const {
   if (!(forward_speed > 0.0 && turn_angle > 0.0 && turn_angle <= kPi && turn_rate > 0.0 &&
-        heading_gain > 0.0 && tolerance > 0.0)) {
+        heading_gain > 0.0 && tolerance > 0.0 && lookahead > 0.0 && max_approach > 0.0 &&
+        max_approach < kPi / 2.0)) {
     if (error) *error = "blind navigation: speeds, angle and gains must be > 0 (angle <= 180°)";
     return false;
   }
   return true;
 }
 
-void BlindNavigator::Apply(BlindCommand command, double heading) {
+void BlindNavigator::Apply(BlindCommand command, const Pose2& estimate,
+                           std::optional<double> direction) {
   switch (command) {
     case BlindCommand::kStop:
       mode_ = Mode::kStopped;
       break;
     case BlindCommand::kForward:
       mode_ = Mode::kForward;
-      target_heading_ = heading;
+      target_heading_ = direction.value_or(estimate.yaw);
+      line_point_ = estimate.translation();
       break;
     case BlindCommand::kTurnLeft:
     case BlindCommand::kTurnRight:
       mode_ = Mode::kTurning;
-      target_heading_ = WrapAngle(heading + (command == BlindCommand::kTurnLeft ? 1.0 : -1.0) *
-                                                options_.turn_angle);
+      target_heading_ = WrapAngle(estimate.yaw + (command == BlindCommand::kTurnLeft ? 1.0 : -1.0) *
+                                                     options_.turn_angle);
       break;
   }
 }
 
-robot::VelocityCommand BlindNavigator::Update(double heading) {
+robot::VelocityCommand BlindNavigator::Update(const Pose2& estimate) {
   robot::VelocityCommand c;
-  const double error = WrapAngle(target_heading_ - heading);
+  const double error = WrapAngle(target_heading_ - estimate.yaw);
   switch (mode_) {
     case Mode::kStopped:
       break;
-    case Mode::kForward:
+    case Mode::kForward: {
+      // Back onto the line over the lookahead (left of it: aim right).
+      const Eigen::Vector2d left(-std::sin(target_heading_), std::cos(target_heading_));
+      const double offset = (estimate.translation() - line_point_).dot(left);
+      const double approach = std::clamp(-std::atan2(offset, options_.lookahead),
+                                         -options_.max_approach, options_.max_approach);
       c.linear = options_.forward_speed;
-      c.angular = options_.heading_gain * error;
+      c.angular = options_.heading_gain * WrapAngle(error + approach);
       break;
+    }
     case Mode::kTurning:
       if (std::abs(error) <= options_.tolerance) {
         mode_ = Mode::kStopped;  // done: wait for the next command

@@ -78,20 +78,37 @@ TEST(CurbFollowerTest, TurnsNinetyDegreesAtAnOuterCorner) {
   EXPECT_FALSE(other.Update(corner, 0.0).turning_point);
 }
 
-TEST(BlindNavigatorTest, ForwardHoldsHeadingAndTurnsStopAtTheAngle) {
+TEST(BlindNavigatorTest, ForwardHoldsTheLineAndTurnsStopAtTheAngle) {
   BlindNavigator blind{BlindNavigatorOptions{}};
   EXPECT_FALSE(blind.moving());
-  blind.Apply(BlindCommand::kForward, 0.3);
-  const robot::VelocityCommand f = blind.Update(0.32);  // drifted left: steer right
+  blind.Apply(BlindCommand::kForward, Pose2{0.0, 0.0, 0.3});
+  const robot::VelocityCommand f = blind.Update(Pose2{0.0, 0.0, 0.32});  // turned left
   EXPECT_GT(f.linear, 0.0);
   EXPECT_LT(f.angular, 0.0);
-  blind.Apply(BlindCommand::kTurnRight, 0.0);
-  double heading = 0.0;
-  for (int i = 0; i < 200 && blind.moving(); ++i) heading += blind.Update(heading).angular * 0.1;
+  // Drifted left of the line with the heading still on it: steer right, back to the line.
+  const robot::VelocityCommand back =
+      blind.Update(Pose2{-0.1 * std::sin(0.3), 0.1 * std::cos(0.3), 0.3});
+  EXPECT_LT(back.angular, 0.0);
+  // A robot that drifts left by Table 4.1's amount each step is held on the line.
+  Pose2 pose{0.0, 0.0, 0.0};
+  blind.Apply(BlindCommand::kForward, pose);
+  for (int i = 0; i < 300; ++i) {
+    const robot::VelocityCommand c = blind.Update(pose);
+    const double step = c.linear * 0.1;
+    pose.yaw += c.angular * 0.1 + 0.001;  // the body turns left as it drives
+    pose.x += step * std::cos(pose.yaw);
+    pose.y += step * std::sin(pose.yaw) + 0.0095 * step;  // and crabs left (atan y'(0))
+  }
+  EXPECT_GT(pose.x, 9.0);
+  EXPECT_LT(std::abs(pose.y), 0.03);  // holding the heading alone: ≈ 0.5 m
+  blind.Apply(BlindCommand::kTurnRight, Pose2{});
+  Pose2 turning;
+  for (int i = 0; i < 200 && blind.moving(); ++i)
+    turning.yaw += blind.Update(turning).angular * 0.1;
   EXPECT_FALSE(blind.moving());
-  EXPECT_NEAR(heading, -kPi / 2.0, BlindNavigatorOptions{}.tolerance + 0.01);
-  blind.Apply(BlindCommand::kStop, heading);
-  EXPECT_DOUBLE_EQ(blind.Update(heading).linear, 0.0);
+  EXPECT_NEAR(turning.yaw, -kPi / 2.0, BlindNavigatorOptions{}.tolerance + 0.01);
+  blind.Apply(BlindCommand::kStop, turning);
+  EXPECT_DOUBLE_EQ(blind.Update(turning).linear, 0.0);
 }
 
 TEST(SafetySupervisorTest, StopsOnStaleOrMissingOrNonFiniteInput) {

@@ -72,18 +72,26 @@ struct BlindNavigatorOptions {
   double forward_speed = 0.35;             ///< m/s
   double turn_angle = 1.5707963267948966;  ///< rad per LEFT / RIGHT command (a corner)
   double turn_rate = 0.6;                  ///< rad/s
-  double heading_gain = 1.5;               ///< 1/s, holding the heading while going forward
+  double heading_gain = 1.5;               ///< 1/s, holding the line while going forward
   double tolerance = 0.03;                 ///< rad
+  /// m over which a sideways offset from the line is closed, and the steepest approach (rad).
+  double lookahead = 1.5, max_approach = 0.35;
   bool IsValid(std::string* error) const;
 };
 
-/// Drives on the user's commands: stop, go forward holding the heading, turn in place by a
-/// set angle (then stop and wait).
+/// Drives on the user's commands: stop, go forward along a line, turn in place by a set angle
+/// (then stop and wait). It steers on the dead-reckoned estimate (odometry corrected by the
+/// odometer model, Table 4.1), not the raw odometer: the model's predicted drift is in the
+/// estimate, so holding the estimate on the line holds the robot on it — holding the odometer's
+/// heading lets it veer left as Table 4.1 measured (0.43 m over 10 m).
 class BlindNavigator {
  public:
   explicit BlindNavigator(const BlindNavigatorOptions& options) : options_(options) {}
-  void Apply(BlindCommand command, double heading);
-  robot::VelocityCommand Update(double heading);
+  /// `estimate`: T_map_base. Forward holds the line through it along `direction` (rad, map
+  /// frame; the curb just followed, where known) or else along its heading.
+  void Apply(BlindCommand command, const Pose2& estimate,
+             std::optional<double> direction = std::nullopt);
+  robot::VelocityCommand Update(const Pose2& estimate);
   bool turning() const { return mode_ == Mode::kTurning; }
   bool moving() const { return mode_ != Mode::kStopped; }
 
@@ -92,6 +100,7 @@ class BlindNavigator {
   BlindNavigatorOptions options_;
   Mode mode_ = Mode::kStopped;
   double target_heading_ = 0.0;
+  Eigen::Vector2d line_point_ = Eigen::Vector2d::Zero();
 };
 
 struct SafetyOptions {
