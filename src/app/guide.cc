@@ -254,8 +254,9 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     double driven = 0.0;
     for (std::size_t i = 1; i < samples.size(); ++i) {
       driven += (samples[i].position - samples[i - 1].position).norm();
+      // Over the first 10 m (the start's stretch), on the curb.
       if (samples[i].lateral >= 0.05 && samples[i].mode == mission::GuideMode::kCurb &&
-          driven < 20.0) {
+          driven < 10.0) {
         settle_distance = driven;
       }
     }

@@ -1,0 +1,206 @@
+// `omniguide perceive`: one teach-perception cycle, annotated (§5.3–5.4).
+#include "app/verbs.h"
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <istream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <ostream>
+#include <sstream>
+
+#include "app/support.h"
+#include "omniguide/calib/odometer_model.h"
+#include "omniguide/core/text_io.h"
+#include "omniguide/core/units.h"
+#include "omniguide/optics/camera_io.h"
+#include "omniguide/optics/coverage.h"
+#include "omniguide/optics/design.h"
+#include "omniguide/optics/profile.h"
+#include "omniguide/report/coverage_figure.h"
+#include "omniguide/report/perception_figure.h"
+#include "omniguide/sim/preview.h"
+#include "omniguide/sim/simulator.h"
+#include "omniguide/sim/world.h"
+#include "omniguide/vision/perception.h"
+#include "omniguide/vision/windows.h"
+
+namespace omniguide::app {
+
+using support::DefaultCameraPath;
+using support::ImageEncoding;
+using support::WriteImage;
+
+namespace {
+
+Json PointsJson(const vision::LineMeasurement& m) {
+  Json points = Json::array();
+  for (const vision::GuideLinePoint& p : m.points) {
+    points.push_back({{"pixel1", {p.pixel1.x(), p.pixel1.y()}},
+                      {"pixel2", {p.pixel2.x(), p.pixel2.y()}},
+                      {"base", {p.base.x(), p.base.y(), p.base.z()}}});
+  }
+  return points;
+}
+
+}  // namespace
+
+int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams& io) {
+  const bool from_world = !sim_args.world_path.empty();
+  if (from_world == !args.image_path.empty()) {
+    return Fail(io, Error::InvalidInput("give either --world (a simulator frame) or --image "
+                                        "(a frame from disk, with --camera)"));
+  }
+  if (!args.annotate.empty()) {
+    if (const auto encoding = ImageEncoding(args.annotate); !encoding) {
+      return Fail(io, encoding.error());
+    }
+  }
+  vision::PerceptionOptions options;
+  if (args.method == "radial") {
+    options.guide_line.method = vision::GuideLineMethod::kRadial;
+  } else if (args.method == "window") {
+    options.guide_line.method = vision::GuideLineMethod::kWindow;
+  } else {
+    return Fail(
+        io, Error::InvalidInput("--method must be radial or window, got '" + args.method + "'"));
+  }
+  if (args.curb_side != "right" && args.curb_side != "left") {
+    return Fail(io, Error::InvalidInput("--curb-side must be right or left"));
+  }
+  options.guide_line.curb_on_right = args.curb_side == "right";
+  if (!(args.gain > 0.0) || !std::isfinite(args.gain)) {
+    return Fail(io, Error::InvalidInput("--gain must be > 0"));
+  }
+  if (!(sim_args.exposure > 0.0) || !std::isfinite(sim_args.exposure)) {
+    return Fail(io, Error::InvalidInput("--exposure must be > 0"));
+  }
+  std::vector<vision::ThesisWindow> thesis_windows;
+  if (!args.thesis_windows.empty()) {
+    Expected<std::vector<vision::ThesisWindow>> loaded =
+        vision::LoadThesisWindows(args.thesis_windows);
+    if (!loaded) return Fail(io, loaded.error());
+    thesis_windows = std::move(*loaded);
+  }
+
+  cv::Mat frame;
+  std::optional<vision::TeachPerception> perception;
+  Json source;
+  if (from_world) {
+    Expected<Pose2> pose = ParsePose(sim_args.pose);
+    if (!pose) return Fail(io, pose.error());
+    if (!(sim_args.time >= 0.0)) return Fail(io, Error::InvalidInput("--time must be >= 0 s"));
+    sim::SimulatorOptions sim_options;
+    sim_options.render.threads = sim_args.threads;
+    Expected<std::unique_ptr<sim::Simulator>> simulator = LoadSimulator(sim_args, sim_options);
+    if (!simulator) return Fail(io, simulator.error());
+    const sim::Simulator& sim = **simulator;
+    options.guide_line.curb_on_right = sim.scene().world().curb.side == sim::CurbSide::kRight;
+    // Calibration at the teach start (the world's start pose, time 0), with Alg. 5.1.
+    sim::RenderOptions render = sim_options.render;
+    const auto grab = [&](double exposure) -> Expected<cv::Mat> {
+      sim::RenderOptions r = render;
+      r.exposure = exposure;
+      return sim.RenderAt(Pose2{0.0, 0.0, 0.0}, 0.0, r);
+    };
+    Expected<vision::TeachPerception> calibrated = vision::TeachPerception::Calibrate(
+        sim.RenderAt(Pose2{0.0, 0.0, 0.0}, 0.0, render), sim.camera_model(),
+        sim.scene().world().route.start_curb_distance, options, grab);
+    if (!calibrated) return Fail(io, calibrated.error());
+    perception = std::move(*calibrated);
+    render.exposure = sim_args.exposure;
+    render.gain = args.gain;
+    frame = sim.RenderAt(*pose, sim_args.time, render);
+    source = {{"world", sim_args.world_path},
+              {"pose", {pose->x, pose->y, RadToDeg(pose->yaw)}},
+              {"time", sim_args.time}};
+  } else {
+    if (sim_args.camera_path.empty()) {
+      return Fail(io, Error::InvalidInput("--image needs --camera FILE (the camera that took it)"));
+    }
+    Expected<optics::TwoMirrorCamera> camera = optics::LoadCameraYaml(sim_args.camera_path);
+    if (!camera) return Fail(io, camera.error());
+    frame = cv::imread(args.image_path, cv::IMREAD_COLOR);
+    if (frame.empty()) {
+      return Fail(io, Error::InvalidInput("cannot read image '" + args.image_path + "'"));
+    }
+    cv::Mat calibration_frame = frame;
+    if (!args.calibration_image_path.empty()) {
+      calibration_frame = cv::imread(args.calibration_image_path, cv::IMREAD_COLOR);
+      if (calibration_frame.empty()) {
+        return Fail(io,
+                    Error::InvalidInput("cannot read image '" + args.calibration_image_path + "'"));
+      }
+    }
+    Expected<vision::TeachPerception> calibrated =
+        vision::TeachPerception::Calibrate(calibration_frame, *camera, args.curb_distance, options);
+    if (!calibrated) return Fail(io, calibrated.error());
+    perception = std::move(*calibrated);
+    source = {{"image", args.image_path}};
+  }
+
+  // A frame of another size is no crash: every part reports why it found nothing.
+  const vision::PerceptionResult result = perception->Perceive(frame, sim_args.exposure);
+  const vision::GuideLineResult& g = result.guide_line;
+  if (!args.annotate.empty()) {
+    const cv::Mat figure =
+        report::RenderPerceptionFigure(frame, *perception, result, thesis_windows);
+    if (Status s = WriteImage(args.annotate, figure); !s) return Fail(io, s.error());
+    io.err << "omniguide: wrote " << args.annotate << "\n";
+  }
+  if (sim_args.json) {
+    Json guide = {{"found", g.found},
+                  {"method", args.method},
+                  {"gamma", g.found ? Json(g.gamma) : Json(nullptr)},
+                  {"distance", g.found ? Json(g.distance) : Json(nullptr)},
+                  {"ahead", g.ahead},
+                  {"ahead_distance", g.ahead ? Json(g.ahead_distance) : Json(nullptr)},
+                  {"points", PointsJson(g)},
+                  {"kept", g.kept.size()}};
+    if (!g.found) guide["reason"] = g.reason;
+    Json regions = Json::object();
+    for (const vision::RegionDetection& r : result.hand.regions) {
+      regions[vision::ToString(r.region)] = {{"hand", r.hand},
+                                             {"skin_samples", r.skin},
+                                             {"blob_samples", r.blob},
+                                             {"reason", r.reason}};
+    }
+    Json hand = {{"command", vision::ToString(result.hand.sighting)},
+                 {"regions", regions},
+                 {"luminance", result.hand.luminance},
+                 {"luminance_threshold", result.hand.luminance_threshold}};
+    if (!result.hand.note.empty()) hand["note"] = result.hand.note;
+    const Json exposure = {{"intensity", result.intensity},
+                           {"base_intensity", perception->base_intensity()},
+                           {"exposure", sim_args.exposure},
+                           {"next_exposure", result.next_exposure}};
+    io.out << Json{{"version", 1},
+                   {"source", source},
+                   {"guide_line", guide},
+                   {"hand", hand},
+                   {"exposure", exposure}}
+                  .dump(2)
+           << "\n";
+    return kExitOk;
+  }
+  if (g.found) {
+    io.out << fmt::format(
+        "guide line: gamma {:+.2f} deg, distance {:.3f} m ({} of {} points kept)\n",
+        RadToDeg(g.gamma), g.distance, g.kept.size(), g.points.size());
+  } else {
+    io.out << "guide line: not found (" << g.reason << ")\n";
+  }
+  io.out << "curb ahead: "
+         << (g.ahead ? fmt::format("yes, {:.2f} m (a corner)", g.ahead_distance) : "no") << "\n";
+  io.out << "hand: " << vision::ToString(result.hand.sighting)
+         << (result.hand.note.empty() ? "" : " (" + result.hand.note + ")") << "\n";
+  io.out << fmt::format("exposure: window intensity {:.1f} (base {:.1f}), next exposure {:.3f}\n",
+                        result.intensity, perception->base_intensity(), result.next_exposure);
+  return kExitOk;
+}
+
+}  // namespace omniguide::app

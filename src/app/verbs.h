@@ -1,0 +1,98 @@
+// The CLI's verbs (internal to the app), one file each beside this header, and the helpers
+// they share: streams, exit codes, errors, number formatting, flag parsing.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <istream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "omniguide/core/expected.h"
+#include "omniguide/core/pose.h"
+#include "omniguide/optics/coverage.h"
+#include "omniguide/optics/design.h"
+#include "omniguide/sim/simulator.h"
+
+namespace omniguide::app {
+
+using Json = nlohmann::ordered_json;
+
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitUsage = 2;
+
+struct Streams {
+  std::istream& in;
+  std::ostream& out;
+  std::ostream& err;
+};
+
+/// Prints the error; exit 2 for bad input, 1 otherwise.
+int Fail(const Streams& io, const Error& error);
+/// Full precision for numbers that travel through pipes (project | triangulate round trips).
+std::string Exact(double value);
+Json FiniteOrNull(double value);
+/// "WIDTHxHEIGHT" in pixels, both positive.
+Expected<cv::Size> ParseImageSize(const std::string& text);
+Status EnsureDirectory(const std::string& directory);
+/// "X,Y,YAW" (m, m, degrees) as a pose; errors name `flag`.
+Expected<Pose2> ParsePose(const std::string& text, const std::string& flag = "--pose");
+
+// design.cc
+struct DesignArgs {
+  optics::DesignOptions options;
+  bool json = false;
+  std::string camera_out;
+  std::string preview_dir;
+  std::string profile_dir;
+  double pixel_pitch = 4.0e-6;
+  std::string image = "1600x1200";
+};
+int RunDesign(const DesignArgs& args, const Streams& io);
+
+// camera_verbs.cc: project, triangulate, coverage
+int RunProject(const std::string& camera_path, const std::string& method_name, const Streams& io);
+int RunTriangulate(const std::string& camera_path, double pixel_sigma, bool sigma_given,
+                   const Streams& io);
+int RunCoverage(const std::string& camera_path, const optics::CoverageOptions& options, bool json,
+                const std::string& out_path, const Streams& io);
+
+// calibrate_odometer.cc
+int RunCalibrateOdometer(const std::string& data_path, int degree, bool json, const Streams& io);
+
+// sim_verbs.cc: render, sonar (and the simulator they load)
+struct SimArgs {
+  std::string world_path;
+  std::string camera_path;  // empty: the shipped camera (see DefaultCameraPath)
+  std::string pose = "0,0,0";
+  double time = 0.0;
+  double exposure = 1.0;
+  std::optional<std::uint64_t> seed;
+  int threads = 2;
+  std::string out;
+  bool json = false;
+};
+Expected<std::unique_ptr<sim::Simulator>> LoadSimulator(const SimArgs& args,
+                                                        const sim::SimulatorOptions& options);
+int RunRender(const SimArgs& args, const Streams& io);
+int RunSonar(const SimArgs& args, const Streams& io);
+
+// perceive.cc
+struct PerceiveArgs {
+  std::string image_path;              // --image mode
+  std::string calibration_image_path;  // default: the image itself
+  double curb_distance = 1.0;          // m at the calibration frame (--image mode)
+  std::string method = "radial";
+  std::string curb_side = "right";
+  double gain = 1.0;  // global light multiplier (simulator)
+  std::string annotate;
+  std::string thesis_windows;
+};
+int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams& io);
+
+}  // namespace omniguide::app
