@@ -121,9 +121,8 @@ void BM_GuideCycle(benchmark::State& state) {
   Decision decision(f);
   for (auto _ : state) {
     const omniguide::vision::PerceptionResult r = f.perception->Perceive(f.frame, 1.0);
-    const nav::GuideObservation seen{r.guide_line.found, r.guide_line.gamma,
-                                     r.guide_line.distance, r.guide_line.ahead,
-                                     r.guide_line.ahead_distance};
+    const nav::GuideObservation seen{r.guide_line.found, r.guide_line.gamma, r.guide_line.distance,
+                                     r.guide_line.ahead, r.guide_line.ahead_distance};
     benchmark::DoNotOptimize(decision.Run(f, seen));
     if (!r.guide_line.found) state.SkipWithError("no guide line in the benchmark frame");
   }

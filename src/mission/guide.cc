@@ -102,20 +102,35 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   perception_options.guide_line.curb_on_right = curb_on_right;
   // The robot is put down by hand near the taught start: where the curb is not at the taught
   // distance, the curb colour is looked for nearer and farther, in steps (up to the start
-  // uncertainty's 3 σ).
-  Expected<vision::TeachPerception> calibrated = vision::TeachPerception::Calibrate(
-      first->image, camera_model_, start_curb_distance, perception_options, grab);
-  for (int k = 1; !calibrated && k <= 6; ++k) {
+  // uncertainty's 3 σ). A calibration counts when it then finds the guide line in the frame
+  // it was made on (a band trained off the curb finds none).
+  const auto sees_the_curb = [&](const vision::TeachPerception& p) {
+    Expected<robot::OmniFrame> now = camera_.Capture();
+    return now && p.Perceive(now->image, now->exposure).guide_line.found;
+  };
+  Expected<vision::TeachPerception> calibrated = Error::Runtime("not calibrated");
+  Error first_error = Error::Runtime("no calibration tried");
+  for (int k = 0; k <= 6; ++k) {
     const double offset = (k % 2 ? 1.0 : -1.0) * ((k + 1) / 2) * 0.5 * options_.start_offset_sigma;
     if (start_curb_distance + offset <= 0.3) continue;
-    Expected<vision::TeachPerception> retry = vision::TeachPerception::Calibrate(
+    Expected<vision::TeachPerception> attempt = vision::TeachPerception::Calibrate(
         first->image, camera_model_, start_curb_distance + offset, perception_options, grab);
-    if (retry) {
-      log(fmt::format("calibrated with the curb {:+.2f} m off the taught distance", offset));
-      calibrated = std::move(retry);
+    if (!attempt) {
+      if (k == 0) first_error = attempt.error();
+      continue;
     }
+    if (!sees_the_curb(*attempt)) continue;
+    if (k > 0)
+      log(fmt::format("calibrated with the curb {:+.2f} m off the taught distance", offset));
+    calibrated = std::move(attempt);
+    break;
   }
-  if (!calibrated) return calibrated.error();
+  if (!calibrated) {
+    return Error::Runtime(
+        "no guide line at the start pose (the curb's colour was not found "
+        "within ±0.45 m of the taught distance): " +
+        first_error.message);
+  }
   const vision::TeachPerception& perception = *calibrated;
   if (perception.exposure()) {
     (void)camera_.SetExposure(perception.exposure()->calibration().exposure);
