@@ -26,11 +26,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-int Fail(std::ostream& err, const Error& error) {
-  err << "omniguide: error: " << error.message << "\n";
-  return error.code == ErrorCode::kInvalidInput ? 2 : 1;
-}
-
 // The first line (comments and blank lines aside) where two camera.yaml texts differ.
 std::optional<std::string> CameraDifference(const std::string& taught, const std::string& now) {
   const auto lines = [](const std::string& text) {
@@ -93,15 +88,15 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   const auto wall_start = std::chrono::steady_clock::now();
   Expected<MissionInputs> inputs =
       LoadMissionInputs(args.world_path, args.camera_path, args.odometer_data);
-  if (!inputs) return Fail(err, inputs.error());
+  if (!inputs) return FailMission(err, inputs.error());
   // A map that cannot be read is bad input to this verb, whatever the reason (exit 2).
   Expected<nav::PathMap> loaded = nav::LoadMap(args.map_path);
-  if (!loaded) return Fail(err, Error::InvalidInput(loaded.error().message));
+  if (!loaded) return FailMission(err, Error::InvalidInput(loaded.error().message));
   const nav::PathMap& map = *loaded;
   if (map.planned.size() < 2) {
-    return Fail(err,
-                Error::InvalidInput(args.map_path + ": planned: no planned nodes (T); teach with "
-                                                    "`omniguide learn`, which plans the path"));
+    return FailMission(
+        err, Error::InvalidInput(args.map_path + ": planned: no planned nodes (T); teach with "
+                                                 "`omniguide learn`, which plans the path"));
   }
   if (!map.camera_yaml.empty()) {
     if (const std::optional<std::string> diff =
@@ -114,7 +109,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     err << "omniguide: warning: " << args.map_path << " was taught in " << map.world
         << ", guiding in " << args.world_path << "\n";
   }
-  if (Status s = MakeDirectory(args.figures); !s) return Fail(err, s.error());
+  if (Status s = MakeDirectory(args.figures); !s) return FailMission(err, s.error());
   const sim::World& world = inputs->world;
   const std::uint64_t seed = args.seed ? *args.seed : map.seed.value_or(world.seed) + 100;
 
@@ -124,7 +119,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   sim_options.start_pose = args.start_offset;
   Expected<std::unique_ptr<sim::Simulator>> created =
       sim::Simulator::Create(world, inputs->camera, sim_options, seed);
-  if (!created) return Fail(err, created.error());
+  if (!created) return FailMission(err, created.error());
   sim::Simulator& sim = **created;
   const sim::Scene& scene = sim.scene();
 
@@ -203,10 +198,10 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   };
   Expected<mission::GuideResult> guided = mission.Run(advance, observe);
   if (show_progress) err << "\n";
-  if (!guided) return Fail(err, guided.error());
+  if (!guided) return FailMission(err, guided.error());
   const mission::GuideResult& result = *guided;
   if (!args.trace.empty()) {
-    if (Status s = WriteFileAtomically(args.trace, trace); !s) return Fail(err, s.error());
+    if (Status s = WriteFileAtomically(args.trace, trace); !s) return FailMission(err, s.error());
   }
 
   // Speed synchronisation, from the truth: the share of walking time in the middle region,
@@ -286,7 +281,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
                             arrival_error);
     if (Status s = write("guide_path.png", report::RenderMapFigure(map.planned, picture, fig));
         !s) {
-      return Fail(err, s.error());
+      return FailMission(err, s.error());
     }
     const nav::SpeedSyncOptions& so = options.sync;
     report::ErrorSeries measured{"gap d (sonar median)", {200, 90, 20}, {}, {}};
@@ -328,7 +323,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     }
     if (Status s = write("guide_gap.png", report::RenderErrorFigure({body, measured}, gap_figure));
         !s) {
-      return Fail(err, s.error());
+      return FailMission(err, s.error());
     }
     report::ErrorFigureOptions speed_figure;
     speed_figure.width_px = 1400;
@@ -338,7 +333,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     if (Status s = write("guide_speed.png", report::RenderErrorFigure(
                                                 {target, person_speed, robot_speed}, speed_figure));
         !s) {
-      return Fail(err, s.error());
+      return FailMission(err, s.error());
     }
   }
 
@@ -373,7 +368,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       {"cycles", result.cycles}};
   if (!args.summary_out.empty()) {
     if (Status s = WriteFileAtomically(args.summary_out, summary.dump(2) + "\n"); !s) {
-      return Fail(err, s.error());
+      return FailMission(err, s.error());
     }
   }
   if (args.json) {

@@ -25,11 +25,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-int Fail(std::ostream& err, const Error& error) {
-  err << "omniguide: error: " << error.message << "\n";
-  return error.code == ErrorCode::kInvalidInput ? 2 : 1;
-}
-
 // Ground truth the simulator knows and the mission does not.
 struct Truth {
   struct Sample {
@@ -44,19 +39,19 @@ struct Truth {
 
 int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   const auto wall_start = std::chrono::steady_clock::now();
-  if (args.out.empty()) return Fail(err, Error::InvalidInput("--out map.json is required"));
+  if (args.out.empty()) return FailMission(err, Error::InvalidInput("--out map.json is required"));
   Expected<MissionInputs> inputs =
       LoadMissionInputs(args.world_path, args.camera_path, args.odometer_data);
-  if (!inputs) return Fail(err, inputs.error());
+  if (!inputs) return FailMission(err, inputs.error());
   const sim::World* world = &inputs->world;
   const calib::OdometerCalibration* odometer = &inputs->odometer;
-  if (Status s = MakeDirectory(args.figures); !s) return Fail(err, s.error());
+  if (Status s = MakeDirectory(args.figures); !s) return FailMission(err, s.error());
 
   sim::SimulatorOptions sim_options;
   sim_options.render.threads = args.threads;
   Expected<std::unique_ptr<sim::Simulator>> created =
       sim::Simulator::Create(*world, inputs->camera, sim_options, args.seed);
-  if (!created) return Fail(err, created.error());
+  if (!created) return FailMission(err, created.error());
   sim::Simulator& sim = **created;
   const sim::Scene& scene = sim.scene();
 
@@ -129,7 +124,7 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   Expected<mission::TeachResult> taught =
       mission.Run(world->route.start_curb_distance, advance, observe);
   if (show_progress) err << "\n";
-  if (!taught) return Fail(err, taught.error());
+  if (!taught) return FailMission(err, taught.error());
   mission::TeachResult& result = *taught;
   result.map.camera_yaml = inputs->camera_yaml;
   result.map.world = args.world_path;
@@ -142,9 +137,9 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
       result.map.truth_path.push_back(t.true_position);
     }
   }
-  if (Status s = nav::SaveMap(result.map, args.out); !s) return Fail(err, s.error());
+  if (Status s = nav::SaveMap(result.map, args.out); !s) return FailMission(err, s.error());
   if (!args.trace.empty()) {
-    if (Status s = WriteFileAtomically(args.trace, trace); !s) return Fail(err, s.error());
+    if (Status s = WriteFileAtomically(args.trace, trace); !s) return FailMission(err, s.error());
   }
 
   // The cycle a node was recorded in: the nearest by odometer distance.
@@ -223,7 +218,7 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
             error_path,
             report::RenderErrorFigure({anchored_errors, model_only_errors}, error_figure));
         !s) {
-      return Fail(err, s.error());
+      return FailMission(err, s.error());
     }
     for (const auto& [name, nodes, title] :
          {std::tuple{"map_recorded.png", &result.map.nodes,
@@ -238,7 +233,7 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
       fig.title = title;
       const std::string path = (std::filesystem::path(args.figures) / name).string();
       if (Status s = support::WriteImage(path, report::RenderMapFigure(*nodes, picture, fig)); !s) {
-        return Fail(err, s.error());
+        return FailMission(err, s.error());
       }
     }
   }
@@ -273,7 +268,7 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
                         {"map", args.out}};
   if (!args.summary_out.empty()) {
     if (Status s = WriteFileAtomically(args.summary_out, summary.dump(2) + "\n"); !s) {
-      return Fail(err, s.error());
+      return FailMission(err, s.error());
     }
   }
   if (args.json) {

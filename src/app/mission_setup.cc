@@ -41,6 +41,11 @@ Expected<MissionInputs> LoadMissionInputs(const std::string& world_path,
                        std::move(*camera), std::move(*odometer)};
 }
 
+int FailMission(std::ostream& err, const Error& error) {
+  err << "omniguide: error: " << error.message << "\n";
+  return error.code == ErrorCode::kInvalidInput ? 2 : 1;
+}
+
 Status MakeDirectory(const std::string& directory) {
   if (directory.empty()) return Status::Ok();
   std::error_code ec;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ struct MissionInputs {
 Expected<MissionInputs> LoadMissionInputs(const std::string& world_path,
                                           const std::string& camera_path,
                                           const std::string& odometer_data);
+
+/// Prints the error; returns the exit code (2 for bad input, 1 otherwise).
+int FailMission(std::ostream& err, const Error& error);
 
 /// Creates `directory` (and parents) if it is not empty.
 Status MakeDirectory(const std::string& directory);
