@@ -13,6 +13,7 @@
 
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/mission/dead_reckoning.h"
+#include "omniguide/mission/perception_step.h"
 #include "omniguide/nav/route_tracker.h"
 #include "omniguide/nav/speed_sync.h"
 #include "omniguide/nav/teach_control.h"
@@ -121,9 +122,7 @@ void BM_GuideCycle(benchmark::State& state) {
   Decision decision(f);
   for (auto _ : state) {
     const omniguide::vision::PerceptionResult r = f.perception->Perceive(f.frame, 1.0);
-    const nav::GuideObservation seen{r.guide_line.found, r.guide_line.gamma, r.guide_line.distance,
-                                     r.guide_line.ahead, r.guide_line.ahead_distance};
-    benchmark::DoNotOptimize(decision.Run(f, seen));
+    benchmark::DoNotOptimize(decision.Run(f, omniguide::mission::ToObservation(r.guide_line)));
     if (!r.guide_line.found) state.SkipWithError("no guide line in the benchmark frame");
   }
 }

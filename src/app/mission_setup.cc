@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "app/support.h"
+#include "app/verbs.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/optics/camera_io.h"
 
@@ -47,11 +48,7 @@ int FailMission(std::ostream& err, const Error& error) {
 }
 
 Status MakeDirectory(const std::string& directory) {
-  if (directory.empty()) return Status::Ok();
-  std::error_code ec;
-  std::filesystem::create_directories(directory, ec);
-  if (ec) return Error::Io("cannot create " + directory + ": " + ec.message());
-  return Status::Ok();
+  return directory.empty() ? Status::Ok() : EnsureDirectory(directory);
 }
 
 double Percentile(std::vector<double> values, double q) {

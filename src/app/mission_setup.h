@@ -33,10 +33,10 @@ Expected<MissionInputs> LoadMissionInputs(const std::string& world_path,
                                           const std::string& camera_path,
                                           const std::string& odometer_data);
 
-/// Prints the error; returns the exit code (2 for bad input, 1 otherwise).
+/// Prints the error; returns the exit code (2 for bad input, 1 otherwise). Every verb's.
 int FailMission(std::ostream& err, const Error& error);
 
-/// Creates `directory` (and parents) if it is not empty.
+/// Creates `directory` (and parents) if it is not empty (EnsureDirectory otherwise).
 Status MakeDirectory(const std::string& directory);
 
 /// Percentile q in [0, 1] (nearest rank); 0 for no samples.

@@ -1,6 +1,8 @@
 // Helpers the verbs share (verbs.h).
 #include "app/verbs.h"
 
+#include "app/mission_setup.h"
+
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <cctype>
@@ -35,10 +37,7 @@ using support::DefaultCameraPath;
 using support::ImageEncoding;
 using support::WriteImage;
 
-int Fail(const Streams& io, const Error& error) {
-  io.err << "omniguide: error: " << error.message << "\n";
-  return error.code == ErrorCode::kInvalidInput ? kExitUsage : kExitRuntime;
-}
+int Fail(const Streams& io, const Error& error) { return FailMission(io.err, error); }
 
 /// Full precision for numbers that travel through pipes (project | triangulate round trips).
 std::string Exact(double value) {

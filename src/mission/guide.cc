@@ -7,6 +7,7 @@
 
 #include "omniguide/core/units.h"
 #include "omniguide/mission/dead_reckoning.h"
+#include "omniguide/mission/perception_step.h"
 
 namespace omniguide::mission {
 namespace {
@@ -89,15 +90,8 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   // Calibration at the start, as in teach (§5.3.2–5.3.3): the robot stands beside the curb.
   Expected<robot::OmniFrame> first = camera_.Capture();
   if (!first) return Error::Runtime("no camera frame at the start: " + first.error().message);
-  std::function<Expected<cv::Mat>(double)> grab;
-  if (options_.calibrate_exposure) {
-    grab = [&](double exposure) -> Expected<cv::Mat> {
-      if (Status s = camera_.SetExposure(exposure); !s) return s.error();
-      Expected<robot::OmniFrame> f = camera_.Capture();
-      if (!f) return f.error();
-      return f->image;
-    };
-  }
+  const std::function<Expected<cv::Mat>(double)> grab =
+      ExposureGrabber(camera_, options_.calibrate_exposure);
   vision::PerceptionOptions perception_options = options_.perception;
   perception_options.guide_line.curb_on_right = curb_on_right;
   // The robot is put down by hand near the taught start: where the curb is not at the taught
@@ -171,12 +165,8 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
     std::optional<vision::PerceptionResult> seen;
     if (frame) {
       last_frame_stamp = frame->stamp;
-      seen = perception.Perceive(frame->image, frame->exposure);
-      if (std::abs(seen->next_exposure - frame->exposure) > 1e-9) {
-        (void)camera_.SetExposure(seen->next_exposure);
-      }
-      record.guide = {seen->guide_line.found, seen->guide_line.gamma, seen->guide_line.distance,
-                      seen->guide_line.ahead, seen->guide_line.ahead_distance};
+      seen = PerceiveFrame(perception, camera_, *frame);
+      record.guide = ToObservation(seen->guide_line);
     } else {
       log("no frame: " + frame.error().message);
     }

@@ -5,6 +5,7 @@
 
 #include "omniguide/core/units.h"
 #include "omniguide/mission/dead_reckoning.h"
+#include "omniguide/mission/perception_step.h"
 
 namespace omniguide::mission {
 namespace {
@@ -99,15 +100,8 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
   // Calibration at the start (§5.3.2–5.3.3): colours, base intensity, Alg. 5.1.
   Expected<robot::OmniFrame> first = camera_.Capture();
   if (!first) return Error::Runtime("no camera frame at the start: " + first.error().message);
-  std::function<Expected<cv::Mat>(double)> grab;
-  if (options_.calibrate_exposure) {
-    grab = [&](double exposure) -> Expected<cv::Mat> {
-      if (Status s = camera_.SetExposure(exposure); !s) return s.error();
-      Expected<robot::OmniFrame> f = camera_.Capture();
-      if (!f) return f.error();
-      return f->image;
-    };
-  }
+  const std::function<Expected<cv::Mat>(double)> grab =
+      ExposureGrabber(camera_, options_.calibrate_exposure);
   Expected<vision::TeachPerception> calibrated = vision::TeachPerception::Calibrate(
       first->image, camera_model_, start_curb_distance, options_.perception, grab);
   if (!calibrated) return calibrated.error();
@@ -156,13 +150,9 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
     std::optional<vision::PerceptionResult> seen;
     if (frame) {
       last_frame_stamp = frame->stamp;
-      seen = perception.Perceive(frame->image, frame->exposure);
-      if (std::abs(seen->next_exposure - frame->exposure) > 1e-9) {
-        (void)camera_.SetExposure(seen->next_exposure);
-      }
+      seen = PerceiveFrame(perception, camera_, *frame);
       record.hand = seen->hand.sighting;
-      record.guide = {seen->guide_line.found, seen->guide_line.gamma, seen->guide_line.distance,
-                      seen->guide_line.ahead, seen->guide_line.ahead_distance};
+      record.guide = ToObservation(seen->guide_line);
       record.command = decoder.Update(seen->hand.sighting);
     } else {
       log("no frame: " + frame.error().message);
