@@ -151,7 +151,8 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   std::string trace =
       "time_s,mode,segment,estimate_x,estimate_y,estimate_yaw,anchored,true_x,true_y,true_yaw,"
       "lateral_error,guide_found,guide_gamma,guide_distance,gap_m,region,command,target_mps,"
-      "speed_mps,person_x,person_y,person_gap_true_m,person_speed_mps,person_activity,stop\n";
+      "speed_mps,person_x,person_y,person_gap_true_m,person_speed_mps,person_activity,"
+      "curb_clearance_m,stop\n";
   double next_progress = 0.0;
   const auto observe = [&](const mission::GuideCycle& r) {
     const Pose2& pose = sim.true_pose();
@@ -174,13 +175,13 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       const Eigen::Vector2d pp = person.position();
       trace += fmt::format(
           "{:.2f},{},{},{:.5f},{:.5f},{:.6f},{},{:.5f},{:.5f},{:.6f},{:.4f},{},{:.6f},{:.5f},{},{},"
-          "{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.3f},{},{}\n",
+          "{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.3f},{},{:.4f},{}\n",
           r.time, ToString(r.mode), r.segment, r.estimate.x, r.estimate.y, r.estimate.yaw,
           r.anchored ? 1 : 0, pose.x, pose.y, pose.yaw, lateral, r.guide.found ? 1 : 0,
           r.guide.gamma, r.guide.distance, r.sync.gap ? fmt::format("{:.3f}", *r.sync.gap) : "",
           nav::ToString(r.sync.region), nav::ToString(r.sync.command), r.sync.target_speed,
           r.sync.speed, pp.x(), pp.y(), person.gap(), person.speed(),
-          sim::ToString(person.activity()), r.stop_reason);
+          sim::ToString(person.activity()), route_truth.curb_clearance(), r.stop_reason);
     }
     if (show_progress && r.time >= next_progress) {
       err << fmt::format(
@@ -207,7 +208,8 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   // Speed synchronisation, from the truth: the share of walking time in the middle region,
   // how fast the robot stopped after the person did, chatter, accelerations.
   int walking_cycles = 0, walking_middle = 0;
-  double gap_max = 0.0, stop_reaction_max = 0.0, accel_max = 0.0, decel_max = 0.0;
+  double gap_max = 0.0, gap_max_estimated = 0.0, stop_reaction_max = 0.0, accel_max = 0.0,
+         decel_max = 0.0;
   std::vector<double> change_times;
   double person_stopped_at = -1.0;  // s; < 0: the person is not standing with the robot moving
   for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -216,7 +218,13 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       ++walking_cycles;
       if (s.region == nav::GapRegion::kMiddle) ++walking_middle;
     }
-    if (std::isfinite(s.gap_measured)) gap_max = std::max(gap_max, s.gap_measured);
+    // The gap while the person is behind the robot (not stepping aside): the truth (body
+    // centre to the rear edge, along the track) and the speed sync's estimate (nearer leg).
+    if (s.person_walking || s.person_paused) {
+      gap_max = std::max(gap_max, s.gap_true);
+      if (std::isfinite(s.gap_measured))
+        gap_max_estimated = std::max(gap_max_estimated, s.gap_measured);
+    }
     if (s.region_changed) change_times.push_back(s.time);
     if (i > 0) {
       const double a =
@@ -356,6 +364,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       {"min_curb_clearance_m", route_truth.min_curb_clearance()},
       {"gap_middle_fraction", walking_cycles > 0 ? double(walking_middle) / walking_cycles : 0.0},
       {"gap_max_m", gap_max},
+      {"gap_max_estimated_m", gap_max_estimated},
       {"stop_reaction_max_s", stop_reaction_max},
       {"person_lost_events", result.person_lost_events},
       {"region_changes_per_min", change_times.size() / minutes},

@@ -68,6 +68,7 @@ void RouteTruth::ObserveBody(const Pose2& pose) {
   // smallest lateral distance of a corner to the curb edge is the clearance.
   const sim::OrientedBox box = sim::Scene::RobotBody(pose);
   bool touching = false;
+  curb_clearance_ = 1e9;
   for (const double sx : {-1.0, 1.0}) {
     for (const double sy : {-1.0, 1.0}) {
       const double hx = sx * box.half.x(), hy = sy * box.half.y();
@@ -75,6 +76,7 @@ void RouteTruth::ObserveBody(const Pose2& pose) {
                                    box.centre.y() + hx * box.sin_yaw + hy * box.cos_yaw);
       const sim::RouteLocation at = scene_.route().Locate(corner);
       const double clearance = side_ * (at.lateral - scene_.curb_inner_lateral());
+      curb_clearance_ = std::min(curb_clearance_, clearance);
       min_curb_clearance_ = std::min(min_curb_clearance_, clearance);
       if (std::abs(at.lateral) > 0.5 * width_ + 0.05) left_sidewalk_ = true;
       touching = touching || clearance <= 0.0;

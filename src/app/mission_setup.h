@@ -62,6 +62,8 @@ class RouteTruth {
   bool left_sidewalk() const { return left_sidewalk_; }
   int curb_contacts() const { return curb_contacts_; }
   double min_curb_clearance() const { return min_curb_clearance_; }
+  /// m, the body's clearance to the curb edge at the last ObserveBody.
+  double curb_clearance() const { return curb_clearance_; }
 
  private:
   const sim::Scene& scene_;
@@ -70,7 +72,7 @@ class RouteTruth {
   bool left_sidewalk_ = false;
   int curb_contacts_ = 0;
   bool touching_ = false;
-  double min_curb_clearance_ = 1e9;
+  double min_curb_clearance_ = 1e9, curb_clearance_ = 1e9;
 };
 
 }  // namespace omniguide::app

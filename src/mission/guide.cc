@@ -49,9 +49,9 @@ bool GuideOptions::IsValid(std::string* error) const {
     return false;
   }
   if (!(cycle_period > 0.0 && cycle_period <= 1.0 && max_time > 0.0 && arrival_deceleration > 0.0 &&
-        arrival_creep_speed > 0.0 && corner_zone >= 0.0 && straight_threshold > 0.0 &&
-        start_offset_sigma > 0.0 && start_heading_sigma > 0.0 && reacquire_offset_sigma > 0.0 &&
-        reacquire_heading_sigma > 0.0 && steer_full_speed > 0.0)) {
+        arrival_creep_speed > 0.0 && corner_zone >= 0.0 && turn_clearance >= 0.0 &&
+        straight_threshold > 0.0 && start_offset_sigma > 0.0 && start_heading_sigma > 0.0 &&
+        reacquire_offset_sigma > 0.0 && reacquire_heading_sigma > 0.0 && steer_full_speed > 0.0)) {
     if (error) *error = "guide: cycle period in (0, 1] s; max time, sigmas and speeds > 0";
     return false;
   }
@@ -254,7 +254,11 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
               record.guide.ahead_distance <=
                   follower_options.set_distance + follower_options.corner_margin &&
               tracker.Remaining(estimate) <= options_.route.corner_window;
-          if (corner_seen || tracker.Remaining(estimate) <= 0.0) {
+          // Or where going on would bring the body nearer the curb than turn_clearance while
+          // it turns (a taught corner cut on a diagonal ends pointing at the next curb).
+          const bool sweep_tight = tracker.Remaining(estimate) <= options_.route.corner_window &&
+                                   tracker.TurnSweepClearance(estimate) <= options_.turn_clearance;
+          if (corner_seen || sweep_tight || tracker.Remaining(estimate) <= 0.0) {
             if (corner_seen) {
               const double direction = tracker.Direction(tracker.segment());
               const Eigen::Vector2d fixed =
@@ -265,7 +269,9 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
               reckoner.SetEstimate(estimate);
             }
             log(fmt::format("turning node {}{}: turning to {:.1f} deg", tracker.segment() + 1,
-                            corner_seen ? " (curb seen ahead)" : "",
+                            corner_seen   ? " (curb seen ahead)"
+                            : sweep_tight ? " (turning here keeps clear of the curb)"
+                                          : "",
                             RadToDeg(tracker.TurnHeading())));
             mode = GuideMode::kTurning;
           }

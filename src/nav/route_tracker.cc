@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "omniguide/core/units.h"
 
@@ -129,6 +130,34 @@ robot::VelocityCommand RouteTracker::TurnCommand(double heading) const {
 
 bool RouteTracker::TurnDone(double heading) const {
   return std::abs(WrapAngle(TurnHeading() - heading)) <= options_.turn_tolerance;
+}
+
+double RouteTracker::TurnSweepClearance(const Pose2& estimate) const {
+  double clearance = std::numeric_limits<double>::infinity();
+  if (segment_ + 2 >= static_cast<int>(nodes_.size())) return clearance;
+  const double turn = WrapAngle(TurnHeading() - estimate.yaw);
+  // The sweep in steps of at most ≈ 3° (the corners' reach changes smoothly with the yaw).
+  const int steps = 1 + static_cast<int>(std::ceil(std::abs(turn) / 0.05));
+  for (const int segment : {segment_, segment_ + 1}) {
+    const PathNode& a = nodes_[segment];
+    const PathNode& b = nodes_[segment + 1];
+    if (KindOf(segment) != SegmentKind::kCurb || !a.guide_distance || !b.guide_distance) continue;
+    const CurbLine line = CurbLineOf(segment);
+    const double side = a.curb_side == CurbSide::kRight ? 1.0 : -1.0;
+    // Distance toward the sidewalk from the guide line (the curb's edge).
+    const Eigen::Vector2d toward_sidewalk = side * LeftOf(line.direction);
+    for (int k = 0; k <= steps; ++k) {
+      const double yaw = estimate.yaw + turn * static_cast<double>(k) / steps;
+      const Eigen::Vector2d forward(std::cos(yaw), std::sin(yaw)), left = LeftOf(yaw);
+      for (const double x : {robot::kPioneerFrontOffset, -robot::kPioneerRearOffset}) {
+        for (const double y : {robot::kPioneerHalfWidth, -robot::kPioneerHalfWidth}) {
+          const Eigen::Vector2d corner = estimate.translation() + x * forward + y * left;
+          clearance = std::min(clearance, (corner - line.point).dot(toward_sidewalk));
+        }
+      }
+    }
+  }
+  return clearance;
 }
 
 }  // namespace omniguide::nav

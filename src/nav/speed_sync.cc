@@ -71,8 +71,9 @@ bool SpeedSyncOptions::IsValid(std::string* error) const {
     return fail("speed sync: regions need 0 < near < far < too far, hysteresis below the middle");
   }
   if (!(default_speed > 0.0 && default_speed <= max_speed && standing_below >= 0.0 &&
-        standing_below < default_speed)) {
-    return fail("speed sync: speeds need 0 <= standing < default <= max");
+        standing_below < default_speed && resume_walking_speed > standing_below)) {
+    return fail(
+        "speed sync: speeds need 0 <= standing < default <= max, resume walking > standing");
   }
   if (!(gap_target > near_below && gap_target < far_above && gap_gain >= 0.0 &&
         accelerate_by >= 0.0 && slow_fraction > 0.0 && slow_fraction < 1.0)) {
@@ -199,9 +200,13 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
       // Not the person: too far off the track for the filter's spread, or a jump no walker
       // makes between two readings (the curb or a wall at a corner, a passer-by). Readings
       // that keep disagreeing mean the track is lost: they start a new one.
+      // A refused reading much nearer than the track counts double: the person is the
+      // nearest thing in the lane, and a track on something further (the curb corner behind
+      // the robot after a turn) must give way to them quickly.
       if (innovation * innovation > options_.gate_sigmas * options_.gate_sigmas * s ||
           std::abs(innovation) > options_.max_jump) {
-        if (++rejected_in_row_ >= options_.reseed_after) {
+        rejected_in_row_ += innovation < -options_.max_jump ? 2 : 1;
+        if (rejected_in_row_ >= options_.reseed_after) {
           Seed(gap, robot_speed);
           filter_time_ = stamp;
           rejected_in_row_ = 0;
@@ -237,7 +242,8 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   }
 
   // Step 3 (6): the region, with hysteresis; a change must hold for `confirm` and come
-  // `dwell` after the last one; "too far" (and losing the person) acts at once.
+  // `dwell` after the last one; "too far" acts without the dwell (and losing the person
+  // without the confirmation) while the robot is still asked to move.
   const GapRegion before = state_.region;
   GapRegion region = state_.region;
   if (state_.person_lost) {
@@ -255,9 +261,12 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
     candidate_ = region;
     candidate_since_ = now;
   }
-  if (region != state_.region && !state_.person_lost &&
-      (now - candidate_since_ < options_.confirm ||
-       (region != GapRegion::kTooFar && now - region_since_ < options_.dwell))) {
+  // ("Too far" skips the dwell only while the robot is still asked to move: once the command
+  // is already a stand, stopping sooner changes nothing and would be chatter.)
+  const bool urgent = region == GapRegion::kTooFar && state_.target_speed > 0.0;
+  if (region != state_.region &&
+      ((!state_.person_lost && now - candidate_since_ < options_.confirm) ||
+       (!urgent && now - region_since_ < options_.dwell))) {
     region = state_.region;
   }
   state_.region_changed = region != before;
@@ -267,17 +276,31 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   // Stop and wait at too far (or lost); go again once the person is back within the middle
   // region's far bound (near counts: someone standing close behind a waiting robot is there).
   if (region == GapRegion::kTooFar) state_.waiting = true;
-  const bool within = region <= GapRegion::kMiddle && state_.gap && state_.in_view;
+  // A person walking up to a waiting robot counts as back before they reach the middle: the
+  // robot takes 3 s to reach a walker's pace at the drive's 0.3 m/s², so it sets off while
+  // they are still closing the gap instead of making them stop behind it first.
+  const bool walking_up =
+      state_.gap && state_.person_speed - robot_speed >= options_.resume_walking_speed;
+  const bool within = (region <= GapRegion::kMiddle || walking_up) && state_.gap && state_.in_view;
   if (within && !in_middle_) middle_since_ = now;
   in_middle_ = within;
   if (state_.waiting && within && now - middle_since_ >= options_.resume_after) {
     state_.waiting = false;
+    if (region == GapRegion::kTooFar) {  // walking up from beyond the far region
+      region = state_.region = GapRegion::kFar;
+      state_.region_changed = region != before;
+      region_since_ = now;
+    }
     Resume(now);  // they stood because the robot did: off at the default speed
   }
 
   // Table 6.1, with the person's own speed as the middle region's default.
   state_.command = state_.waiting ? SyncCommand::kStop : CommandFor(region);
   const double walking = tracking_ ? std::max(0.0, x_.y()) : 0.0;
+  // The middle's pull toward the target gap. (Without it, inside the middle the robot would
+  // keep the person's pace and the person, who keeps more room at a faster pace, theirs to
+  // the robot's: the two would slow each other down.)
+  const auto pull = [&](double gap) { return options_.gap_gain * (gap - options_.gap_target); };
   double target = 0.0;
   switch (state_.command) {
     case SyncCommand::kAccelerate:
@@ -285,10 +308,11 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
       target = std::max(walking, robot_speed) + options_.accelerate_by;
       break;
     case SyncCommand::kDefaultSpeed:
-      target = walking - options_.gap_gain * (*state_.gap - options_.gap_target);
+      target = walking - pull(*state_.gap);
       break;
     case SyncCommand::kSlowDown:
-      target = options_.slow_fraction * walking;
+      // Slower than the person, and never faster than the middle's pull would have it.
+      target = std::min(options_.slow_fraction * walking, walking - pull(*state_.gap));
       break;
     case SyncCommand::kStop:
       target = 0.0;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace omniguide::nav {
 namespace {
@@ -89,7 +90,11 @@ TEST(SpeedSyncTest, EachRowOfTable61GivesItsCommand) {
   s = Hold(sync, 1.35, 3.0, now);  // far: slower than the person
   EXPECT_EQ(s.region, GapRegion::kFar);
   EXPECT_EQ(s.command, SyncCommand::kSlowDown);
-  EXPECT_NEAR(s.target_speed, options.slow_fraction * s.person_speed, 1e-9);
+  EXPECT_NEAR(s.target_speed,
+              std::min(options.slow_fraction * s.person_speed,
+                       s.person_speed - options.gap_gain * (*s.gap - options.gap_target)),
+              1e-9);
+  EXPECT_LT(s.target_speed, s.person_speed);
 
   s = Hold(sync, 1.9, 3.0, now);  // too far: stop
   EXPECT_EQ(s.region, GapRegion::kTooFar);
@@ -200,6 +205,25 @@ TEST(SpeedSyncTest, EchoesOutsideTheLaneOrRangeAreNotThePerson) {
   EXPECT_TRUE(sync.state().person_lost);
 }
 
+TEST(SpeedSyncTest, APersonNearerThanTheTrackTakesItOverAtOnce) {
+  // After a turn in place the first echo behind can be the curb corner, not the person; once
+  // they step in behind, nearer than it, the track is theirs within a cycle.
+  const SpeedSyncOptions options;
+  SpeedSync sync(options);
+  robot::Time now = 0.0;
+  Hold(sync, 1.4, 2.0, now, 0.0);  // something standing 1.4 m behind a stopped robot
+  ASSERT_NEAR(*sync.state().gap, 1.4, 0.05);
+  now += kDt;
+  const SpeedSyncState& s = sync.Update(PersonAt(0.5, now), now, kDt, 0.0);
+  EXPECT_NEAR(*s.gap, 0.5, 0.05);
+  // One stray far reading does not move a track, nor do two (a swing, a hidden shank).
+  robot::SonarScan stray = PersonAt(0.5, now + kDt);
+  stray.ranges[11] = 2.0;
+  now += kDt;
+  sync.Update(stray, now, kDt, 0.0);
+  EXPECT_NEAR(*sync.state().gap, 0.5, 0.05);
+}
+
 TEST(SpeedSyncTest, SwingingLegsAndDropOutsNeitherStopNorChatter) {
   const SpeedSyncOptions options;
   Walk walk(options);
@@ -280,17 +304,51 @@ TEST(SpeedSyncTest, AStoppingWalkerStopsTheRobotSoon) {
   }
   ASSERT_NEAR(robot, 0.9, 0.05);
   double stood = -1.0, robot_stood = -1.0;
+  std::vector<double> changes;  // s, the region changes from here on
   for (int k = 0; k < 60 && robot_stood < 0.0; ++k) {
-    walk.Step(0.0);
+    if (walk.Step(0.0).region_changed) changes.push_back(walk.now);
     if (walk.walker == 0.0 && stood < 0.0) stood = walk.now;
     if (walk.robot == 0.0 && robot_stood < 0.0) robot_stood = walk.now;
   }
   ASSERT_GT(robot_stood, 0.0);
   EXPECT_LE(robot_stood - stood, 1.8);
+  // Far, then too far once the robot is already stopping: the stand needs no second change
+  // inside the dwell time (that would be chatter).
+  for (std::size_t i = 1; i < changes.size(); ++i) {
+    EXPECT_GE(changes[i] - changes[i - 1], options.dwell - 1e-9) << "at " << changes[i];
+  }
   EXPECT_LT(walk.gap, options.too_far_above + 0.3);
   // They walk on: so does the robot.
   for (int k = 0; k < 50; ++k) walk.Step(0.9);
   EXPECT_GT(walk.robot, 0.5);
+}
+
+TEST(SpeedSyncTest, AWaitingRobotSetsOffWhenThePersonWalksUpBeforeTheyReachTheMiddle) {
+  // The robot waits (nobody behind yet); the person comes up from 2.2 m behind at 0.9 m/s.
+  // It takes the robot 3 s to reach their pace at 0.3 m/s²: it must set off while they are
+  // still in the far region, not once they stand in the middle behind it.
+  const SpeedSyncOptions options;
+  Walk walk(options);
+  for (int k = 0; k < 50; ++k) walk.Step(0.9);  // walking together
+  // They let go and step out of view: the robot stops and waits.
+  for (int k = 0; k < 20; ++k) {
+    walk.now += kDt;
+    walk.sync.Update(Nobody(walk.now), walk.now, kDt, walk.robot);
+    walk.robot = std::max(0.0, std::min(walk.sync.state().speed, walk.robot - 0.6 * kDt));
+  }
+  ASSERT_TRUE(walk.sync.state().person_lost);
+  ASSERT_EQ(walk.robot, 0.0);
+  // Back in the lane 2.2 m behind, walking up.
+  walk.gap = 2.2;
+  walk.walker = 0.0;
+  double set_off_gap = -1.0;
+  for (int k = 0; k < 60 && walk.gap > options.near_below; ++k) {
+    const SpeedSyncState& s = walk.Step(0.9);
+    if (s.speed > 0.0 && set_off_gap < 0.0) set_off_gap = walk.gap;
+  }
+  EXPECT_GE(set_off_gap, options.far_above - 0.5 * options.hysteresis);
+  EXPECT_LE(set_off_gap, 2.0);  // seen walking up first
+  EXPECT_FALSE(walk.sync.state().waiting);
 }
 
 TEST(SpeedSyncTest, BadOptionsAreNamed) {
@@ -312,6 +370,10 @@ TEST(SpeedSyncTest, BadOptionsAreNamed) {
   o = {};
   o.reading_sigma = 0.0;
   EXPECT_FALSE(o.IsValid(&error));
+  o = {};
+  o.resume_walking_speed = o.standing_below;  // standing would count as walking up
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("resume walking"), std::string::npos);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "omniguide/sim/scene.h"
 
+#include "omniguide/robot/interfaces.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -306,7 +308,8 @@ Scene::Scene(const World& world) : world_(world), route_(world.route.centerline)
 
 OrientedBox Scene::RobotBody(const Pose2& T_world_base) {
   // reference/pioneer3dx.md: 511 × 425 mm, front 210 mm and rear 301 mm from the axle; 0.22 m.
-  constexpr float kFront = 0.210f, kRear = 0.301f, kHalfWidth = 0.2125f, kHeight = 0.22f;
+  constexpr float kFront = robot::kPioneerFrontOffset, kRear = robot::kPioneerRearOffset,
+                  kHalfWidth = robot::kPioneerHalfWidth, kHeight = 0.22f;
   const Eigen::Vector2d centre_base(0.5 * (kFront - kRear), 0.0);
   const Eigen::Vector2d centre = T_world_base * centre_base;
   return OrientedBox::Make(Eigen::Vector3f(centre.x(), centre.y(), 0.5f * kHeight),

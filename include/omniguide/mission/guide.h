@@ -49,6 +49,10 @@ struct GuideOptions {
   /// m either side of a turning node where the taught segment steers instead of the curb (the
   /// lateral window reaches ≈ 1.5 m along the curb and sees it bend there).
   double corner_zone = 1.5;
+  /// m: within the corner window a turn starts early where the body, turning in place from
+  /// here, would come nearer the taught curb lines than this (the acceptance's 0.3 m plus the
+  /// map's ≈ 0.1 m error along the route at a corner).
+  double turn_clearance = 0.4;
   bool calibrate_exposure = true;
   bool IsValid(std::string* error) const;
 };

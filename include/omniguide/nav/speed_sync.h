@@ -53,7 +53,8 @@ struct SpeedSyncOptions {
   /// are not the person.
   double reading_sigma = 0.3, person_acceleration_sigma = 1.0, gate_sigmas = 4.0;
   /// m a reading may differ from the track at most (a swing is ≈ 0.3 m), and the readings in
-  /// a row that, all refused, start a new track.
+  /// a row that, all refused, start a new track (one more than max_jump nearer counts twice:
+  /// the person is the nearest thing behind the robot).
   double max_jump = 0.7;
   int reseed_after = 4;
   /// Region bounds on d (m from the robot's rear edge to the nearer leg). A walker's legs are
@@ -70,6 +71,9 @@ struct SpeedSyncOptions {
   /// the filter then learns the person's own), and the fastest the robot guides at. A person
   /// estimated slower than `standing_below` is standing.
   double default_speed = 0.8, max_speed = 1.2, standing_below = 0.15;
+  /// m/s: a person seen closing the gap to a waiting robot at this pace or faster is back
+  /// before they reach the middle region (half a slow walker's 0.8 m/s).
+  double resume_walking_speed = 0.4;
   /// Middle region: the gap it steers toward (m) and the pull toward it (1/s).
   double gap_target = 0.7, gap_gain = 0.5;
   /// Near: how much faster than the person (m/s). Far: the fraction of the person's speed.

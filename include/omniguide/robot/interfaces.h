@@ -96,7 +96,10 @@ struct SonarMount {
 /// rear array is 8–15 and the thesis's guided-person sonars are 9–14.
 const std::array<SonarMount, kSonarCount>& PioneerSonarRing();
 
-/// Pioneer 3-DX body (reference/pioneer3dx.md): the rear edge is this far behind the axle (m).
+/// Pioneer 3-DX body (reference/pioneer3dx.md: 511 × 425 mm): the rear edge is this far
+/// behind the axle, the front edge this far ahead, and the sides this far either side (m).
 constexpr double kPioneerRearOffset = 0.301;
+constexpr double kPioneerFrontOffset = 0.210;
+constexpr double kPioneerHalfWidth = 0.2125;
 
 }  // namespace omniguide::robot

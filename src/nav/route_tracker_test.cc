@@ -1,0 +1,90 @@
+#include "omniguide/nav/route_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "omniguide/core/units.h"
+
+namespace omniguide::nav {
+namespace {
+
+PathNode Node(double x, double y, std::optional<double> guide_distance,
+              NodeType type = NodeType::kGeneral) {
+  PathNode n;
+  n.type = type;
+  n.position = {x, y};
+  n.guide_distance = guide_distance;
+  return n;
+}
+
+// A curb on the right 1 m from the route along +x to x = 10, a left turn, and on along +y with
+// the curb 1 m to the right of that leg (the line x = 11): an outer corner.
+std::vector<PathNode> LeftCorner() {
+  return {Node(0, 0, 1.0, NodeType::kStart), Node(10, 0, 1.0, NodeType::kTurning),
+          Node(10, 10, 1.0, NodeType::kEnd)};
+}
+
+TEST(RouteTrackerTest, TheProjectionTestPassesNodesAndAStraightBendIsNotATurn) {
+  // Alg. 6.2: N_i → N_{i+1} is passed once the projection of P − N_i reaches |V|.
+  RouteTracker tracker({Node(0, 0, 1.0, NodeType::kStart), Node(5, 0, 1.0), Node(10, 0.5, 1.0),
+                        Node(15, 0.5, 1.0, NodeType::kEnd)},
+                       RouteTrackerOptions{});
+  EXPECT_EQ(tracker.Advance({4.9, 0.3, 0.0}), 0);
+  EXPECT_NEAR(tracker.Remaining({4.9, 0.3, 0.0}), 0.1, 1e-12);
+  EXPECT_FALSE(tracker.TurnAtEnd());  // a 5.7° bend is followed, not turned in place
+  EXPECT_EQ(tracker.Advance({5.1, -0.2, 0.0}), 1);
+  EXPECT_EQ(tracker.segment(), 1);
+  // Past both remaining nodes at once: arrived.
+  EXPECT_EQ(tracker.Advance({15.2, 0.5, 0.0}), 2);
+  EXPECT_TRUE(tracker.arrived());
+}
+
+TEST(RouteTrackerTest, ATurningNodeIsNotPassedUntilTheTurnIsDone) {
+  RouteTracker tracker(LeftCorner(), RouteTrackerOptions{});
+  ASSERT_TRUE(tracker.TurnAtEnd());
+  EXPECT_NEAR(tracker.TurnHeading(), kPi / 2.0, 1e-12);
+  EXPECT_EQ(tracker.Advance({10.3, 0.0, 0.0}), 0);  // overshot, but the turn comes first
+  EXPECT_EQ(tracker.segment(), 0);
+  EXPECT_GT(tracker.TurnCommand(0.0).angular, 0.0);  // a left turn
+  EXPECT_FALSE(tracker.TurnDone(1.0));
+  EXPECT_TRUE(tracker.TurnDone(kPi / 2.0 - 0.01));
+  tracker.FinishTurn();
+  EXPECT_EQ(tracker.segment(), 1);
+}
+
+TEST(RouteTrackerTest, TheTaughtCurbLineLiesTheNodesGuideDistanceToTheCurbSide) {
+  const RouteTracker tracker(LeftCorner(), RouteTrackerOptions{});
+  const CurbLine first = tracker.CurbLineOf(0), second = tracker.CurbLineOf(1);
+  EXPECT_NEAR(first.point.y(), -1.0, 1e-12);  // curb on the right of +x
+  EXPECT_NEAR(first.direction, 0.0, 1e-12);
+  EXPECT_NEAR(second.point.x(), 11.0, 1e-12);  // curb on the right of +y
+  EXPECT_NEAR(second.direction, kPi / 2.0, 1e-12);
+}
+
+TEST(RouteTrackerTest, TheTurnSweepClearanceIsTheNearestCornerOfTheTurningBody) {
+  const RouteTracker tracker(LeftCorner(), RouteTrackerOptions{});
+  // At the node heading +x: the front corners reach furthest toward the next leg's curb
+  // (x = 11) at 45° into the turn, r = √(0.210² + 0.2125²) from the axle; the rear corners
+  // swing toward the first leg's curb (y = −1) by up to √(0.301² + 0.2125²) ≈ 0.368 m.
+  const double front_reach = std::hypot(robot::kPioneerFrontOffset, robot::kPioneerHalfWidth);
+  const double rear_reach = std::hypot(robot::kPioneerRearOffset, robot::kPioneerHalfWidth);
+  EXPECT_NEAR(tracker.TurnSweepClearance({10.0, 0.0, 0.0}),
+              std::min(1.0 - front_reach, 1.0 - rear_reach), 2e-3);
+  // Nearer the next curb, it is that curb's distance minus the front corners' reach.
+  EXPECT_NEAR(tracker.TurnSweepClearance({10.5, 0.0, 0.0}), 0.5 - front_reach, 2e-3);
+  // Part-way into the turn the sweep left is shorter: from 60° on, the front corner's reach
+  // toward the next curb is its reach at 60°.
+  EXPECT_NEAR(tracker.TurnSweepClearance({10.3, 0.3, DegToRad(60.0)}),
+              0.7 - (robot::kPioneerFrontOffset * 0.5 +
+                     robot::kPioneerHalfWidth * std::sin(DegToRad(60.0))),
+              2e-3);
+  // With the last node ahead there is no turn.
+  RouteTracker at_end(LeftCorner(), RouteTrackerOptions{});
+  at_end.FinishTurn();
+  EXPECT_TRUE(std::isinf(at_end.TurnSweepClearance({10.0, 5.0, kPi / 2.0})));
+}
+
+}  // namespace
+}  // namespace omniguide::nav
