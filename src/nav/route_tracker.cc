@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "omniguide/core/units.h"
 
@@ -136,24 +137,43 @@ double RouteTracker::TurnSweepClearance(const Pose2& estimate) const {
   double clearance = std::numeric_limits<double>::infinity();
   if (segment_ + 2 >= static_cast<int>(nodes_.size())) return clearance;
   const double turn = WrapAngle(TurnHeading() - estimate.yaw);
-  // The sweep in steps of at most ≈ 3° (the corners' reach changes smoothly with the yaw).
-  const int steps = 1 + static_cast<int>(std::ceil(std::abs(turn) / 0.05));
+  // The two taught curb lines meet at the curb's corner. Turning away from the curb's side
+  // (left with the curb on the right) it is an outer corner: the sidewalk lies on the
+  // sidewalk side of both lines, and a body corner's clearance is the nearer of the two.
+  // Turning toward it, an inner corner: the road is the quadrant beyond both, the sidewalk
+  // side of either line is sidewalk (the next line's extension behind the robot is the
+  // pavement it came along), and the farther of the two bounds the clearance from below.
+  struct Edge {
+    CurbLine line;
+    Eigen::Vector2d toward_sidewalk;
+  };
+  std::vector<Edge> edges;
+  double side = 1.0;
   for (const int segment : {segment_, segment_ + 1}) {
     const PathNode& a = nodes_[segment];
-    const PathNode& b = nodes_[segment + 1];
-    if (KindOf(segment) != SegmentKind::kCurb || !a.guide_distance || !b.guide_distance) continue;
+    if (KindOf(segment) != SegmentKind::kCurb) continue;
+    side = a.curb_side == CurbSide::kRight ? 1.0 : -1.0;
     const CurbLine line = CurbLineOf(segment);
-    const double side = a.curb_side == CurbSide::kRight ? 1.0 : -1.0;
-    // Distance toward the sidewalk from the guide line (the curb's edge).
-    const Eigen::Vector2d toward_sidewalk = side * LeftOf(line.direction);
-    for (int k = 0; k <= steps; ++k) {
-      const double yaw = estimate.yaw + turn * static_cast<double>(k) / steps;
-      const Eigen::Vector2d forward(std::cos(yaw), std::sin(yaw)), left = LeftOf(yaw);
-      for (const double x : {robot::kPioneerFrontOffset, -robot::kPioneerRearOffset}) {
-        for (const double y : {robot::kPioneerHalfWidth, -robot::kPioneerHalfWidth}) {
-          const Eigen::Vector2d corner = estimate.translation() + x * forward + y * left;
-          clearance = std::min(clearance, (corner - line.point).dot(toward_sidewalk));
+    edges.push_back({line, side * LeftOf(line.direction)});
+  }
+  if (edges.empty()) return clearance;
+  const bool outer = turn * side > 0.0;
+  if (!outer && edges.size() < 2) return clearance;  // one line: its extension may be pavement
+  // The sweep in steps of at most ≈ 3° (the corners' reach changes smoothly with the yaw).
+  const int steps = 1 + static_cast<int>(std::ceil(std::abs(turn) / 0.05));
+  for (int k = 0; k <= steps; ++k) {
+    const double yaw = estimate.yaw + turn * static_cast<double>(k) / steps;
+    const Eigen::Vector2d forward(std::cos(yaw), std::sin(yaw)), left = LeftOf(yaw);
+    for (const double x : {robot::kPioneerFrontOffset, -robot::kPioneerRearOffset}) {
+      for (const double y : {robot::kPioneerHalfWidth, -robot::kPioneerHalfWidth}) {
+        const Eigen::Vector2d corner = estimate.translation() + x * forward + y * left;
+        double d = outer ? std::numeric_limits<double>::infinity()
+                         : -std::numeric_limits<double>::infinity();
+        for (const Edge& e : edges) {
+          const double to_edge = (corner - e.line.point).dot(e.toward_sidewalk);
+          d = outer ? std::min(d, to_edge) : std::max(d, to_edge);
         }
+        clearance = std::min(clearance, d);
       }
     }
   }

@@ -80,6 +80,20 @@ TEST(RouteTrackerTest, TheTurnSweepClearanceIsTheNearestCornerOfTheTurningBody) 
               0.7 - (robot::kPioneerFrontOffset * 0.5 +
                      robot::kPioneerHalfWidth * std::sin(DegToRad(60.0))),
               2e-3);
+  // An inner corner (turning right, toward the curb): the next leg's curb line (x = 9)
+  // extended behind the robot is the pavement it came along, not curb. Short of that line
+  // the only curb near the body is the first leg's (y = −1).
+  const RouteTracker inner({Node(0, 0, 1.0, NodeType::kStart), Node(10, 0, 1.0, NodeType::kTurning),
+                            Node(10, -10, 1.0, NodeType::kEnd)},
+                           RouteTrackerOptions{});
+  EXPECT_NEAR(inner.CurbLineOf(1).point.x(), 9.0, 1e-12);
+  EXPECT_GT(inner.TurnSweepClearance({9.5, 0.0, 0.0}), 0.6);
+  // Only the next leg known at an inner corner: no bound (its extension may be pavement).
+  const RouteTracker blind_then_inner(
+      {Node(0, 0, std::nullopt, NodeType::kStart), Node(10, 0, 1.0, NodeType::kTurning),
+       Node(10, -10, 1.0, NodeType::kEnd)},
+      RouteTrackerOptions{});
+  EXPECT_TRUE(std::isinf(blind_then_inner.TurnSweepClearance({9.5, 0.0, 0.0})));
   // With the last node ahead there is no turn.
   RouteTracker at_end(LeftCorner(), RouteTrackerOptions{});
   at_end.FinishTurn();

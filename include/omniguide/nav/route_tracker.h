@@ -76,8 +76,9 @@ class RouteTracker {
   /// stretch whose line is not in view): pure pursuit toward the line over the lookahead.
   double SteerAlongSegment(const Pose2& estimate) const;
   /// The least distance (m) the body's corners (robot:: Pioneer footprint) come to the curb
-  /// side of the taught curb lines of this segment and the next while turning in place from
-  /// the estimate to TurnHeading(); +∞ where neither is a curb segment with d_node2line.
+  /// of this segment and the next (their taught curb lines, meeting at an outer or an inner
+  /// corner) while turning in place from the estimate to TurnHeading(); +∞ where neither is
+  /// a curb segment, or an inner corner has only one.
   double TurnSweepClearance(const Pose2& estimate) const;
   /// In-place turn command toward TurnHeading().
   robot::VelocityCommand TurnCommand(double heading) const;
