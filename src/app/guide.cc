@@ -292,7 +292,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       return FailMission(err, s.error());
     }
     const nav::SpeedSyncOptions& so = options.sync;
-    report::ErrorSeries measured{"gap d (sonar median)", {200, 90, 20}, {}, {}};
+    report::ErrorSeries measured{"gap d (speed sync filter)", {200, 90, 20}, {}, {}};
     report::ErrorSeries body{"person's body (truth)", {150, 150, 150}, {}, {}};
     report::ErrorSeries robot_speed{"robot speed", {30, 30, 30}, {}, {}};
     report::ErrorSeries person_speed{"person speed (truth)", {60, 160, 60}, {}, {}};
