@@ -279,8 +279,7 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   // A person walking up to a waiting robot counts as back before they reach the middle: the
   // robot takes 3 s to reach a walker's pace at the drive's 0.3 m/s², so it sets off while
   // they are still closing the gap instead of making them stop behind it first.
-  const bool walking_up =
-      state_.gap && state_.person_speed - robot_speed >= options_.resume_walking_speed;
+  const bool walking_up = state_.person_speed - robot_speed >= options_.resume_walking_speed;
   const bool within = (region <= GapRegion::kMiddle || walking_up) && state_.gap && state_.in_view;
   if (within && !in_middle_) middle_since_ = now;
   in_middle_ = within;
@@ -299,8 +298,10 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   const double walking = tracking_ ? std::max(0.0, x_.y()) : 0.0;
   // The middle's pull toward the target gap. (Without it, inside the middle the robot would
   // keep the person's pace and the person, who keeps more room at a faster pace, theirs to
-  // the robot's: the two would slow each other down.)
-  const auto pull = [&](double gap) { return options_.gap_gain * (gap - options_.gap_target); };
+  // the robot's: the two would slow each other down.) No track, no pull: the middle or far
+  // region can still hold for its confirmation after the track is gone (just after a start-
+  // off, before the first reading), and then there is no gap to pull on.
+  const double pull = state_.gap ? options_.gap_gain * (*state_.gap - options_.gap_target) : 0.0;
   double target = 0.0;
   switch (state_.command) {
     case SyncCommand::kAccelerate:
@@ -308,11 +309,11 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
       target = std::max(walking, robot_speed) + options_.accelerate_by;
       break;
     case SyncCommand::kDefaultSpeed:
-      target = walking - pull(*state_.gap);
+      target = walking - pull;
       break;
     case SyncCommand::kSlowDown:
       // Slower than the person, and never faster than the middle's pull would have it.
-      target = std::min(options_.slow_fraction * walking, walking - pull(*state_.gap));
+      target = std::min(options_.slow_fraction * walking, walking - pull);
       break;
     case SyncCommand::kStop:
       target = 0.0;

@@ -224,6 +224,21 @@ TEST(SpeedSyncTest, APersonNearerThanTheTrackTakesItOverAtOnce) {
   EXPECT_NEAR(*sync.state().gap, 0.5, 0.05);
 }
 
+TEST(SpeedSyncTest, StartingOffBeforeAnyReadingGoesAtTheDefaultSpeedWithoutAGap) {
+  // After a turn in place the track starts afresh: until the first reading there is no gap,
+  // the region is still the middle, and the robot sets off at the default speed.
+  const SpeedSyncOptions options;
+  SpeedSync sync(options);
+  robot::Time now = 0.0;
+  Hold(sync, 0.8, 6.0, now);
+  sync.StartOff(now);
+  now += kDt;
+  const SpeedSyncState& s = sync.Update(Nobody(now), now, kDt, 0.0);
+  EXPECT_FALSE(s.gap.has_value());
+  EXPECT_EQ(s.command, SyncCommand::kDefaultSpeed);
+  EXPECT_DOUBLE_EQ(s.target_speed, options.default_speed);
+}
+
 TEST(SpeedSyncTest, SwingingLegsAndDropOutsNeitherStopNorChatter) {
   const SpeedSyncOptions options;
   Walk walk(options);
