@@ -249,22 +249,22 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
         // frontal window sees the taught corner's curb across the path (a fix along the
         // route: the robot is where the teacher's robot was when it saw it).
         if (tracker.TurnAtEnd()) {
+          const double remaining = tracker.Remaining(estimate);
+          const bool in_window = remaining <= options_.route.corner_window;
           const bool corner_seen =
-              record.guide.found && record.guide.ahead &&
+              in_window && record.guide.found && record.guide.ahead &&
               record.guide.ahead_distance <=
-                  follower_options.set_distance + follower_options.corner_margin &&
-              tracker.Remaining(estimate) <= options_.route.corner_window;
+                  follower_options.set_distance + follower_options.corner_margin;
           // Or where going on would bring the body nearer the curb than turn_clearance while
           // it turns (a taught corner cut on a diagonal ends pointing at the next curb).
-          const bool sweep_tight = tracker.Remaining(estimate) <= options_.route.corner_window &&
-                                   tracker.TurnSweepClearance(estimate) <= options_.turn_clearance;
-          if (corner_seen || sweep_tight || tracker.Remaining(estimate) <= 0.0) {
+          const bool sweep_tight =
+              in_window && tracker.TurnSweepClearance(estimate) <= options_.turn_clearance;
+          if (corner_seen || sweep_tight || remaining <= 0.0) {
             if (corner_seen) {
               const double direction = tracker.Direction(tracker.segment());
               const Eigen::Vector2d fixed =
                   estimate.translation() +
-                  tracker.Remaining(estimate) *
-                      Eigen::Vector2d(std::cos(direction), std::sin(direction));
+                  remaining * Eigen::Vector2d(std::cos(direction), std::sin(direction));
               estimate = {fixed.x(), fixed.y(), estimate.yaw};
               reckoner.SetEstimate(estimate);
             }

@@ -1,10 +1,10 @@
 #include "omniguide/sim/scene.h"
 
-#include "omniguide/robot/interfaces.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "omniguide/robot/interfaces.h"
 
 namespace omniguide::sim {
 namespace {
