@@ -71,9 +71,11 @@ bool SpeedSyncOptions::IsValid(std::string* error) const {
     return fail("speed sync: regions need 0 < near < far < too far, hysteresis below the middle");
   }
   if (!(default_speed > 0.0 && default_speed <= max_speed && standing_below >= 0.0 &&
-        standing_below < default_speed && resume_walking_speed > standing_below)) {
+        walking_above >= standing_below && walking_above < default_speed && min_speed >= 0.0 &&
+        min_speed < default_speed && resume_walking_speed > standing_below)) {
     return fail(
-        "speed sync: speeds need 0 <= standing < default <= max, resume walking > standing");
+        "speed sync: speeds need 0 <= standing <= walking above < default <= max, 0 <= min "
+        "< default, resume walking > standing");
   }
   if (!(gap_target > near_below && gap_target < far_above && gap_gain >= 0.0 &&
         accelerate_by >= 0.0 && slow_fraction > 0.0 && slow_fraction < 1.0)) {
@@ -321,9 +323,12 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   }
   // A person standing, or out of the sonars' view, is not followed at any speed.
   // (Someone close behind — near, or short of the target gap — is not standing back.)
+  if (walking < options_.standing_below) state_.person_standing = true;
+  if (walking > options_.walking_above) state_.person_standing = false;
   const bool close =
       region == GapRegion::kNear || (state_.gap && *state_.gap < options_.gap_target);
-  if ((walking < options_.standing_below && !close) || !state_.in_view) target = 0.0;
+  if ((state_.person_standing && !close) || !state_.in_view) target = 0.0;
+  if (target < options_.min_speed) target = 0.0;
   // Just after starting off the person is still getting going (or stepping in behind after a
   // turn): the default speed, unless they are too far or lost; the filter learns their pace.
   if (getting_going && !state_.waiting) target = std::max(target, options_.default_speed);

@@ -102,8 +102,11 @@ TEST(SpeedSyncTest, EachRowOfTable61GivesItsCommand) {
   EXPECT_EQ(s.target_speed, 0.0);
   EXPECT_EQ(s.speed, 0.0);
 
-  // Back to far: still waiting (stopped) until the person is within the middle again; then
-  // it starts off at the default speed.
+  // Back to far, shuffling up (0.25 m/s, slower than resume_walking_speed: not walking up)
+  // and standing there: still waiting (stopped) until the person is within the middle again;
+  // then it starts off at the default speed.
+  for (double gap = 1.9; gap > 1.35; gap -= 0.25 * kDt) s = Hold(sync, gap, kDt, now, 0.0);
+  EXPECT_TRUE(s.waiting);
   s = Hold(sync, 1.35, 2.0, now, 0.0);
   EXPECT_TRUE(s.waiting);
   EXPECT_EQ(s.speed, 0.0);
@@ -320,10 +323,18 @@ TEST(SpeedSyncTest, AStoppingWalkerStopsTheRobotSoon) {
   ASSERT_NEAR(robot, 0.9, 0.05);
   double stood = -1.0, robot_stood = -1.0;
   std::vector<double> changes;  // s, the region changes from here on
+  double lowest_target = 1e9;   // m/s, the lowest command asked for since the walker stood
   for (int k = 0; k < 60 && robot_stood < 0.0; ++k) {
-    if (walk.Step(0.0).region_changed) changes.push_back(walk.now);
+    const SpeedSyncState& s = walk.Step(0.0);
+    if (s.region_changed) changes.push_back(walk.now);
     if (walk.walker == 0.0 && stood < 0.0) stood = walk.now;
     if (walk.robot == 0.0 && robot_stood < 0.0) robot_stood = walk.now;
+    if (stood >= 0.0 && lowest_target < 1e9) {
+      // Once it has asked for a stand, the command does not creep up again while the walker
+      // stands (the filter's lagging speed estimate wanders about standing_below).
+      EXPECT_LE(s.target_speed, lowest_target + 1e-9) << "at " << walk.now;
+    }
+    if (stood >= 0.0) lowest_target = std::min(lowest_target, s.target_speed);
   }
   ASSERT_GT(robot_stood, 0.0);
   EXPECT_LE(robot_stood - stood, 1.8);
@@ -336,6 +347,47 @@ TEST(SpeedSyncTest, AStoppingWalkerStopsTheRobotSoon) {
   // They walk on: so does the robot.
   for (int k = 0; k < 50; ++k) walk.Step(0.9);
   EXPECT_GT(walk.robot, 0.5);
+}
+
+TEST(SpeedSyncTest, AStandingPersonStaysStandingUntilTheyWalkClearlyAgain) {
+  // Someone 0.9 m behind (the middle, beyond the target gap) walks, then all but stands, then
+  // moves at 0.3 m/s: the filter's estimate of a person who stopped mid-stride wanders that
+  // high (campus seed 2: 0.38 m/s), and the robot, braking, must not pick up speed again.
+  const SpeedSyncOptions options;
+  SpeedSync sync(options);
+  robot::Time now = 0.0;
+  SpeedSyncState s = Hold(sync, 0.9, 6.0, now, 0.8);
+  ASSERT_FALSE(s.person_standing);
+  ASSERT_GT(s.target_speed, 0.5);
+  s = Hold(sync, 0.9, 3.0, now, 0.1);  // 0.1 m/s: standing
+  ASSERT_LT(s.person_speed, options.standing_below);
+  EXPECT_TRUE(s.person_standing);
+  EXPECT_EQ(s.target_speed, 0.0);
+  s = Hold(sync, 0.9, 3.0, now, 0.3);  // between the two bounds: still standing
+  ASSERT_GT(s.person_speed, options.standing_below);
+  ASSERT_LT(s.person_speed, options.walking_above);
+  EXPECT_TRUE(s.person_standing);
+  EXPECT_EQ(s.target_speed, 0.0);
+  s = Hold(sync, 0.9, 3.0, now, 0.6);  // walking again
+  EXPECT_FALSE(s.person_standing);
+  EXPECT_GT(s.target_speed, options.min_speed);
+}
+
+TEST(SpeedSyncTest, TheCommandIsAStandOrAtLeastTheSlowestGuidingSpeed) {
+  // Steady walks at every pace and gap: the robot is asked to stand or to guide, never to
+  // crawl (a far-region target of 0.07-0.1 m/s behind someone who stopped added 0.8 s to the
+  // campus stop reaction).
+  const SpeedSyncOptions options;
+  for (double pace = 0.05; pace < 1.2; pace += 0.05) {
+    for (double gap = 0.3; gap < 1.55; gap += 0.1) {
+      SpeedSync sync(options);
+      robot::Time now = 0.0;
+      Hold(sync, 0.7, 4.0, now, pace);  // walking together, then at this gap
+      const SpeedSyncState& s = Hold(sync, gap, 3.0, now, pace);
+      EXPECT_TRUE(s.target_speed == 0.0 || s.target_speed >= options.min_speed - 1e-12)
+          << "pace " << pace << " gap " << gap << ": " << s.target_speed << " m/s";
+    }
+  }
 }
 
 TEST(SpeedSyncTest, AWaitingRobotSetsOffWhenThePersonWalksUpBeforeTheyReachTheMiddle) {
@@ -384,6 +436,12 @@ TEST(SpeedSyncTest, BadOptionsAreNamed) {
   EXPECT_FALSE(o.IsValid(&error));
   o = {};
   o.reading_sigma = 0.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  o = {};
+  o.walking_above = 0.1;  // below standing_below: no hysteresis but a gap
+  EXPECT_FALSE(o.IsValid(&error));
+  o = {};
+  o.min_speed = 1.0;  // above the default speed: it could never start
   EXPECT_FALSE(o.IsValid(&error));
   o = {};
   o.resume_walking_speed = o.standing_below;  // standing would count as walking up

@@ -69,8 +69,16 @@ struct SpeedSyncOptions {
   double confirm = 0.4, dwell = 1.0;
   /// Speeds (m/s): the default the robot starts off at (guided blind walkers 0.8–1.2 m/s;
   /// the filter then learns the person's own), and the fastest the robot guides at. A person
-  /// estimated slower than `standing_below` is standing.
-  double default_speed = 0.8, max_speed = 1.2, standing_below = 0.15;
+  /// estimated slower than `standing_below` is standing, and stays so until estimated faster
+  /// than `walking_above` (hysteresis: a person who stops mid-stride stands with one foot
+  /// 0.3 m ahead of the other, the two rear sonars see different feet, and the filter's speed
+  /// estimate of someone standing wanders up to ≈ 0.38 m/s; without it the robot, braking,
+  /// picked up speed again away from them).
+  double default_speed = 0.8, max_speed = 1.2, standing_below = 0.15, walking_above = 0.4;
+  /// m/s: the slowest the robot guides at; a slower target is a stand. Nobody walks at a
+  /// crawl, and a robot landing on the far region's 0.07-0.1 m/s behind a person who has
+  /// stopped (the filter still sees them creep) took 0.8 s more to stand.
+  double min_speed = 0.15;
   /// m/s: a person seen closing the gap to a waiting robot at this pace or faster is back
   /// before they reach the middle region (half a slow walker's 0.8 m/s).
   double resume_walking_speed = 0.4;
@@ -83,7 +91,7 @@ struct SpeedSyncOptions {
   double max_acceleration = 0.3, max_deceleration = 0.6, max_jerk = 2.0;
   /// s with no reading before the person is out of view (stop: slow down to a stand), and
   /// before they count as lost; s back within the middle's far bound to resume.
-  double view_timeout = 0.6, lost_timeout = 1.0, resume_after = 0.6;
+  double view_timeout = 0.6, lost_timeout = 1.0, resume_after = 0.4;
   /// s after starting off in which a person not yet walking does not stop the robot again.
   double start_grace = 2.0;
   bool IsValid(std::string* error) const;
@@ -96,12 +104,14 @@ struct SpeedSyncState {
   bool in_view = false;       ///< a reading within view_timeout
   GapRegion region = GapRegion::kMiddle;
   SyncCommand command = SyncCommand::kStop;
-  bool person_lost = false;     ///< nobody behind for longer than lost_timeout
-  bool waiting = true;          ///< stopped until the person is back within the middle
-  double target_speed = 0.0;    ///< m/s, what the region asks for
-  double speed = 0.0;           ///< m/s, the limited command
-  double acceleration = 0.0;    ///< m/s², of the limited command
-  bool region_changed = false;  ///< this update changed the region
+  bool person_standing = false;  ///< estimated standing (below standing_below, not yet back
+                                 ///< above walking_above)
+  bool person_lost = false;      ///< nobody behind for longer than lost_timeout
+  bool waiting = true;           ///< stopped until the person is back within the middle
+  double target_speed = 0.0;     ///< m/s, what the region asks for
+  double speed = 0.0;            ///< m/s, the limited command
+  double acceleration = 0.0;     ///< m/s², of the limited command
+  bool region_changed = false;   ///< this update changed the region
 };
 
 class SpeedSync {
