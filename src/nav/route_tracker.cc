@@ -94,7 +94,19 @@ void RouteTracker::FinishTurn() {
   }
 }
 
+int RouteTracker::Reference(int segment) const {
+  const int next = segment + 1;
+  if (nodes_[segment].type != NodeType::kTurning || KindOf(segment) != SegmentKind::kCurb ||
+      next + 1 >= static_cast<int>(nodes_.size()) || KindOf(next) != SegmentKind::kCurb ||
+      nodes_[next + 1].type == NodeType::kTurning ||
+      std::abs(WrapAngle(Direction(next) - Direction(segment))) > options_.turn_threshold) {
+    return segment;
+  }
+  return next;
+}
+
 double RouteTracker::SetDistance(const Pose2& estimate) const {
+  if (Reference(segment_) != segment_) return *to().guide_distance;
   const double da = from().guide_distance.value_or(0.0);
   const double db = to().guide_distance.value_or(da);
   const double f = length() > 0.0 ? std::clamp(Along(estimate) / length(), 0.0, 1.0) : 1.0;
@@ -102,6 +114,7 @@ double RouteTracker::SetDistance(const Pose2& estimate) const {
 }
 
 CurbLine RouteTracker::CurbLineOf(int segment) const {
+  segment = Reference(segment);
   const PathNode& a = nodes_[segment];
   const PathNode& b = nodes_[segment + 1];
   const double side = a.curb_side == CurbSide::kRight ? 1.0 : -1.0;
@@ -115,8 +128,11 @@ CurbLine RouteTracker::CurbLineOf(int segment) const {
 }
 
 double RouteTracker::SteerAlongSegment(const Pose2& estimate) const {
-  const double direction = Direction(segment_);
-  const double approach = std::clamp(-std::atan2(CrossTrack(estimate), options_.lookahead),
+  const int reference = Reference(segment_);
+  const double direction = Direction(reference);
+  const double cross_track =
+      (estimate.translation() - nodes_[reference].position).dot(LeftOf(direction));
+  const double approach = std::clamp(-std::atan2(cross_track, options_.lookahead),
                                      -options_.max_approach, options_.max_approach);
   const double error = WrapAngle(direction + approach - estimate.yaw);
   return std::clamp(options_.heading_gain * error, -options_.max_angular, options_.max_angular);

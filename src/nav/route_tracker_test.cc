@@ -100,5 +100,40 @@ TEST(RouteTrackerTest, TheTurnSweepClearanceIsTheNearestCornerOfTheTurningBody) 
   EXPECT_TRUE(std::isinf(at_end.TurnSweepClearance({10.0, 5.0, kPi / 2.0})));
 }
 
+TEST(RouteTrackerTest, LeavingAnInnerCornerTheStraightLegBeyondIsTheLine) {
+  // The corner world's shape: the teacher's robot followed the curb round a right turn, so the
+  // turning node lies on its curve (0.3 m short of the next leg's line, measured 0.8 m from the
+  // curb mid-curve) and the chord to the next node cuts inside the taught path.
+  const RouteTracker tracker({Node(0, 0, 1.0, NodeType::kStart), Node(10, 0, 1.0),
+                              Node(10.9, -0.2, 0.8, NodeType::kTurning), Node(11.2, -3.4, 1.0),
+                              Node(11.2, -6.6, 1.0), Node(11.2, -10, 1.0, NodeType::kEnd)},
+                             RouteTrackerOptions{});
+  EXPECT_EQ(tracker.Reference(0), 0);
+  EXPECT_EQ(tracker.Reference(1), 1);  // toward the turn: its own chord
+  EXPECT_EQ(tracker.Reference(2), 3);  // leaving the turn: the straight leg beyond
+  EXPECT_EQ(tracker.Reference(3), 3);
+  // Its curb line is that leg's (x = 10.2, the curb 1 m right of the southward leg), not
+  // tilted through the turning node's mid-curve measurement.
+  const CurbLine after = tracker.CurbLineOf(2);
+  EXPECT_NEAR(after.point.x(), 10.2, 1e-12);
+  EXPECT_NEAR(after.direction, -kPi / 2.0, 1e-12);
+  RouteTracker moving = tracker;
+  moving.Advance({10.9, -0.2, 0.0});
+  ASSERT_EQ(moving.segment(), 1);
+  ASSERT_TRUE(moving.TurnAtEnd());
+  moving.FinishTurn();
+  ASSERT_EQ(moving.segment(), 2);
+  // The guide distance to keep is the leg's 1.0 m all along, not 0.8 m rising to 1.0 m.
+  EXPECT_NEAR(moving.SetDistance({10.9, -0.2, -kPi / 2.0}), 1.0, 1e-12);
+  EXPECT_NEAR(moving.SetDistance({11.1, -1.7, -kPi / 2.0}), 1.0, 1e-12);
+  // On the chord and along it, the robot still steers left, out onto the leg's line.
+  const double chord = std::atan2(-3.2, 0.3);
+  EXPECT_GT(moving.SteerAlongSegment({10.9, -0.2, chord}), 0.05);
+  // On the leg's line, along it: straight on.
+  EXPECT_NEAR(moving.SteerAlongSegment({11.2, -1.0, -kPi / 2.0}), 0.0, 1e-12);
+  // Where the turn is followed by another turn there is no straight leg to take: its own.
+  EXPECT_EQ(RouteTracker(LeftCorner(), RouteTrackerOptions{}).Reference(1), 1);
+}
+
 }  // namespace
 }  // namespace omniguide::nav

@@ -63,17 +63,27 @@ class RouteTracker {
   double CrossTrack(const Pose2& estimate) const;
   /// Direction of a segment (rad, map frame).
   double Direction(int segment) const;
-  /// The guide distance to keep at the estimate, interpolated along a curb segment.
+  /// The guide distance to keep at the estimate, interpolated along a curb segment; after a
+  /// turning node, the next node's (see Reference()).
   double SetDistance(const Pose2& estimate) const;
-  /// The taught curb line of a curb segment (point on the guide line, direction of travel).
+  /// The taught curb line of a curb segment (point on the guide line, direction of travel);
+  /// after a turning node, the line of the straight segment beyond (see Reference()).
   CurbLine CurbLineOf(int segment) const;
+  /// The segment whose line the robot keeps to on `segment`: itself, or, for a curb segment
+  /// leaving a turning node, the straight curb segment that continues it. The teacher's robot
+  /// followed the curb round the corner, so the turning node lies on its curve and the chord
+  /// from it to the next node cuts inside the taught path (corner world: ≈ 0.1 m, 1.5 m past
+  /// the corner), and its d_node2line was measured mid-curve (0.80 m against 1.01 m either
+  /// side): the straight segment beyond is the taught line.
+  int Reference(int segment) const;
   /// Whether reaching the present segment's end needs a turn in place, and to which heading.
   bool TurnAtEnd() const;
   double TurnHeading() const { return Direction(segment_ + 1); }
   /// Marks the turn at the end of the present segment done: passes its end node.
   void FinishTurn();
-  /// Steering along the present segment's line from the estimate (blind stretches, or a curb
-  /// stretch whose line is not in view): pure pursuit toward the line over the lookahead.
+  /// Steering along the present segment's line (Reference()) from the estimate (blind
+  /// stretches, or a curb stretch whose line is not in view or bends at a corner): pure
+  /// pursuit toward the line over the lookahead.
   double SteerAlongSegment(const Pose2& estimate) const;
   /// The least distance (m) the body's corners (robot:: Pioneer footprint) come to the curb
   /// of this segment and the next (their taught curb lines, meeting at an outer or an inner
