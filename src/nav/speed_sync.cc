@@ -118,8 +118,9 @@ void SpeedSync::StartOff(robot::Time now) {
   // The route stopped the robot, and a turn in place moves the person out of the lane behind
   // it: the next readings start a fresh track.
   tracking_ = false;
-  state_.region = candidate_ = GapRegion::kMiddle;
-  region_since_ = candidate_since_ = now;
+  state_.region = GapRegion::kMiddle;
+  away_ = false;
+  region_since_ = now;
   Resume(now);
 }
 
@@ -259,16 +260,21 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   if (getting_going && region > GapRegion::kMiddle && !state_.person_lost) {
     region = state_.region;
   }
-  if (region != candidate_) {
-    candidate_ = region;
-    candidate_since_ = now;
+  // The confirmation counts from when the gap first left the present region, whichever
+  // region it is in now: a walker closing in on a robot still in its far region reads near
+  // and middle by turns (the legs' swing about the near bound), and restarting the count at
+  // each flip kept the robot in "far" for 2 s after they had caught up (campus seed 4).
+  if (region == state_.region) {
+    away_ = false;
+  } else if (!away_) {
+    away_ = true;
+    away_since_ = now;
   }
   // ("Too far" skips the dwell only while the robot is still asked to move: once the command
   // is already a stand, stopping sooner changes nothing and would be chatter.)
   const bool urgent = region == GapRegion::kTooFar && state_.target_speed > 0.0;
-  if (region != state_.region &&
-      ((!state_.person_lost && now - candidate_since_ < options_.confirm) ||
-       (!urgent && now - region_since_ < options_.dwell))) {
+  if (region != state_.region && ((!state_.person_lost && now - away_since_ < options_.confirm) ||
+                                  (!urgent && now - region_since_ < options_.dwell))) {
     region = state_.region;
   }
   state_.region_changed = region != before;

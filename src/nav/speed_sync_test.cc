@@ -390,6 +390,28 @@ TEST(SpeedSyncTest, TheCommandIsAStandOrAtLeastTheSlowestGuidingSpeed) {
   }
 }
 
+TEST(SpeedSyncTest, LeavingARegionConfirmsEvenIfTheNewOneFlickers) {
+  // Far, then the gap reads near and middle by turns (a walker catching up, legs swinging
+  // about the near bound): it has left "far", and the region changes once the confirmation
+  // has passed, not only once one of the two holds that long.
+  SpeedSyncOptions options;
+  options.reading_sigma = 0.02;  // the estimate follows each reading
+  SpeedSync sync(options);
+  robot::Time now = 0.0;
+  Hold(sync, 0.7, 6.0, now, 0.6);
+  SpeedSyncState s = Hold(sync, 1.3, 3.0, now, 0.6);
+  ASSERT_EQ(s.region, GapRegion::kFar);
+  const robot::Time left = now;
+  robot::Time changed = -1.0;
+  for (int k = 0; k < 20 && changed < 0.0; ++k) {
+    s = Hold(sync, k % 2 == 0 ? 0.25 : 0.6, kDt, now, 0.6);
+    if (s.region != GapRegion::kFar) changed = now;
+  }
+  ASSERT_GT(changed, 0.0) << "stuck in far";
+  EXPECT_LE(changed - left, options.confirm + 2 * kDt + 1e-9);
+  EXPECT_NE(s.region, GapRegion::kFar);
+}
+
 TEST(SpeedSyncTest, AWaitingRobotSetsOffWhenThePersonWalksUpBeforeTheyReachTheMiddle) {
   // The robot waits (nobody behind yet); the person comes up from 2.2 m behind at 0.9 m/s.
   // It takes the robot 3 s to reach their pace at 0.3 m/s²: it must set off while they are

@@ -64,7 +64,8 @@ struct SpeedSyncOptions {
   /// transducers, whose beams miss the axis behind the robot, lose them beyond ≈ 2 m).
   double near_below = 0.4, far_above = 1.1, too_far_above = 1.6;
   double hysteresis = 0.08;  ///< m past a bound before the region changes
-  /// s a new region must hold before the command changes, and s since the last change
+  /// s the gap must stay out of the present region before the region changes (to the one
+  /// it is in then), and s since the last change
   /// ("too far" needs only the confirmation, losing the person acts at once).
   double confirm = 0.4, dwell = 1.0;
   /// Speeds (m/s): the default the robot starts off at (guided blind walkers 0.8–1.2 m/s;
@@ -153,8 +154,9 @@ class SpeedSync {
   Eigen::Matrix2d P_ = Eigen::Matrix2d::Identity();
   robot::Time filter_time_ = 0.0;
   int rejected_in_row_ = 0;
-  robot::Time region_since_ = 0.0, middle_since_ = 0.0, candidate_since_ = 0.0;
-  GapRegion candidate_ = GapRegion::kMiddle;
+  robot::Time region_since_ = 0.0, middle_since_ = 0.0;
+  bool away_ = false;             // the gap classifies outside the present region
+  robot::Time away_since_ = 0.0;  // since when
   bool in_middle_ = false;
   std::optional<robot::Time> started_off_at_;
   SpeedSyncState state_;
