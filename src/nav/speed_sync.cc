@@ -278,7 +278,10 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
     region = state_.region;
   }
   state_.region_changed = region != before;
-  if (state_.region_changed) region_since_ = now;
+  if (state_.region_changed) {
+    region_since_ = now;
+    away_ = false;  // a new region: the next departure from it counts afresh
+  }
   state_.region = region;
 
   // Stop and wait at too far (or lost); go again once the person is back within the middle
@@ -297,6 +300,7 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
       region = state_.region = GapRegion::kFar;
       state_.region_changed = region != before;
       region_since_ = now;
+      away_ = false;
     }
     Resume(now);  // they stood because the robot did: off at the default speed
   }

@@ -71,8 +71,8 @@ struct SpeedSyncOptions {
   /// Speeds (m/s): the default the robot starts off at (guided blind walkers 0.8–1.2 m/s;
   /// the filter then learns the person's own), and the fastest the robot guides at. A person
   /// estimated slower than `standing_below` is standing, and stays so until estimated faster
-  /// than `walking_above` (hysteresis: a person who stops mid-stride stands with one foot
-  /// 0.3 m ahead of the other, the two rear sonars see different feet, and the filter's speed
+  /// than `walking_above` (hysteresis: a person who stops mid-stride stands with the feet
+  /// 0.6 m apart, the two straight-back sonars see different feet, and the filter's speed
   /// estimate of someone standing wanders up to ≈ 0.38 m/s; without it the robot, braking,
   /// picked up speed again away from them).
   double default_speed = 0.8, max_speed = 1.2, standing_below = 0.15, walking_above = 0.4;
