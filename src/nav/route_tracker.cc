@@ -61,7 +61,8 @@ double RouteTracker::Along(const Pose2& estimate) const {
 }
 
 double RouteTracker::CrossTrack(const Pose2& estimate) const {
-  return (estimate.translation() - from().position).dot(LeftOf(Direction(segment_)));
+  const int reference = Reference(segment_);
+  return (estimate.translation() - nodes_[reference].position).dot(LeftOf(Direction(reference)));
 }
 
 bool RouteTracker::TurnAtEnd() const {
@@ -128,11 +129,8 @@ CurbLine RouteTracker::CurbLineOf(int segment) const {
 }
 
 double RouteTracker::SteerAlongSegment(const Pose2& estimate) const {
-  const int reference = Reference(segment_);
-  const double direction = Direction(reference);
-  const double cross_track =
-      (estimate.translation() - nodes_[reference].position).dot(LeftOf(direction));
-  const double approach = std::clamp(-std::atan2(cross_track, options_.lookahead),
+  const double direction = Direction(Reference(segment_));
+  const double approach = std::clamp(-std::atan2(CrossTrack(estimate), options_.lookahead),
                                      -options_.max_approach, options_.max_approach);
   const double error = WrapAngle(direction + approach - estimate.yaw);
   return std::clamp(options_.heading_gain * error, -options_.max_angular, options_.max_angular);

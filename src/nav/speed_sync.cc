@@ -119,7 +119,7 @@ void SpeedSync::StartOff(robot::Time now) {
   // it: the next readings start a fresh track.
   tracking_ = false;
   state_.region = GapRegion::kMiddle;
-  away_ = false;
+  away_since_.reset();
   region_since_ = now;
   Resume(now);
 }
@@ -265,22 +265,21 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   // and middle by turns (the legs' swing about the near bound), and restarting the count at
   // each flip kept the robot in "far" for 2 s after they had caught up (campus seed 4).
   if (region == state_.region) {
-    away_ = false;
-  } else if (!away_) {
-    away_ = true;
+    away_since_.reset();
+  } else if (!away_since_) {
     away_since_ = now;
   }
   // ("Too far" skips the dwell only while the robot is still asked to move: once the command
   // is already a stand, stopping sooner changes nothing and would be chatter.)
   const bool urgent = region == GapRegion::kTooFar && state_.target_speed > 0.0;
-  if (region != state_.region && ((!state_.person_lost && now - away_since_ < options_.confirm) ||
+  if (region != state_.region && ((!state_.person_lost && now - *away_since_ < options_.confirm) ||
                                   (!urgent && now - region_since_ < options_.dwell))) {
     region = state_.region;
   }
   state_.region_changed = region != before;
   if (state_.region_changed) {
     region_since_ = now;
-    away_ = false;  // a new region: the next departure from it counts afresh
+    away_since_.reset();  // a new region: the next departure from it counts afresh
   }
   state_.region = region;
 
@@ -300,7 +299,7 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
       region = state_.region = GapRegion::kFar;
       state_.region_changed = region != before;
       region_since_ = now;
-      away_ = false;
+      away_since_.reset();
     }
     Resume(now);  // they stood because the robot did: off at the default speed
   }

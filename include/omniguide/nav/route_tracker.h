@@ -59,7 +59,8 @@ class RouteTracker {
   double length() const;
   /// m the present segment's end still lies ahead (L_v − L_wv).
   double Remaining(const Pose2& estimate) const { return length() - Along(estimate); }
-  /// The signed offset (m, left positive) of the estimate from the present segment's line.
+  /// The signed offset (m, left positive) of the estimate from the line the robot keeps to on
+  /// the present segment (Reference()).
   double CrossTrack(const Pose2& estimate) const;
   /// Direction of a segment (rad, map frame).
   double Direction(int segment) const;

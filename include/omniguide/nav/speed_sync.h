@@ -155,8 +155,8 @@ class SpeedSync {
   robot::Time filter_time_ = 0.0;
   int rejected_in_row_ = 0;
   robot::Time region_since_ = 0.0, middle_since_ = 0.0;
-  bool away_ = false;             // the gap classifies outside the present region
-  robot::Time away_since_ = 0.0;  // since when
+  // Since when the gap has classified outside the present region (none: it is inside).
+  std::optional<robot::Time> away_since_;
   bool in_middle_ = false;
   std::optional<robot::Time> started_off_at_;
   SpeedSyncState state_;
