@@ -152,7 +152,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       "time_s,mode,segment,estimate_x,estimate_y,estimate_yaw,anchored,true_x,true_y,true_yaw,"
       "lateral_error,guide_found,guide_gamma,guide_distance,gap_m,region,command,target_mps,"
       "speed_mps,person_x,person_y,person_gap_true_m,person_speed_mps,person_activity,"
-      "curb_clearance_m,stop,person_speed_estimated_mps\n";
+      "curb_clearance_m,stop,person_speed_estimated_mps,person_leg_gap_true_m\n";
   double next_progress = 0.0;
   const auto observe = [&](const mission::GuideCycle& r) {
     const Pose2& pose = sim.true_pose();
@@ -175,14 +175,14 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       const Eigen::Vector2d pp = person.position();
       trace += fmt::format(
           "{:.2f},{},{},{:.5f},{:.5f},{:.6f},{},{:.5f},{:.5f},{:.6f},{:.4f},{},{:.6f},{:.5f},{},{},"
-          "{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.3f},{},{:.4f},{},{:.3f}\n",
+          "{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.3f},{},{:.4f},{},{:.3f},{:.4f}\n",
           r.time, ToString(r.mode), r.segment, r.estimate.x, r.estimate.y, r.estimate.yaw,
           r.anchored ? 1 : 0, pose.x, pose.y, pose.yaw, lateral, r.guide.found ? 1 : 0,
           r.guide.gamma, r.guide.distance, r.sync.gap ? fmt::format("{:.3f}", *r.sync.gap) : "",
           nav::ToString(r.sync.region), nav::ToString(r.sync.command), r.sync.target_speed,
           r.sync.speed, pp.x(), pp.y(), person.gap(), person.speed(),
           sim::ToString(person.activity()), route_truth.curb_clearance(), r.stop_reason,
-          r.sync.person_speed);
+          r.sync.person_speed, person.LegGap(pose));
     }
     if (show_progress && r.time >= next_progress) {
       err << fmt::format(
@@ -220,7 +220,8 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       if (s.region == nav::GapRegion::kMiddle) ++walking_middle;
     }
     // The gap while the person is behind the robot (not stepping aside): the truth (body
-    // centre to the rear edge, along the track) and the speed sync's estimate (nearer leg).
+    // centre to the rear edge, along the track) and the speed sync's estimate d. (d rides on
+    // the legs' mean, ≈ the body's gap less a shank's radius: each reading is either shank.)
     if (s.person_walking || s.person_paused) {
       gap_max = std::max(gap_max, s.gap_true);
       if (std::isfinite(s.gap_measured))

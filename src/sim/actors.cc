@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "omniguide/core/units.h"
 
@@ -140,6 +141,16 @@ double GuidedPersonModel::TrackHeading(double s) const {
 
 double GuidedPersonModel::gap() const { return track_s_.back() - s_ - rear_offset_; }
 
+double GuidedPersonModel::LegGap(const Pose2& robot) const {
+  const Eigen::Vector2d forward(std::cos(robot.yaw), std::sin(robot.yaw));
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const VerticalCylinder& leg : Legs()) {
+    const double behind = -(leg.centre.cast<double>() - robot.translation()).dot(forward);
+    nearest = std::min(nearest, behind - rear_offset_ - leg.radius);
+  }
+  return nearest;
+}
+
 Eigen::Vector2d GuidedPersonModel::position() const {
   const double heading = TrackHeading(s_);
   return TrackPoint(s_) + side_ * aside_ * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
@@ -169,7 +180,10 @@ void GuidedPersonModel::Step(double dt, double time, const Pose2& robot) {
       }
     }
   }
-  double preferred = person_.speed;
+  // At the start the person stands holding the handle until the robot sets off (they feel it
+  // pull): a guided walker does not walk up to a robot that has not yet moved.
+  const bool robot_set_off = track_s_.size() > 2;
+  double preferred = robot_set_off ? person_.speed : 0.0;
   if (event_) {
     const PersonEvent& e = person_.events[*event_];
     switch (e.type) {

@@ -110,5 +110,43 @@ TEST(GuidedPersonTest, TwoShanksAtThePersonSwingingWithTheGait) {
   EXPECT_NEAR(spread_max, gait.step_length, 0.02);  // ± half a step each
 }
 
+TEST(GuidedPersonTest, StandsAtTheStartUntilTheRobotSetsOff) {
+  GuidedPerson p;
+  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerRearOffset);
+  Pose2 robot;
+  double time = 0.0;
+  Drive(person, robot, time, 0.0, 2.0);  // the robot waits for its person
+  EXPECT_EQ(person.speed(), 0.0);
+  EXPECT_NEAR(person.gap(), p.start_gap, 1e-9);
+  Drive(person, robot, time, 0.5, 2.0);  // it goes: so do they
+  EXPECT_GT(person.speed(), 0.3);
+  EXPECT_GT(person.walked(), 0.3);
+}
+
+TEST(GuidedPersonTest, TheNearerShankIsWhatTheRearSonarsMeasure) {
+  GuidedPerson p;
+  const Follower gait;
+  GuidedPersonModel person(p, gait, Pose2{}, robot::kPioneerRearOffset);
+  Pose2 robot;
+  double time = 0.0;
+  double spread_max = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    Drive(person, robot, time, 0.8, 0.05);
+    // The nearer leg is never behind the body centre, and at most half a step (plus the
+    // shank's radius, the surface the echo comes from) ahead of it. (gap() runs along the
+    // robot's recorded track, a point every 2 cm, so it may lag the robot by that much.)
+    const double ahead = person.gap() - person.LegGap(robot);
+    constexpr double kTrackLag = 0.02;
+    EXPECT_GE(ahead, 0.5 * gait.shank_diameter - kTrackLag);
+    EXPECT_LE(ahead, 0.5 * gait.step_length + 0.5 * gait.shank_diameter + kTrackLag);
+    spread_max = std::max(spread_max, ahead);
+  }
+  EXPECT_GT(spread_max, 0.25 * gait.step_length);  // the swing shows
+  // Turned about, the robot has the person in front of it: the gap along its axis is negative.
+  Pose2 facing = robot;
+  facing.yaw = 3.14159265358979;
+  EXPECT_LT(person.LegGap(facing), 0.0);
+}
+
 }  // namespace
 }  // namespace omniguide::sim

@@ -47,7 +47,7 @@ struct SpeedSyncOptions {
   double lane_half_width = 0.55;
   /// A reading older than this (s) is not used (the rear array fires each sonar every 0.32 s).
   double max_reading_age = 0.5;
-  /// The filter: 1-σ of one reading about the nearer leg (m; the front foot swings ≈ 0.3 m
+  /// The filter: 1-σ of one reading about the legs' mean (m; the front foot swings ≈ 0.3 m
   /// ahead of the body and back each step), the person's speed changes (m/s² per √s: a
   /// walker stops from 1 m/s in about a step), and the innovation gate (σ) for readings that
   /// are not the person.
@@ -57,9 +57,12 @@ struct SpeedSyncOptions {
   /// the person is the nearest thing behind the robot).
   double max_jump = 0.7;
   int reseed_after = 4;
-  /// Region bounds on d (m from the robot's rear edge to the nearer leg). A walker's legs are
-  /// 0.10–0.20 m apart and each step swings the front leg ≈ 0.3 m ahead of the body: "near"
-  /// means the front foot is about to reach the robot; a guided person holding a 0.6–0.8 m
+  /// Region bounds on d (m from the robot's rear edge to the legs: each reading is one shank,
+  /// either, so d rides on their mean, about the body's gap less a shank's radius; campus
+  /// seed 1: d − body gap −0.06 ± 0.07 m while walking, the nearer shank's truth 0.2 m nearer
+  /// on average, swinging). A walker's legs are 0.10–0.20 m apart and each step swings the
+  /// front leg ≈ 0.3 m ahead of the body: "near" means the front foot is about to reach the
+  /// robot; a guided person holding a 0.6–0.8 m
   /// handle walks 0.5–1.1 m behind; past 1.6 m they have let go or stopped (and the ±170°
   /// transducers, whose beams miss the axis behind the robot, lose them beyond ≈ 2 m).
   double near_below = 0.4, far_above = 1.1, too_far_above = 1.6;
@@ -99,7 +102,7 @@ struct SpeedSyncOptions {
 };
 
 struct SpeedSyncState {
-  std::optional<double> gap;  ///< d (m, the filter's gap to the nearer leg), once seen
+  std::optional<double> gap;  ///< d (m, the filter's gap to the legs), once seen
   double person_speed = 0.0;  ///< m/s, the filter's walking speed of the person
   int readings = 0;           ///< readings used this update
   bool in_view = false;       ///< a reading within view_timeout

@@ -63,6 +63,11 @@ class GuidedPersonModel {
   double walked() const { return walked_; }
   /// m from the robot's rear edge to the body centre, along the track.
   double gap() const;
+  /// m from the rear edge of the robot at `robot` (true pose) to the nearer shank's surface,
+  /// along the robot's axis: what the straight-back sonars measure, and what the speed sync's
+  /// region bounds (Table 6.1) are drawn on. A person who stopped mid-stride has one foot up to
+  /// half a step nearer than their body.
+  double LegGap(const Pose2& robot) const;
   PersonActivity activity() const { return activity_; }
   /// The script event running now (index into events), if any.
   std::optional<std::size_t> current_event() const { return event_; }

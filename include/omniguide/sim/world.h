@@ -114,9 +114,9 @@ struct PersonEvent {
 };
 
 /// The person the robot guides (guide phase): walks behind the robot along its track and
-/// reacts to it — at their own preferred speed, never closer than the comfort gap, stopping
-/// when the robot stops, falling behind when it is faster than they walk. The legs (gait, shank
-/// size) are the follower's.
+/// reacts to it — standing at the start until the robot sets off, then at their own preferred
+/// speed, never closer than the comfort gap, stopping when the robot stops, falling behind when
+/// it is faster than they walk. The legs (gait, shank size) are the follower's.
 struct GuidedPerson {
   double speed = 0.9;  ///< preferred walking speed (m/s), 0.6–1.3 (reference/pioneer3dx.md)
   /// m from the robot's rear edge to the person's body centre at the start, and the closest
