@@ -91,13 +91,13 @@ TEST(GuidedPersonTest, ThePauseSlowAndStepAsideEventsRunAsScripted) {
   EXPECT_NEAR(person.position().y(), 0.0, 1e-6);
 }
 
-TEST(GuidedPersonTest, TwoShanksAtThePersonSwingingWithTheGait) {
+TEST(GuidedPersonTest, TwoShanksAtThePersonSwingingWithTheGaitTheNearerOneIsWhatSonarSees) {
   GuidedPerson p;
   const Follower gait;
   GuidedPersonModel person(p, gait, Pose2{}, robot::kPioneerRearOffset);
   Pose2 robot;
   double time = 0.0;
-  double spread_max = 0.0;
+  double spread_max = 0.0, ahead_max = 0.0;
   for (int k = 0; k < 300; ++k) {
     Drive(person, robot, time, 0.8, 0.05);
     const std::vector<VerticalCylinder> legs = person.Legs();
@@ -106,8 +106,21 @@ TEST(GuidedPersonTest, TwoShanksAtThePersonSwingingWithTheGait) {
     EXPECT_NEAR((mid - person.position()).norm(), 0.0, 1e-4);
     spread_max = std::max(spread_max, double{std::abs(legs[0].centre.x() - legs[1].centre.x())});
     EXPECT_NEAR(legs[0].radius, 0.5 * gait.shank_diameter, 1e-6);
+    // The nearer shank is never behind the body centre, and at most half a step (plus the
+    // shank's radius, the surface the echo comes from) ahead of it. (gap() runs along the
+    // robot's recorded track, a point every 2 cm, so it may lag the robot by that much.)
+    const double ahead = person.gap() - person.LegGap(robot);
+    constexpr double kTrackLag = 0.02;
+    EXPECT_GE(ahead, 0.5 * gait.shank_diameter - kTrackLag);
+    EXPECT_LE(ahead, 0.5 * gait.step_length + 0.5 * gait.shank_diameter + kTrackLag);
+    ahead_max = std::max(ahead_max, ahead);
   }
   EXPECT_NEAR(spread_max, gait.step_length, 0.02);  // ± half a step each
+  EXPECT_GT(ahead_max, 0.25 * gait.step_length);    // the swing shows in the nearer shank
+  // Turned about, the robot has the person in front of it: the gap along its axis is negative.
+  Pose2 facing = robot;
+  facing.yaw = 3.14159265358979;
+  EXPECT_LT(person.LegGap(facing), 0.0);
 }
 
 TEST(GuidedPersonTest, StandsAtTheStartUntilTheRobotSetsOff) {
@@ -121,31 +134,6 @@ TEST(GuidedPersonTest, StandsAtTheStartUntilTheRobotSetsOff) {
   Drive(person, robot, time, 0.5, 2.0);  // it goes: so do they
   EXPECT_GT(person.speed(), 0.3);
   EXPECT_GT(person.walked(), 0.3);
-}
-
-TEST(GuidedPersonTest, TheNearerShankIsWhatTheRearSonarsMeasure) {
-  GuidedPerson p;
-  const Follower gait;
-  GuidedPersonModel person(p, gait, Pose2{}, robot::kPioneerRearOffset);
-  Pose2 robot;
-  double time = 0.0;
-  double spread_max = 0.0;
-  for (int k = 0; k < 200; ++k) {
-    Drive(person, robot, time, 0.8, 0.05);
-    // The nearer leg is never behind the body centre, and at most half a step (plus the
-    // shank's radius, the surface the echo comes from) ahead of it. (gap() runs along the
-    // robot's recorded track, a point every 2 cm, so it may lag the robot by that much.)
-    const double ahead = person.gap() - person.LegGap(robot);
-    constexpr double kTrackLag = 0.02;
-    EXPECT_GE(ahead, 0.5 * gait.shank_diameter - kTrackLag);
-    EXPECT_LE(ahead, 0.5 * gait.step_length + 0.5 * gait.shank_diameter + kTrackLag);
-    spread_max = std::max(spread_max, ahead);
-  }
-  EXPECT_GT(spread_max, 0.25 * gait.step_length);  // the swing shows
-  // Turned about, the robot has the person in front of it: the gap along its axis is negative.
-  Pose2 facing = robot;
-  facing.yaw = 3.14159265358979;
-  EXPECT_LT(person.LegGap(facing), 0.0);
 }
 
 }  // namespace
