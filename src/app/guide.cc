@@ -11,6 +11,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "app/guide_metrics.h"
 #include "app/mission_setup.h"
 #include "app/support.h"
 #include "omniguide/core/text_io.h"
@@ -138,14 +139,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   std::size_t hint = 0;
 
   // Per-cycle truth for the summary and the figures.
-  struct Sample {
-    double time, gap_measured, gap_true, robot_speed, person_speed, target_speed, lateral;
-    nav::GapRegion region;
-    bool person_walking, person_paused, waiting, region_changed;
-    mission::GuideMode mode;
-    Eigen::Vector2d position;
-  };
-  std::vector<Sample> samples;
+  std::vector<GuideSample> samples;
   std::vector<double> curb_lateral;
   double blind_lateral_max = 0.0;
   std::string trace =
@@ -167,10 +161,22 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       blind_lateral_max = std::max(blind_lateral_max, lateral);
     const sim::GuidedPersonModel& person = *sim.guided_person();
     const bool walking = person.activity() == sim::PersonActivity::kWalking;
-    samples.push_back({r.time, r.sync.gap.value_or(std::nan("")), person.gap(),
-                       r.odometry.velocity.linear, person.speed(), r.sync.target_speed, lateral,
-                       r.sync.region, walking, person.activity() == sim::PersonActivity::kPaused,
-                       r.sync.waiting, r.sync.region_changed, r.mode, pose.translation()});
+    GuideSample sample;
+    sample.time = r.time;
+    sample.gap_measured = r.sync.gap.value_or(std::nan(""));
+    sample.gap_true = person.gap();
+    sample.robot_speed = r.odometry.velocity.linear;
+    sample.person_speed = person.speed();
+    sample.target_speed = r.sync.target_speed;
+    sample.lateral = lateral;
+    sample.region = r.sync.region;
+    sample.person_walking = walking;
+    sample.person_paused = person.activity() == sim::PersonActivity::kPaused;
+    sample.waiting = r.sync.waiting;
+    sample.region_changed = r.sync.region_changed;
+    sample.mode = r.mode;
+    sample.position = pose.translation();
+    samples.push_back(sample);
     if (!args.trace.empty()) {
       const Eigen::Vector2d pp = person.position();
       trace += fmt::format(
@@ -208,64 +214,9 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
 
   // Speed synchronisation, from the truth: the share of walking time in the middle region,
   // how fast the robot stopped after the person did, chatter, accelerations.
-  int walking_cycles = 0, walking_middle = 0;
-  double gap_max = 0.0, gap_max_estimated = 0.0, stop_reaction_max = 0.0, accel_max = 0.0,
-         decel_max = 0.0;
-  std::vector<double> change_times;
-  double person_stopped_at = -1.0;  // s; < 0: the person is not standing with the robot moving
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const Sample& s = samples[i];
-    if (s.person_walking && s.person_speed > 0.1) {
-      ++walking_cycles;
-      if (s.region == nav::GapRegion::kMiddle) ++walking_middle;
-    }
-    // The gap while the person is behind the robot (not stepping aside): the truth (body
-    // centre to the rear edge, along the track) and the speed sync's estimate d. (d rides on
-    // the legs' mean, ≈ the body's gap less a shank's radius: each reading is either shank.)
-    if (s.person_walking || s.person_paused) {
-      gap_max = std::max(gap_max, s.gap_true);
-      if (std::isfinite(s.gap_measured))
-        gap_max_estimated = std::max(gap_max_estimated, s.gap_measured);
-    }
-    if (s.region_changed) change_times.push_back(s.time);
-    if (i > 0) {
-      const double a =
-          (s.robot_speed - samples[i - 1].robot_speed) / (s.time - samples[i - 1].time);
-      accel_max = std::max(accel_max, a);
-      decel_max = std::max(decel_max, -a);
-      // The person came to a stand (a scripted pause): how long until the robot stood too.
-      if (s.person_paused && samples[i - 1].person_speed > 0.05 && s.person_speed <= 1e-6 &&
-          person_stopped_at < 0.0 && s.robot_speed > 0.02) {
-        person_stopped_at = s.time;
-      }
-    }
-    if (person_stopped_at >= 0.0 && s.robot_speed <= 0.02) {
-      stop_reaction_max = std::max(stop_reaction_max, s.time - person_stopped_at);
-      person_stopped_at = -1.0;
-    }
-  }
-  int max_changes_per_s = 0;
-  for (std::size_t i = 0; i < change_times.size(); ++i) {
-    int n = 0;
-    for (std::size_t j = i; j < change_times.size() && change_times[j] < change_times[i] + 1.0;
-         ++j) {
-      ++n;
-    }
-    max_changes_per_s = std::max(max_changes_per_s, n);
-  }
+  const SpeedSyncFigures sync = MeasureSpeedSync(samples);
   // Recovery from an off-start: the distance driven until the lateral error stays under 5 cm.
-  double settle_distance = 0.0;
-  {
-    double driven = 0.0;
-    for (std::size_t i = 1; i < samples.size(); ++i) {
-      driven += (samples[i].position - samples[i - 1].position).norm();
-      // Over the first 10 m (the start's stretch), on the curb.
-      if (samples[i].lateral >= 0.05 && samples[i].mode == mission::GuideMode::kCurb &&
-          driven < 10.0) {
-        settle_distance = driven;
-      }
-    }
-  }
+  const double settle_distance = StartSettleDistance(samples);
   const double arrival_error =
       taught.empty() ? std::nan("") : (sim.true_pose().translation() - taught.back()).norm();
   const double rms = curb_lateral.empty()
@@ -284,7 +235,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     report::MapFigureScene picture = route_truth.FigureScene();
     report::MapPath taught_path{taught, cv::Scalar(200, 160, 60), 3, "taught path (teach truth)"};
     report::MapPath guided_path{{}, cv::Scalar(30, 30, 30), 1, "guided path (truth)"};
-    for (const Sample& s : samples) guided_path.points.push_back(s.position);
+    for (const GuideSample& s : samples) guided_path.points.push_back(s.position);
     picture.paths = {taught_path, guided_path};
     report::MapFigureOptions fig;
     fig.title = fmt::format("guided: lateral RMS {:.1f} cm on curb, arrival {:.2f} m", 100.0 * rms,
@@ -299,7 +250,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     report::ErrorSeries robot_speed{"robot speed", {30, 30, 30}, {}, {}};
     report::ErrorSeries person_speed{"person speed (truth)", {60, 160, 60}, {}, {}};
     report::ErrorSeries target{"speed sync target", {200, 90, 20}, {}, {}};
-    for (const Sample& s : samples) {
+    for (const GuideSample& s : samples) {
       measured.x.push_back(s.time);
       measured.y.push_back(s.gap_measured);
       body.x.push_back(s.time);
@@ -313,9 +264,9 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     }
     report::ErrorFigureOptions gap_figure;
     gap_figure.width_px = 1400;
-    gap_figure.title = fmt::format(
-        "gap to the person: middle {:.0f} % of walking time, {:.1f} region changes/min",
-        100.0 * walking_middle / std::max(walking_cycles, 1), change_times.size() / minutes);
+    gap_figure.title =
+        fmt::format("gap to the person: middle {:.0f} % of walking time, {:.1f} region changes/min",
+                    100.0 * sync.middle_fraction(), sync.region_changes / minutes);
     gap_figure.x_label = "time (s)";
     gap_figure.y_label = "gap (m) from the robot's rear";
     gap_figure.y_max = so.too_far_above + 0.8;
@@ -347,36 +298,35 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     }
   }
 
-  const Json summary = {
-      {"version", 1},
-      {"world", args.world_path},
-      {"map", args.map_path},
-      {"seed", seed},
-      {"completed", result.completed},
-      {"reason", result.reason},
-      {"distance_m", result.distance},
-      {"arrival_error_m", arrival_error},
-      {"lateral_error_rms_m", rms},
-      {"lateral_error_p95_m", Percentile(curb_lateral, 0.95)},
-      {"lateral_samples", curb_lateral.size()},
-      {"blind_lateral_error_max_m", blind_lateral_max},
-      {"start_settle_distance_m", settle_distance},
-      {"left_sidewalk", route_truth.left_sidewalk()},
-      {"curb_contacts", route_truth.curb_contacts()},
-      {"min_curb_clearance_m", route_truth.min_curb_clearance()},
-      {"gap_middle_fraction", walking_cycles > 0 ? double(walking_middle) / walking_cycles : 0.0},
-      {"gap_max_m", gap_max},
-      {"gap_max_estimated_m", gap_max_estimated},
-      {"stop_reaction_max_s", stop_reaction_max},
-      {"person_lost_events", result.person_lost_events},
-      {"region_changes_per_min", change_times.size() / minutes},
-      {"region_changes_max_per_s", max_changes_per_s},
-      {"acceleration_max_mps2", accel_max},
-      {"deceleration_max_mps2", decel_max},
-      {"safety_stops", result.safety_stops},
-      {"wall_s", wall},
-      {"sim_s", result.sim_time},
-      {"cycles", result.cycles}};
+  const Json summary = {{"version", 1},
+                        {"world", args.world_path},
+                        {"map", args.map_path},
+                        {"seed", seed},
+                        {"completed", result.completed},
+                        {"reason", result.reason},
+                        {"distance_m", result.distance},
+                        {"arrival_error_m", arrival_error},
+                        {"lateral_error_rms_m", rms},
+                        {"lateral_error_p95_m", Percentile(curb_lateral, 0.95)},
+                        {"lateral_samples", curb_lateral.size()},
+                        {"blind_lateral_error_max_m", blind_lateral_max},
+                        {"start_settle_distance_m", settle_distance},
+                        {"left_sidewalk", route_truth.left_sidewalk()},
+                        {"curb_contacts", route_truth.curb_contacts()},
+                        {"min_curb_clearance_m", route_truth.min_curb_clearance()},
+                        {"gap_middle_fraction", sync.middle_fraction()},
+                        {"gap_max_m", sync.gap_max},
+                        {"gap_max_estimated_m", sync.gap_max_estimated},
+                        {"stop_reaction_max_s", sync.stop_reaction_max},
+                        {"person_lost_events", result.person_lost_events},
+                        {"region_changes_per_min", sync.region_changes / minutes},
+                        {"region_changes_max_per_s", sync.region_changes_max_per_s},
+                        {"acceleration_max_mps2", sync.acceleration_max},
+                        {"deceleration_max_mps2", sync.deceleration_max},
+                        {"safety_stops", result.safety_stops},
+                        {"wall_s", wall},
+                        {"sim_s", result.sim_time},
+                        {"cycles", result.cycles}};
   if (!args.summary_out.empty()) {
     if (Status s = WriteFileAtomically(args.summary_out, summary.dump(2) + "\n"); !s) {
       return FailMission(err, s.error());
@@ -397,9 +347,9 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
         result.sim_time, wall, result.sim_time / std::max(wall, 1e-9), arrival_error, rms,
         Percentile(curb_lateral, 0.95), blind_lateral_max, route_truth.curb_contacts(),
         route_truth.min_curb_clearance(), route_truth.left_sidewalk() ? "yes" : "no",
-        100.0 * walking_middle / std::max(walking_cycles, 1), gap_max, stop_reaction_max,
-        result.person_lost_events, change_times.size() / minutes, max_changes_per_s, accel_max,
-        decel_max, result.safety_stops);
+        100.0 * sync.middle_fraction(), sync.gap_max, sync.stop_reaction_max,
+        result.person_lost_events, sync.region_changes / minutes, sync.region_changes_max_per_s,
+        sync.acceleration_max, sync.deceleration_max, result.safety_stops);
     for (const std::string& line : result.log) err << "  " << line << "\n";
   }
   return result.completed ? 0 : 1;
