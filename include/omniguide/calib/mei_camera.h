@@ -1,0 +1,44 @@
+// The unified omnidirectional camera model with lens distortion (Mei & Rives 2007), as OpenCV's
+// `cv::omnidir` uses it: the generic single-view model the camera calibrator fits to
+// checkerboard views of any central catadioptric or fisheye camera (issue 12, item 6), and the
+// form each mirror of a fitted two-mirror camera is exported in.
+//
+// A point X in the camera frame goes onto the unit sphere, Xs = X / ‖X‖, is projected from the
+// point ξ behind the sphere's centre onto the normalised plane, m = (xs, ys) / (zs + ξ), is
+// distorted (radial k1, k2; tangential p1, p2: the Brown–Conrady terms OpenCV uses), and is
+// mapped to pixels by K = [fx s cx; 0 fy cy; 0 0 1]. ξ = 0 is a pinhole, ξ = 1 a parabolic
+// mirror; a hyperbolic mirror with a perspective lens lies between.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+
+namespace omniguide::calib {
+
+struct MeiIntrinsics {
+  double xi = 1.0;                ///< mirror parameter ξ ≥ 0
+  double fx = 400.0, fy = 400.0;  ///< px (the generalised focal lengths, γ in Mei's paper)
+  double skew = 0.0;              ///< px, K's (0, 1) entry
+  double cx = 640.0, cy = 480.0;  ///< px, principal point
+  double k1 = 0.0, k2 = 0.0;      ///< radial distortion
+  double p1 = 0.0, p2 = 0.0;      ///< tangential distortion
+  /// ξ ≥ 0 and finite, focal lengths > 0, everything finite; the error names the field.
+  bool IsValid(std::string* error) const;
+};
+
+/// The pixel of a camera-frame point (m), or nothing where the model cannot image it (the
+/// origin, or zs + ξ ≤ 0: behind the projection centre).
+std::optional<Eigen::Vector2d> ProjectMei(const MeiIntrinsics& camera,
+                                          const Eigen::Vector3d& point_camera);
+
+/// The same for a point given in another frame (a checkerboard's), with the pose of that frame
+/// in the camera's: point_camera = T_camera_object · point_object.
+inline std::optional<Eigen::Vector2d> ProjectMei(const MeiIntrinsics& camera,
+                                                 const Eigen::Isometry3d& T_camera_object,
+                                                 const Eigen::Vector3d& point_object) {
+  return ProjectMei(camera, T_camera_object * point_object);
+}
+
+}  // namespace omniguide::calib
