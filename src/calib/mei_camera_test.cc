@@ -1,7 +1,10 @@
 #include "omniguide/calib/mei_camera.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <opencv2/ccalib/omnidir.hpp>
 #include <random>
 #include <vector>
@@ -62,7 +65,7 @@ TEST(MeiCameraTest, AgreesWithOpenCvOmnidirProjectPoints) {
       ++compared;
     }
   }
-  RecordProperty("worst_vs_omnidir_px", std::to_string(worst));
+  RecordProperty("worst_vs_omnidir_px", fmt::format("{:.3e}", worst));
   EXPECT_EQ(compared, 20 * 54);
   EXPECT_LT(worst, 1e-9);
 }
@@ -85,6 +88,52 @@ TEST(MeiCameraTest, KnownValuesAndWhatItCannotImage) {
   EXPECT_FALSE(ProjectMei(c, Eigen::Vector3d(0.1, 0, -1)).has_value());
   // Scale does not matter: a ray, not a point.
   EXPECT_TRUE(ProjectMei(c, Eigen::Vector3d(1, 2, 3))->isApprox(*ProjectMei(c, {2, 4, 6})));
+}
+
+TEST(MeiCameraTest, UnprojectIsProjectsInverseBothWays) {
+  std::mt19937_64 rng(20100602);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst_ray = 0.0, worst_pixel = 0.0;
+  int tested = 0, folded = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const MeiIntrinsics c = RandomIntrinsics(rng);
+    for (int k = 0; k < 200; ++k) {
+      // Rays up to 100° off the axis (an omni camera's field), any azimuth.
+      const double off_axis = 100.0 * M_PI / 180.0 * std::abs(u(rng)), azimuth = M_PI * u(rng);
+      const Eigen::Vector3d ray(std::sin(off_axis) * std::cos(azimuth),
+                                std::sin(off_axis) * std::sin(azimuth), std::cos(off_axis));
+      // Only where the radial distortion r (1 + k1 r² + k2 r⁴) still grows from the axis out to
+      // this ray (its derivative 1 + 3 k1 r² + 5 k2 r⁴ > 0 all the way); beyond, two rays share
+      // a pixel and no inverse can tell them apart.
+      const double r = std::sin(off_axis) / (std::cos(off_axis) + c.xi);
+      bool one_to_one = std::cos(off_axis) + c.xi > 0.0;
+      for (double s = 0.0; s <= r && one_to_one; s += r / 50.0) {
+        one_to_one = 1.0 + 3.0 * c.k1 * s * s + 5.0 * c.k2 * s * s * s * s > 0.05;
+      }
+      if (!one_to_one) {
+        ++folded;
+        continue;
+      }
+      ++tested;
+      const std::optional<Eigen::Vector2d> pixel = ProjectMei(c, 3.0 * ray);
+      ASSERT_TRUE(pixel.has_value());
+      const std::optional<Eigen::Vector3d> back = UnprojectMei(c, *pixel);
+      ASSERT_TRUE(back.has_value()) << "trial " << trial << " ray " << k;
+      EXPECT_NEAR(back->norm(), 1.0, 1e-12);
+      worst_ray = std::max(worst_ray, std::acos(std::clamp(back->dot(ray), -1.0, 1.0)));
+      worst_pixel = std::max(worst_pixel, (*ProjectMei(c, *back) - *pixel).norm());
+    }
+  }
+  RecordProperty("worst_ray_rad", fmt::format("{:.3e}", worst_ray));
+  RecordProperty("worst_round_trip_px", fmt::format("{:.3e}", worst_pixel));
+  EXPECT_GT(tested, 3000);
+  EXPECT_GT(folded, 0);        // the random cameras do reach their fold: the filter above matters
+  EXPECT_LT(worst_ray, 1e-7);  // acos near 1 loses half the digits: 1e-14 in the dot product
+  EXPECT_LT(worst_pixel, 1e-8);
+  // Beyond the image circle of a ξ > 1 mirror no ray maps to the pixel.
+  MeiIntrinsics steep;
+  steep.xi = 1.5;
+  EXPECT_FALSE(UnprojectMei(steep, Eigen::Vector2d(steep.cx + 10.0 * steep.fx, steep.cy)));
 }
 
 TEST(MeiCameraTest, InvalidIntrinsicsNameTheField) {

@@ -33,6 +33,16 @@ struct MeiIntrinsics {
 std::optional<Eigen::Vector2d> ProjectMei(const MeiIntrinsics& camera,
                                           const Eigen::Vector3d& point_camera);
 
+/// The unit ray (camera frame) a pixel sees, or nothing where no ray maps to it: the
+/// distortion does not invert there (Newton on the normalised plane, `max_iterations`, to
+/// `tolerance` in normalised units; a root where the distortion has folded over, its Jacobian
+/// reversed, is refused), or the lifted point leaves the sphere (ξ > 1 and the pixel beyond
+/// the rim of the image circle). ProjectMei(UnprojectMei(px)) = px; UnprojectMei(ProjectMei(X))
+/// is X's direction wherever the distortion is one-to-one between the axis and X.
+std::optional<Eigen::Vector3d> UnprojectMei(const MeiIntrinsics& camera,
+                                            const Eigen::Vector2d& pixel, int max_iterations = 20,
+                                            double tolerance = 1e-12);
+
 /// The same for a point given in another frame (a checkerboard's), with the pose of that frame
 /// in the camera's: point_camera = T_camera_object · point_object.
 inline std::optional<Eigen::Vector2d> ProjectMei(const MeiIntrinsics& camera,
