@@ -51,6 +51,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(Ceres 2 REQUIRED)
 find_package(Threads REQUIRED)
 
 # ---- the library -------------------------------------------------------------------------
@@ -65,7 +66,8 @@ target_include_directories(omniguide PUBLIC ${PROJECT_SOURCE_DIR}/include
 target_compile_definitions(omniguide PUBLIC OMNIGUIDE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(omniguide
   PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt Threads::Threads)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt Threads::Threads
+          Ceres::ceres)
 
 # ---- the executable ----------------------------------------------------------------------
 add_executable(omniguide_cli src/app/main.cc)

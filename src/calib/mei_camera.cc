@@ -42,16 +42,40 @@ Eigen::Vector2d Distort(const MeiIntrinsics& c, const Eigen::Vector2d& m, Eigen:
 
 }  // namespace
 
+void ToArray(const MeiIntrinsics& c, double* a) {
+  a[kXi] = c.xi;
+  a[kFx] = c.fx;
+  a[kFy] = c.fy;
+  a[kSkew] = c.skew;
+  a[kCx] = c.cx;
+  a[kCy] = c.cy;
+  a[kK1] = c.k1;
+  a[kK2] = c.k2;
+  a[kP1] = c.p1;
+  a[kP2] = c.p2;
+}
+
+MeiIntrinsics FromArray(const double* a) {
+  MeiIntrinsics c;
+  c.xi = a[kXi];
+  c.fx = a[kFx];
+  c.fy = a[kFy];
+  c.skew = a[kSkew];
+  c.cx = a[kCx];
+  c.cy = a[kCy];
+  c.k1 = a[kK1];
+  c.k2 = a[kK2];
+  c.p1 = a[kP1];
+  c.p2 = a[kP2];
+  return c;
+}
+
 std::optional<Eigen::Vector2d> ProjectMei(const MeiIntrinsics& c, const Eigen::Vector3d& point) {
-  const double norm = point.norm();
-  if (!(norm > 0.0)) return std::nullopt;
-  const Eigen::Vector3d on_sphere = point / norm;
-  const double denominator = on_sphere.z() + c.xi;
-  if (!(denominator > 0.0)) return std::nullopt;
-  // The normalised plane, then radial and tangential distortion, then K.
-  const Eigen::Vector2d d =
-      Distort(c, Eigen::Vector2d(on_sphere.x(), on_sphere.y()) / denominator, nullptr);
-  return Eigen::Vector2d(c.fx * d.x() + c.skew * d.y() + c.cx, c.fy * d.y() + c.cy);
+  double intrinsics[kMeiParameterCount];
+  ToArray(c, intrinsics);
+  Eigen::Vector2d pixel;
+  if (!ProjectMeiGeneric(intrinsics, point.data(), pixel.data())) return std::nullopt;
+  return pixel;
 }
 
 std::optional<Eigen::Vector3d> UnprojectMei(const MeiIntrinsics& c, const Eigen::Vector2d& pixel,

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -27,6 +28,35 @@ struct MeiIntrinsics {
   /// ξ ≥ 0 and finite, focal lengths > 0, everything finite; the error names the field.
   bool IsValid(std::string* error) const;
 };
+
+/// The ten intrinsics in the order a solver holds them.
+enum MeiParameter { kXi, kFx, kFy, kSkew, kCx, kCy, kK1, kK2, kP1, kP2, kMeiParameterCount };
+
+/// The projection on any scalar type (double, or a solver's dual numbers): `intrinsics` in
+/// MeiParameter order, `point` in the camera frame. False where the model cannot image the
+/// point (the origin, or zs + ξ ≤ 0: behind the projection centre).
+template <typename T>
+bool ProjectMeiGeneric(const T* intrinsics, const T* point, T* pixel) {
+  using std::sqrt;
+  const T norm = sqrt(point[0] * point[0] + point[1] * point[1] + point[2] * point[2]);
+  if (!(norm > T(0))) return false;
+  const T denominator = point[2] / norm + intrinsics[kXi];
+  if (!(denominator > T(0))) return false;
+  // The normalised plane, then radial and tangential distortion, then K.
+  const T x = point[0] / norm / denominator, y = point[1] / norm / denominator;
+  const T r2 = x * x + y * y;
+  const T radial = T(1) + intrinsics[kK1] * r2 + intrinsics[kK2] * r2 * r2;
+  const T p1 = intrinsics[kP1], p2 = intrinsics[kP2];
+  const T xd = x * radial + T(2) * p1 * x * y + p2 * (r2 + T(2) * x * x);
+  const T yd = y * radial + p1 * (r2 + T(2) * y * y) + T(2) * p2 * x * y;
+  pixel[0] = intrinsics[kFx] * xd + intrinsics[kSkew] * yd + intrinsics[kCx];
+  pixel[1] = intrinsics[kFy] * yd + intrinsics[kCy];
+  return true;
+}
+
+/// The intrinsics as a MeiParameter-ordered array, and back.
+void ToArray(const MeiIntrinsics& camera, double* intrinsics);
+MeiIntrinsics FromArray(const double* intrinsics);
 
 /// The pixel of a camera-frame point (m), or nothing where the model cannot image it (the
 /// origin, or zs + ξ ≤ 0: behind the projection centre).

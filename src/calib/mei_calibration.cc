@@ -1,0 +1,254 @@
+#include "omniguide/calib/mei_calibration.h"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "omniguide/calib/board_pose.h"
+
+namespace omniguide::calib {
+namespace {
+
+// Three views are the fewest that fix all ten intrinsics with some redundancy (Zhang's method
+// needs three for a pinhole's five).
+constexpr std::size_t kMinViews = 3;
+
+// One corner's reprojection error (px) for the intrinsics and its view's pose (angle-axis,
+// translation: T_camera_board).
+struct CornerResidual {
+  Eigen::Vector3d board;
+  Eigen::Vector2d observed;
+  template <typename T>
+  bool operator()(const T* intrinsics, const T* pose, T* residual) const {
+    const T p[3] = {T(board.x()), T(board.y()), T(board.z())};
+    T x[3];
+    ceres::AngleAxisRotatePoint(pose, p, x);
+    for (int k = 0; k < 3; ++k) x[k] += pose[3 + k];
+    T pixel[2];
+    if (!ProjectMeiGeneric(intrinsics, x, pixel)) return false;
+    residual[0] = pixel[0] - T(observed.x());
+    residual[1] = pixel[1] - T(observed.y());
+    return true;
+  }
+};
+
+// RMS reprojection (px) of one view under a camera and pose; infinite if a corner is not imaged.
+double ViewRms(const MeiIntrinsics& camera, const Eigen::Isometry3d& T,
+               const std::vector<Eigen::Vector3d>& board,
+               const std::vector<Eigen::Vector2d>& image) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < board.size(); ++i) {
+    const std::optional<Eigen::Vector2d> px = ProjectMei(camera, T, board[i]);
+    if (!px) return std::numeric_limits<double>::infinity();
+    sum += (*px - image[i]).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(board.size()));
+}
+
+struct FirstGuess {
+  MeiIntrinsics camera;
+  std::vector<std::optional<Eigen::Isometry3d>> poses;  // per view
+  std::vector<double> rms;                              // per view
+};
+
+FirstGuess Guess(const CheckerboardViews& views, double focal) {
+  FirstGuess g;
+  g.camera.xi = 1.0;
+  g.camera.fx = g.camera.fy = focal;
+  g.camera.cx = 0.5 * (views.image_size.width - 1);
+  g.camera.cy = 0.5 * (views.image_size.height - 1);
+  for (std::size_t v = 0; v < views.image_points.size(); ++v) {
+    std::vector<Eigen::Vector3d> rays;
+    for (const Eigen::Vector2d& px : views.image_points[v]) {
+      const std::optional<Eigen::Vector3d> ray = UnprojectMei(g.camera, px);
+      if (!ray) break;
+      rays.push_back(*ray);
+    }
+    std::optional<Eigen::Isometry3d> pose;
+    if (rays.size() == views.object_points[v].size()) {
+      pose = BoardPoseFromRays(views.object_points[v], rays);
+    }
+    g.poses.push_back(pose);
+    g.rms.push_back(pose ? ViewRms(g.camera, *pose, views.object_points[v], views.image_points[v])
+                         : std::numeric_limits<double>::infinity());
+  }
+  return g;
+}
+
+}  // namespace
+
+bool MeiCalibrationOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const char* reason) {
+    if (error) *error = reason;
+    return false;
+  };
+  if (!(focal_min_fraction > 0.0 && focal_max_fraction > focal_min_fraction &&
+        focal_candidates >= 2)) {
+    return fail("mei calibration: focal search needs 0 < min < max and at least 2 candidates");
+  }
+  if (!(max_initial_rms_px > 0.0 && max_iterations >= 1 && function_tolerance > 0.0)) {
+    return fail("mei calibration: initial RMS limit, iterations and tolerance must be > 0");
+  }
+  return true;
+}
+
+Expected<MeiCalibrationSummary> CalibrateMei(const CheckerboardViews& views,
+                                             const MeiCalibrationOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string reason;
+  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
+  if (views.object_points.size() < kMinViews ||
+      views.object_points.size() != views.image_points.size()) {
+    return Error::InvalidInput(fmt::format("mei calibration: {} views, at least {} needed",
+                                           views.object_points.size(), kMinViews));
+  }
+
+  // The first guess: the focal length whose parabolic camera gives the views the best poses
+  // (the median view RMS, so a few hopeless views do not decide).
+  std::optional<FirstGuess> best;
+  double best_score = std::numeric_limits<double>::infinity();
+  const double width = views.image_size.width;
+  for (int k = 0; k < options.focal_candidates; ++k) {
+    const double f = width * options.focal_min_fraction *
+                     std::pow(options.focal_max_fraction / options.focal_min_fraction,
+                              static_cast<double>(k) / (options.focal_candidates - 1));
+    FirstGuess g = Guess(views, f);
+    std::vector<double> sorted = g.rms;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double score = sorted[sorted.size() / 2];
+    if (score < best_score) {
+      best_score = score;
+      best = std::move(g);
+    }
+  }
+  MeiCalibrationSummary summary;
+  // Ceres holds pointers into `poses`, which grows before the second solve: room for every
+  // view up front, so the blocks never move.
+  std::vector<std::array<double, 6>> poses;
+  poses.reserve(views.object_points.size());
+  const auto add_view = [&](int v, const Eigen::Isometry3d& T) {
+    summary.used_views.push_back(v);
+    const Eigen::AngleAxisd r(T.linear());
+    const Eigen::Vector3d aa = r.angle() * r.axis(), t = T.translation();
+    poses.push_back({aa.x(), aa.y(), aa.z(), t.x(), t.y(), t.z()});
+  };
+  for (std::size_t v = 0; best && v < best->poses.size(); ++v) {
+    if (best->poses[v] && best->rms[v] <= options.max_initial_rms_px) {
+      add_view(static_cast<int>(v), *best->poses[v]);
+    }
+  }
+  if (summary.used_views.size() < kMinViews) {
+    return Error::InvalidInput(fmt::format(
+        "mei calibration: only {} of {} views could be given a first pose (best guess RMS "
+        "{:.1f} px); at least {} needed",
+        summary.used_views.size(), views.object_points.size(), best_score, kMinViews));
+  }
+  double initial_sum = 0.0;
+  std::size_t initial_corners = 0;
+  for (const int v : summary.used_views) {
+    initial_sum += best->rms[v] * best->rms[v] * views.object_points[v].size();
+    initial_corners += views.object_points[v].size();
+  }
+  summary.initial_rms_px = std::sqrt(initial_sum / initial_corners);
+
+  // Refine everything together: the intrinsics and every used view's pose.
+  double intrinsics[kMeiParameterCount];
+  ToArray(best->camera, intrinsics);
+  ceres::Problem problem;
+  std::size_t corners = 0;
+  const auto add_residuals = [&](std::size_t u) {
+    const int v = summary.used_views[u];
+    for (std::size_t i = 0; i < views.object_points[v].size(); ++i) {
+      auto* cost = new ceres::AutoDiffCostFunction<CornerResidual, 2, kMeiParameterCount, 6>(
+          new CornerResidual{views.object_points[v][i], views.image_points[v][i]});
+      problem.AddResidualBlock(cost, nullptr, intrinsics, poses[u].data());
+      ++corners;
+    }
+  };
+  for (std::size_t u = 0; u < summary.used_views.size(); ++u) add_residuals(u);
+  problem.SetParameterLowerBound(intrinsics, kXi, 0.0);
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_SCHUR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.function_tolerance = options.function_tolerance;
+  solver.gradient_tolerance = 1e-14;
+  solver.parameter_tolerance = 1e-14;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary result;
+  ceres::Solve(solver, &problem, &result);
+  summary.iterations = static_cast<int>(result.iterations.size());
+  // Views the parabolic guess could not place (wide views, where distortion and ξ matter
+  // most) get a second chance under the refined camera, then everything is refined again.
+  const std::size_t first_pass = summary.used_views.size();
+  const MeiIntrinsics refined = FromArray(intrinsics);
+  for (std::size_t v = 0; v < views.object_points.size(); ++v) {
+    if (std::find(summary.used_views.begin(), summary.used_views.end(), static_cast<int>(v)) !=
+        summary.used_views.end()) {
+      continue;
+    }
+    std::vector<Eigen::Vector3d> rays;
+    for (const Eigen::Vector2d& px : views.image_points[v]) {
+      const std::optional<Eigen::Vector3d> ray = UnprojectMei(refined, px);
+      if (!ray) break;
+      rays.push_back(*ray);
+    }
+    if (rays.size() != views.object_points[v].size()) continue;
+    const std::optional<Eigen::Isometry3d> T = BoardPoseFromRays(views.object_points[v], rays);
+    if (!T || !(ViewRms(refined, *T, views.object_points[v], views.image_points[v]) <=
+                options.max_initial_rms_px)) {
+      continue;
+    }
+    add_view(static_cast<int>(v), *T);
+    add_residuals(summary.used_views.size() - 1);
+  }
+  if (summary.used_views.size() > first_pass) {
+    ceres::Solve(solver, &problem, &result);
+    summary.iterations += static_cast<int>(result.iterations.size());
+  }
+  // Report the views in input order.
+  std::vector<std::size_t> order(summary.used_views.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return summary.used_views[a] < summary.used_views[b];
+  });
+
+  summary.intrinsics = FromArray(intrinsics);
+  summary.rms_px = std::sqrt(2.0 * result.final_cost / corners);
+  summary.converged = result.termination_type == ceres::CONVERGENCE;
+  std::vector<int> used_in_order;
+  for (const std::size_t k : order) {
+    const auto& p = poses[k];
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    const Eigen::Vector3d aa(p[0], p[1], p[2]);
+    if (aa.norm() > 0.0) T.linear() = Eigen::AngleAxisd(aa.norm(), aa.normalized()).matrix();
+    T.translation() = Eigen::Vector3d(p[3], p[4], p[5]);
+    summary.T_camera_board.push_back(T);
+    used_in_order.push_back(summary.used_views[k]);
+  }
+  summary.used_views = used_in_order;
+  // The intrinsics' covariance (unit-variance residuals), scaled by the residuals' variance.
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance covariance(covariance_options);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{intrinsics, intrinsics}};
+  summary.sigma.fill(std::numeric_limits<double>::quiet_NaN());
+  if (covariance.Compute(blocks, &problem)) {
+    double c[kMeiParameterCount * kMeiParameterCount];
+    covariance.GetCovarianceBlock(intrinsics, intrinsics, c);
+    const double dof = 2.0 * corners - static_cast<double>(kMeiParameterCount) - 6.0 * poses.size();
+    const double variance = dof > 0.0 ? 2.0 * result.final_cost / dof : 0.0;
+    for (int k = 0; k < kMeiParameterCount; ++k) {
+      summary.sigma[k] = std::sqrt(std::max(0.0, c[k * kMeiParameterCount + k]) * variance);
+    }
+  }
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace omniguide::calib
