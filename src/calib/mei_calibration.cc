@@ -37,6 +37,53 @@ struct CornerResidual {
   }
 };
 
+// The same corner seen by the second camera: T_camera2_board = T_camera2_camera1 ·
+// T_camera1_board.
+struct SecondCameraResidual {
+  Eigen::Vector3d board;
+  Eigen::Vector2d observed;
+  template <typename T>
+  bool operator()(const T* intrinsics, const T* relative, const T* pose, T* residual) const {
+    const T p[3] = {T(board.x()), T(board.y()), T(board.z())};
+    T x1[3], x2[3];
+    ceres::AngleAxisRotatePoint(pose, p, x1);
+    for (int k = 0; k < 3; ++k) x1[k] += pose[3 + k];
+    ceres::AngleAxisRotatePoint(relative, x1, x2);
+    for (int k = 0; k < 3; ++k) x2[k] += relative[3 + k];
+    T pixel[2];
+    if (!ProjectMeiGeneric(intrinsics, x2, pixel)) return false;
+    residual[0] = pixel[0] - T(observed.x());
+    residual[1] = pixel[1] - T(observed.y());
+    return true;
+  }
+};
+
+std::array<double, 6> ToPoseArray(const Eigen::Isometry3d& T) {
+  const Eigen::AngleAxisd r(T.linear());
+  const Eigen::Vector3d aa = r.angle() * r.axis(), t = T.translation();
+  return {aa.x(), aa.y(), aa.z(), t.x(), t.y(), t.z()};
+}
+
+Eigen::Isometry3d FromPoseArray(const std::array<double, 6>& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d aa(p[0], p[1], p[2]);
+  if (aa.norm() > 0.0) T.linear() = Eigen::AngleAxisd(aa.norm(), aa.normalized()).matrix();
+  T.translation() = Eigen::Vector3d(p[3], p[4], p[5]);
+  return T;
+}
+
+ceres::Solver::Options SolverOptions(const MeiCalibrationOptions& options) {
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_SCHUR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.function_tolerance = options.function_tolerance;
+  solver.gradient_tolerance = 1e-14;
+  solver.parameter_tolerance = 1e-14;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  return solver;
+}
+
 // RMS reprojection (px) of one view under a camera and pose; infinite if a corner is not imaged.
 double ViewRms(const MeiIntrinsics& camera, const Eigen::Isometry3d& T,
                const std::vector<Eigen::Vector3d>& board,
@@ -133,9 +180,7 @@ Expected<MeiCalibrationSummary> CalibrateMei(const CheckerboardViews& views,
   poses.reserve(views.object_points.size());
   const auto add_view = [&](int v, const Eigen::Isometry3d& T) {
     summary.used_views.push_back(v);
-    const Eigen::AngleAxisd r(T.linear());
-    const Eigen::Vector3d aa = r.angle() * r.axis(), t = T.translation();
-    poses.push_back({aa.x(), aa.y(), aa.z(), t.x(), t.y(), t.z()});
+    poses.push_back(ToPoseArray(T));
   };
   for (std::size_t v = 0; best && v < best->poses.size(); ++v) {
     if (best->poses[v] && best->rms[v] <= options.max_initial_rms_px) {
@@ -172,14 +217,7 @@ Expected<MeiCalibrationSummary> CalibrateMei(const CheckerboardViews& views,
   };
   for (std::size_t u = 0; u < summary.used_views.size(); ++u) add_residuals(u);
   problem.SetParameterLowerBound(intrinsics, kXi, 0.0);
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_SCHUR;
-  solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = options.function_tolerance;
-  solver.gradient_tolerance = 1e-14;
-  solver.parameter_tolerance = 1e-14;
-  solver.num_threads = 1;
-  solver.logging_type = ceres::SILENT;
+  const ceres::Solver::Options solver = SolverOptions(options);
   ceres::Solver::Summary result;
   ceres::Solve(solver, &problem, &result);
   summary.iterations = static_cast<int>(result.iterations.size());
@@ -223,12 +261,7 @@ Expected<MeiCalibrationSummary> CalibrateMei(const CheckerboardViews& views,
   summary.converged = result.termination_type == ceres::CONVERGENCE;
   std::vector<int> used_in_order;
   for (const std::size_t k : order) {
-    const auto& p = poses[k];
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    const Eigen::Vector3d aa(p[0], p[1], p[2]);
-    if (aa.norm() > 0.0) T.linear() = Eigen::AngleAxisd(aa.norm(), aa.normalized()).matrix();
-    T.translation() = Eigen::Vector3d(p[3], p[4], p[5]);
-    summary.T_camera_board.push_back(T);
+    summary.T_camera_board.push_back(FromPoseArray(poses[k]));
     used_in_order.push_back(summary.used_views[k]);
   }
   summary.used_views = used_in_order;
@@ -247,6 +280,93 @@ Expected<MeiCalibrationSummary> CalibrateMei(const CheckerboardViews& views,
       summary.sigma[k] = std::sqrt(std::max(0.0, c[k * kMeiParameterCount + k]) * variance);
     }
   }
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+Expected<MeiStereoCalibrationSummary> CalibrateMeiStereo(const StereoCheckerboardViews& views,
+                                                         const MeiCalibrationOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  CheckerboardViews one{views.image_size1, views.object_points, views.image_points1};
+  CheckerboardViews two{views.image_size2, views.object_points, views.image_points2};
+  OMNIGUIDE_ASSIGN_OR_RETURN(const MeiCalibrationSummary first, CalibrateMei(one, options));
+  OMNIGUIDE_ASSIGN_OR_RETURN(const MeiCalibrationSummary second, CalibrateMei(two, options));
+  // The views both placed, and the relative pose each of them implies.
+  MeiStereoCalibrationSummary summary;
+  std::vector<std::array<double, 6>> poses;
+  std::vector<Eigen::Isometry3d> relatives;
+  for (std::size_t a = 0; a < first.used_views.size(); ++a) {
+    const auto it =
+        std::find(second.used_views.begin(), second.used_views.end(), first.used_views[a]);
+    if (it == second.used_views.end()) continue;
+    const Eigen::Isometry3d& T1 = first.T_camera_board[a];
+    const Eigen::Isometry3d& T2 = second.T_camera_board[it - second.used_views.begin()];
+    summary.used_views.push_back(first.used_views[a]);
+    poses.push_back(ToPoseArray(T1));
+    relatives.push_back(T2 * T1.inverse());
+  }
+  if (summary.used_views.size() < kMinViews) {
+    return Error::InvalidInput(fmt::format(
+        "mei stereo calibration: only {} views placed by both cameras; at least {} needed",
+        summary.used_views.size(), kMinViews));
+  }
+  // Their mean: quaternions on one hemisphere averaged (close rotations), translations averaged.
+  Eigen::Vector4d q_sum = Eigen::Vector4d::Zero();
+  Eigen::Vector3d t_sum = Eigen::Vector3d::Zero();
+  const Eigen::Quaterniond q0(relatives.front().linear());
+  for (const Eigen::Isometry3d& T : relatives) {
+    Eigen::Quaterniond q(T.linear());
+    if (q.dot(q0) < 0.0) q.coeffs() = -q.coeffs();
+    q_sum += q.coeffs();
+    t_sum += T.translation();
+  }
+  Eigen::Isometry3d relative = Eigen::Isometry3d::Identity();
+  relative.linear() = Eigen::Quaterniond(q_sum.normalized()).toRotationMatrix();
+  relative.translation() = t_sum / static_cast<double>(relatives.size());
+  std::array<double, 6> relative_pose = ToPoseArray(relative);
+
+  double intrinsics1[kMeiParameterCount], intrinsics2[kMeiParameterCount];
+  ToArray(first.intrinsics, intrinsics1);
+  ToArray(second.intrinsics, intrinsics2);
+  ceres::Problem problem;
+  std::size_t corners1 = 0, corners2 = 0;
+  std::vector<ceres::ResidualBlockId> blocks1, blocks2;
+  for (std::size_t u = 0; u < summary.used_views.size(); ++u) {
+    const int v = summary.used_views[u];
+    for (std::size_t i = 0; i < views.object_points[v].size(); ++i) {
+      blocks1.push_back(problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<CornerResidual, 2, kMeiParameterCount, 6>(
+              new CornerResidual{views.object_points[v][i], views.image_points1[v][i]}),
+          nullptr, intrinsics1, poses[u].data()));
+      blocks2.push_back(problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<SecondCameraResidual, 2, kMeiParameterCount, 6, 6>(
+              new SecondCameraResidual{views.object_points[v][i], views.image_points2[v][i]}),
+          nullptr, intrinsics2, relative_pose.data(), poses[u].data()));
+      ++corners1;
+      ++corners2;
+    }
+  }
+  problem.SetParameterLowerBound(intrinsics1, kXi, 0.0);
+  problem.SetParameterLowerBound(intrinsics2, kXi, 0.0);
+  ceres::Solver::Summary result;
+  ceres::Solve(SolverOptions(options), &problem, &result);
+
+  summary.camera1 = FromArray(intrinsics1);
+  summary.camera2 = FromArray(intrinsics2);
+  summary.T_camera2_camera1 = FromPoseArray(relative_pose);
+  for (const auto& p : poses) summary.T_camera1_board.push_back(FromPoseArray(p));
+  const auto cost_of = [&](const std::vector<ceres::ResidualBlockId>& blocks) {
+    ceres::Problem::EvaluateOptions evaluate;
+    evaluate.residual_blocks = blocks;
+    double cost = 0.0;
+    problem.Evaluate(evaluate, &cost, nullptr, nullptr, nullptr);
+    return cost;
+  };
+  summary.rms1_px = std::sqrt(2.0 * cost_of(blocks1) / corners1);
+  summary.rms2_px = std::sqrt(2.0 * cost_of(blocks2) / corners2);
+  summary.rms_px = std::sqrt(2.0 * result.final_cost / (corners1 + corners2));
+  summary.iterations = static_cast<int>(result.iterations.size());
+  summary.converged = result.termination_type == ceres::CONVERGENCE;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -133,6 +133,67 @@ TEST(MeiCalibrationTest, OpenCvsRealSampleFitsAtLeastAsWellAsOmnidirCalibrate) {
   EXPECT_NEAR(opencv_rms, 0.8118, 0.01);  // NOTICE.md's figure: the peer ran as documented
 }
 
+std::vector<cv::Mat> ToCv3(const std::vector<std::vector<Eigen::Vector3d>>& views) {
+  std::vector<cv::Mat> out;
+  for (const auto& view : views) {
+    cv::Mat m(static_cast<int>(view.size()), 1, CV_64FC3);
+    for (int k = 0; k < m.rows; ++k)
+      m.at<cv::Vec3d>(k) = cv::Vec3d(view[k].x(), view[k].y(), view[k].z());
+    out.push_back(m);
+  }
+  return out;
+}
+
+std::vector<cv::Mat> ToCv2(const std::vector<std::vector<Eigen::Vector2d>>& views) {
+  std::vector<cv::Mat> out;
+  for (const auto& view : views) {
+    cv::Mat m(static_cast<int>(view.size()), 1, CV_64FC2);
+    for (int k = 0; k < m.rows; ++k) m.at<cv::Vec2d>(k) = cv::Vec2d(view[k].x(), view[k].y());
+    out.push_back(m);
+  }
+  return out;
+}
+
+TEST(MeiCalibrationTest, OpenCvsRealStereoSampleFitsAtLeastAsWellAsOmnidirStereoCalibrate) {
+  const Expected<StereoCheckerboardViews> views = ReadStereoCheckerboardViews(
+      testing::SourcePath("data/opencv_omnidir/omni_stereocalib_data.xml"));
+  ASSERT_TRUE(views) << views.error().message;
+  const Expected<MeiStereoCalibrationSummary> ours = CalibrateMeiStereo(*views);
+  ASSERT_TRUE(ours) << ours.error().message;
+  RecordProperty("ours_rms_px", fmt::format("{:.4f}", ours->rms_px));
+  RecordProperty("ours_rms1_px", fmt::format("{:.4f}", ours->rms1_px));
+  RecordProperty("ours_rms2_px", fmt::format("{:.4f}", ours->rms2_px));
+  RecordProperty("ours_views", static_cast<int>(ours->used_views.size()));
+  RecordProperty("ours_seconds", fmt::format("{:.3f}", ours->seconds));
+  RecordProperty("ours_baseline_board_units",
+                 fmt::format("{:.4f}", ours->T_camera2_camera1.translation().norm()));
+  double opencv_rms = 0.4463;  // data/opencv_omnidir/NOTICE.md, 35 of 39 views
+#ifndef OMNIGUIDE_SANITIZED
+  // The peer in the same process (≈ 50 s: run in the release build; the sanitizer build checks
+  // memory and UB, and holds ours against the figure NOTICE.md measured).
+  std::vector<cv::Mat> object = ToCv3(views->object_points), image1 = ToCv2(views->image_points1),
+                       image2 = ToCv2(views->image_points2);
+  cv::Mat K1, D1, xi1, K2, D2, xi2, rvec, tvec, idx;
+  std::vector<cv::Mat> rvecs, tvecs;
+  const auto start = std::chrono::steady_clock::now();
+  opencv_rms = cv::omnidir::stereoCalibrate(
+      object, image1, image2, cv::Size(views->image_size1.width, views->image_size1.height),
+      cv::Size(views->image_size2.width, views->image_size2.height), K1, xi1, D1, K2, xi2, D2, rvec,
+      tvec, rvecs, tvecs, 0,
+      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-8), idx);
+  RecordProperty(
+      "opencv_seconds",
+      fmt::format("{:.3f}",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
+  RecordProperty("opencv_views", static_cast<int>(idx.total()));
+  RecordProperty("opencv_baseline_board_units", fmt::format("{:.4f}", cv::norm(tvec)));
+  EXPECT_NEAR(opencv_rms, 0.4463, 0.01);  // the peer ran as documented
+#endif
+  RecordProperty("opencv_rms_px", fmt::format("{:.4f}", opencv_rms));
+  EXPECT_LE(ours->rms_px, opencv_rms + 1e-6);
+  EXPECT_GE(ours->used_views.size(), 35u);
+}
+
 TEST(MeiCalibrationTest, TooFewViewsAndBadOptionsAreRefused) {
   CheckerboardViews two = SimulatedViews(SampleLikeCamera(), 2, 0.0, 3);
   const Expected<MeiCalibrationSummary> few = CalibrateMei(two);

@@ -52,4 +52,24 @@ struct MeiCalibrationSummary {
 Expected<MeiCalibrationSummary> CalibrateMei(const CheckerboardViews& views,
                                              const MeiCalibrationOptions& options = {});
 
+/// Two cameras that see the same boards (a stereo pair, or the two mirrors of one camera
+/// exported as two Mei views), the peer of `cv::omnidir::stereoCalibrate` with flags 0.
+struct MeiStereoCalibrationSummary {
+  MeiIntrinsics camera1, camera2;
+  Eigen::Isometry3d T_camera2_camera1 = Eigen::Isometry3d::Identity();
+  std::vector<int> used_views;                     ///< seen and placed by both cameras
+  std::vector<Eigen::Isometry3d> T_camera1_board;  ///< per used view
+  double rms_px = 0.0;                             ///< over both cameras' corners of the used views
+  double rms1_px = 0.0, rms2_px = 0.0;             ///< each camera's share
+  int iterations = 0;
+  bool converged = false;
+  double seconds = 0.0;
+};
+
+/// Each camera is first calibrated alone (CalibrateMei), the relative pose is the mean of the
+/// views both placed, then everything is refined together on both cameras' pixels. Errors as
+/// CalibrateMei's, and fewer than 3 views both cameras could place.
+Expected<MeiStereoCalibrationSummary> CalibrateMeiStereo(const StereoCheckerboardViews& views,
+                                                         const MeiCalibrationOptions& options = {});
+
 }  // namespace omniguide::calib
