@@ -5,6 +5,7 @@
 #include <random>
 
 #include "omniguide/calib/mei_camera.h"
+#include "testing/test_support.h"
 
 namespace omniguide::calib {
 namespace {
@@ -65,14 +66,7 @@ TEST(BoardPoseTest, ExactRaysGiveThePoseWhereverTheBoardIs) {
 TEST(BoardPoseTest, NoisyCornersThroughARealCameraGiveAStartingPose) {
   // OpenCV's sample camera with distortion; corners with 0.5 px noise, unprojected through the
   // true intrinsics: what a calibrator's first guess sees.
-  MeiIntrinsics camera;
-  camera.xi = 1.05;
-  camera.fx = 409.0;
-  camera.fy = 410.5;
-  camera.cx = 630.0;
-  camera.cy = 432.0;
-  camera.k1 = -0.25;
-  camera.k2 = 0.05;
+  const MeiIntrinsics camera = testing::SampleLikeMeiCamera();
   std::mt19937_64 rng(77);
   std::normal_distribution<double> noise(0.0, 0.5);
   const std::vector<Eigen::Vector3d> board = Board();
@@ -104,7 +98,7 @@ TEST(BoardPoseTest, NoisyCornersThroughARealCameraGiveAStartingPose) {
   RecordProperty("worst_translation_m", std::to_string(worst_translation));
   // 0.5 px at ≈ 400 px per radian is ≈ 1.2 mrad a corner; the DLT minimises an algebraic
   // error, not the angles, so a small board 1.5 m out comes back a few degrees off (measured
-  // 0.083 rad and 0.026 m at worst over 67 views): a start within 6° and 5 cm is what a
+  // 0.083 rad and 0.025 m at worst over 69 views): a start within 6° and 5 cm is what a
   // refinement needs, and a wrong sign or scale would be far outside it.
   EXPECT_LT(worst_rotation, 0.1);
   EXPECT_LT(worst_translation, 0.05);

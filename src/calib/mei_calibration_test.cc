@@ -48,20 +48,7 @@ CheckerboardViews SimulatedViews(const MeiIntrinsics& camera, int count, double 
   return views;
 }
 
-MeiIntrinsics SampleLikeCamera() {
-  MeiIntrinsics c;
-  c.xi = 1.05;
-  c.fx = 409.0;
-  c.fy = 410.5;
-  c.skew = 0.3;
-  c.cx = 630.0;
-  c.cy = 432.0;
-  c.k1 = -0.25;
-  c.k2 = 0.05;
-  c.p1 = 0.001;
-  c.p2 = -0.0015;
-  return c;
-}
+MeiIntrinsics SampleLikeCamera() { return testing::SampleLikeMeiCamera(); }
 
 TEST(MeiCalibrationTest, RecoversASimulatedCameraWithinItsReportedUncertainty) {
   const MeiIntrinsics truth = SampleLikeCamera();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "omniguide/calib/mei_camera.h"
 #include "omniguide/optics/two_mirror_camera.h"
 
 namespace omniguide::testing {
@@ -65,6 +66,23 @@ inline std::vector<Eigen::Vector2d> ProjectWithOmnidir(const optics::TwoMirrorCa
   std::vector<Eigen::Vector2d> pixels;
   for (const cv::Vec2d& q : image) pixels.emplace_back(q[0], q[1]);
   return pixels;
+}
+
+/// A Mei camera like OpenCV's real omnidir sample as cv::omnidir::calibrate fits it
+/// (data/opencv_omnidir/NOTICE.md: ξ 1.053, f ≈ 410 px, 1280×960), with distortion and skew.
+inline calib::MeiIntrinsics SampleLikeMeiCamera() {
+  calib::MeiIntrinsics c;
+  c.xi = 1.05;
+  c.fx = 409.0;
+  c.fy = 410.5;
+  c.skew = 0.3;
+  c.cx = 630.0;
+  c.cy = 432.0;
+  c.k1 = -0.25;
+  c.k2 = 0.05;
+  c.p1 = 0.001;
+  c.p2 = -0.0015;
+  return c;
 }
 
 }  // namespace omniguide::testing
