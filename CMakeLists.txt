@@ -43,6 +43,12 @@ if(OMNIGUIDE_SANITIZE)
   # Statistical acceptance tests render hundreds of frames; under the sanitizers they run a
   # subset (testing::SampleStride) since their job there is memory and UB safety.
   add_compile_definitions(OMNIGUIDE_SANITIZED=1)
+  # Eigen picks its heap allocator by __SANITIZE_ADDRESS__: under ASan its own aligned malloc,
+  # otherwise glibc's (16-byte aligned on x86-64, and so is ASan's malloc). Debian's libceres is
+  # built without ASan, and Eigen templates instantiated on both sides of the link would then
+  # free with one allocator what the other allocated (ASan "bad-free" in Ceres's covariance).
+  # Both sides use glibc's.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

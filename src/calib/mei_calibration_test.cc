@@ -78,48 +78,6 @@ TEST(MeiCalibrationTest, RecoversASimulatedCameraWithinItsReportedUncertainty) {
   }
 }
 
-TEST(MeiCalibrationTest, OpenCvsRealSampleFitsAtLeastAsWellAsOmnidirCalibrate) {
-  const Expected<CheckerboardViews> views =
-      ReadCheckerboardViews(testing::SourcePath("data/opencv_omnidir/omni_calib_data.xml"));
-  ASSERT_TRUE(views) << views.error().message;
-  const Expected<MeiCalibrationSummary> ours = CalibrateMei(*views);
-  ASSERT_TRUE(ours) << ours.error().message;
-
-  // The peer, in the same process: cv::omnidir::calibrate, flags 0 (all intrinsics free),
-  // as data/opencv_omnidir/NOTICE.md measured it.
-  std::vector<cv::Mat> object, image;
-  for (std::size_t v = 0; v < views->object_points.size(); ++v) {
-    cv::Mat o(static_cast<int>(views->object_points[v].size()), 1, CV_64FC3);
-    cv::Mat i(static_cast<int>(views->image_points[v].size()), 1, CV_64FC2);
-    for (int k = 0; k < o.rows; ++k) {
-      const Eigen::Vector3d& p = views->object_points[v][k];
-      o.at<cv::Vec3d>(k) = cv::Vec3d(p.x(), p.y(), p.z());
-      i.at<cv::Vec2d>(k) = cv::Vec2d(views->image_points[v][k].x(), views->image_points[v][k].y());
-    }
-    object.push_back(o);
-    image.push_back(i);
-  }
-  cv::Mat K, D, xi, idx;
-  std::vector<cv::Mat> rvecs, tvecs;
-  const auto start = std::chrono::steady_clock::now();
-  const double opencv_rms = cv::omnidir::calibrate(
-      object, image, cv::Size(views->image_size.width, views->image_size.height), K, xi, D, rvecs,
-      tvecs, 0, cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-8), idx);
-  const double opencv_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  RecordProperty("ours_rms_px", fmt::format("{:.4f}", ours->rms_px));
-  RecordProperty("ours_views", static_cast<int>(ours->used_views.size()));
-  RecordProperty("ours_seconds", fmt::format("{:.3f}", ours->seconds));
-  RecordProperty("opencv_rms_px", fmt::format("{:.4f}", opencv_rms));
-  RecordProperty("opencv_views", static_cast<int>(idx.total()));
-  RecordProperty("opencv_seconds", fmt::format("{:.3f}", opencv_seconds));
-  RecordProperty("ours_xi", fmt::format("{:.4f}", ours->intrinsics.xi));
-  RecordProperty("opencv_xi", fmt::format("{:.4f}", xi.at<double>(0)));
-  EXPECT_EQ(ours->used_views.size(), views->object_points.size());
-  EXPECT_LE(ours->rms_px, opencv_rms + 1e-6);
-  EXPECT_NEAR(opencv_rms, 0.8118, 0.01);  // NOTICE.md's figure: the peer ran as documented
-}
-
 std::vector<cv::Mat> ToCv3(const std::vector<std::vector<Eigen::Vector3d>>& views) {
   std::vector<cv::Mat> out;
   for (const auto& view : views) {
@@ -139,6 +97,37 @@ std::vector<cv::Mat> ToCv2(const std::vector<std::vector<Eigen::Vector2d>>& view
     out.push_back(m);
   }
   return out;
+}
+
+TEST(MeiCalibrationTest, OpenCvsRealSampleFitsAtLeastAsWellAsOmnidirCalibrate) {
+  const Expected<CheckerboardViews> views =
+      ReadCheckerboardViews(testing::SourcePath("data/opencv_omnidir/omni_calib_data.xml"));
+  ASSERT_TRUE(views) << views.error().message;
+  const Expected<MeiCalibrationSummary> ours = CalibrateMei(*views);
+  ASSERT_TRUE(ours) << ours.error().message;
+
+  // The peer, in the same process: cv::omnidir::calibrate, flags 0 (all intrinsics free),
+  // as data/opencv_omnidir/NOTICE.md measured it.
+  std::vector<cv::Mat> object = ToCv3(views->object_points), image = ToCv2(views->image_points);
+  cv::Mat K, D, xi, idx;
+  std::vector<cv::Mat> rvecs, tvecs;
+  const auto start = std::chrono::steady_clock::now();
+  const double opencv_rms = cv::omnidir::calibrate(
+      object, image, cv::Size(views->image_size.width, views->image_size.height), K, xi, D, rvecs,
+      tvecs, 0, cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-8), idx);
+  const double opencv_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  RecordProperty("ours_rms_px", fmt::format("{:.4f}", ours->rms_px));
+  RecordProperty("ours_views", static_cast<int>(ours->used_views.size()));
+  RecordProperty("ours_seconds", fmt::format("{:.3f}", ours->seconds));
+  RecordProperty("opencv_rms_px", fmt::format("{:.4f}", opencv_rms));
+  RecordProperty("opencv_views", static_cast<int>(idx.total()));
+  RecordProperty("opencv_seconds", fmt::format("{:.3f}", opencv_seconds));
+  RecordProperty("ours_xi", fmt::format("{:.4f}", ours->intrinsics.xi));
+  RecordProperty("opencv_xi", fmt::format("{:.4f}", xi.at<double>(0)));
+  EXPECT_EQ(ours->used_views.size(), views->object_points.size());
+  EXPECT_LE(ours->rms_px, opencv_rms + 1e-6);
+  EXPECT_NEAR(opencv_rms, 0.8118, 0.01);  // NOTICE.md's figure: the peer ran as documented
 }
 
 TEST(MeiCalibrationTest, OpenCvsRealStereoSampleFitsAtLeastAsWellAsOmnidirStereoCalibrate) {
