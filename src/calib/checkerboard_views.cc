@@ -116,6 +116,24 @@ Status SameCounts(const std::vector<std::vector<Eigen::Vector3d>>& object,
   return Status::Ok();
 }
 
+Expected<std::vector<std::vector<Eigen::Vector3d>>> ReadObjectPoints(const cv::FileStorage& fs,
+                                                                     const std::string& file) {
+  OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<cv::Mat> views,
+                             ReadViews(fs, file, "objectPoints", 3));
+  return ToPoints<3>(views, file, "objectPoints");
+}
+
+// One camera's detections under `key`, view for view as many as the object points.
+Expected<std::vector<std::vector<Eigen::Vector2d>>> ReadImagePoints(
+    const cv::FileStorage& fs, const std::string& file, const std::string& key,
+    const std::vector<std::vector<Eigen::Vector3d>>& object) {
+  OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<cv::Mat> views, ReadViews(fs, file, key, 2));
+  OMNIGUIDE_ASSIGN_OR_RETURN(std::vector<std::vector<Eigen::Vector2d>> image,
+                             ToPoints<2>(views, file, key));
+  if (Status s = SameCounts(object, image, file, key); !s) return s.error();
+  return image;
+}
+
 }  // namespace
 
 std::size_t CheckerboardViews::corner_count() const {
@@ -129,15 +147,9 @@ Expected<CheckerboardViews> ReadCheckerboardViews(const std::filesystem::path& p
   OMNIGUIDE_ASSIGN_OR_RETURN(cv::FileStorage fs, Open(path));
   CheckerboardViews views;
   OMNIGUIDE_ASSIGN_OR_RETURN(views.image_size, ReadSize(fs, file, "imageSize"));
-  OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<cv::Mat> object,
-                             ReadViews(fs, file, "objectPoints", 3));
-  OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<cv::Mat> image,
-                             ReadViews(fs, file, "imagePoints", 2));
-  OMNIGUIDE_ASSIGN_OR_RETURN(views.object_points, ToPoints<3>(object, file, "objectPoints"));
-  OMNIGUIDE_ASSIGN_OR_RETURN(views.image_points, ToPoints<2>(image, file, "imagePoints"));
-  if (Status s = SameCounts(views.object_points, views.image_points, file, "imagePoints"); !s) {
-    return s.error();
-  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(views.object_points, ReadObjectPoints(fs, file));
+  OMNIGUIDE_ASSIGN_OR_RETURN(views.image_points,
+                             ReadImagePoints(fs, file, "imagePoints", views.object_points));
   return views;
 }
 
@@ -147,21 +159,11 @@ Expected<StereoCheckerboardViews> ReadStereoCheckerboardViews(const std::filesys
   StereoCheckerboardViews views;
   OMNIGUIDE_ASSIGN_OR_RETURN(views.image_size1, ReadSize(fs, file, "imageSize1"));
   OMNIGUIDE_ASSIGN_OR_RETURN(views.image_size2, ReadSize(fs, file, "imageSize2"));
-  OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<cv::Mat> object,
-                             ReadViews(fs, file, "objectPoints", 3));
-  OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<cv::Mat> image1,
-                             ReadViews(fs, file, "imagePoints1", 2));
-  OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<cv::Mat> image2,
-                             ReadViews(fs, file, "imagePoints2", 2));
-  OMNIGUIDE_ASSIGN_OR_RETURN(views.object_points, ToPoints<3>(object, file, "objectPoints"));
-  OMNIGUIDE_ASSIGN_OR_RETURN(views.image_points1, ToPoints<2>(image1, file, "imagePoints1"));
-  OMNIGUIDE_ASSIGN_OR_RETURN(views.image_points2, ToPoints<2>(image2, file, "imagePoints2"));
-  if (Status s = SameCounts(views.object_points, views.image_points1, file, "imagePoints1"); !s) {
-    return s.error();
-  }
-  if (Status s = SameCounts(views.object_points, views.image_points2, file, "imagePoints2"); !s) {
-    return s.error();
-  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(views.object_points, ReadObjectPoints(fs, file));
+  OMNIGUIDE_ASSIGN_OR_RETURN(views.image_points1,
+                             ReadImagePoints(fs, file, "imagePoints1", views.object_points));
+  OMNIGUIDE_ASSIGN_OR_RETURN(views.image_points2,
+                             ReadImagePoints(fs, file, "imagePoints2", views.object_points));
   return views;
 }
 
