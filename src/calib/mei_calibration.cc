@@ -18,6 +18,23 @@ namespace {
 // needs three for a pinhole's five).
 constexpr std::size_t kMinViews = 3;
 
+// x_out = T · x for a pose stored as angle-axis then translation.
+template <typename T>
+void Transform(const T* pose, const T* x, T* x_out) {
+  ceres::AngleAxisRotatePoint(pose, x, x_out);
+  for (int k = 0; k < 3; ++k) x_out[k] += pose[3 + k];
+}
+
+// The pixel error of a camera-frame point against its detection.
+template <typename T>
+bool Reprojection(const T* intrinsics, const T* x, const Eigen::Vector2d& observed, T* residual) {
+  T pixel[2];
+  if (!ProjectMeiGeneric(intrinsics, x, pixel)) return false;
+  residual[0] = pixel[0] - T(observed.x());
+  residual[1] = pixel[1] - T(observed.y());
+  return true;
+}
+
 // One corner's reprojection error (px) for the intrinsics and its view's pose (angle-axis,
 // translation: T_camera_board).
 struct CornerResidual {
@@ -27,13 +44,8 @@ struct CornerResidual {
   bool operator()(const T* intrinsics, const T* pose, T* residual) const {
     const T p[3] = {T(board.x()), T(board.y()), T(board.z())};
     T x[3];
-    ceres::AngleAxisRotatePoint(pose, p, x);
-    for (int k = 0; k < 3; ++k) x[k] += pose[3 + k];
-    T pixel[2];
-    if (!ProjectMeiGeneric(intrinsics, x, pixel)) return false;
-    residual[0] = pixel[0] - T(observed.x());
-    residual[1] = pixel[1] - T(observed.y());
-    return true;
+    Transform(pose, p, x);
+    return Reprojection(intrinsics, x, observed, residual);
   }
 };
 
@@ -46,15 +58,9 @@ struct SecondCameraResidual {
   bool operator()(const T* intrinsics, const T* relative, const T* pose, T* residual) const {
     const T p[3] = {T(board.x()), T(board.y()), T(board.z())};
     T x1[3], x2[3];
-    ceres::AngleAxisRotatePoint(pose, p, x1);
-    for (int k = 0; k < 3; ++k) x1[k] += pose[3 + k];
-    ceres::AngleAxisRotatePoint(relative, x1, x2);
-    for (int k = 0; k < 3; ++k) x2[k] += relative[3 + k];
-    T pixel[2];
-    if (!ProjectMeiGeneric(intrinsics, x2, pixel)) return false;
-    residual[0] = pixel[0] - T(observed.x());
-    residual[1] = pixel[1] - T(observed.y());
-    return true;
+    Transform(pose, p, x1);
+    Transform(relative, x1, x2);
+    return Reprojection(intrinsics, x2, observed, residual);
   }
 };
 
@@ -97,6 +103,20 @@ double ViewRms(const MeiIntrinsics& camera, const Eigen::Isometry3d& T,
   return std::sqrt(sum / static_cast<double>(board.size()));
 }
 
+// A view's pose under a camera: its corners' rays, then the board's pose from them; nothing if
+// a corner has no ray or the rays fix no pose.
+std::optional<Eigen::Isometry3d> PlaceView(const MeiIntrinsics& camera,
+                                           const std::vector<Eigen::Vector3d>& board,
+                                           const std::vector<Eigen::Vector2d>& image) {
+  std::vector<Eigen::Vector3d> rays;
+  for (const Eigen::Vector2d& px : image) {
+    const std::optional<Eigen::Vector3d> ray = UnprojectMei(camera, px);
+    if (!ray) return std::nullopt;
+    rays.push_back(*ray);
+  }
+  return BoardPoseFromRays(board, rays);
+}
+
 struct FirstGuess {
   MeiIntrinsics camera;
   std::vector<std::optional<Eigen::Isometry3d>> poses;  // per view
@@ -110,16 +130,8 @@ FirstGuess Guess(const CheckerboardViews& views, double focal) {
   g.camera.cx = 0.5 * (views.image_size.width - 1);
   g.camera.cy = 0.5 * (views.image_size.height - 1);
   for (std::size_t v = 0; v < views.image_points.size(); ++v) {
-    std::vector<Eigen::Vector3d> rays;
-    for (const Eigen::Vector2d& px : views.image_points[v]) {
-      const std::optional<Eigen::Vector3d> ray = UnprojectMei(g.camera, px);
-      if (!ray) break;
-      rays.push_back(*ray);
-    }
-    std::optional<Eigen::Isometry3d> pose;
-    if (rays.size() == views.object_points[v].size()) {
-      pose = BoardPoseFromRays(views.object_points[v], rays);
-    }
+    const std::optional<Eigen::Isometry3d> pose =
+        PlaceView(g.camera, views.object_points[v], views.image_points[v]);
     g.poses.push_back(pose);
     g.rms.push_back(pose ? ViewRms(g.camera, *pose, views.object_points[v], views.image_points[v])
                          : std::numeric_limits<double>::infinity());
@@ -230,14 +242,8 @@ Expected<MeiCalibrationSummary> CalibrateMei(const CheckerboardViews& views,
         summary.used_views.end()) {
       continue;
     }
-    std::vector<Eigen::Vector3d> rays;
-    for (const Eigen::Vector2d& px : views.image_points[v]) {
-      const std::optional<Eigen::Vector3d> ray = UnprojectMei(refined, px);
-      if (!ray) break;
-      rays.push_back(*ray);
-    }
-    if (rays.size() != views.object_points[v].size()) continue;
-    const std::optional<Eigen::Isometry3d> T = BoardPoseFromRays(views.object_points[v], rays);
+    const std::optional<Eigen::Isometry3d> T =
+        PlaceView(refined, views.object_points[v], views.image_points[v]);
     if (!T || !(ViewRms(refined, *T, views.object_points[v], views.image_points[v]) <=
                 options.max_initial_rms_px)) {
       continue;
@@ -329,7 +335,7 @@ Expected<MeiStereoCalibrationSummary> CalibrateMeiStereo(const StereoCheckerboar
   ToArray(first.intrinsics, intrinsics1);
   ToArray(second.intrinsics, intrinsics2);
   ceres::Problem problem;
-  std::size_t corners1 = 0, corners2 = 0;
+  std::size_t corners = 0;  // per camera: both see every corner of a used view
   std::vector<ceres::ResidualBlockId> blocks1, blocks2;
   for (std::size_t u = 0; u < summary.used_views.size(); ++u) {
     const int v = summary.used_views[u];
@@ -342,8 +348,7 @@ Expected<MeiStereoCalibrationSummary> CalibrateMeiStereo(const StereoCheckerboar
           new ceres::AutoDiffCostFunction<SecondCameraResidual, 2, kMeiParameterCount, 6, 6>(
               new SecondCameraResidual{views.object_points[v][i], views.image_points2[v][i]}),
           nullptr, intrinsics2, relative_pose.data(), poses[u].data()));
-      ++corners1;
-      ++corners2;
+      ++corners;
     }
   }
   problem.SetParameterLowerBound(intrinsics1, kXi, 0.0);
@@ -362,9 +367,9 @@ Expected<MeiStereoCalibrationSummary> CalibrateMeiStereo(const StereoCheckerboar
     problem.Evaluate(evaluate, &cost, nullptr, nullptr, nullptr);
     return cost;
   };
-  summary.rms1_px = std::sqrt(2.0 * cost_of(blocks1) / corners1);
-  summary.rms2_px = std::sqrt(2.0 * cost_of(blocks2) / corners2);
-  summary.rms_px = std::sqrt(2.0 * result.final_cost / (corners1 + corners2));
+  summary.rms1_px = std::sqrt(2.0 * cost_of(blocks1) / corners);
+  summary.rms2_px = std::sqrt(2.0 * cost_of(blocks2) / corners);
+  summary.rms_px = std::sqrt(2.0 * result.final_cost / (2.0 * corners));
   summary.iterations = static_cast<int>(result.iterations.size());
   summary.converged = result.termination_type == ceres::CONVERGENCE;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
