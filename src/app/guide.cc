@@ -129,7 +129,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   options.max_time = args.max_time;
   options.safety.max_sonar_age = 1.0;
   mission::GuideMission mission(sim.camera(), sim.drive(), sim.sonar(), sim.clock(),
-                                sim.camera_model(), inputs->odometer.model, map, options);
+                                inputs->perception_camera, inputs->odometer.model, map, options);
 
   const int steps_per_cycle =
       std::max(1, static_cast<int>(std::lround(options.cycle_period / sim_options.time_step)));

@@ -61,7 +61,7 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   options.follower.set_distance = world->route.start_curb_distance;
   options.max_time = args.max_time;
   options.anchor.enabled = args.curb_anchor;
-  mission::TeachMission mission(sim.camera(), sim.drive(), sim.clock(), sim.camera_model(),
+  mission::TeachMission mission(sim.camera(), sim.drive(), sim.clock(), inputs->perception_camera,
                                 odometer->model, options);
 
   const int steps_per_cycle =

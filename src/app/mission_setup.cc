@@ -37,9 +37,10 @@ Expected<MissionInputs> LoadMissionInputs(const std::string& world_path,
   if (!samples) return samples.error();
   Expected<calib::OdometerCalibration> odometer = calib::CalibrateOdometer(*samples, {});
   if (!odometer) return odometer.error();
-  return MissionInputs{world_path,         std::move(*world),
-                       camera_file,        std::move(*camera_text),
-                       std::move(*camera), std::move(*odometer)};
+  optics::TwoMirrorCamera design = camera->Nominal();
+  return MissionInputs{
+      world_path,         std::move(*world), camera_file,         std::move(*camera_text),
+      std::move(*camera), std::move(design), std::move(*odometer)};
 }
 
 int FailMission(std::ostream& err, const Error& error) {

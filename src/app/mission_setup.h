@@ -22,8 +22,11 @@ struct MissionInputs {
   std::string world_path;
   sim::World world;
   std::string camera_path;
-  std::string camera_yaml;  ///< the camera file's text
-  optics::TwoMirrorCamera camera;
+  std::string camera_yaml;         ///< the camera file's text
+  optics::TwoMirrorCamera camera;  ///< as built: what the simulator renders
+  /// What the software under test is given: the design (the file without its `as_built`
+  /// block) unless a calibration replaces it.
+  optics::TwoMirrorCamera perception_camera;
   calib::OdometerCalibration odometer;
 };
 

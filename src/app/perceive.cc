@@ -88,6 +88,9 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
   }
 
   cv::Mat frame;
+  // The software is given the design: an `as_built` block describes only the camera that
+  // takes the pictures (the simulator's).
+  std::optional<optics::TwoMirrorCamera> software_camera;
   std::optional<vision::TeachPerception> perception;
   Json source;
   if (from_world) {
@@ -107,8 +110,9 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
       r.exposure = exposure;
       return sim.RenderAt(Pose2{0.0, 0.0, 0.0}, 0.0, r);
     };
+    software_camera = sim.camera_model().Nominal();
     Expected<vision::TeachPerception> calibrated = vision::TeachPerception::Calibrate(
-        sim.RenderAt(Pose2{0.0, 0.0, 0.0}, 0.0, render), sim.camera_model(),
+        sim.RenderAt(Pose2{0.0, 0.0, 0.0}, 0.0, render), *software_camera,
         sim.scene().world().route.start_curb_distance, options, grab);
     if (!calibrated) return Fail(io, calibrated.error());
     perception = std::move(*calibrated);
@@ -124,6 +128,7 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
     }
     Expected<optics::TwoMirrorCamera> camera = optics::LoadCameraYaml(sim_args.camera_path);
     if (!camera) return Fail(io, camera.error());
+    software_camera = camera->Nominal();
     frame = cv::imread(args.image_path, cv::IMREAD_COLOR);
     if (frame.empty()) {
       return Fail(io, Error::InvalidInput("cannot read image '" + args.image_path + "'"));
@@ -136,8 +141,8 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
                     Error::InvalidInput("cannot read image '" + args.calibration_image_path + "'"));
       }
     }
-    Expected<vision::TeachPerception> calibrated =
-        vision::TeachPerception::Calibrate(calibration_frame, *camera, args.curb_distance, options);
+    Expected<vision::TeachPerception> calibrated = vision::TeachPerception::Calibrate(
+        calibration_frame, *software_camera, args.curb_distance, options);
     if (!calibrated) return Fail(io, calibrated.error());
     perception = std::move(*calibrated);
     source = {{"image", args.image_path}};

@@ -27,10 +27,65 @@ Expected<MirrorShape> ReadMirror(const yaml::Object& root, std::string_view key)
   return shape;
 }
 
+Expected<MirrorAlignment> ReadAlignment(const yaml::Object& parent, std::string_view key) {
+  MirrorAlignment alignment;
+  if (!parent.Has(key)) return alignment;
+  Expected<yaml::Object> object = parent.Child(key);
+  if (!object) return object.error();
+  if (Status status =
+          object->CheckKeys({"lateral_offset", "axial_offset", "tilt_deg", "tilt_azimuth_deg"});
+      !status) {
+    return status.error();
+  }
+  if (object->Has("lateral_offset")) {
+    std::vector<double> lateral;
+    OMNIGUIDE_ASSIGN_OR_RETURN(lateral, object->Numbers("lateral_offset", 2));
+    alignment.lateral_offset = {lateral[0], lateral[1]};
+  }
+  std::optional<double> axial, tilt_deg, azimuth_deg;
+  OMNIGUIDE_ASSIGN_OR_RETURN(axial, object->OptionalNumber("axial_offset"));
+  OMNIGUIDE_ASSIGN_OR_RETURN(tilt_deg, object->OptionalNumber("tilt_deg"));
+  OMNIGUIDE_ASSIGN_OR_RETURN(azimuth_deg, object->OptionalNumber("tilt_azimuth_deg"));
+  alignment.axial_offset = axial.value_or(0.0);
+  if (tilt_deg && (*tilt_deg < 0.0 || *tilt_deg > 5.0)) {
+    return object->Fail("tilt_deg", "must be in [0, 5] (a larger tilt is another camera)");
+  }
+  alignment.tilt = DegToRad(tilt_deg.value_or(0.0));
+  alignment.tilt_azimuth = DegToRad(azimuth_deg.value_or(0.0));
+  return alignment;
+}
+
+// The optional `as_built` block: how the built camera differs from the design.
+Expected<AsBuilt> ReadAsBuilt(const yaml::Object& root) {
+  AsBuilt built;
+  if (!root.Has("as_built")) return built;
+  Expected<yaml::Object> object = root.Child("as_built");
+  if (!object) return object.error();
+  if (Status status = object->CheckKeys(
+          {"principal_point_offset_px", "focal_length_error", "mirror1", "mirror2"});
+      !status) {
+    return status.error();
+  }
+  if (object->Has("principal_point_offset_px")) {
+    std::vector<double> offset;
+    OMNIGUIDE_ASSIGN_OR_RETURN(offset, object->Numbers("principal_point_offset_px", 2));
+    built.principal_point_offset = {offset[0], offset[1]};
+  }
+  std::optional<double> focal_error;
+  OMNIGUIDE_ASSIGN_OR_RETURN(focal_error, object->OptionalNumber("focal_length_error"));
+  built.focal_length_error = focal_error.value_or(0.0);
+  if (std::abs(built.focal_length_error) > 0.2) {
+    return object->Fail("focal_length_error", "must be in [-0.2, 0.2] (relative)");
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(built.mirror1, ReadAlignment(*object, "mirror1"));
+  OMNIGUIDE_ASSIGN_OR_RETURN(built.mirror2, ReadAlignment(*object, "mirror2"));
+  return built;
+}
+
 Expected<TwoMirrorCameraConfig> ReadConfig(const yaml::Object& root) {
   if (Status status =
           root.CheckKeys({"version", "name", "image", "focal_length_px", "principal_point",
-                          "mirror1", "mirror2", "camera_body", "mount"});
+                          "mirror1", "mirror2", "camera_body", "mount", "as_built"});
       !status) {
     return status.error();
   }
@@ -91,6 +146,7 @@ Expected<TwoMirrorCameraConfig> ReadConfig(const yaml::Object& root) {
     config.mount.yaw = DegToRad(yaw_deg.value_or(0.0));
     config.mount.roll = DegToRad(roll_deg.value_or(0.0));
   }
+  OMNIGUIDE_ASSIGN_OR_RETURN(config.as_built, ReadAsBuilt(root));
   return config;
 }
 
@@ -146,6 +202,20 @@ std::string ToCameraYaml(const TwoMirrorCameraConfig& config, const std::string&
       << "  tilt_deg: " << Num(RadToDeg(config.mount.tilt)) << "\n"
       << "  yaw_deg: " << Num(RadToDeg(config.mount.yaw)) << "\n"
       << "  roll_deg: " << Num(RadToDeg(config.mount.roll)) << "\n";
+  const AsBuilt& built = config.as_built;
+  if (!built.IsNominal()) {
+    const auto alignment = [](const MirrorAlignment& a) {
+      return "{lateral_offset: [" + Num(a.lateral_offset.x()) + ", " + Num(a.lateral_offset.y()) +
+             "], axial_offset: " + Num(a.axial_offset) + ", tilt_deg: " + Num(RadToDeg(a.tilt)) +
+             ", tilt_azimuth_deg: " + Num(RadToDeg(a.tilt_azimuth)) + "}";
+    };
+    out << "as_built:  # how the built camera differs from the design (m, deg, px)\n"
+        << "  principal_point_offset_px: [" << Num(built.principal_point_offset.x()) << ", "
+        << Num(built.principal_point_offset.y()) << "]\n"
+        << "  focal_length_error: " << Num(built.focal_length_error) << "\n"
+        << "  mirror1: " << alignment(built.mirror1) << "\n"
+        << "  mirror2: " << alignment(built.mirror2) << "\n";
+  }
   return out.str();
 }
 

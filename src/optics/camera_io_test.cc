@@ -88,6 +88,51 @@ TEST(CameraIoTest, RefusesBadFilesNamingKeyAndLine) {
                 {"mount.tilt", "unknown key"});
 }
 
+TEST(CameraIoTest, AsBuiltBlockRoundTripsAndIsChecked) {
+  const TwoMirrorCameraConfig config = testing::AsBuiltThesisConfig();
+  const Expected<TwoMirrorCamera> camera = ParseCameraYaml(ToCameraYaml(config), "x");
+  ASSERT_TRUE(camera.has_value()) << camera.error().message;
+  const AsBuilt& built = camera->config().as_built;
+  EXPECT_FALSE(camera->is_nominal());
+  EXPECT_NEAR((built.principal_point_offset - config.as_built.principal_point_offset).norm(), 0.0,
+              1e-9);
+  EXPECT_NEAR(built.focal_length_error, 0.01, 1e-12);
+  EXPECT_NEAR(built.mirror1.axial_offset, 0.002, 1e-12);
+  EXPECT_NEAR(built.mirror2.tilt, config.as_built.mirror2.tilt, 1e-12);
+  EXPECT_NEAR(built.mirror2.tilt_azimuth, config.as_built.mirror2.tilt_azimuth, 1e-12);
+  EXPECT_NEAR((built.mirror2.lateral_offset - config.as_built.mirror2.lateral_offset).norm(), 0.0,
+              1e-12);
+  // The design writes no block; missing keys inside one are zero.
+  EXPECT_EQ(ToCameraYaml(TwoMirrorCameraConfig{}).find("as_built"), std::string::npos);
+  const Expected<TwoMirrorCamera> partial =
+      ParseCameraYaml(std::string(kGood) + "as_built: {mirror2: {tilt_deg: 0.5}}\n", "cam.yaml");
+  ASSERT_TRUE(partial.has_value()) << partial.error().message;
+  EXPECT_NEAR(partial->config().as_built.mirror2.tilt, DegToRad(0.5), 1e-12);
+  EXPECT_EQ(partial->focal_length_px(), 2187.5);
+  ExpectRefused(std::string(kGood) + "as_built: {mirror2: {tilt_deg: 7}}\n",
+                {"as_built.mirror2.tilt_deg", "[0, 5]"});
+  ExpectRefused(std::string(kGood) + "as_built: {mirror2: {tilt: 1}}\n",
+                {"as_built.mirror2.tilt", "unknown key"});
+  ExpectRefused(std::string(kGood) + "as_built: {focal_length_error: .nan}\n",
+                {"as_built.focal_length_error"});
+  ExpectRefused(std::string(kGood) + "as_built: {mirror2: {lateral_offset: [0.01, 0]}}\n",
+                {"cam.yaml", "as_built.mirror2.lateral_offset", "rim radius"});
+  ExpectRefused(std::string(kGood) + "as_built: {principal_point_offset_px: [5]}\n",
+                {"as_built.principal_point_offset_px", "2 numbers"});
+}
+
+TEST(CameraIoTest, ShippedAsBuiltExampleIsTheAcceptanceCamera) {
+  const Expected<TwoMirrorCamera> camera =
+      LoadCameraYaml(testing::SourcePath("config/as_built_camera.yaml"));
+  ASSERT_TRUE(camera.has_value()) << camera.error().message;
+  const TwoMirrorCamera expected = testing::AsBuiltThesisCamera();
+  EXPECT_NEAR(camera->focal_length_px(), expected.focal_length_px(), 1e-9);
+  EXPECT_NEAR((camera->principal_point() - expected.principal_point()).norm(), 0.0, 1e-9);
+  for (const MirrorId id : {MirrorId::kMirror1, MirrorId::kMirror2}) {
+    EXPECT_TRUE(camera->T_cam_mirror(id).isApprox(expected.T_cam_mirror(id), 1e-12));
+  }
+}
+
 TEST(CameraIoTest, MissingFileIsAnIoError) {
   const Expected<TwoMirrorCamera> camera = LoadCameraYaml("/nonexistent/cam.yaml");
   ASSERT_FALSE(camera.has_value());

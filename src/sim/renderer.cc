@@ -199,8 +199,12 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
       }
       // Pixels whose scene ray runs into the camera's own body see the body.
       const Eigen::Vector3d far = ray->reflection_point + 50.0 * ray->direction;
-      if (view != RenderView::kPerspective && mirror == optics::MirrorId::kMirror2 &&
-          camera.CheckVisibility(far, *mirror) == optics::Visibility::kBlockedByCameraBody) {
+      const bool sees_body =
+          view != RenderView::kPerspective && mirror == optics::MirrorId::kMirror2 &&
+          (camera.is_nominal()
+               ? camera.CheckVisibility(far, *mirror) == optics::Visibility::kBlockedByCameraBody
+               : camera.SegmentHitsCameraBody(ray->reflection_point, far));
+      if (sees_body) {
         background_.at<cv::Vec3b>(v, u) = to_bgr(kCameraBody);
         continue;
       }

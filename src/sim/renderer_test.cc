@@ -30,8 +30,12 @@ cv::Mat RenderStill(const optics::TwoMirrorCamera& camera, const Scene& scene, c
   return Renderer(camera, scene).Render(frame, options);
 }
 
-TEST(RendererTest, MarkersRenderWhereTheCameraModelProjectsThem) {
-  const optics::TwoMirrorCamera camera = ShippedCamera();
+// Renders markers on a ring around the robot and returns the worst distance (px) between a
+// marker blob's centroid and where `camera` projects the marker; `design_offset` gets the
+// worst distance between that projection and the design's (0 for the design itself).
+double WorstMarkerCentroidError(const optics::TwoMirrorCamera& camera, double* design_offset) {
+  const optics::TwoMirrorCamera design = camera.Nominal();
+  *design_offset = 0.0;
   World world = StraightWorld();
   world.follower.enabled = false;
   world.noise.image_sigma = 0.0;
@@ -64,10 +68,13 @@ TEST(RendererTest, MarkersRenderWhereTheCameraModelProjectsThem) {
     const double rim1 = camera.rim_image_radius_px(optics::MirrorId::kMirror1);
     const double rim2 = camera.rim_image_radius_px(optics::MirrorId::kMirror2);
     if (r1 < rim2 + 20 || r1 > rim1 - 20 || r2 > rim2 - 15) continue;
+    *design_offset = std::max(
+        {*design_offset, (design.ProjectClosedForm(p_ccs, optics::MirrorId::kMirror1) - *q1).norm(),
+         (design.ProjectClosedForm(p_ccs, optics::MirrorId::kMirror2) - *q2).norm()});
     world.markers.push_back({p_world, radius, Colour(1.0f, 1.0f, 1.0f)});
     expected.push_back({{*q1, *q2}});
   }
-  ASSERT_GE(world.markers.size(), 20u);
+  EXPECT_GE(world.markers.size(), 20u);
 
   const Scene scene(world);
   const cv::Mat image = RenderStill(camera, scene, pose);
@@ -90,14 +97,35 @@ TEST(RendererTest, MarkersRenderWhereTheCameraModelProjectsThem) {
           sv += w * v;
         }
       }
-      ASSERT_GT(sum, 3.0) << "marker not found near " << e.pixel[m].transpose();
+      EXPECT_GT(sum, 3.0) << "marker not found near " << e.pixel[m].transpose();
+      if (!(sum > 3.0)) return 1e9;
       const Eigen::Vector2d centroid(su / sum, sv / sum);
       worst = std::max(worst, (centroid - e.pixel[m]).norm());
     }
   }
-  RecordProperty("markers", static_cast<int>(expected.size()));
+  return worst;
+}
+
+TEST(RendererTest, MarkersRenderWhereTheCameraModelProjectsThem) {
+  double design_offset = 0.0;
+  const double worst = WorstMarkerCentroidError(ShippedCamera(), &design_offset);
   RecordProperty("worst_centroid_px", std::to_string(worst));
   EXPECT_LT(worst, 0.3);
+  EXPECT_EQ(design_offset, 0.0);
+}
+
+TEST(RendererTest, AsBuiltCameraRendersWhereItsExactModelProjects) {
+  // The as-built camera's image follows its own exact model, not the design's: the markers
+  // land pixels away from where the design puts them and within 0.3 px of the exact model.
+  optics::TwoMirrorCameraConfig config = ShippedCamera().config();
+  config.as_built = testing::AsBuiltThesisConfig().as_built;
+  double design_offset = 0.0;
+  const double worst =
+      WorstMarkerCentroidError(*optics::TwoMirrorCamera::Create(config), &design_offset);
+  RecordProperty("worst_centroid_px", std::to_string(worst));
+  RecordProperty("design_offset_px", std::to_string(design_offset));
+  EXPECT_LT(worst, 0.3);
+  EXPECT_GT(design_offset, 5.0);
 }
 
 TEST(RendererTest, DeterministicPerSeedAndIndependentOfThreads) {

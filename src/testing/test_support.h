@@ -24,6 +24,22 @@ inline optics::TwoMirrorCamera ThesisCamera() {
   return *optics::TwoMirrorCamera::Create(optics::TwoMirrorCameraConfig{});
 }
 
+/// The thesis camera as issue 12's acceptance builds it: principal point 5 px off, focal length
+/// 1 % long, Mirror 2 tilted 0.5° and shifted 1 mm across the axis, Mirror 1 2 mm up the axis.
+inline optics::TwoMirrorCameraConfig AsBuiltThesisConfig() {
+  optics::TwoMirrorCameraConfig config;
+  config.as_built.principal_point_offset = {5.0, 0.0};
+  config.as_built.focal_length_error = 0.01;
+  config.as_built.mirror2.lateral_offset = {0.0, 0.001};
+  config.as_built.mirror2.tilt = 0.5 * M_PI / 180.0;
+  config.as_built.mirror2.tilt_azimuth = 60.0 * M_PI / 180.0;
+  config.as_built.mirror1.axial_offset = 0.002;
+  return config;
+}
+inline optics::TwoMirrorCamera AsBuiltThesisCamera() {
+  return *optics::TwoMirrorCamera::Create(AsBuiltThesisConfig());
+}
+
 /// `count` random CCS points that both mirrors see: elevations from O₁ in the band both show,
 /// ranges 0.4–20 m, any azimuth. Fixed seed.
 inline std::vector<Eigen::Vector3d> RandomStereoPoints(const optics::TwoMirrorCamera& camera,

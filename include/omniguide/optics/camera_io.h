@@ -13,6 +13,15 @@
 //     yaw_deg: 0                                 # optional
 //     roll_deg: 0                                # optional
 //   name: "free text"                            # optional
+//   as_built:                                    # optional: the built camera (issue 12)
+//     principal_point_offset_px: [5, 0]          # px, added to principal_point
+//     focal_length_error: 0.01                   # relative: focal_length_px × (1 + this)
+//     mirror1: {axial_offset: 0.002}             # m along +Z (toward the mirrors)
+//     mirror2: {lateral_offset: [0, 0.001], tilt_deg: 0.5, tilt_azimuth_deg: 60}
+//   Each mirror is tipped about its own focus (tilt_deg ≤ 5, toward tilt_azimuth_deg, the CCS
+//   azimuth atan2(X, Y)), then shifted (lateral_offset: CCS x, y in m; axial_offset in m).
+//   Missing keys are zero. The simulator renders the camera as built; the software under test
+//   is given the design (TwoMirrorCamera::Nominal) unless it is given a calibration.
 #pragma once
 
 #include <filesystem>
