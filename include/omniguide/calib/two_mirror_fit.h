@@ -1,0 +1,65 @@
+// The physical two-mirror model fitted by nonlinear least squares (issue 12, item 5).
+//
+// Parameters (13): the lens's focal length and principal point (px), and for each mirror the
+// pose of its focus frame relative to the lens — lateral offset (x, y) and axial offset (m),
+// tilt as a rotation vector (x, y) (rad) — the `as_built` block of camera.yaml. The mirrors'
+// shapes (a, b) are the design's. Residuals: the exact reprojection (TwoMirrorCamera's
+// Fermat ray trace) of each landmark in each mirror that sees it, minus its detection (px).
+// Solved with Ceres (Levenberg–Marquardt, central-difference Jacobians: the projection is an
+// iteration, not a formula); the covariance is the solver's (JᵀJ)⁻¹ scaled by the residuals'
+// variance, so a parameter's σ is what the detections' noise leaves undetermined.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "omniguide/calib/landmark_rig.h"
+#include "omniguide/core/expected.h"
+#include "omniguide/optics/two_mirror_camera.h"
+
+namespace omniguide::calib {
+
+constexpr int kTwoMirrorParameterCount = 13;
+
+/// The 13 parameters in their solver order, with units for reports.
+struct TwoMirrorParameterInfo {
+  const char* name;
+  const char* unit;
+};
+const std::array<TwoMirrorParameterInfo, kTwoMirrorParameterCount>& TwoMirrorParameters();
+
+/// The parameter vector of a camera (its as-built values), and the camera of a vector.
+Eigen::Matrix<double, kTwoMirrorParameterCount, 1> ToParameterVector(
+    const optics::TwoMirrorCameraConfig& config);
+optics::TwoMirrorCameraConfig FromParameterVector(
+    const optics::TwoMirrorCameraConfig& design,
+    const Eigen::Matrix<double, kTwoMirrorParameterCount, 1>& parameters);
+
+struct TwoMirrorFitOptions {
+  int max_iterations = 100;
+  int min_landmarks_per_mirror = 12;
+  bool IsValid(std::string* error) const;
+};
+
+struct TwoMirrorFit {
+  optics::TwoMirrorCameraConfig config;  ///< the design with the fitted as_built block
+  Eigen::Matrix<double, kTwoMirrorParameterCount, 1> parameters;
+  Eigen::Matrix<double, kTwoMirrorParameterCount, 1> sigma;  ///< 1-σ of each parameter
+  Eigen::Matrix<double, kTwoMirrorParameterCount, kTwoMirrorParameterCount> covariance;
+  std::array<int, 2> points{};     ///< detections used per mirror
+  std::array<double, 2> rms_px{};  ///< reprojection RMS per mirror
+  int iterations = 0;
+  bool converged = false;
+  double seconds = 0.0;
+};
+
+/// Fits the model to landmark detections (positions known in the CCS). The design camera is
+/// the first guess. Fails with the mirror and the count when a mirror sees too few landmarks,
+/// and when the fit does not converge or its covariance is singular (a degenerate layout).
+Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& detections,
+                                         const optics::TwoMirrorCamera& design,
+                                         const TwoMirrorFitOptions& options = {});
+
+}  // namespace omniguide::calib
