@@ -127,6 +127,50 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   odometer_cmd->add_option("--degree", degree, "polynomial degree")->capture_default_str();
   odometer_cmd->add_flag("--json", json, "print a JSON object");
 
+  CalibrateCameraArgs calibrate;
+  CLI::App* calibrate_cmd = app.add_subcommand(
+      "calibrate-camera",
+      "Calibrate the two-mirror camera from landmarks: the thesis's pano-mapping (Alg. 4.2) or "
+      "the physical two-mirror model (lens + each mirror's pose, Ceres); with no flags, the "
+      "shipped camera from the simulated Table 4.4 rig with 0.5 px landmark noise");
+  calibrate_cmd
+      ->add_option("--camera", calibrate.camera_path,
+                   "camera.yaml of the camera that takes the pictures; an as_built block is the "
+                   "simulated truth, the calibration starts from the design (default: shipped)")
+      ->check(CLI::ExistingFile);
+  calibrate_cmd->add_option("--method", calibrate.method, "model or pano-mapping")
+      ->capture_default_str();
+  calibrate_cmd
+      ->add_option("--rig", calibrate.rig,
+                   "simulated landmarks to calibrate from: table44 (the thesis grid, ERRATA 9, "
+                   "one side of the camera) or ring (all round it, for an as-built camera)")
+      ->capture_default_str();
+  calibrate_cmd->add_option("--holdout", calibrate.holdout,
+                            "simulated landmarks to evaluate on, imaged afresh: table44 "
+                            "(default), ring or none");
+  calibrate_cmd
+      ->add_option("--detections", calibrate.detections_path,
+                   "landmark detections from disk instead of the simulated rig: CSV "
+                   "x_m,y_m,z_m,u1_px,v1_px,u2_px,v2_px (CCS; nan,nan where a mirror does "
+                   "not see it)")
+      ->check(CLI::ExistingFile);
+  calibrate_cmd
+      ->add_option("--noise", calibrate.noise_px, "simulated landmark noise (px, per axis)")
+      ->capture_default_str();
+  calibrate_cmd->add_option("--seed", calibrate.seed, "noise seed")->capture_default_str();
+  calibrate_cmd
+      ->add_option("--trials", calibrate.trials,
+                   "fresh detections of the held-out landmarks averaged in the 3-D errors")
+      ->capture_default_str();
+  calibrate_cmd->add_option("--out", calibrate.out,
+                            "write calibration.yaml (for perceive/learn/guide --calibration)");
+  calibrate_cmd->add_option("--report", calibrate.report,
+                            "directory for landmarks.csv (Table 4.4/4.5 style), residuals.png, "
+                            "elevation.png (Fig. 4.9 style) and f_r.png");
+  calibrate_cmd->add_flag("--json", calibrate.json,
+                          "print JSON: method, points_used, rms_reprojection_px, "
+                          "mean_3d_error_m, max_3d_error_m, noise_floor, parameters …");
+
   optics::CoverageOptions coverage;
   std::string coverage_out;
   CLI::App* coverage_cmd = app.add_subcommand(
@@ -151,6 +195,8 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       "  omniguide coverage --camera config/thesis_camera.yaml --out coverage.png\n"
       "  echo 0,2,-0.8 | omniguide project --camera config/thesis_camera.yaml\n"
       "  omniguide calibrate-odometer --data data/thesis/odometer_table_4_1.csv\n"
+      "  omniguide calibrate-camera --camera config/as_built_camera.yaml --rig ring --out "
+      "cal.yaml\n"
       "  omniguide perceive --world config/worlds/campus_loop.yaml --pose 6,0,5 --annotate p.png\n"
       "Run 'omniguide <verb> --help' for a verb's flags.");
 
@@ -209,6 +255,11 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   perceive_cmd->add_option("--exposure", sim_args.exposure, "exposure of the frame")
       ->capture_default_str();
   perceive_cmd->add_option("--threads", sim_args.threads, "render threads")->capture_default_str();
+  perceive_cmd
+      ->add_option("--calibration", perceive_args.calibration_path,
+                   "calibration.yaml from `omniguide calibrate-camera --method model`: the "
+                   "software uses the calibrated camera instead of the design")
+      ->check(CLI::ExistingFile);
   perceive_cmd->add_option("--image", perceive_args.image_path, "frame from disk (PNG/JPEG)")
       ->check(CLI::ExistingFile)
       ->excludes(perceive_world);
@@ -250,6 +301,11 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       ->check(CLI::ExistingFile);
   CLI::Option* learn_seed =
       learn_cmd->add_option("--seed", seed_value, "noise seed (default: the world's)");
+  learn_cmd
+      ->add_option("--calibration", learn_args.calibration_path,
+                   "calibration.yaml from `omniguide calibrate-camera --method model`: the "
+                   "software uses the calibrated camera instead of the design")
+      ->check(CLI::ExistingFile);
   learn_cmd->add_option("--out", learn_args.out, "map.json to write")->required();
   learn_cmd->add_option("--figures", learn_args.figures,
                         "directory for map_recorded.png, map_model_only.png, "
@@ -288,6 +344,11 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       ->check(CLI::ExistingFile);
   CLI::Option* guide_seed = guide_cmd->add_option(
       "--seed", seed_value, "noise seed (default: the map's teach seed + 100, a different run)");
+  guide_cmd
+      ->add_option("--calibration", guide_args.calibration_path,
+                   "calibration.yaml from `omniguide calibrate-camera --method model`: the "
+                   "software uses the calibrated camera instead of the design")
+      ->check(CLI::ExistingFile);
   guide_cmd->add_option("--figures", guide_args.figures,
                         "directory for guide_path.png, guide_gap.png, guide_speed.png");
   guide_cmd->add_option("--trace", guide_args.trace,
@@ -351,6 +412,7 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
     return RunTriangulate(camera_path, pixel_sigma, sigma_option->count() > 0, io);
   }
   if (odometer_cmd->parsed()) return RunCalibrateOdometer(data_path, degree, json, io);
+  if (calibrate_cmd->parsed()) return RunCalibrateCamera(calibrate, io);
   if (coverage_cmd->parsed()) return RunCoverage(camera_path, coverage, json, coverage_out, io);
   if (render_cmd->parsed() || sonar_cmd->parsed()) {
     if (render_seed->count() > 0 || sonar_seed->count() > 0) sim_args.seed = seed_value;

@@ -87,8 +87,8 @@ bool SameWorldFile(const std::string& a, const std::string& b) {
 
 int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   const auto wall_start = std::chrono::steady_clock::now();
-  Expected<MissionInputs> inputs =
-      LoadMissionInputs(args.world_path, args.camera_path, args.odometer_data);
+  Expected<MissionInputs> inputs = LoadMissionInputs(args.world_path, args.camera_path,
+                                                     args.odometer_data, args.calibration_path);
   if (!inputs) return FailMission(err, inputs.error());
   // A map that cannot be read is bad input to this verb, whatever the reason (exit 2).
   Expected<nav::PathMap> loaded = nav::LoadMap(args.map_path);

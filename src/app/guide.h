@@ -16,6 +16,7 @@ struct GuideArgs {
   std::string world_path;
   std::string map_path;
   std::string camera_path;            ///< empty: the shipped camera
+  std::string calibration_path;       ///< calibration.yaml for the software (empty: the design)
   std::string odometer_data;          ///< empty: data/thesis/odometer_table_4_1.csv
   std::optional<std::uint64_t> seed;  ///< empty: the map's teach seed + 100 (a different run)
   std::string figures;                ///< directory for the figures (empty: none)

@@ -40,8 +40,8 @@ struct Truth {
 int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   const auto wall_start = std::chrono::steady_clock::now();
   if (args.out.empty()) return FailMission(err, Error::InvalidInput("--out map.json is required"));
-  Expected<MissionInputs> inputs =
-      LoadMissionInputs(args.world_path, args.camera_path, args.odometer_data);
+  Expected<MissionInputs> inputs = LoadMissionInputs(args.world_path, args.camera_path,
+                                                     args.odometer_data, args.calibration_path);
   if (!inputs) return FailMission(err, inputs.error());
   const sim::World* world = &inputs->world;
   const calib::OdometerCalibration* odometer = &inputs->odometer;

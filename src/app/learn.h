@@ -10,8 +10,9 @@ namespace omniguide::app {
 
 struct LearnArgs {
   std::string world_path;
-  std::string camera_path;    ///< empty: the shipped camera
-  std::string odometer_data;  ///< empty: data/thesis/odometer_table_4_1.csv
+  std::string camera_path;       ///< empty: the shipped camera
+  std::string calibration_path;  ///< calibration.yaml for the software (empty: the design)
+  std::string odometer_data;     ///< empty: data/thesis/odometer_table_4_1.csv
   std::optional<std::uint64_t> seed;
   std::string out;          ///< map.json
   std::string figures;      ///< directory for the map figures (empty: none)

@@ -6,6 +6,7 @@
 
 #include "app/support.h"
 #include "app/verbs.h"
+#include "omniguide/calib/calibration_io.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/optics/camera_io.h"
 
@@ -13,7 +14,8 @@ namespace omniguide::app {
 
 Expected<MissionInputs> LoadMissionInputs(const std::string& world_path,
                                           const std::string& camera_path,
-                                          const std::string& odometer_data) {
+                                          const std::string& odometer_data,
+                                          const std::string& calibration_path) {
   Expected<sim::World> world = sim::LoadWorldYaml(world_path);
   if (!world) return world.error();
   std::string camera_file = camera_path;
@@ -38,6 +40,12 @@ Expected<MissionInputs> LoadMissionInputs(const std::string& world_path,
   Expected<calib::OdometerCalibration> odometer = calib::CalibrateOdometer(*samples, {});
   if (!odometer) return odometer.error();
   optics::TwoMirrorCamera design = camera->Nominal();
+  if (!calibration_path.empty()) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(const calib::CameraCalibration calibration,
+                               calib::LoadCalibrationYaml(calibration_path));
+    OMNIGUIDE_ASSIGN_OR_RETURN(design,
+                               calib::ApplyCalibration(design, calibration, calibration_path));
+  }
   return MissionInputs{
       world_path,         std::move(*world), camera_file,         std::move(*camera_text),
       std::move(*camera), std::move(design), std::move(*odometer)};

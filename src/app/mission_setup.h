@@ -32,9 +32,12 @@ struct MissionInputs {
 
 /// Loads and validates the world, the camera (empty path: the shipped one) and the odometer
 /// data (empty: data/thesis/odometer_table_4_1.csv, fitted as Alg. 4.1). Errors name the file.
+/// A non-empty `calibration_path` (calibration.yaml from `calibrate-camera`) replaces the
+/// design the software is given; it is refused when made for another image size or mirrors.
 Expected<MissionInputs> LoadMissionInputs(const std::string& world_path,
                                           const std::string& camera_path,
-                                          const std::string& odometer_data);
+                                          const std::string& odometer_data,
+                                          const std::string& calibration_path = "");
 
 /// Prints the error; returns the exit code (2 for bad input, 1 otherwise). Every verb's.
 int FailMission(std::ostream& err, const Error& error);

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "app/support.h"
+#include "omniguide/calib/calibration_io.h"
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/core/units.h"
@@ -45,6 +46,17 @@ Json PointsJson(const vision::LineMeasurement& m) {
                       {"base", {p.base.x(), p.base.y(), p.base.z()}}});
   }
   return points;
+}
+
+// What the software is given: the design, or the camera a calibration file describes. An
+// `as_built` block describes only the camera that takes the pictures.
+Expected<optics::TwoMirrorCamera> SoftwareCamera(const optics::TwoMirrorCamera& camera,
+                                                 const PerceiveArgs& args) {
+  const optics::TwoMirrorCamera design = camera.Nominal();
+  if (args.calibration_path.empty()) return design;
+  OMNIGUIDE_ASSIGN_OR_RETURN(const calib::CameraCalibration calibration,
+                             calib::LoadCalibrationYaml(args.calibration_path));
+  return calib::ApplyCalibration(design, calibration, args.calibration_path);
 }
 
 }  // namespace
@@ -88,8 +100,6 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
   }
 
   cv::Mat frame;
-  // The software is given the design: an `as_built` block describes only the camera that
-  // takes the pictures (the simulator's).
   std::optional<optics::TwoMirrorCamera> software_camera;
   std::optional<vision::TeachPerception> perception;
   Json source;
@@ -110,7 +120,9 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
       r.exposure = exposure;
       return sim.RenderAt(Pose2{0.0, 0.0, 0.0}, 0.0, r);
     };
-    software_camera = sim.camera_model().Nominal();
+    Expected<optics::TwoMirrorCamera> software = SoftwareCamera(sim.camera_model(), args);
+    if (!software) return Fail(io, software.error());
+    software_camera = std::move(*software);
     Expected<vision::TeachPerception> calibrated = vision::TeachPerception::Calibrate(
         sim.RenderAt(Pose2{0.0, 0.0, 0.0}, 0.0, render), *software_camera,
         sim.scene().world().route.start_curb_distance, options, grab);
@@ -128,7 +140,9 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
     }
     Expected<optics::TwoMirrorCamera> camera = optics::LoadCameraYaml(sim_args.camera_path);
     if (!camera) return Fail(io, camera.error());
-    software_camera = camera->Nominal();
+    Expected<optics::TwoMirrorCamera> software = SoftwareCamera(*camera, args);
+    if (!software) return Fail(io, software.error());
+    software_camera = std::move(*software);
     frame = cv::imread(args.image_path, cv::IMREAD_COLOR);
     if (frame.empty()) {
       return Fail(io, Error::InvalidInput("cannot read image '" + args.image_path + "'"));

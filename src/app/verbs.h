@@ -62,6 +62,22 @@ int RunTriangulate(const std::string& camera_path, double pixel_sigma, bool sigm
 int RunCoverage(const std::string& camera_path, const optics::CoverageOptions& options, bool json,
                 const std::string& out_path, const Streams& io);
 
+// calibrate_camera.cc
+struct CalibrateCameraArgs {
+  std::string camera_path;  ///< the camera that takes the pictures (empty: the shipped one)
+  std::string method = "model";
+  std::string rig = "table44";
+  std::string holdout;  ///< simulated: landmarks to evaluate on (empty: table44; "none")
+  std::string detections_path;
+  double noise_px = 0.5;
+  std::uint64_t seed = 1;
+  int trials = 20;
+  std::string out;
+  std::string report;
+  bool json = false;
+};
+int RunCalibrateCamera(const CalibrateCameraArgs& args, const Streams& io);
+
 // calibrate_odometer.cc
 int RunCalibrateOdometer(const std::string& data_path, int degree, bool json, const Streams& io);
 
@@ -86,6 +102,7 @@ int RunSonar(const SimArgs& args, const Streams& io);
 struct PerceiveArgs {
   std::string image_path;              // --image mode
   std::string calibration_image_path;  // default: the image itself
+  std::string calibration_path;        // calibration.yaml for the software (empty: the design)
   double curb_distance = 1.0;          // m at the calibration frame (--image mode)
   std::string method = "radial";
   std::string curb_side = "right";

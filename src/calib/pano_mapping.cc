@@ -115,6 +115,21 @@ Expected<MirrorPanoMapping> FitMirror(const std::vector<Sample>& samples, int in
   const double margin = options.range_margin * (mapping.elevation_max - mapping.elevation_min);
   mapping.elevation_min -= margin;
   mapping.elevation_max += margin;
+  if (Status status = BuildElevationTable(mapping, MirrorName(index)); !status) {
+    return status.error();
+  }
+  return mapping;
+}
+
+}  // namespace
+
+Status BuildElevationTable(MirrorPanoMapping& mapping, const std::string& mirror_name) {
+  if (mapping.f_r.coefficients.empty() || !(mapping.elevation_max > mapping.elevation_min) ||
+      !(mapping.table_step_px > 0.0)) {
+    return Error::InvalidInput(mirror_name +
+                               ": pano-mapping needs f_r, a rising elevation "
+                               "range and a positive table step");
+  }
   // f_r must rise over the calibrated range (a radius names one elevation) for the table to be
   // its inverse. A degree-5 fit to few or badly spread landmarks can turn over: refuse it.
   constexpr int kMonotonicChecks = 400;
@@ -122,7 +137,7 @@ Expected<MirrorPanoMapping> FitMirror(const std::vector<Sample>& samples, int in
     const double alpha = mapping.elevation_min +
                          (mapping.elevation_max - mapping.elevation_min) * k / kMonotonicChecks;
     if (!(mapping.f_r.Derivative(alpha) > 0.0)) {
-      return Error::InvalidInput(std::string(MirrorName(index)) +
+      return Error::InvalidInput(mirror_name +
                                  ": the fitted f_r is not increasing over the landmarks' "
                                  "elevations (spread the landmarks or lower the degree)");
     }
@@ -132,21 +147,20 @@ Expected<MirrorPanoMapping> FitMirror(const std::vector<Sample>& samples, int in
   // ERRATA 10: one inversion of the monotonic f_r per table radius, instead of comparing
   // every pixel with N sampled radii (Alg. 4.2 Step 4, O(W·H·N)).
   const int entries = static_cast<int>(std::floor((mapping.radius_max - mapping.radius_min) /
-                                                  options.table_step_px)) +
+                                                  mapping.table_step_px)) +
                       1;
+  mapping.elevation_by_radius.clear();
   mapping.elevation_by_radius.reserve(entries);
   for (int k = 0; k < entries; ++k) {
-    const double r = mapping.radius_min + k * options.table_step_px;
+    const double r = mapping.radius_min + k * mapping.table_step_px;
     const std::optional<double> alpha =
         fit::FindRootBrent([&](double a) { return mapping.f_r(a) - r; }, mapping.elevation_min,
                            mapping.elevation_max, fit::RootOptions{1e-13, 200});
     mapping.elevation_by_radius.push_back(
         alpha.value_or(k == 0 ? mapping.elevation_min : mapping.elevation_max));
   }
-  return mapping;
+  return Status();
 }
-
-}  // namespace
 
 bool PanoMappingOptions::IsValid(std::string* error) const {
   const auto fail = [&](const char* reason) {

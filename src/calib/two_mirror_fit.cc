@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -10,6 +11,7 @@ namespace omniguide::calib {
 namespace {
 
 constexpr int kIntrinsicCount = 3, kMirrorCount = 5;
+constexpr double kSameLandmark = 1e-3;  // m: detections closer than this are one landmark
 using Vector13 = Eigen::Matrix<double, kTwoMirrorParameterCount, 1>;
 
 optics::MirrorAlignment AlignmentFrom(const double* p) {
@@ -35,8 +37,9 @@ void AlignmentTo(const optics::MirrorAlignment& a, double* p) {
 class ReprojectionResidual {
  public:
   ReprojectionResidual(const optics::TwoMirrorCameraConfig& design, optics::MirrorId mirror,
-                       const Eigen::Vector3d& position, const Eigen::Vector2d& pixel)
-      : design_(design), mirror_(mirror), position_(position), pixel_(pixel) {}
+                       const Eigen::Vector3d& position, const Eigen::Vector2d& pixel,
+                       double sigma_px)
+      : design_(design), mirror_(mirror), position_(position), pixel_(pixel), sigma_(sigma_px) {}
 
   bool operator()(const double* intrinsics, const double* alignment, double* residual) const {
     optics::TwoMirrorCameraConfig config = design_;
@@ -49,8 +52,8 @@ class ReprojectionResidual {
     if (!camera) return false;  // outside the valid misalignments: the step is refused
     const std::optional<Eigen::Vector2d> q = camera->ProjectExact(position_, mirror_);
     if (!q) return false;
-    residual[0] = q->x() - pixel_.x();
-    residual[1] = q->y() - pixel_.y();
+    residual[0] = (q->x() - pixel_.x()) / sigma_;
+    residual[1] = (q->y() - pixel_.y()) / sigma_;
     return true;
   }
 
@@ -59,7 +62,29 @@ class ReprojectionResidual {
   optics::MirrorId mirror_;
   Eigen::Vector3d position_;
   Eigen::Vector2d pixel_;
+  double sigma_;
 };
+
+// A Gaussian prior on a parameter block: (p − design) / σ per entry (σ = 0: no prior there).
+template <int kSize>
+struct PriorResidual {
+  Eigen::Matrix<double, kSize, 1> design, inverse_sigma;
+  template <typename T>
+  bool operator()(const T* p, T* residual) const {
+    for (int k = 0; k < kSize; ++k) residual[k] = (p[k] - design(k)) * inverse_sigma(k);
+    return true;
+  }
+};
+
+template <int kSize>
+ceres::CostFunction* MakePrior(const double* design, const Eigen::Matrix<double, kSize, 1>& sigma) {
+  auto* prior = new PriorResidual<kSize>;
+  for (int k = 0; k < kSize; ++k) {
+    prior->design(k) = design[k];
+    prior->inverse_sigma(k) = sigma(k) > 0.0 ? 1.0 / sigma(k) : 0.0;
+  }
+  return new ceres::AutoDiffCostFunction<PriorResidual<kSize>, kSize, kSize>(prior);
+}
 
 }  // namespace
 
@@ -108,6 +133,12 @@ bool TwoMirrorFitOptions::IsValid(std::string* error) const {
   };
   if (max_iterations < 1 || max_iterations > 10000) return fail("max iterations in [1, 10000]");
   if (min_landmarks_per_mirror < 7) return fail("at least 7 landmarks per mirror (5 unknowns)");
+  if (!(detection_sigma_px > 0.0) || !std::isfinite(detection_sigma_px))
+    return fail("the detection sigma must be > 0 px");
+  for (const double prior : {prior_focal_length_share, prior_principal_point_px,
+                             prior_lateral_offset, prior_axial_offset, prior_tilt}) {
+    if (!(prior >= 0.0) || !std::isfinite(prior)) return fail("priors must be >= 0 (0: none)");
+  }
   return true;
 }
 
@@ -133,17 +164,51 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
       if (!d.pixel[index] || !d.pixel[index]->allFinite() || !d.position.allFinite()) continue;
       auto* cost = new ceres::NumericDiffCostFunction<ReprojectionResidual, ceres::CENTRAL, 2,
                                                       kIntrinsicCount, kMirrorCount>(
-          new ReprojectionResidual(design_config, id, d.position, *d.pixel[index]));
+          new ReprojectionResidual(design_config, id, d.position, *d.pixel[index],
+                                   options.detection_sigma_px));
       blocks[index].push_back(
           problem.AddResidualBlock(cost, nullptr, intrinsics, mirror_blocks[index]));
     }
     fit.points[index] = static_cast<int>(blocks[index].size());
+    // Landmarks, not detections: the same point seen again adds no geometry.
+    std::vector<Eigen::Vector3d> distinct;
+    for (const LandmarkDetection& d : detections) {
+      if (!d.pixel[index] || !d.position.allFinite()) continue;
+      const bool seen = std::any_of(
+          distinct.begin(), distinct.end(),
+          [&](const Eigen::Vector3d& p) { return (p - d.position).norm() < kSameLandmark; });
+      if (!seen) distinct.push_back(d.position);
+    }
+    if (fit.points[index] >= options.min_landmarks_per_mirror &&
+        static_cast<int>(distinct.size()) < options.min_landmarks_per_mirror) {
+      return Error::InvalidInput(
+          (index == 0 ? std::string("mirror1: ") : std::string("mirror2: ")) +
+          std::to_string(fit.points[index]) + " detections of only " +
+          std::to_string(distinct.size()) +
+          " distinct landmarks (1 mm apart); the model fit needs " +
+          std::to_string(options.min_landmarks_per_mirror));
+    }
     if (fit.points[index] < options.min_landmarks_per_mirror) {
       return Error::InvalidInput(
           (index == 0 ? std::string("mirror1: ") : std::string("mirror2: ")) +
           std::to_string(fit.points[index]) + " landmarks seen, the model fit needs at least " +
           std::to_string(options.min_landmarks_per_mirror));
     }
+  }
+  const Vector13 design_vector = parameters;
+  const Eigen::Vector3d intrinsic_sigma(
+      options.prior_focal_length_share * design_config.focal_length_px,
+      options.prior_principal_point_px, options.prior_principal_point_px);
+  Eigen::Matrix<double, kMirrorCount, 1> mirror_sigma;
+  mirror_sigma << options.prior_lateral_offset, options.prior_lateral_offset,
+      options.prior_axial_offset, options.prior_tilt, options.prior_tilt;
+  problem.AddResidualBlock(MakePrior<kIntrinsicCount>(design_vector.data(), intrinsic_sigma),
+                           nullptr, intrinsics);
+  for (int index = 0; index < 2; ++index) {
+    problem.AddResidualBlock(
+        MakePrior<kMirrorCount>(design_vector.data() + kIntrinsicCount + kMirrorCount * index,
+                                mirror_sigma),
+        nullptr, mirror_blocks[index]);
   }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;
@@ -167,12 +232,14 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
     return Error::Runtime("the model fit left the valid camera: " + check.error().message);
   }
   const int total = fit.points[0] + fit.points[1];
+  double detection_cost = 0.0;  // in units of detection_sigma_px²
   for (int index = 0; index < 2; ++index) {
     ceres::Problem::EvaluateOptions evaluate;
     evaluate.residual_blocks = blocks[index];
     double cost = 0.0;
     problem.Evaluate(evaluate, &cost, nullptr, nullptr, nullptr);
-    fit.rms_px[index] = std::sqrt(2.0 * cost / fit.points[index]);
+    detection_cost += cost;
+    fit.rms_px[index] = options.detection_sigma_px * std::sqrt(2.0 * cost / fit.points[index]);
   }
   // Covariance of all 13 parameters, scaled by the residuals' variance.
   ceres::Covariance::Options covariance_options;
@@ -187,8 +254,10 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
         "surrounds the camera");
   }
   covariance.GetCovarianceMatrix(parameter_blocks, fit.covariance.data());
+  // The detections' residuals are in units of the assumed sigma; scale by what they showed
+  // (the reduced χ²), so that the σ follow the detections' real noise.
   const double dof = 2.0 * total - kTwoMirrorParameterCount;
-  const double variance = dof > 0.0 ? 2.0 * summary.final_cost / dof : 0.0;
+  const double variance = dof > 0.0 ? 2.0 * detection_cost / dof : 0.0;
   fit.covariance *= variance;
   for (int k = 0; k < kTwoMirrorParameterCount; ++k) {
     fit.sigma(k) = std::sqrt(std::max(0.0, fit.covariance(k, k)));

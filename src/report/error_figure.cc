@@ -85,7 +85,11 @@ cv::Mat RenderErrorFigure(const std::vector<ErrorSeries>& series,
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) points.push_back(px(s.x[i], s.y[i]));
     }
-    if (points.size() > 1) cv::polylines(image, points, false, s.colour, 2, cv::LINE_AA);
+    if (s.markers) {
+      for (const cv::Point& point : points) cv::circle(image, point, 2, s.colour, cv::FILLED);
+    } else if (points.size() > 1) {
+      cv::polylines(image, points, false, s.colour, 2, cv::LINE_AA);
+    }
     cv::line(image, {legend_x, 36}, {legend_x + 24, 36}, s.colour, 3, cv::LINE_AA);
     cv::putText(image, s.label, {legend_x + 30, 41}, font, 0.45, ink, 1, cv::LINE_AA);
     int baseline = 0;

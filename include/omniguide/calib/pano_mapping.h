@@ -66,6 +66,11 @@ struct PanoMapping {
                                         const Eigen::Vector2d& pixel2) const;
 };
 
+/// Builds a mirror's elevation table from its centre, f_r, elevation range and table step
+/// (ERRATA 10: f_r inverted once per table radius); refused when f_r does not rise over the
+/// range. FitPanoMapping calls it; so does the calibration.yaml reader.
+Status BuildElevationTable(MirrorPanoMapping& mapping, const std::string& mirror_name);
+
 /// Algorithm 4.2 on landmark detections. `design` gives the baseline, the foci the elevations
 /// are measured from, and the first guess of the centre. Fails with the mirror and the count
 /// when too few landmarks are seen, or when f_r is not monotonic over the landmarks' range.

@@ -40,6 +40,17 @@ optics::TwoMirrorCameraConfig FromParameterVector(
 struct TwoMirrorFitOptions {
   int max_iterations = 100;
   int min_landmarks_per_mirror = 12;
+  /// The detections' noise per axis (px): it weighs the detections against the priors.
+  double detection_sigma_px = 0.5;
+  /// Priors (1-σ) on how far the camera is from its design: assembly tolerances of a camera
+  /// aligned the thesis's way (§4.3: a leveler, a blueprint and the eye). They decide only
+  /// what the landmarks leave undetermined (a one-sided rig such as Table 4.4's hardly sees a
+  /// mirror's tilt across it); a ring rig's landmarks outweigh them. 0 turns a prior off.
+  double prior_focal_length_share = 0.02;  ///< of the design focal length
+  double prior_principal_point_px = 10.0;
+  double prior_lateral_offset = 0.002;  ///< m
+  double prior_axial_offset = 0.003;    ///< m
+  double prior_tilt = 0.0175;           ///< rad (1°)
   bool IsValid(std::string* error) const;
 };
 

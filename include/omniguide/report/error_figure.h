@@ -12,6 +12,7 @@ struct ErrorSeries {
   std::string label;
   cv::Scalar colour;         ///< BGR
   std::vector<double> x, y;  ///< same length; non-finite points are skipped
+  bool markers = false;      ///< draw each point as a dot instead of joining them (samples)
 };
 
 /// A shaded horizontal band (y0 ≤ y < y1) with its label at the right edge.

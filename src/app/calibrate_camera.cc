@@ -1,0 +1,455 @@
+// `omniguide calibrate-camera`: the two-mirror camera calibrated from landmarks (issue 12):
+// the thesis's pano-mapping (Alg. 4.2) or the physical two-mirror model, from a simulated rig
+// or from landmark detections on disk; the calibration file, a report and the figures.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+
+#include "app/support.h"
+#include "app/verbs.h"
+#include "omniguide/calib/calibration_io.h"
+#include "omniguide/calib/landmark_rig.h"
+#include "omniguide/calib/pano_mapping.h"
+#include "omniguide/calib/two_mirror_fit.h"
+#include "omniguide/core/text_io.h"
+#include "omniguide/core/units.h"
+#include "omniguide/optics/camera_io.h"
+#include "omniguide/report/error_figure.h"
+
+namespace omniguide::app {
+namespace {
+
+using optics::MirrorId;
+constexpr MirrorId kMirrors[] = {MirrorId::kMirror1, MirrorId::kMirror2};
+constexpr const char* kMirrorNames[] = {"mirror1", "mirror2"};
+constexpr double kArrowGain = 20.0;  // residual arrows drawn 20× their length
+
+Expected<std::vector<Eigen::Vector3d>> RigLandmarks(const std::string& name,
+                                                    const std::string& flag) {
+  if (name == "table44") return calib::ThesisTable44Landmarks();
+  if (name == "ring") return calib::RingRigLandmarks();
+  return Error::InvalidInput(flag + " must be table44 or ring, got '" + name + "'");
+}
+
+// Landmark detections from a CSV: x_m,y_m,z_m,u1_px,v1_px,u2_px,v2_px (nan: not seen there).
+Expected<std::vector<calib::LandmarkDetection>> ReadDetections(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return Error::Io("cannot read '" + path + "'");
+  CsvReadOptions options;
+  options.columns = 7;
+  options.allow_non_finite = true;
+  OMNIGUIDE_ASSIGN_OR_RETURN(const CsvTable table, ReadNumericCsv(in, path, options));
+  std::vector<calib::LandmarkDetection> detections;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const std::vector<double>& row = table.rows[i];
+    const std::string where = path + " line " + std::to_string(table.line_numbers[i]);
+    calib::LandmarkDetection d;
+    d.position = {row[0], row[1], row[2]};
+    if (!d.position.allFinite())
+      return Error::InvalidInput(where + ": the landmark's x, y, z must be finite");
+    for (int m = 0; m < 2; ++m) {
+      const double u = row[3 + 2 * m], v = row[4 + 2 * m];
+      if (std::isnan(u) && std::isnan(v)) continue;
+      if (!std::isfinite(u) || !std::isfinite(v)) {
+        return Error::InvalidInput(where + ": " + kMirrorNames[m] +
+                                   " pixel must be two finite numbers or nan,nan (not seen)");
+      }
+      d.pixel[m] = Eigen::Vector2d(u, v);
+    }
+    detections.push_back(d);
+  }
+  if (detections.empty()) return Error::InvalidInput(path + ": no landmark detections");
+  return detections;
+}
+
+cv::Point ToPoint(const Eigen::Vector2d& p) {
+  return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))};
+}
+
+// Per-landmark residual arrows (detection → where the calibration puts the landmark).
+cv::Mat ResidualFigure(
+    const optics::TwoMirrorCamera& design, const std::vector<calib::LandmarkDetection>& detections,
+    const std::function<std::optional<Eigen::Vector2d>(const Eigen::Vector3d&, int)>& predict,
+    const std::string& title) {
+  cv::Mat image(design.config().height, design.config().width, CV_8UC3, cv::Scalar(30, 30, 30));
+  for (const MirrorId id : kMirrors) {
+    cv::circle(image, ToPoint(design.principal_point()),
+               static_cast<int>(std::lround(design.rim_image_radius_px(id))),
+               cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
+  }
+  const cv::Scalar colours[] = {cv::Scalar(80, 200, 255), cv::Scalar(255, 200, 80)};
+  for (const calib::LandmarkDetection& d : detections) {
+    for (int m = 0; m < 2; ++m) {
+      if (!d.pixel[m]) continue;
+      const std::optional<Eigen::Vector2d> q = predict(d.position, m);
+      cv::circle(image, ToPoint(*d.pixel[m]), 2, colours[m], cv::FILLED, cv::LINE_AA);
+      if (!q) continue;
+      cv::arrowedLine(image, ToPoint(*d.pixel[m]),
+                      ToPoint(*d.pixel[m] + kArrowGain * (*q - *d.pixel[m])), colours[m], 1,
+                      cv::LINE_AA, 0, 0.2);
+    }
+  }
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  cv::putText(image, title, {20, 36}, font, 0.8, cv::Scalar(235, 235, 235), 1, cv::LINE_AA);
+  cv::putText(image,
+              fmt::format("arrows: detection -> calibrated reprojection, x{:g}; orange "
+                          "mirror 1, blue mirror 2",
+                          kArrowGain),
+              {20, 66}, font, 0.55, cv::Scalar(200, 200, 200), 1, cv::LINE_AA);
+  return image;
+}
+
+// Each pixel's elevation (rad) from the model: BackProject through the mirror at the pixel.
+cv::Mat ModelElevationFigure(const optics::TwoMirrorCamera& camera, double low, double high) {
+  cv::Mat image(camera.config().height, camera.config().width, CV_8UC3, cv::Scalar(0, 0, 0));
+  for (int v = 0; v < image.rows; ++v) {
+    for (int u = 0; u < image.cols; ++u) {
+      const std::optional<MirrorId> id = camera.MirrorAtPixel({u, v});
+      if (!id) continue;
+      const std::optional<optics::MirrorRay> ray = camera.BackProject({u, v}, *id);
+      if (!ray) continue;
+      const double s = std::clamp((ray->elevation - low) / (high - low), 0.0, 1.0);
+      const auto level = static_cast<unsigned char>(std::lround(235.0 * (1.0 - s)));
+      image.at<cv::Vec3b>(v, u) = cv::Vec3b(level, level, 235);
+    }
+  }
+  return image;
+}
+
+Json ErrorsJson(const calib::LocationErrors& e) {
+  return {{"mean_3d_error_m", e.mean},
+          {"median_3d_error_m", e.median},
+          {"max_3d_error_m", e.max},
+          {"located", e.located},
+          {"landmarks", e.landmarks}};
+}
+
+}  // namespace
+
+namespace {
+
+// The calibration run; the verb prints what it returns or its error.
+Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
+  const auto start = std::chrono::steady_clock::now();
+  // The camera that takes the pictures: its as_built block, if any, is the simulated truth;
+  // the calibration starts from its design and never sees the as_built block.
+  std::string camera_path = args.camera_path;
+  if (camera_path.empty()) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(camera_path, support::DefaultCameraPath());
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(const optics::TwoMirrorCamera truth,
+                             optics::LoadCameraYaml(camera_path));
+  const optics::TwoMirrorCamera design = truth.Nominal();
+  const bool model_method = args.method == "model";
+  if (!model_method && args.method != "pano-mapping") {
+    return Error::InvalidInput("--method must be model or pano-mapping, got '" + args.method + "'");
+  }
+  if (!(args.noise_px >= 0.0) || args.noise_px > 20.0) {
+    return Error::InvalidInput("--noise must be in [0, 20] px");
+  }
+  if (args.trials < 1 || args.trials > 1000)
+    return Error::InvalidInput("--trials must be in [1, 1000]");
+  const bool simulated = args.detections_path.empty();
+  std::vector<calib::LandmarkDetection> detections;
+  std::vector<Eigen::Vector3d> holdout;
+  if (simulated) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3d> rig,
+                               RigLandmarks(args.rig, "--rig"));
+    detections = calib::DetectLandmarksExactly(truth, rig, args.noise_px, args.seed);
+    const std::string holdout_rig = args.holdout.empty() ? "table44" : args.holdout;
+    if (holdout_rig != "none") {
+      OMNIGUIDE_ASSIGN_OR_RETURN(holdout, RigLandmarks(holdout_rig, "--holdout"));
+    }
+  } else {
+    OMNIGUIDE_ASSIGN_OR_RETURN(detections, ReadDetections(args.detections_path));
+  }
+
+  // The calibration, and how it predicts a landmark's pixel in each mirror.
+  calib::CameraCalibration calibration;
+  calibration.width = design.config().width;
+  calibration.height = design.config().height;
+  calibration.mirror1 = design.config().mirror1;
+  calibration.mirror2 = design.config().mirror2;
+  std::optional<optics::TwoMirrorCamera> fitted_camera;
+  std::optional<calib::TwoMirrorFit> fit;
+  std::optional<calib::PanoMapping> pano;
+  std::array<int, 2> points{};
+  std::array<double, 2> rms{};
+  if (model_method) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(fit, calib::FitTwoMirrorModel(detections, design));
+    calibration.method = calib::CalibrationMethod::kModel;
+    calibration.model = fit->config;
+    calibration.model_sigma = fit->sigma;
+    OMNIGUIDE_ASSIGN_OR_RETURN(fitted_camera, optics::TwoMirrorCamera::Create(fit->config));
+    points = fit->points;
+    rms = fit->rms_px;
+  } else {
+    OMNIGUIDE_ASSIGN_OR_RETURN(pano, calib::FitPanoMapping(detections, design));
+    calibration.method = calib::CalibrationMethod::kPanoMapping;
+    calibration.pano_mapping = pano;
+    for (int m = 0; m < 2; ++m) {
+      points[m] = pano->mirror[m].landmarks;
+      rms[m] = std::hypot(pano->mirror[m].rms_radial_px, pano->mirror[m].rms_tangential_px);
+    }
+  }
+  const auto predict = [&](const Eigen::Vector3d& p, int m) -> std::optional<Eigen::Vector2d> {
+    if (fitted_camera) return fitted_camera->ProjectExact(p, kMirrors[m]);
+    // Pano-mapping: the landmark's elevation mapped by f_r along its azimuth about the centre.
+    const calib::MirrorPanoMapping& table = pano->mirror[m];
+    const Eigen::Vector3d q = p - design.focus(kMirrors[m]);
+    const double alpha = std::atan2(q.z(), q.head<2>().norm()), theta = std::atan2(q.x(), q.y());
+    return table.centre + table.f_r(alpha) * Eigen::Vector2d(std::sin(theta), std::cos(theta));
+  };
+  const calib::LandmarkLocator locate =
+      fitted_camera
+          ? calib::TriangulationLocator(*fitted_camera)
+          : calib::LandmarkLocator([&](const Eigen::Vector2d& q1, const Eigen::Vector2d& q2) {
+              return pano->Locate(q1, q2);
+            });
+
+  Json result{{"version", 1},
+              {"method", args.method},
+              {"camera", camera_path},
+              {"source",
+               simulated ? Json{{"rig", args.rig}, {"noise_px", args.noise_px}, {"seed", args.seed}}
+                         : Json{{"detections", args.detections_path}}},
+              {"points_used", {{"mirror1", points[0]}, {"mirror2", points[1]}}},
+              {"rms_reprojection_px", {{"mirror1", rms[0]}, {"mirror2", rms[1]}}}};
+  if (fit) {
+    const Eigen::Matrix<double, calib::kTwoMirrorParameterCount, 1> truth_vector =
+        calib::ToParameterVector(truth.config());
+    Json parameters = Json::array();
+    int within = 0;
+    for (int k = 0; k < calib::kTwoMirrorParameterCount; ++k) {
+      Json entry{{"name", calib::TwoMirrorParameters()[k].name},
+                 {"unit", calib::TwoMirrorParameters()[k].unit},
+                 {"value", fit->parameters(k)},
+                 {"sigma", fit->sigma(k)}};
+      if (simulated) {
+        const bool ok = std::abs(fit->parameters(k) - truth_vector(k)) <= 2.0 * fit->sigma(k);
+        within += ok;
+        entry["truth"] = truth_vector(k);
+        entry["within_2_sigma"] = ok;
+      }
+      parameters.push_back(entry);
+    }
+    result["parameters"] = parameters;
+    if (simulated) result["parameters_within_2_sigma"] = within;
+    result["solver"] = {
+        {"iterations", fit->iterations}, {"converged", fit->converged}, {"seconds", fit->seconds}};
+  }
+  if (pano) {
+    Json mirrors = Json::object();
+    for (int m = 0; m < 2; ++m) {
+      const calib::MirrorPanoMapping& t = pano->mirror[m];
+      mirrors[kMirrorNames[m]] = {
+          {"centre", {t.centre.x(), t.centre.y()}},
+          {"f_r", t.f_r.coefficients},
+          {"elevation_range_deg", {RadToDeg(t.elevation_min), RadToDeg(t.elevation_max)}},
+          {"rms_radial_px", t.rms_radial_px},
+          {"rms_tangential_px", t.rms_tangential_px}};
+    }
+    result["pano_mapping"] = mirrors;
+  }
+
+  // 3-D errors where the truth is known: held-out landmarks imaged afresh (simulated), or the
+  // detections' own known positions (from disk).
+  std::vector<std::vector<std::string>> table_rows;  // Table 4.4/4.5 style, one trial
+  const auto table_of = [&](const std::vector<calib::LandmarkDetection>& seen) {
+    for (const calib::LandmarkDetection& d : seen) {
+      std::optional<Eigen::Vector3d> e;
+      if (d.pixel[0] && d.pixel[1]) e = locate(*d.pixel[0], *d.pixel[1]);
+      std::vector<std::string> row;
+      for (int k = 0; k < 3; ++k) row.push_back(fmt::format("{:.4f}", d.position(k)));
+      for (int k = 0; k < 3; ++k) row.push_back(e ? fmt::format("{:.4f}", (*e)(k)) : "nan");
+      for (int k = 0; k < 3; ++k) {
+        const double truth_k = d.position(k);
+        row.push_back(e && std::abs(truth_k) > 1e-9
+                          ? fmt::format("{:.1f}", 100.0 * ((*e)(k)-truth_k) / std::abs(truth_k))
+                          : "nan");
+      }
+      row.push_back(e ? fmt::format("{:.4f}", (*e - d.position).norm()) : "nan");
+      table_rows.push_back(row);
+    }
+  };
+  if (simulated && !holdout.empty()) {
+    const std::uint64_t eval_seed = args.seed + 1000003;
+    const calib::LocationErrors floor = calib::EvaluateLocator(
+        truth, holdout, calib::TriangulationLocator(truth), args.noise_px, args.trials, eval_seed);
+    const calib::LocationErrors calibrated =
+        calib::EvaluateLocator(truth, holdout, locate, args.noise_px, args.trials, eval_seed);
+    const calib::LocationErrors uncalibrated = calib::EvaluateLocator(
+        truth, holdout, calib::TriangulationLocator(design), args.noise_px, args.trials, eval_seed);
+    result["holdout"] = {{"rig", args.holdout.empty() ? "table44" : args.holdout},
+                         {"landmarks", holdout.size()},
+                         {"trials", args.trials}};
+    result.update(ErrorsJson(calibrated));
+    result["noise_floor"] = ErrorsJson(floor);
+    result["uncalibrated"] = ErrorsJson(uncalibrated);
+    result["ratio_to_noise_floor"] = floor.mean > 0.0 ? calibrated.mean / floor.mean : 0.0;
+    table_of(calib::DetectLandmarksExactly(truth, holdout, args.noise_px, eval_seed));
+  } else if (!simulated) {
+    std::vector<Eigen::Vector3d> truth_points;
+    std::vector<std::optional<Eigen::Vector3d>> estimates;
+    for (const calib::LandmarkDetection& d : detections) {
+      truth_points.push_back(d.position);
+      estimates.push_back(d.pixel[0] && d.pixel[1] ? locate(*d.pixel[0], *d.pixel[1])
+                                                   : std::nullopt);
+    }
+    result.update(ErrorsJson(calib::SummariseLocationErrors(truth_points, estimates)));
+    table_of(detections);
+  }
+
+  if (!args.out.empty()) {
+    const std::string comment =
+        fmt::format("omniguide calibrate-camera --method {} ({} landmarks; camera {})", args.method,
+                    detections.size(), camera_path);
+    if (Status s = calib::SaveCalibrationYaml(args.out, calibration, comment); !s) return s.error();
+    result["out"] = args.out;
+  }
+  if (!args.report.empty()) {
+    if (Status s = EnsureDirectory(args.report); !s) return s.error();
+    const std::string dir = args.report + "/";
+    std::string csv =
+        "x_m,y_m,z_m,est_x_m,est_y_m,est_z_m,err_x_pct,err_y_pct,err_z_pct,err_3d_m\n";
+    for (const std::vector<std::string>& row : table_rows) {
+      for (std::size_t k = 0; k < row.size(); ++k) csv += (k ? "," : "") + row[k];
+      csv += "\n";
+    }
+    if (Status s = WriteFileAtomically(dir + "landmarks.csv", csv); !s) return s.error();
+    if (Status s = support::WriteImage(dir + "residuals.png",
+                                       ResidualFigure(design, detections, predict,
+                                                      "calibrate-camera --method " + args.method));
+        !s) {
+      return s.error();
+    }
+    const double low = RadToDeg(-kPi / 2.0), high = 5.0;
+    const cv::Mat elevation =
+        pano ? calib::RenderElevationImage(*pano, design.config().width, design.config().height)
+             : ModelElevationFigure(*fitted_camera, DegToRad(low), DegToRad(high));
+    if (Status s = support::WriteImage(dir + "elevation.png", elevation); !s) return s.error();
+    // f_r: the landmarks' (depression, radius) per mirror with the calibrated curve.
+    std::vector<report::ErrorSeries> series;
+    const cv::Scalar colours[] = {cv::Scalar(0, 120, 230), cv::Scalar(200, 120, 0)};
+    for (int m = 0; m < 2; ++m) {
+      report::ErrorSeries samples{
+          std::string(kMirrorNames[m]) + " landmarks", colours[m], {}, {}, true};
+      report::ErrorSeries curve{
+          std::string(kMirrorNames[m]) + (pano ? " f_r" : " model"), colours[m], {}, {}, false};
+      const Eigen::Vector2d centre =
+          pano ? pano->mirror[m].centre : fitted_camera->principal_point();
+      double lowest = 0.0, highest = -kPi / 2.0;
+      for (const calib::LandmarkDetection& d : detections) {
+        if (!d.pixel[m]) continue;
+        const Eigen::Vector3d q = d.position - design.focus(kMirrors[m]);
+        const double alpha = std::atan2(q.z(), q.head<2>().norm());
+        lowest = std::min(lowest, alpha);
+        highest = std::max(highest, alpha);
+        samples.x.push_back(-RadToDeg(alpha));
+        samples.y.push_back((*d.pixel[m] - centre).norm());
+      }
+      for (int k = 0; k <= 100; ++k) {
+        const double alpha = lowest + (highest - lowest) * k / 100.0;
+        double radius = std::nan("");
+        if (pano) {
+          radius = pano->mirror[m].f_r(alpha);
+        } else {  // the model's image radius at azimuth 0 and 2 m, for comparison
+          const Eigen::Vector3d p = design.focus(kMirrors[m]) +
+                                    2.0 * Eigen::Vector3d(0.0, std::cos(alpha), std::sin(alpha));
+          if (const auto q = fitted_camera->ProjectExact(p, kMirrors[m]))
+            radius = (*q - centre).norm();
+        }
+        curve.x.push_back(-RadToDeg(alpha));
+        curve.y.push_back(radius);
+      }
+      series.push_back(samples);
+      series.push_back(curve);
+    }
+    report::ErrorFigureOptions chart;
+    chart.title =
+        pano ? "f_r (Eq. 4.11) per mirror with the landmarks" : "image radius against elevation";
+    chart.x_label = "depression below the mirror's focal plane, -alpha (deg)";
+    chart.y_label = "image radius (px)";
+    if (Status s = support::WriteImage(dir + "f_r.png", report::RenderErrorFigure(series, chart));
+        !s) {
+      return s.error();
+    }
+    result["report"] = args.report;
+  }
+  result["seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  (void)io;
+  return result;
+}
+
+}  // namespace
+
+int RunCalibrateCamera(const CalibrateCameraArgs& args, const Streams& io) {
+  Expected<Json> result = Calibrate(args, io);
+  if (!result) return Fail(io, result.error());
+  const Json& r = *result;
+  if (args.json) {
+    io.out << r.dump(2) << "\n";
+    return kExitOk;
+  }
+  io.out << fmt::format("Camera calibration, method {} ({})\n", args.method,
+                        r["camera"].get<std::string>());
+  io.out << fmt::format(
+      "  landmarks used: mirror1 {}, mirror2 {}; RMS reprojection {:.3f} / {:.3f} px\n",
+      r["points_used"]["mirror1"].get<int>(), r["points_used"]["mirror2"].get<int>(),
+      r["rms_reprojection_px"]["mirror1"].get<double>(),
+      r["rms_reprojection_px"]["mirror2"].get<double>());
+  if (r.contains("parameters")) {
+    io.out << "  parameter              value          sigma"
+           << (r.contains("parameters_within_2_sigma") ? "          truth" : "") << "\n";
+    for (const Json& p : r["parameters"]) {
+      io.out << fmt::format("  {:<20} {:>12.6g} {:>12.3g}", p["name"].get<std::string>(),
+                            p["value"].get<double>(), p["sigma"].get<double>());
+      if (p.contains("truth")) {
+        io.out << fmt::format(" {:>12.6g}{}", p["truth"].get<double>(),
+                              p["within_2_sigma"].get<bool>() ? "" : "  (beyond 2 sigma)");
+      }
+      io.out << " " << p["unit"].get<std::string>() << "\n";
+    }
+  }
+  if (r.contains("pano_mapping")) {
+    for (const char* m : kMirrorNames) {
+      const Json& t = r["pano_mapping"][m];
+      io.out << fmt::format("  {} centre ({:.2f}, {:.2f}) px; f_r coefficients (Table 4.3):", m,
+                            t["centre"][0].get<double>(), t["centre"][1].get<double>());
+      for (const Json& a : t["f_r"]) io.out << fmt::format(" {:.6g}", a.get<double>());
+      io.out << "\n";
+    }
+  }
+  if (r.contains("mean_3d_error_m")) {
+    io.out << fmt::format(
+        "  3-D error: mean {:.2f} cm, median {:.2f} cm, max {:.2f} cm ({} of {} located)",
+        100.0 * r["mean_3d_error_m"].get<double>(), 100.0 * r["median_3d_error_m"].get<double>(),
+        100.0 * r["max_3d_error_m"].get<double>(), r["located"].get<int>(),
+        r["landmarks"].get<int>());
+    if (r.contains("holdout")) {
+      io.out << fmt::format(" on held-out {} landmarks over {} trials\n",
+                            r["holdout"]["rig"].get<std::string>(),
+                            r["holdout"]["trials"].get<int>());
+      io.out << fmt::format(
+          "  noise floor {:.2f} cm (the true camera on the same detections); "
+          "uncalibrated (the design) {:.2f} cm\n",
+          100.0 * r["noise_floor"]["mean_3d_error_m"].get<double>(),
+          100.0 * r["uncalibrated"]["mean_3d_error_m"].get<double>());
+    } else {
+      io.out << " on the detections' own positions\n";
+    }
+  }
+  if (r.contains("out")) io.out << "  wrote " << r["out"].get<std::string>() << "\n";
+  if (r.contains("report")) {
+    io.out << "  report in " << r["report"].get<std::string>()
+           << ": landmarks.csv, residuals.png, elevation.png, f_r.png\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace omniguide::app

@@ -1,0 +1,226 @@
+// `omniguide calibrate-camera` and calibration.yaml end to end (issue 12, item 7).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "omniguide/app/cli.h"
+#include "omniguide/calib/calibration_io.h"
+#include "omniguide/core/text_io.h"
+#include "testing/test_support.h"
+
+namespace omniguide::app {
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+Result RunVerb(std::vector<std::string> args) {
+  args.insert(args.begin(), "omniguide");
+  std::istringstream in;
+  std::ostringstream out, err;
+  Result result;
+  result.code = RunCli(args, in, out, err);
+  result.out = out.str();
+  result.err = err.str();
+  return result;
+}
+
+std::string TempDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("omniguide_calib_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+const std::string kAsBuilt = testing::SourcePath("config/as_built_camera.yaml");
+
+TEST(CalibrateCameraCliTest, DefaultRunIsTheTable44CaseWithItsFigures) {
+  const std::string dir = TempDir("default");
+  const Result r = RunVerb({"calibrate-camera", "--json", "--report", dir + "/report", "--out",
+                            dir + "/calibration.yaml", "--trials", "5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "model");
+  EXPECT_EQ(j["points_used"]["mirror1"], 26);
+  EXPECT_EQ(j["points_used"]["mirror2"], 26);
+  EXPECT_EQ(j["holdout"]["rig"], "table44");
+  EXPECT_GT(j["mean_3d_error_m"].get<double>(),
+            j["noise_floor"]["mean_3d_error_m"].get<double>() * 0.9);
+  EXPECT_LT(j["mean_3d_error_m"].get<double>(), 0.03);
+  EXPECT_GE(j["max_3d_error_m"].get<double>(), j["mean_3d_error_m"].get<double>());
+  for (const char* file : {"landmarks.csv", "residuals.png", "elevation.png", "f_r.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/report/" + file)) << file;
+  }
+  std::ifstream csv(dir + "/report/landmarks.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "x_m,y_m,z_m,est_x_m,est_y_m,est_z_m,err_x_pct,err_y_pct,err_z_pct,err_3d_m");
+  const Expected<calib::CameraCalibration> saved =
+      calib::LoadCalibrationYaml(dir + "/calibration.yaml");
+  ASSERT_TRUE(saved) << saved.error().message;
+  EXPECT_EQ(saved->method, calib::CalibrationMethod::kModel);
+  EXPECT_TRUE(saved->model_sigma);
+}
+
+TEST(CalibrateCameraCliTest, AsBuiltRingCalibrationRecoversTheCameraAndPerceiveUsesIt) {
+  const std::string dir = TempDir("asbuilt");
+  const std::string out = dir + "/calibration.yaml";
+  const Result r = RunVerb({"calibrate-camera", "--camera", kAsBuilt, "--rig", "ring", "--json",
+                            "--out", out, "--trials", "5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["parameters_within_2_sigma"], 13);
+  EXPECT_LT(j["ratio_to_noise_floor"].get<double>(), 1.2);
+  EXPECT_GT(j["uncalibrated"]["mean_3d_error_m"].get<double>(), 0.2);
+  // The calibrated camera round-trips through the file to within its printed digits.
+  const Expected<calib::CameraCalibration> saved = calib::LoadCalibrationYaml(out);
+  ASSERT_TRUE(saved) << saved.error().message;
+  const Expected<optics::TwoMirrorCamera> applied =
+      calib::ApplyCalibration(testing::ThesisCamera(), *saved, out);
+  ASSERT_TRUE(applied) << applied.error().message;
+  EXPECT_NEAR(applied->focal_length_px(), j["parameters"][0]["value"].get<double>(), 1e-6);
+  // Without the calibration the design cannot even train the curb colour on this camera; with
+  // it the teach perception runs.
+  const std::vector<std::string> perceive = {
+      "perceive", "--world", testing::SourcePath("config/worlds/straight_short.yaml"),
+      "--camera", kAsBuilt,  "--pose",
+      "3,0,0",    "--json"};
+  const Result uncalibrated = RunVerb(perceive);
+  EXPECT_EQ(uncalibrated.code, 2);
+  std::vector<std::string> with = perceive;
+  with.insert(with.end(), {"--calibration", out});
+  const Result calibrated = RunVerb(with);
+  ASSERT_EQ(calibrated.code, 0) << calibrated.err;
+  EXPECT_TRUE(nlohmann::json::parse(calibrated.out)["guide_line"]["found"].get<bool>());
+}
+
+TEST(CalibrateCameraCliTest, PanoMappingReportsTable43Coefficients) {
+  const Result r =
+      RunVerb({"calibrate-camera", "--method", "pano-mapping", "--json", "--trials", "5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["pano_mapping"]["mirror1"]["f_r"].size(), 6u);
+  EXPECT_LE(j["mean_3d_error_m"].get<double>(), 0.025);
+}
+
+TEST(CalibrateCameraCliTest, DetectionsFromDiskAndBadInputs) {
+  const std::string dir = TempDir("bad");
+  // A detections file written from the simulated grid calibrates like the simulated run.
+  std::string csv = "x_m,y_m,z_m,u1_px,v1_px,u2_px,v2_px\n";
+  const optics::TwoMirrorCamera camera = testing::ThesisCamera();
+  for (const calib::LandmarkDetection& d :
+       calib::DetectLandmarksExactly(camera, calib::RingRigLandmarks(), 0.3, 4)) {
+    std::ostringstream row;
+    row.precision(10);
+    row << d.position.x() << "," << d.position.y() << "," << d.position.z();
+    for (int m = 0; m < 2; ++m) {
+      if (d.pixel[m]) {
+        row << "," << d.pixel[m]->x() << "," << d.pixel[m]->y();
+      } else {
+        row << ",nan,nan";
+      }
+    }
+    csv += row.str() + "\n";
+  }
+  ASSERT_TRUE(WriteFileAtomically(dir + "/good.csv", csv));
+  const Result good = RunVerb({"calibrate-camera", "--detections", dir + "/good.csv", "--json"});
+  ASSERT_EQ(good.code, 0) << good.err;
+  EXPECT_LT(nlohmann::json::parse(good.out)["mean_3d_error_m"].get<double>(), 0.03);
+
+  const auto expect_refused = [&](const std::vector<std::string>& args, const std::string& what) {
+    const Result r = RunVerb(args);
+    EXPECT_EQ(r.code, 2) << what << ": " << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  };
+  ASSERT_TRUE(WriteFileAtomically(dir + "/few.csv", "1,0,-0.5,1100,600,950,600\n"));
+  expect_refused({"calibrate-camera", "--detections", dir + "/few.csv"}, "landmarks seen");
+  ASSERT_TRUE(WriteFileAtomically(dir + "/blind.csv",
+                                  "1,0,-0.5,nan,nan,nan,nan\n2,0,-0.5,nan,nan,nan,nan\n"));
+  expect_refused({"calibrate-camera", "--detections", dir + "/blind.csv"}, "0 landmarks seen");
+  ASSERT_TRUE(WriteFileAtomically(dir + "/broken.csv", "1,0,-0.5,1100,600,950\n"));
+  expect_refused({"calibrate-camera", "--detections", dir + "/broken.csv"}, "broken.csv");
+  ASSERT_TRUE(WriteFileAtomically(dir + "/half.csv", "1,0,-0.5,1100,nan,950,600\n"));
+  expect_refused({"calibrate-camera", "--detections", dir + "/half.csv"}, "mirror1 pixel");
+  // One landmark seen twenty times is no rig: the fit cannot separate the parameters.
+  std::string same;
+  for (int k = 0; k < 20; ++k) same += "1.2,0.3,-0.5,1400.1,700.2,1000.3,650.4\n";
+  ASSERT_TRUE(WriteFileAtomically(dir + "/same.csv", same));
+  expect_refused({"calibrate-camera", "--detections", dir + "/same.csv"},
+                 "20 detections of only 1 distinct landmarks");
+  expect_refused({"calibrate-camera", "--method", "magic"}, "--method");
+  expect_refused({"calibrate-camera", "--rig", "square"}, "--rig");
+  expect_refused({"calibrate-camera", "--noise", "-1"}, "--noise");
+
+  // A broken calibration.yaml, or one for another image size, is refused where it is used.
+  const std::string world = testing::SourcePath("config/worlds/straight_short.yaml");
+  ASSERT_TRUE(WriteFileAtomically(dir + "/broken.yaml",
+                                  "version: 1\nmethod: model\nimage: {width: 1600}\n"));
+  expect_refused({"perceive", "--world", world, "--calibration", dir + "/broken.yaml"},
+                 "image.height");
+  calib::CameraCalibration other;
+  other.width = 1280;
+  other.height = 960;
+  other.mirror1 = camera.config().mirror1;
+  other.mirror2 = camera.config().mirror2;
+  other.model = camera.config();
+  other.model->width = 1280;
+  other.model->height = 960;
+  other.model->principal_point = {639.5, 479.5};
+  ASSERT_TRUE(calib::SaveCalibrationYaml(dir + "/other.yaml", other));
+  expect_refused({"perceive", "--world", world, "--calibration", dir + "/other.yaml"},
+                 "1280x960 images");
+  const Result pano = RunVerb({"calibrate-camera", "--method", "pano-mapping", "--out",
+                               dir + "/pano.yaml", "--trials", "1"});
+  ASSERT_EQ(pano.code, 0) << pano.err;
+  expect_refused(
+      {"learn", "--world", world, "--out", dir + "/map.json", "--calibration", dir + "/pano.yaml"},
+      "--method model");
+}
+
+TEST(CalibrationIoTest, RoundTripsAndRefusesBrokenFiles) {
+  calib::CameraCalibration c;
+  c.width = 1600;
+  c.height = 1200;
+  const optics::TwoMirrorCameraConfig built = testing::AsBuiltThesisConfig();
+  c.mirror1 = built.mirror1;
+  c.mirror2 = built.mirror2;
+  c.model = built;
+  const Expected<calib::CameraCalibration> back =
+      calib::ParseCalibrationYaml(calib::ToCalibrationYaml(c), "c.yaml");
+  ASSERT_TRUE(back) << back.error().message;
+  const Expected<optics::TwoMirrorCamera> applied =
+      calib::ApplyCalibration(testing::ThesisCamera(), *back, "c.yaml");
+  ASSERT_TRUE(applied) << applied.error().message;
+  const optics::TwoMirrorCamera truth = testing::AsBuiltThesisCamera();
+  EXPECT_NEAR(applied->focal_length_px(), truth.focal_length_px(), 1e-6);
+  for (const optics::MirrorId id : {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2}) {
+    EXPECT_TRUE(applied->T_cam_mirror(id).isApprox(truth.T_cam_mirror(id), 1e-9));
+  }
+  const std::string good = calib::ToCalibrationYaml(c);
+  const auto refused = [&](const std::string& text, const std::string& what) {
+    const Expected<calib::CameraCalibration> r = calib::ParseCalibrationYaml(text, "c.yaml");
+    if (r) return ::testing::AssertionFailure() << "accepted";
+    if (r.error().message.find(what) == std::string::npos)
+      return ::testing::AssertionFailure() << r.error().message;
+    return ::testing::AssertionSuccess();
+  };
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  EXPECT_TRUE(refused(replace("version: 1", "version: 2"), "version"));
+  EXPECT_TRUE(refused(replace("method: model", "method: guess"), "method"));
+  EXPECT_TRUE(refused(good + "colour: red\n", "unknown key"));
+  EXPECT_TRUE(refused(replace("tilt_deg: 0.5", "tilt_deg: 9"), "model.mirror2.tilt_deg"));
+  EXPECT_TRUE(refused(replace("focal_length_px: ", "focal_length_px: -"), "focal_length_px"));
+}
+
+}  // namespace
+}  // namespace omniguide::app
