@@ -46,14 +46,22 @@ struct CurbPose {
 
 class PerceptionRig {
  public:
-  explicit PerceptionRig(const std::string& world_name, int camera_scale_down = 1)
-      : camera_(LoadCamera(camera_scale_down * SanitizerScaleDown())) {
+  /// `as_built`: the simulator renders that built camera; the software (camera(), Calibrate)
+  /// is given the design until SetSoftwareCamera gives it a calibration.
+  explicit PerceptionRig(const std::string& world_name, int camera_scale_down = 1,
+                         const optics::AsBuilt& as_built = {})
+      : render_camera_(LoadCamera(camera_scale_down * SanitizerScaleDown(), as_built)),
+        camera_(render_camera_.Nominal()) {
     world_ = *sim::LoadWorldYaml(SourcePath("config/worlds/" + world_name + ".yaml"));
     world_.follower.enabled = false;
-    simulator_ = *sim::Simulator::Create(world_, camera_);
+    simulator_ = *sim::Simulator::Create(world_, render_camera_);
   }
 
+  /// The camera the software under test is given.
   const optics::TwoMirrorCamera& camera() const { return camera_; }
+  /// The camera that takes the pictures.
+  const optics::TwoMirrorCamera& render_camera() const { return render_camera_; }
+  void SetSoftwareCamera(const optics::TwoMirrorCamera& camera) { camera_ = camera; }
   const sim::Simulator& simulator() const { return *simulator_; }
   const sim::World& world() const { return world_; }
 
@@ -70,14 +78,15 @@ class PerceptionRig {
   cv::Mat RenderWithHands(const Pose2& pose, const std::vector<sim::HandRegion>& regions,
                           const std::vector<sim::Sphere>& extra, double gain,
                           std::uint64_t noise_key) const {
-    if (!renderer_) renderer_ = std::make_unique<sim::Renderer>(camera_, simulator_->scene());
+    if (!renderer_)
+      renderer_ = std::make_unique<sim::Renderer>(render_camera_, simulator_->scene());
     sim::FrameState frame;
     frame.noise_key = noise_key;
     frame.dynamic = simulator_->DynamicAt(pose, 0.0, 0.0);
     frame.dynamic.hand.clear();
-    const Pose3 T_world_cam = ToPose3(pose) * camera_.T_base_cam();
+    const Pose3 T_world_cam = ToPose3(pose) * render_camera_.T_base_cam();
     for (const sim::HandRegion region : regions) {
-      for (sim::Sphere sphere : sim::HandSpheresCcs(camera_, region)) {
+      for (sim::Sphere sphere : sim::HandSpheresCcs(render_camera_, region)) {
         sphere.centre = (T_world_cam * sphere.centre.cast<double>()).cast<float>();
         frame.dynamic.hand.push_back(sphere);
       }
@@ -133,19 +142,22 @@ class PerceptionRig {
   }
 
  private:
-  static optics::TwoMirrorCamera LoadCamera(int scale_down) {
+  static optics::TwoMirrorCamera LoadCamera(int scale_down, const optics::AsBuilt& as_built) {
     optics::TwoMirrorCameraConfig config =
         optics::LoadCameraYaml(SourcePath("config/thesis_camera.yaml"))->config();
+    config.as_built = as_built;
     if (scale_down > 1) {
       config.width /= scale_down;
       config.height /= scale_down;
       config.focal_length_px /= scale_down;
       // Pixel centres: (u + 0.5) / s − 0.5.
       config.principal_point = (config.principal_point.array() + 0.5) / scale_down - 0.5;
+      config.as_built.principal_point_offset /= scale_down;
     }
     return *optics::TwoMirrorCamera::Create(config);
   }
 
+  optics::TwoMirrorCamera render_camera_;
   optics::TwoMirrorCamera camera_;
   sim::World world_;
   std::unique_ptr<sim::Simulator> simulator_;

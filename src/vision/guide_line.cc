@@ -37,10 +37,22 @@ struct GroundSegment {
 };
 
 // A radial scan in one mirror: from radius `from` to `to` (px, either order) along azimuth θ.
+// On a designed (central, coaxial) camera the plane through the axis at θ images as the
+// radial line centre + r·(sin θ, cos θ). On a calibrated as-built camera it images as a
+// slightly bent curve, and each mirror's curve has its own centre: `curve` then holds its
+// pixels at evenly spaced radius parameters from `from` to `to` (the radius the design's
+// f_r would give the same elevation), and the scan follows it.
 struct RadialScan {
   double azimuth = 0.0;
   double from = 0.0, to = 0.0;
+  std::vector<Eigen::Vector2d> curve;
 };
+
+// As-built scans: exact control points per scan (the curve is all but straight over a scan,
+// so linear interpolation between 9 points is far inside a pixel), at a range where the
+// views' non-centrality (≪ 1 mm) does not show.
+constexpr int kCurvePoints = 9;
+constexpr double kCurveRange = 2.0;  // m
 
 class Geometry {
  public:
@@ -68,6 +80,33 @@ class Geometry {
     const Eigen::Vector3d q = T_cam_base_ * p_base;
     return std::atan2(q.x(), q.y());
   }
+  // The as-built camera's image of the plane through the axis at θ, at the radius parameters
+  // from … to (see RadialScan): exact projections of points of that plane at kCurveRange.
+  bool TraceCurve(optics::MirrorId id, RadialScan& scan) const {
+    scan.curve.clear();
+    if (camera_.is_nominal()) return true;
+    const Eigen::Vector3d focus = camera_.focus(id);
+    for (int j = 0; j < kCurvePoints; ++j) {
+      const double r = scan.from + (scan.to - scan.from) * j / (kCurvePoints - 1);
+      const double alpha =
+          camera_.mirror(id).ElevationFromImageTangent(r / camera_.focal_length_px());
+      const Eigen::Vector3d direction(std::cos(alpha) * std::sin(scan.azimuth),
+                                      std::cos(alpha) * std::cos(scan.azimuth), std::sin(alpha));
+      const std::optional<Eigen::Vector2d> q =
+          camera_.ProjectExact(focus + kCurveRange * direction, id);
+      if (!q) return false;
+      scan.curve.push_back(*q);
+    }
+    return true;
+  }
+  // The pixel of a scan at radius parameter r.
+  Eigen::Vector2d ScanPixel(const RadialScan& scan, double r) const {
+    if (scan.curve.empty()) return Pixel(scan.azimuth, r);
+    const double position = (r - scan.from) / (scan.to - scan.from) * (kCurvePoints - 1);
+    const int j = std::clamp(static_cast<int>(std::floor(position)), 0, kCurvePoints - 2);
+    const double t = position - j;
+    return scan.curve[j] + t * (scan.curve[j + 1] - scan.curve[j]);
+  }
   // The scan of `segment` in mirror `id`: its ends' elevations clipped to the mirror's view.
   std::optional<RadialScan> Scan(optics::MirrorId id, const GroundSegment& segment) const {
     const auto [low, high] = camera_.visible_elevation_range(id);
@@ -85,6 +124,7 @@ class Geometry {
     scan.from = std::clamp(scan.from, rim, outer);
     scan.to = std::clamp(scan.to, rim, outer);
     if (std::abs(scan.to - scan.from) < 2.0) return std::nullopt;
+    if (!TraceCurve(id, scan)) return std::nullopt;
     return scan;
   }
   const optics::TwoMirrorCamera& camera() const { return camera_; }
@@ -103,13 +143,22 @@ struct RadialSteps {
         samples(static_cast<int>(std::abs(scan.to - scan.from) / options.radial_step_px)),
         from(scan.from),
         direction(geometry.Direction(scan.azimuth)),
-        centre(geometry.camera().principal_point()) {}
+        centre(geometry.camera().principal_point()),
+        geometry_(geometry),
+        scan_(scan) {}
   double Radius(int k) const { return from + k * step; }
-  Eigen::Vector2d Pixel(double radius) const { return centre + radius * direction; }
+  Eigen::Vector2d Pixel(double radius) const {
+    if (!scan_.curve.empty()) return geometry_.ScanPixel(scan_, radius);
+    return centre + radius * direction;
+  }
   double step;
   int samples;
   double from;
   Eigen::Vector2d direction, centre;
+
+ private:
+  const Geometry& geometry_;
+  const RadialScan& scan_;
 };
 
 // Along a radial scan: the first place where a run of sidewalk gives way to curb colour
@@ -181,12 +230,13 @@ std::optional<double> FindMaskTransition(const cv::Mat& mask, const cv::Rect& bo
 }
 
 // Triangulates a pair and keeps it if it lies on the ground.
-std::optional<GuideLinePoint> Triangulate(const Geometry& geometry, double azimuth, double r1,
-                                          double r2, const GroundRectangle& window,
+std::optional<GuideLinePoint> Triangulate(const Geometry& geometry, const RadialScan& scan1,
+                                          double r1, const RadialScan& scan2, double r2,
+                                          const GroundRectangle& window,
                                           const GuideLineOptions& options) {
   GuideLinePoint point;
-  point.pixel1 = geometry.Pixel(azimuth, r1);
-  point.pixel2 = geometry.Pixel(azimuth, r2);
+  point.pixel1 = geometry.ScanPixel(scan1, r1);
+  point.pixel2 = geometry.ScanPixel(scan2, r2);
   const std::optional<optics::StereoPoint> stereo =
       geometry.camera().Triangulate(point.pixel1, point.pixel2);
   if (!stereo) return std::nullopt;
@@ -229,17 +279,16 @@ void DetectRadial(const cv::Mat& bgr, const Geometry& geometry,
                   const CurbColours& colours, const GuideLineOptions& options, LineMeasurement& m) {
   for (const GroundSegment& segment : segments) {
     std::optional<double> radius[2];
-    double azimuth = 0.0;
+    std::optional<RadialScan> scans[2];
     for (const optics::MirrorId id : kMirrors) {
-      const std::optional<RadialScan> scan = geometry.Scan(id, segment);
-      if (!scan) break;
-      azimuth = scan->azimuth;
-      radius[Index(id)] = FindColourTransition(bgr, geometry, *scan, colours, options);
+      scans[Index(id)] = geometry.Scan(id, segment);
+      if (!scans[Index(id)]) break;
+      radius[Index(id)] = FindColourTransition(bgr, geometry, *scans[Index(id)], colours, options);
       if (!radius[Index(id)]) break;
     }
     if (!radius[0] || !radius[1]) continue;
     if (std::optional<GuideLinePoint> p =
-            Triangulate(geometry, azimuth, *radius[0], *radius[1], window, options)) {
+            Triangulate(geometry, *scans[0], *radius[0], *scans[1], *radius[1], window, options)) {
       m.points.push_back(*p);
     }
   }
@@ -313,9 +362,11 @@ void DetectWindow(const cv::Mat& bgr, const Geometry& geometry, const GroundRect
         std::atan2(small.bounds.x + best_u - centre.x(), small.bounds.y + v - centre.y());
     // Steps 3–4: along θ in both windows, from the sidewalk side.
     std::optional<double> radius[2];
+    RadialScan scans[2];
     for (const optics::MirrorId id : kMirrors) {
       const int k = Index(id);
-      RadialScan scan = *probes[k];
+      RadialScan& scan = scans[k];
+      scan = *probes[k];
       scan.azimuth = azimuth;
       // Cover the whole window along θ: its radius range, from the sidewalk side.
       const auto [low, high] = angular.elevation[k];
@@ -326,13 +377,14 @@ void DetectWindow(const cv::Mat& bgr, const Geometry& geometry, const GroundRect
       const bool out = probes[k]->to > probes[k]->from;
       scan.from = out ? std::min(r_low, r_high) : std::max(r_low, r_high);
       scan.to = out ? std::max(r_low, r_high) : std::min(r_low, r_high);
+      if (!geometry.TraceCurve(id, scan)) break;
       radius[k] =
           FindMaskTransition(result.curb_masks[k], windows[k].bounds, geometry, scan, options);
       if (!radius[k]) break;
     }
     if (!radius[0] || !radius[1]) continue;
     if (std::optional<GuideLinePoint> p =
-            Triangulate(geometry, azimuth, *radius[0], *radius[1], ground, options)) {
+            Triangulate(geometry, scans[0], *radius[0], scans[1], *radius[1], ground, options)) {
       result.points.push_back(*p);
     }
   }

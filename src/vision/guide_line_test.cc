@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "omniguide/calib/landmark_rig.h"
+#include "omniguide/calib/two_mirror_fit.h"
 #include "omniguide/core/units.h"
 #include "testing/perception_rig.h"
 
@@ -68,6 +70,29 @@ TEST(GuideLineTest, RadialVariantMeetsTheAccuracyOnEveryShippedWorld) {
     EXPECT_LT(Percentile(acc.gamma_deg, 0.95), 1.0 * scale) << world;
     EXPECT_LT(Percentile(acc.distance_m, 0.95), 0.03 * scale) << world;
   }
+}
+
+TEST(GuideLineTest, AsBuiltCameraWithItsCalibrationMeetsTheSameAccuracy) {
+  // Issue 12: the simulator renders the as-built camera; the software is calibrated from the
+  // ring rig (0.5 px landmark noise) and runs the radial guide line on the fitted model.
+  testing::PerceptionRig rig("straight_short", 1, testing::AsBuiltThesisConfig().as_built);
+  // Uncalibrated, the design's curb strip lands beside the curb: the teach cannot even learn
+  // the curb's colour at the start.
+  EXPECT_THROW(rig.Calibrate(), std::runtime_error);
+  const Expected<calib::TwoMirrorFit> fit = calib::FitTwoMirrorModel(
+      calib::DetectLandmarksExactly(rig.render_camera(), calib::RingRigLandmarks(), 0.5, 12),
+      rig.camera());
+  ASSERT_TRUE(fit) << fit.error().message;
+  rig.SetSoftwareCamera(*optics::TwoMirrorCamera::Create(fit->config));
+  const TeachPerception perception = rig.Calibrate();
+  const Accuracy acc = Measure(rig, perception, GuideLineOptions{}, 2);
+  RecordProperty("as_built_calibrated", acc.Summary());
+  std::printf("[radial, as built, calibrated] straight_short: %s\n", acc.Summary().c_str());
+  ASSERT_GT(acc.found, 0);
+  EXPECT_GE(acc.found, 0.99 * acc.frames);
+  const double scale = testing::SanitizerScaleDown();
+  EXPECT_LT(Percentile(acc.gamma_deg, 0.95), 1.0 * scale);
+  EXPECT_LT(Percentile(acc.distance_m, 0.95), 0.03 * scale);
 }
 
 TEST(GuideLineTest, WindowVariantFindsTheSameLine) {
