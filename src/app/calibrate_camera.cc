@@ -9,8 +9,10 @@
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 
+#include <opencv2/imgcodecs.hpp>
 #include "app/support.h"
 #include "app/verbs.h"
+#include "omniguide/calib/alignment_check.h"
 #include "omniguide/calib/calibration_io.h"
 #include "omniguide/calib/landmark_rig.h"
 #include "omniguide/calib/pano_mapping.h"
@@ -19,6 +21,8 @@
 #include "omniguide/core/units.h"
 #include "omniguide/optics/camera_io.h"
 #include "omniguide/report/error_figure.h"
+#include "omniguide/sim/simulator.h"
+#include "omniguide/sim/world.h"
 
 namespace omniguide::app {
 namespace {
@@ -304,6 +308,55 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
     table_of(detections);
   }
 
+  // The alignment checks (§4.3 Purposes 1-2) on one frame: the simulator's (the camera at the
+  // start of the shipped straight_short world) or --image.
+  cv::Mat frame;
+  if (!args.image_path.empty()) {
+    frame = cv::imread(args.image_path, cv::IMREAD_COLOR);
+    if (frame.empty()) return Error::InvalidInput("cannot read image '" + args.image_path + "'");
+  } else if (simulated) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(
+        const std::string world_path,
+        support::ShippedFile("config/worlds/straight_short.yaml", "--image"));
+    OMNIGUIDE_ASSIGN_OR_RETURN(sim::World world, sim::LoadWorldYaml(world_path));
+    world.follower.enabled = false;
+    OMNIGUIDE_ASSIGN_OR_RETURN(const std::unique_ptr<sim::Simulator> simulator,
+                               sim::Simulator::Create(world, truth));
+    frame = simulator->RenderAt(Pose2{0.0, 0.0, 0.0}, 0.0, sim::RenderOptions{});
+  }
+  if (!frame.empty()) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(const calib::AlignmentReport a,
+                               calib::CheckAlignment(frame, design, detections));
+    const auto circle = [](const calib::ImageCircle& c) {
+      return Json{{"centre_px", {c.centre.x(), c.centre.y()}},
+                  {"radius_px", c.radius},
+                  {"centre_sigma_px", c.centre_sigma_px},
+                  {"points", c.points}};
+    };
+    result["alignment"] = {{"rim1", circle(a.rim1)},
+                           {"rim2", circle(a.rim2)},
+                           {"lens", circle(a.lens)},
+                           {"lens_to_rim1_px", a.lens_to_rim1_px.norm()},
+                           {"lens_to_rim1_mm", a.rim1_offset_mm},
+                           {"lens_to_rim1_flagged", a.rim1_flagged},
+                           {"lens_to_rim2_px", a.lens_to_rim2_px.norm()},
+                           {"lens_to_rim2_flagged", a.rim2_flagged},
+                           {"invariance_amplitude_mrad", 1e3 * a.once_per_turn_amplitude},
+                           {"invariance_amplitude_sigma_mrad", 1e3 * a.amplitude_sigma},
+                           {"invariance_flagged", a.invariance_flagged},
+                           {"implied_mirror2_tilt_deg", a.implied_tilt_deg},
+                           {"implied_mirror2_lateral_mm", a.implied_lateral_mm}};
+    if (!args.report.empty()) {
+      std::string csv = "azimuth_deg,residual_mrad\n";
+      for (const calib::RadialResidual& r : a.residuals) {
+        csv += fmt::format("{:.3f},{:.4f}\n", RadToDeg(r.azimuth), 1e3 * r.residual);
+      }
+      if (Status st = EnsureDirectory(args.report); !st) return st.error();
+      if (Status st = WriteFileAtomically(args.report + "/invariance.csv", csv); !st)
+        return st.error();
+    }
+  }
+
   if (!args.out.empty()) {
     const std::string comment =
         fmt::format("omniguide calibrate-camera --method {} ({} landmarks; camera {})", args.method,
@@ -443,6 +496,23 @@ int RunCalibrateCamera(const CalibrateCameraArgs& args, const Streams& io) {
     } else {
       io.out << " on the detections' own positions\n";
     }
+  }
+  if (r.contains("alignment")) {
+    const Json& a = r["alignment"];
+    io.out << fmt::format(
+        "  alignment (Purpose 1): lens reflection to Mirror 1's rim {:.2f} px "
+        "({:.2f} mm as a Mirror 1 shift){}; to Mirror 2's rim {:.2f} px{}\n",
+        a["lens_to_rim1_px"].get<double>(), a["lens_to_rim1_mm"].get<double>(),
+        a["lens_to_rim1_flagged"].get<bool>() ? ", MISALIGNED" : "",
+        a["lens_to_rim2_px"].get<double>(),
+        a["lens_to_rim2_flagged"].get<bool>() ? ", MISALIGNED" : "");
+    io.out << fmt::format(
+        "  alignment (Purpose 2): rotational invariance off by {:.2f} ± {:.2f} "
+        "mrad once per turn{}: a Mirror 2 tilt of {:.2f} deg or shift of {:.2f} mm\n",
+        a["invariance_amplitude_mrad"].get<double>(),
+        a["invariance_amplitude_sigma_mrad"].get<double>(),
+        a["invariance_flagged"].get<bool>() ? ", MISALIGNED" : "",
+        a["implied_mirror2_tilt_deg"].get<double>(), a["implied_mirror2_lateral_mm"].get<double>());
   }
   if (r.contains("out")) io.out << "  wrote " << r["out"].get<std::string>() << "\n";
   if (r.contains("report")) {

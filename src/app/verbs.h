@@ -69,6 +69,7 @@ struct CalibrateCameraArgs {
   std::string rig = "table44";
   std::string holdout;  ///< simulated: landmarks to evaluate on (empty: table44; "none")
   std::string detections_path;
+  std::string image_path;  ///< a frame for the alignment checks (simulated: rendered)
   double noise_px = 0.5;
   std::uint64_t seed = 1;
   int trials = 20;
