@@ -9,26 +9,14 @@
 #include "omniguide/app/cli.h"
 #include "omniguide/calib/calibration_io.h"
 #include "omniguide/core/text_io.h"
+#include "testing/cli_runner.h"
 #include "testing/test_support.h"
 
 namespace omniguide::app {
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-Result RunVerb(std::vector<std::string> args) {
-  args.insert(args.begin(), "omniguide");
-  std::istringstream in;
-  std::ostringstream out, err;
-  Result result;
-  result.code = RunCli(args, in, out, err);
-  result.out = out.str();
-  result.err = err.str();
-  return result;
-}
+using Result = testing::CliResult;
+using testing::RunVerb;
 
 std::string TempDir(const std::string& name) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /

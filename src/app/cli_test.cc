@@ -9,31 +9,19 @@
 
 #include "omniguide/core/text_io.h"
 #include "omniguide/optics/camera_io.h"
+#include "testing/cli_runner.h"
 #include "testing/test_support.h"
 
 namespace omniguide::app {
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = testing::CliResult;
+using testing::RunVerb;
 
 std::string FormatExact(double v) {
   char buffer[40];
   std::snprintf(buffer, sizeof(buffer), "%.17g", v);
   return buffer;
-}
-
-Result RunVerb(std::vector<std::string> args, const std::string& input = "") {
-  args.insert(args.begin(), "omniguide");
-  std::istringstream in(input);
-  std::ostringstream out, err;
-  Result result;
-  result.code = RunCli(args, in, out, err);
-  result.out = out.str();
-  result.err = err.str();
-  return result;
 }
 
 const std::string kCamera = testing::SourcePath("config/thesis_camera.yaml");
