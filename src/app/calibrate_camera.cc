@@ -15,6 +15,7 @@
 #include "omniguide/calib/alignment_check.h"
 #include "omniguide/calib/calibration_io.h"
 #include "omniguide/calib/landmark_rig.h"
+#include "omniguide/calib/mei_export.h"
 #include "omniguide/calib/pano_mapping.h"
 #include "omniguide/calib/two_mirror_fit.h"
 #include "omniguide/core/text_io.h"
@@ -183,6 +184,7 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
   std::optional<calib::PanoMapping> pano;
   std::array<int, 2> points{};
   std::array<double, 2> rms{};
+  std::array<std::optional<calib::MeiExport>, 2> mei_exports;
   if (model_method) {
     OMNIGUIDE_ASSIGN_OR_RETURN(fit, calib::FitTwoMirrorModel(detections, design));
     calibration.method = calib::CalibrationMethod::kModel;
@@ -243,6 +245,31 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
     }
     result["parameters"] = parameters;
     if (simulated) result["parameters_within_2_sigma"] = within;
+    // Each mirror as an OpenCV omnidir (Mei) camera, and how far OpenCV's projection with it is
+    // from the fitted model.
+    Json mei = Json::object();
+    for (int m = 0; m < 2; ++m) {
+      OMNIGUIDE_ASSIGN_OR_RETURN(const calib::MeiExport e,
+                                 calib::ExportMei(*fitted_camera, kMirrors[m]));
+      const calib::MeiIntrinsics& c = e.intrinsics;
+      mei[kMirrorNames[m]] = {{"xi", c.xi},
+                              {"fx", c.fx},
+                              {"fy", c.fy},
+                              {"skew", c.skew},
+                              {"cx", c.cx},
+                              {"cy", c.cy},
+                              {"k1", c.k1},
+                              {"k2", c.k2},
+                              {"p1", c.p1},
+                              {"p2", c.p2},
+                              {"rvec", {e.rvec.x(), e.rvec.y(), e.rvec.z()}},
+                              {"tvec", {e.tvec.x(), e.tvec.y(), e.tvec.z()}},
+                              {"opencv_vs_model_rms_px", e.opencv_rms_px},
+                              {"opencv_vs_model_max_px", e.opencv_max_px},
+                              {"points", e.points}};
+      mei_exports[m] = e;
+    }
+    result["mei_export"] = mei;
     result["solver"] = {
         {"iterations", fit->iterations}, {"converged", fit->converged}, {"seconds", fit->seconds}};
   }
@@ -374,6 +401,32 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
       csv += "\n";
     }
     if (Status s = WriteFileAtomically(dir + "landmarks.csv", csv); !s) return s.error();
+    for (int m = 0; m < 2; ++m) {
+      if (!mei_exports[m]) continue;
+      const calib::MeiExport& e = *mei_exports[m];
+      const calib::MeiIntrinsics& c = e.intrinsics;
+      // OpenCV FileStorage YAML, as cv::omnidir's tutorial writes its results.
+      const std::string yml = fmt::format(
+          "%YAML:1.0\n---\n# {} of the fitted two-mirror camera as cv::omnidir sees it.\n"
+          "# Object points go in reflected, (X, Y, -Z) in the camera frame, with rvec/tvec below.\n"
+          "# cv::omnidir::projectPoints with these is {:.4f} px RMS, {:.4f} px at worst from the\n"
+          "# fitted model on {} points.\n"
+          "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+          "   data: [ {:.12g}, {:.12g}, {:.12g}, 0., {:.12g}, {:.12g}, 0., 0., 1. ]\n"
+          "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 4\n   dt: d\n"
+          "   data: [ {:.12g}, {:.12g}, {:.12g}, {:.12g} ]\n"
+          "xi: {:.12g}\n"
+          "rvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ {:.12g}, {:.12g}, "
+          "{:.12g} ]\n"
+          "tvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ {:.12g}, {:.12g}, "
+          "{:.12g} ]\n",
+          kMirrorNames[m], e.opencv_rms_px, e.opencv_max_px, e.points, c.fx, c.skew, c.cx, c.fy,
+          c.cy, c.k1, c.k2, c.p1, c.p2, c.xi, e.rvec.x(), e.rvec.y(), e.rvec.z(), e.tvec.x(),
+          e.tvec.y(), e.tvec.z());
+      if (Status s = WriteFileAtomically(dir + "omnidir_" + kMirrorNames[m] + ".yml", yml); !s) {
+        return s.error();
+      }
+    }
     if (Status s = support::WriteImage(dir + "residuals.png",
                                        ResidualFigure(design, detections, predict,
                                                       "calibrate-camera --method " + args.method));
@@ -497,6 +550,16 @@ int RunCalibrateCamera(const CalibrateCameraArgs& args, const Streams& io) {
       io.out << " on the detections' own positions\n";
     }
   }
+  if (r.contains("mei_export")) {
+    for (const char* m : kMirrorNames) {
+      const Json& e = r["mei_export"][m];
+      io.out << fmt::format(
+          "  {} as an OpenCV omnidir camera: xi {:.4f}, f {:.1f} / {:.1f} px; "
+          "cv::omnidir::projectPoints is {:.4f} px RMS ({:.4f} max) from the model\n",
+          m, e["xi"].get<double>(), e["fx"].get<double>(), e["fy"].get<double>(),
+          e["opencv_vs_model_rms_px"].get<double>(), e["opencv_vs_model_max_px"].get<double>());
+    }
+  }
   if (r.contains("alignment")) {
     const Json& a = r["alignment"];
     io.out << fmt::format(
@@ -517,7 +580,9 @@ int RunCalibrateCamera(const CalibrateCameraArgs& args, const Streams& io) {
   if (r.contains("out")) io.out << "  wrote " << r["out"].get<std::string>() << "\n";
   if (r.contains("report")) {
     io.out << "  report in " << r["report"].get<std::string>()
-           << ": landmarks.csv, residuals.png, elevation.png, f_r.png\n";
+           << ": landmarks.csv, residuals.png, elevation.png, f_r.png, invariance.csv"
+           << (r.contains("mei_export") ? ", omnidir_mirror1.yml, omnidir_mirror2.yml" : "")
+           << "\n";
   }
   return kExitOk;
 }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <sstream>
 
 #include "omniguide/app/cli.h"
@@ -42,9 +43,21 @@ TEST(CalibrateCameraCliTest, DefaultRunIsTheTable44CaseWithItsFigures) {
             j["noise_floor"]["mean_3d_error_m"].get<double>() * 0.9);
   EXPECT_LT(j["mean_3d_error_m"].get<double>(), 0.03);
   EXPECT_GE(j["max_3d_error_m"].get<double>(), j["mean_3d_error_m"].get<double>());
-  for (const char* file : {"landmarks.csv", "residuals.png", "elevation.png", "f_r.png"}) {
+  for (const char* file : {"landmarks.csv", "residuals.png", "elevation.png", "f_r.png",
+                           "invariance.csv", "omnidir_mirror1.yml", "omnidir_mirror2.yml"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/report/" + file)) << file;
   }
+  // The Mei export loads in OpenCV as cv::omnidir's own results do.
+  cv::FileStorage mei(dir + "/report/omnidir_mirror2.yml", cv::FileStorage::READ);
+  ASSERT_TRUE(mei.isOpened());
+  cv::Mat K;
+  double xi = 0.0;
+  mei["camera_matrix"] >> K;
+  mei["xi"] >> xi;
+  ASSERT_EQ(K.rows, 3);
+  EXPECT_NEAR(xi, j["mei_export"]["mirror2"]["xi"].get<double>(), 1e-9);
+  EXPECT_NEAR(K.at<double>(0, 0), j["mei_export"]["mirror2"]["fx"].get<double>(), 1e-6);
+  EXPECT_LT(j["mei_export"]["mirror2"]["opencv_vs_model_max_px"].get<double>(), 0.1);
   std::ifstream csv(dir + "/report/landmarks.csv");
   std::string header;
   std::getline(csv, header);
