@@ -14,6 +14,7 @@
 #include "app/verbs.h"
 #include "omniguide/calib/alignment_check.h"
 #include "omniguide/calib/calibration_io.h"
+#include "omniguide/calib/landmark_detection.h"
 #include "omniguide/calib/landmark_rig.h"
 #include "omniguide/calib/mei_export.h"
 #include "omniguide/calib/pano_mapping.h"
@@ -22,6 +23,7 @@
 #include "omniguide/core/units.h"
 #include "omniguide/optics/camera_io.h"
 #include "omniguide/report/error_figure.h"
+#include "omniguide/sim/calibration_scene.h"
 #include "omniguide/sim/simulator.h"
 #include "omniguide/sim/world.h"
 
@@ -161,10 +163,46 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
   const bool simulated = args.detections_path.empty();
   std::vector<calib::LandmarkDetection> detections;
   std::vector<Eigen::Vector3d> holdout;
+  Json detection_json;
   if (simulated) {
     OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3d> rig,
                                RigLandmarks(args.rig, "--rig"));
-    detections = calib::DetectLandmarksExactly(truth, rig, args.noise_px, args.seed);
+    if (args.detect || !args.rig_image_path.empty()) {
+      // The rig's markers found in a frame: the simulator's (the camera on a stand in the
+      // shipped straight_short scenery) or --rig-image.
+      cv::Mat rig_frame;
+      if (!args.rig_image_path.empty()) {
+        rig_frame = cv::imread(args.rig_image_path, cv::IMREAD_COLOR);
+        if (rig_frame.empty()) {
+          return Error::InvalidInput("cannot read image '" + args.rig_image_path + "'");
+        }
+      } else {
+        OMNIGUIDE_ASSIGN_OR_RETURN(
+            const std::string scenery,
+            support::ShippedFile("config/worlds/straight_short.yaml", "--detect"));
+        OMNIGUIDE_ASSIGN_OR_RETURN(const sim::World world, sim::LoadWorldYaml(scenery));
+        sim::CalibrationSceneOptions scene;
+        scene.noise_key = args.seed;
+        OMNIGUIDE_ASSIGN_OR_RETURN(rig_frame,
+                                   sim::RenderCalibrationScene(truth, world, rig, scene));
+      }
+      OMNIGUIDE_ASSIGN_OR_RETURN(const calib::LandmarkImageResult found,
+                                 calib::DetectLandmarksInImage(rig_frame, design, rig));
+      detections = found.detections;
+      detection_json = {{"source", args.rig_image_path.empty() ? "rendered" : args.rig_image_path},
+                        {"blobs", found.blobs},
+                        {"matched", {{"mirror1", found.matched[0]}, {"mirror2", found.matched[1]}}},
+                        {"image_shift_px",
+                         {{"mirror1", {found.shift_px[0].x(), found.shift_px[0].y()}},
+                          {"mirror2", {found.shift_px[1].x(), found.shift_px[1].y()}}}}};
+      if (!args.report.empty()) {
+        if (Status st = EnsureDirectory(args.report); !st) return st.error();
+        if (Status st = support::WriteImage(args.report + "/rig.png", rig_frame); !st)
+          return st.error();
+      }
+    } else {
+      detections = calib::DetectLandmarksExactly(truth, rig, args.noise_px, args.seed);
+    }
     const std::string holdout_rig = args.holdout.empty() ? "table44" : args.holdout;
     if (holdout_rig != "none") {
       OMNIGUIDE_ASSIGN_OR_RETURN(holdout, RigLandmarks(holdout_rig, "--holdout"));
@@ -224,7 +262,10 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
                simulated ? Json{{"rig", args.rig}, {"noise_px", args.noise_px}, {"seed", args.seed}}
                          : Json{{"detections", args.detections_path}}},
               {"points_used", {{"mirror1", points[0]}, {"mirror2", points[1]}}},
+              {"points_rejected",
+               {{"mirror1", fit ? fit->rejected[0] : 0}, {"mirror2", fit ? fit->rejected[1] : 0}}},
               {"rms_reprojection_px", {{"mirror1", rms[0]}, {"mirror2", rms[1]}}}};
+  if (!detection_json.is_null()) result["detection"] = detection_json;
   if (fit) {
     const Eigen::Matrix<double, calib::kTwoMirrorParameterCount, 1> truth_vector =
         calib::ToParameterVector(truth.config());
@@ -244,7 +285,15 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
       parameters.push_back(entry);
     }
     result["parameters"] = parameters;
-    if (simulated) result["parameters_within_2_sigma"] = within;
+    if (simulated) {
+      result["parameters_within_2_sigma"] = within;
+      // All 13 together: (p − truth)ᵀ Σ⁻¹ (p − truth), χ² with 13 degrees of freedom when the
+      // covariance is right (95 %: 22.4, 99 %: 27.7). One parameter in twenty beyond 2σ is
+      // what a right covariance gives.
+      const Eigen::Matrix<double, calib::kTwoMirrorParameterCount, 1> e =
+          fit->parameters - truth_vector;
+      result["chi2_to_truth"] = e.dot(fit->covariance.ldlt().solve(e));
+    }
     // Each mirror as an OpenCV omnidir (Mei) camera, and how far OpenCV's projection with it is
     // from the fitted model.
     Json mei = Json::object();

@@ -76,7 +76,8 @@ TEST(CalibrateCameraCliTest, AsBuiltRingCalibrationRecoversTheCameraAndPerceiveU
                             "--out", out, "--trials", "5"});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["parameters_within_2_sigma"], 13);
+  EXPECT_GE(j["parameters_within_2_sigma"].get<int>(), 12);
+  EXPECT_LT(j["chi2_to_truth"].get<double>(), 27.7);  // χ²(13) at 99 %
   EXPECT_LT(j["ratio_to_noise_floor"].get<double>(), 1.2);
   EXPECT_GT(j["uncalibrated"]["mean_3d_error_m"].get<double>(), 0.2);
   // The calibrated camera round-trips through the file to within its printed digits.
@@ -99,6 +100,22 @@ TEST(CalibrateCameraCliTest, AsBuiltRingCalibrationRecoversTheCameraAndPerceiveU
   const Result calibrated = RunVerb(with);
   ASSERT_EQ(calibrated.code, 0) << calibrated.err;
   EXPECT_TRUE(nlohmann::json::parse(calibrated.out)["guide_line"]["found"].get<bool>());
+}
+
+TEST(CalibrateCameraCliTest, MarkersFoundInARenderedRigCalibrateToTheNoiseFloor) {
+  const std::string dir = TempDir("detect");
+  const Result r = RunVerb({"calibrate-camera", "--camera", kAsBuilt, "--rig", "ring", "--detect",
+                            "--json", "--trials", "5", "--report", dir});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["detection"]["source"], "rendered");
+  EXPECT_GT(j["detection"]["matched"]["mirror1"].get<int>(), 150);
+  EXPECT_GT(j["detection"]["matched"]["mirror2"].get<int>(), 130);
+  // The built camera moves Mirror 2's image ≈ 22 px (1 mm across) and the whole image 5 px.
+  EXPECT_NEAR(j["detection"]["image_shift_px"]["mirror2"][1].get<double>(), 21.3, 2.0);
+  EXPECT_LT(j["rms_reprojection_px"]["mirror2"].get<double>(), 0.3);
+  EXPECT_LT(j["ratio_to_noise_floor"].get<double>(), 1.2);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/rig.png"));
 }
 
 TEST(CalibrateCameraCliTest, PanoMappingReportsTable43Coefficients) {

@@ -154,6 +154,13 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
                    "x_m,y_m,z_m,u1_px,v1_px,u2_px,v2_px (CCS; nan,nan where a mirror does "
                    "not see it)")
       ->check(CLI::ExistingFile);
+  calibrate_cmd->add_flag("--detect", calibrate.detect,
+                          "render the rig (magenta markers, the camera on a stand) and find the "
+                          "markers in the frame, instead of projecting the landmarks with --noise");
+  calibrate_cmd
+      ->add_option("--rig-image", calibrate.rig_image_path,
+                   "find the --rig's markers in this frame of it (PNG/JPEG) instead")
+      ->check(CLI::ExistingFile);
   calibrate_cmd
       ->add_option("--noise", calibrate.noise_px, "simulated landmark noise (px, per axis)")
       ->capture_default_str();

@@ -69,7 +69,9 @@ struct CalibrateCameraArgs {
   std::string rig = "table44";
   std::string holdout;  ///< simulated: landmarks to evaluate on (empty: table44; "none")
   std::string detections_path;
-  std::string image_path;  ///< a frame for the alignment checks (simulated: rendered)
+  std::string image_path;      ///< a frame for the alignment checks (simulated: rendered)
+  bool detect = false;         ///< find the rig's markers in a rendered frame instead of projecting
+  std::string rig_image_path;  ///< … or in this frame of the rig
   double noise_px = 0.5;
   std::uint64_t seed = 1;
   int trials = 20;

@@ -36,7 +36,7 @@ TEST(LandmarkRigTest, Table44IsTheErrata9GridAndBothMirrorsSeeIt) {
 TEST(LandmarkRigTest, DetectionsAreDeterministicWithTheConfiguredNoise) {
   const optics::TwoMirrorCamera camera = ThesisCamera();
   const std::vector<Eigen::Vector3d> ring = RingRigLandmarks();
-  EXPECT_EQ(ring.size(), 24u * 4u * 4u);
+  EXPECT_EQ(ring.size(), 48u * 4u);
   const std::vector<LandmarkDetection> a = DetectLandmarksExactly(camera, ring, kSigmaPx, 7);
   const std::vector<LandmarkDetection> b = DetectLandmarksExactly(camera, ring, kSigmaPx, 7);
   const std::vector<LandmarkDetection> exact = DetectLandmarksExactly(camera, ring, 0.0, 7);
@@ -51,8 +51,8 @@ TEST(LandmarkRigTest, DetectionsAreDeterministicWithTheConfiguredNoise) {
       count += 2;
     }
   }
-  ASSERT_GT(count, 1000);
-  EXPECT_NEAR(std::sqrt(sum_squares / count), kSigmaPx, 0.03);
+  ASSERT_GT(count, 500);
+  EXPECT_NEAR(std::sqrt(sum_squares / count), kSigmaPx, 0.04);  // ≈ 3σ of the estimate
   RingRigOptions bad;
   bad.radii = {-1.0};
   EXPECT_FALSE(bad.IsValid(nullptr));

@@ -41,12 +41,11 @@ std::vector<Eigen::Vector3d> RingRigLandmarks(const RingRigOptions& options) {
   std::vector<Eigen::Vector3d> landmarks;
   if (!options.IsValid(nullptr)) return landmarks;
   const int azimuths = static_cast<int>(std::floor(2.0 * M_PI / options.azimuth_step + 1e-9));
-  for (const double height : options.heights) {
-    for (const double radius : options.radii) {
-      for (int k = 0; k < azimuths; ++k) {
-        const double azimuth = options.azimuth_phase + k * options.azimuth_step;
-        landmarks.emplace_back(radius * std::sin(azimuth), radius * std::cos(azimuth), height);
-      }
+  for (int k = 0; k < azimuths; ++k) {
+    const double azimuth = options.azimuth_phase + k * options.azimuth_step;
+    const double radius = options.radii[k % options.radii.size()];
+    for (const double height : options.heights) {
+      landmarks.emplace_back(radius * std::sin(azimuth), radius * std::cos(azimuth), height);
     }
   }
   return landmarks;

@@ -221,6 +221,46 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   fit.iterations = static_cast<int>(summary.iterations.size());
+  // A detection matched to the wrong landmark (or a blob half hidden by a rim) is far off the
+  // fitted model; drop those beyond kOutlierShare × the RMS (and beyond kOutlierFloor σ) and
+  // fit again, twice at most.
+  constexpr double kOutlierShare = 4.0, kOutlierFloor = 4.0;
+  for (int round = 0; round < 2 && summary.termination_type != ceres::FAILURE; ++round) {
+    std::vector<std::pair<int, std::size_t>> outliers;
+    double sum = 0.0;
+    int count = 0;
+    std::array<std::vector<double>, 2> norms;
+    for (int index = 0; index < 2; ++index) {
+      for (const ceres::ResidualBlockId id : blocks[index]) {
+        double residual[2] = {0.0, 0.0}, cost = 0.0;
+        problem.EvaluateResidualBlock(id, false, &cost, residual, nullptr);
+        const double norm = std::hypot(residual[0], residual[1]);
+        norms[index].push_back(norm);
+        sum += norm * norm;
+        ++count;
+      }
+    }
+    const double limit =
+        std::max(kOutlierShare * std::sqrt(sum / std::max(1, count)), kOutlierFloor);
+    for (int index = 0; index < 2; ++index) {
+      std::vector<ceres::ResidualBlockId> kept;
+      for (std::size_t k = 0; k < blocks[index].size(); ++k) {
+        if (norms[index][k] > limit &&
+            static_cast<int>(blocks[index].size()) - 1 >= options.min_landmarks_per_mirror) {
+          problem.RemoveResidualBlock(blocks[index][k]);
+          ++fit.rejected[index];
+        } else {
+          kept.push_back(blocks[index][k]);
+        }
+      }
+      if (kept.size() != blocks[index].size()) outliers.emplace_back(index, kept.size());
+      blocks[index] = std::move(kept);
+    }
+    if (outliers.empty()) break;
+    ceres::Solve(solver, &problem, &summary);
+    fit.iterations += static_cast<int>(summary.iterations.size());
+  }
+  fit.points = {static_cast<int>(blocks[0].size()), static_cast<int>(blocks[1].size())};
   fit.converged = summary.termination_type == ceres::CONVERGENCE;
   if (summary.termination_type == ceres::FAILURE || !parameters.allFinite()) {
     return Error::Runtime("the model fit failed: " + summary.message);

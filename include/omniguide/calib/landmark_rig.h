@@ -24,14 +24,16 @@ namespace omniguide::calib {
 /// Table 4.4's 26 landmarks in the CCS (ERRATA 9), in the table's row order.
 std::vector<Eigen::Vector3d> ThesisTable44Landmarks();
 
-/// Landmarks on coaxial cylinders round the camera: every `azimuth_step` rad, on each radius,
-/// at each height (CCS z, m). Defaults: 24 azimuths × radii 0.8 … 2.5 m × heights −0.85 …
-/// −0.1 m (a rig that stands on the floor round a camera 0.85 m up), which spans both mirrors'
-/// elevations as seen from the Table 4.4 grid and beyond.
+/// Landmarks on coaxial cylinders round the camera: every `azimuth_step` rad one column of
+/// landmarks at every height (CCS z, m), the columns taking the radii in turn. Defaults: 48
+/// columns 7.5° apart on radii 0.8, 1.2, 1.7, 2.5 m, heights −0.85, −0.6, −0.35, −0.1 m
+/// (192 landmarks; a rig on the floor round a camera 0.85 m up), spanning both mirrors'
+/// elevations all round. One radius per column keeps each column's landmarks at well
+/// separated elevations, so that their images never touch.
 struct RingRigOptions {
-  double azimuth_step = 15.0 * 3.14159265358979323846 / 180.0;  ///< rad, > 0
-  std::vector<double> radii{0.8, 1.2, 1.7, 2.5};                ///< m from the axis, > 0
-  std::vector<double> heights{-0.85, -0.6, -0.35, -0.1};        ///< CCS z (m)
+  double azimuth_step = 7.5 * 3.14159265358979323846 / 180.0;  ///< rad, > 0
+  std::vector<double> radii{0.8, 1.2, 1.7, 2.5};               ///< m from the axis, > 0
+  std::vector<double> heights{-0.85, -0.6, -0.35, -0.1};       ///< CCS z (m)
   double azimuth_phase = 0.0;  ///< rad, added to every azimuth (a second, interleaved rig)
   bool IsValid(std::string* error) const;
 };

@@ -60,6 +60,7 @@ struct TwoMirrorFit {
   Eigen::Matrix<double, kTwoMirrorParameterCount, 1> sigma;  ///< 1-σ of each parameter
   Eigen::Matrix<double, kTwoMirrorParameterCount, kTwoMirrorParameterCount> covariance;
   std::array<int, 2> points{};     ///< detections used per mirror
+  std::array<int, 2> rejected{};   ///< detections dropped as outliers per mirror
   std::array<double, 2> rms_px{};  ///< reprojection RMS per mirror
   int iterations = 0;
   bool converged = false;

@@ -1,0 +1,35 @@
+// The calibration rig as the simulator shows it (issue 12, item 2): the camera on a stand with
+// its axis vertical, O₁ `height` above the ground at the world's origin, the robot away, and
+// each landmark a self-luminous sphere at its CCS position, in the world's scenery.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "omniguide/core/expected.h"
+#include "omniguide/optics/two_mirror_camera.h"
+#include "omniguide/sim/renderer.h"
+#include "omniguide/sim/world.h"
+
+namespace omniguide::sim {
+
+struct CalibrationSceneOptions {
+  double height = 1.0;  ///< m, O₁ above the ground (the ring rig's lowest is 0.85 m down)
+  /// A marker's radius over its distance from O₁ (rad): every marker images about the same
+  /// size (≈ 3 px radius in Mirror 2, 6 in Mirror 1), big enough for a sub-pixel centroid and
+  /// small enough that its image's asymmetry stays well under a pixel.
+  double marker_angular_radius = 0.01;
+  Colour marker_colour{1.0f, 0.0f, 1.0f};  ///< BGR: saturated magenta
+  RenderOptions render;
+  std::uint64_t noise_key = 1;
+  bool IsValid(std::string* error) const;
+};
+
+/// Renders the landmarks (CCS, m) through `camera` (as built) in `world`'s scenery.
+Expected<cv::Mat> RenderCalibrationScene(const optics::TwoMirrorCamera& camera, World world,
+                                         const std::vector<Eigen::Vector3d>& landmarks,
+                                         const CalibrationSceneOptions& options = {});
+
+}  // namespace omniguide::sim
