@@ -160,17 +160,23 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
   }
   if (args.trials < 1 || args.trials > 1000)
     return Error::InvalidInput("--trials must be in [1, 1000]");
-  const bool simulated = args.detections_path.empty();
+  // Simulated: the truth (the camera file's as_built block) is known and held-out landmarks can
+  // be imaged afresh. From disk (detections or a frame of the rig) only the landmarks' own
+  // positions are.
+  if (!args.detections_path.empty() && (args.detect || !args.rig_image_path.empty())) {
+    return Error::InvalidInput("--detections replaces the rig: drop --detect and --rig-image");
+  }
+  const bool simulated = args.detections_path.empty() && args.rig_image_path.empty();
   std::vector<calib::LandmarkDetection> detections;
   std::vector<Eigen::Vector3d> holdout;
   Json detection_json;
-  if (simulated) {
+  cv::Mat rig_frame;
+  if (args.detections_path.empty()) {
     OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3d> rig,
                                RigLandmarks(args.rig, "--rig"));
     if (args.detect || !args.rig_image_path.empty()) {
       // The rig's markers found in a frame: the simulator's (the camera on a stand in the
       // shipped straight_short scenery) or --rig-image.
-      cv::Mat rig_frame;
       if (!args.rig_image_path.empty()) {
         rig_frame = cv::imread(args.rig_image_path, cv::IMREAD_COLOR);
         if (rig_frame.empty()) {
@@ -204,7 +210,7 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
       detections = calib::DetectLandmarksExactly(truth, rig, args.noise_px, args.seed);
     }
     const std::string holdout_rig = args.holdout.empty() ? "table44" : args.holdout;
-    if (holdout_rig != "none") {
+    if (simulated && holdout_rig != "none") {
       OMNIGUIDE_ASSIGN_OR_RETURN(holdout, RigLandmarks(holdout_rig, "--holdout"));
     }
   } else {
@@ -390,6 +396,8 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
   if (!args.image_path.empty()) {
     frame = cv::imread(args.image_path, cv::IMREAD_COLOR);
     if (frame.empty()) return Error::InvalidInput("cannot read image '" + args.image_path + "'");
+  } else if (!args.rig_image_path.empty()) {
+    frame = rig_frame;  // the rig's frame shows the rims and the lens's reflection too
   } else if (simulated) {
     OMNIGUIDE_ASSIGN_OR_RETURN(
         const std::string world_path,

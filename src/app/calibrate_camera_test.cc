@@ -115,7 +115,17 @@ TEST(CalibrateCameraCliTest, MarkersFoundInARenderedRigCalibrateToTheNoiseFloor)
   EXPECT_NEAR(j["detection"]["image_shift_px"]["mirror2"][1].get<double>(), 21.3, 2.0);
   EXPECT_LT(j["rms_reprojection_px"]["mirror2"].get<double>(), 0.3);
   EXPECT_LT(j["ratio_to_noise_floor"].get<double>(), 1.2);
-  EXPECT_TRUE(std::filesystem::exists(dir + "/rig.png"));
+  ASSERT_TRUE(std::filesystem::exists(dir + "/rig.png"));
+  // The same frame from disk: no truth to compare with, the landmarks' own positions instead,
+  // and the alignment checks on the rig's frame itself.
+  const Result disk = RunVerb({"calibrate-camera", "--camera", kAsBuilt, "--rig", "ring",
+                               "--rig-image", dir + "/rig.png", "--json"});
+  ASSERT_EQ(disk.code, 0) << disk.err;
+  const nlohmann::json d = nlohmann::json::parse(disk.out);
+  EXPECT_FALSE(d.contains("parameters_within_2_sigma"));
+  EXPECT_FALSE(d.contains("holdout"));
+  EXPECT_LT(d["mean_3d_error_m"].get<double>(), 0.02);
+  EXPECT_TRUE(d["alignment"]["invariance_flagged"].get<bool>());
 }
 
 TEST(CalibrateCameraCliTest, PanoMappingReportsTable43Coefficients) {

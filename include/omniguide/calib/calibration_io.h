@@ -35,7 +35,7 @@ const char* ToString(CalibrationMethod method);
 
 struct CameraCalibration {
   CalibrationMethod method = CalibrationMethod::kModel;
-  int width = 0, height = 0;  ///< px: the images it was made from
+  int width = 0, height = 0;             ///< px: the images it was made from
   optics::MirrorShape mirror1, mirror2;  ///< the design it was made for
   /// Method model: the fitted camera (design shapes, fitted as_built) and the 1-σ of the 13
   /// parameters (TwoMirrorParameters order).
@@ -45,8 +45,10 @@ struct CameraCalibration {
   std::optional<PanoMapping> pano_mapping;
 };
 
-std::string ToCalibrationYaml(const CameraCalibration& calibration, const std::string& comment = "");
-Expected<CameraCalibration> ParseCalibrationYaml(const std::string& text, const std::string& source);
+std::string ToCalibrationYaml(const CameraCalibration& calibration,
+                              const std::string& comment = "");
+Expected<CameraCalibration> ParseCalibrationYaml(const std::string& text,
+                                                 const std::string& source);
 Expected<CameraCalibration> LoadCalibrationYaml(const std::filesystem::path& path);
 Status SaveCalibrationYaml(const std::filesystem::path& path, const CameraCalibration& calibration,
                            const std::string& comment = "");
