@@ -20,7 +20,8 @@ bool CalibrationSceneOptions::IsValid(std::string* error) const {
 
 Expected<cv::Mat> RenderCalibrationScene(const optics::TwoMirrorCamera& camera, World world,
                                          const std::vector<Eigen::Vector3d>& landmarks,
-                                         const CalibrationSceneOptions& options) {
+                                         const CalibrationSceneOptions& options,
+                                         const std::vector<Checkerboard>& boards_in_camera) {
   std::string reason;
   if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
   optics::TwoMirrorCameraConfig config = camera.config();
@@ -38,6 +39,10 @@ Expected<cv::Mat> RenderCalibrationScene(const optics::TwoMirrorCamera& camera, 
     const double radius = options.marker_angular_radius * p.norm();
     if (p_world.z() < radius) continue;  // under the ground: not on the rig
     world.markers.push_back({p_world, radius, options.marker_colour});
+  }
+  for (Checkerboard board : boards_in_camera) {
+    board.T_world_board = T_world_cam * board.T_world_board;
+    world.boards.push_back(board);
   }
   const Scene scene(world);
   const Renderer renderer(*stand, scene);

@@ -244,6 +244,15 @@ Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vect
   switch (hit->kind) {
     case SurfaceKind::kMarker:
       return world.markers[hit->index].colour;  // self-luminous, so they stand out
+    case SurfaceKind::kBoard: {  // self-luminous black and white squares in a white margin
+      const Checkerboard& board = world.boards[hit->index];
+      const Eigen::Vector3d local = board.T_world_board.inverse() * point.cast<double>();
+      const int col = static_cast<int>(std::floor(local.x() / board.square));
+      const int row = static_cast<int>(std::floor(local.y() / board.square));
+      const bool inside = col >= 0 && row >= 0 && col < board.cols && row < board.rows;
+      const bool black = inside && (col + row) % 2 == 0;
+      return black ? Eigen::Vector3f(0.06f, 0.06f, 0.06f) : Eigen::Vector3f(0.94f, 0.94f, 0.94f);
+    }
     case SurfaceKind::kObstacle:
       albedo = world.obstacles[hit->index].colour;
       break;

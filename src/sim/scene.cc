@@ -304,6 +304,22 @@ Scene::Scene(const World& world) : world_(world), route_(world.route.centerline)
   for (const Marker& marker : world.markers) {
     markers_.push_back({marker.position.cast<float>(), static_cast<float>(marker.radius)});
   }
+  for (const Checkerboard& board : world.boards) {
+    const Eigen::Matrix3d r = board.T_world_board.linear();
+    boards_.push_back({board.T_world_board.translation().cast<float>(), r.col(0).cast<float>(),
+                       r.col(1).cast<float>(), r.col(2).cast<float>(),
+                       static_cast<float>(board.cols * board.square),
+                       static_cast<float>(board.rows * board.square),
+                       static_cast<float>(board.square)});
+  }
+}
+
+std::vector<Eigen::Vector3d> Checkerboard::InnerCorners() const {
+  std::vector<Eigen::Vector3d> corners;
+  for (int row = 1; row < rows; ++row) {
+    for (int col = 1; col < cols; ++col) corners.emplace_back(col * square, row * square, 0.0);
+  }
+  return corners;
 }
 
 OrientedBox Scene::RobotBody(const Pose2& T_world_base) {
@@ -399,6 +415,21 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
       hit = MakeHit(t_best, normal, SurfaceKind::kMarker, static_cast<int>(i));
       found = true;
     }
+  }
+  for (std::size_t i = 0; i < boards_.size(); ++i) {
+    const BoardPlane& b = boards_[i];
+    const float facing = b.normal.dot(d);
+    if (std::abs(facing) < 1e-9f) continue;
+    const float t = b.normal.dot(b.origin - o) / facing;
+    if (!(t > t_min && t < t_best)) continue;
+    const Eigen::Vector3f q = o + t * d - b.origin;
+    const float u = q.dot(b.x_axis), v = q.dot(b.y_axis);
+    if (u < -b.margin || v < -b.margin || u > b.width + b.margin || v > b.height + b.margin)
+      continue;
+    t_best = t;
+    normal = facing < 0.0f ? b.normal : Eigen::Vector3f(-b.normal);
+    hit = MakeHit(t_best, normal, SurfaceKind::kBoard, static_cast<int>(i));
+    found = true;
   }
   for (std::size_t i = 0; i < dynamic.legs.size(); ++i) {
     if (HitCylinder(o, d, dynamic.legs[i], t_min, t_best, normal)) {

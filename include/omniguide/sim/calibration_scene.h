@@ -27,9 +27,11 @@ struct CalibrationSceneOptions {
   bool IsValid(std::string* error) const;
 };
 
-/// Renders the landmarks (CCS, m) through `camera` (as built) in `world`'s scenery.
+/// Renders the landmarks (CCS, m) and checkerboards (their T_world_board read as T_cam_board:
+/// posed in the CCS) through `camera` (as built) in `world`'s scenery.
 Expected<cv::Mat> RenderCalibrationScene(const optics::TwoMirrorCamera& camera, World world,
                                          const std::vector<Eigen::Vector3d>& landmarks,
-                                         const CalibrationSceneOptions& options = {});
+                                         const CalibrationSceneOptions& options = {},
+                                         const std::vector<Checkerboard>& boards_in_camera = {});
 
 }  // namespace omniguide::sim

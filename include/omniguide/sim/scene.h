@@ -53,6 +53,7 @@ enum class SurfaceKind : std::uint8_t {
   kLeg,
   kRobotBody,
   kHand,
+  kBoard,
 };
 
 struct Hit {
@@ -140,6 +141,11 @@ class Scene {
   std::vector<VerticalCylinder> obstacle_cylinders_;
   std::vector<int> obstacle_cylinder_index_;
   std::vector<Sphere> markers_;
+  struct BoardPlane {
+    Eigen::Vector3f origin, x_axis, y_axis, normal;
+    float width = 0.0f, height = 0.0f, margin = 0.0f;  // m
+  };
+  std::vector<BoardPlane> boards_;
 };
 
 }  // namespace omniguide::sim

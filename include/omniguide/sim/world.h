@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "omniguide/core/expected.h"
+#include "omniguide/core/pose.h"
 
 namespace omniguide::sim {
 
@@ -57,6 +58,18 @@ struct Marker {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< sphere centre (m)
   double radius = 0.01;
   Colour colour{1.0f, 1.0f, 1.0f};
+};
+
+/// A planar checkerboard for calibration scenes (not read from world.yaml): `cols` × `rows`
+/// squares of `square` m in the board frame's x–y plane from its origin, the first square
+/// black, inside a white margin one square wide. Self-luminous, like the markers, so that its
+/// corners do not depend on the lighting.
+struct Checkerboard {
+  Pose3 T_world_board = Pose3::Identity();
+  int cols = 9, rows = 7;
+  double square = 0.06;  ///< m
+  /// The inner corners (where four squares meet) in the board frame, row by row.
+  std::vector<Eigen::Vector3d> InnerCorners() const;
 };
 
 struct CloudEvent {
@@ -178,6 +191,7 @@ struct World {
   Surface planting{{0.20f, 0.45f, 0.25f}, 0.35f, 0.0f};
   std::vector<Obstacle> obstacles;
   std::vector<Marker> markers;
+  std::vector<Checkerboard> boards;
   Lighting lighting;
   Follower follower;
   GuidedPerson guided_person;
