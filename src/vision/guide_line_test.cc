@@ -98,9 +98,11 @@ TEST(GuideLineTest, AsBuiltCameraWithItsCalibrationMeetsTheSameAccuracy) {
   ASSERT_GT(acc.found, 0);
   EXPECT_GE(acc.found, 0.99 * acc.frames);
 #ifndef OMNIGUIDE_SANITIZED
-  // The acceptance bounds, on the shipped sensor. (The sanitizer build's half-resolution
-  // sensor does worse than twice these, γ p95 2.2° and d p95 4.9 cm over 17 frames, for a
-  // reason not yet found; there it checks that the pipeline runs and finds the line.)
+  // The acceptance bounds, on the shipped sensor. On the sanitizer build's half-resolution
+  // sensor the guide line itself is worse than twice as bad — the design camera there: γ p95
+  // 1.5°, d p95 3.7 cm; this camera with its true model 2.1°, 4.1 cm; calibrated 2.0°, 4.8 cm
+  // (30 frames each) — so the calibration is not what costs it; there the test checks that
+  // the pipeline runs and finds the line.
   EXPECT_LT(Percentile(acc.gamma_deg, 0.95), 1.0);
   EXPECT_LT(Percentile(acc.distance_m, 0.95), 0.03);
 #else
