@@ -32,7 +32,7 @@ namespace {
 
 using optics::MirrorId;
 constexpr MirrorId kMirrors[] = {MirrorId::kMirror1, MirrorId::kMirror2};
-constexpr const char* kMirrorNames[] = {"mirror1", "mirror2"};
+using calib::kMirrorKeys;
 constexpr double kArrowGain = 20.0;  // residual arrows drawn 20× their length
 
 Expected<std::vector<Eigen::Vector3d>> RigLandmarks(const std::string& name,
@@ -62,7 +62,7 @@ Expected<std::vector<calib::LandmarkDetection>> ReadDetections(const std::string
       const double u = row[3 + 2 * m], v = row[4 + 2 * m];
       if (std::isnan(u) && std::isnan(v)) continue;
       if (!std::isfinite(u) || !std::isfinite(v)) {
-        return Error::InvalidInput(where + ": " + kMirrorNames[m] +
+        return Error::InvalidInput(where + ": " + kMirrorKeys[m] +
                                    " pixel must be two finite numbers or nan,nan (not seen)");
       }
       d.pixel[m] = Eigen::Vector2d(u, v);
@@ -307,21 +307,21 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
       OMNIGUIDE_ASSIGN_OR_RETURN(const calib::MeiExport e,
                                  calib::ExportMei(*fitted_camera, kMirrors[m]));
       const calib::MeiIntrinsics& c = e.intrinsics;
-      mei[kMirrorNames[m]] = {{"xi", c.xi},
-                              {"fx", c.fx},
-                              {"fy", c.fy},
-                              {"skew", c.skew},
-                              {"cx", c.cx},
-                              {"cy", c.cy},
-                              {"k1", c.k1},
-                              {"k2", c.k2},
-                              {"p1", c.p1},
-                              {"p2", c.p2},
-                              {"rvec", {e.rvec.x(), e.rvec.y(), e.rvec.z()}},
-                              {"tvec", {e.tvec.x(), e.tvec.y(), e.tvec.z()}},
-                              {"opencv_vs_model_rms_px", e.opencv_rms_px},
-                              {"opencv_vs_model_max_px", e.opencv_max_px},
-                              {"points", e.points}};
+      mei[kMirrorKeys[m]] = {{"xi", c.xi},
+                             {"fx", c.fx},
+                             {"fy", c.fy},
+                             {"skew", c.skew},
+                             {"cx", c.cx},
+                             {"cy", c.cy},
+                             {"k1", c.k1},
+                             {"k2", c.k2},
+                             {"p1", c.p1},
+                             {"p2", c.p2},
+                             {"rvec", {e.rvec.x(), e.rvec.y(), e.rvec.z()}},
+                             {"tvec", {e.tvec.x(), e.tvec.y(), e.tvec.z()}},
+                             {"opencv_vs_model_rms_px", e.opencv_rms_px},
+                             {"opencv_vs_model_max_px", e.opencv_max_px},
+                             {"points", e.points}};
       mei_exports[m] = e;
     }
     result["mei_export"] = mei;
@@ -332,7 +332,7 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
     Json mirrors = Json::object();
     for (int m = 0; m < 2; ++m) {
       const calib::MirrorPanoMapping& t = pano->mirror[m];
-      mirrors[kMirrorNames[m]] = {
+      mirrors[kMirrorKeys[m]] = {
           {"centre", {t.centre.x(), t.centre.y()}},
           {"f_r", t.f_r.coefficients},
           {"elevation_range_deg", {RadToDeg(t.elevation_min), RadToDeg(t.elevation_max)}},
@@ -477,10 +477,10 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
           "{:.12g} ]\n"
           "tvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ {:.12g}, {:.12g}, "
           "{:.12g} ]\n",
-          kMirrorNames[m], e.opencv_rms_px, e.opencv_max_px, e.points, c.fx, c.skew, c.cx, c.fy,
+          kMirrorKeys[m], e.opencv_rms_px, e.opencv_max_px, e.points, c.fx, c.skew, c.cx, c.fy,
           c.cy, c.k1, c.k2, c.p1, c.p2, c.xi, e.rvec.x(), e.rvec.y(), e.rvec.z(), e.tvec.x(),
           e.tvec.y(), e.tvec.z());
-      if (Status s = WriteFileAtomically(dir + "omnidir_" + kMirrorNames[m] + ".yml", yml); !s) {
+      if (Status s = WriteFileAtomically(dir + "omnidir_" + kMirrorKeys[m] + ".yml", yml); !s) {
         return s.error();
       }
     }
@@ -500,9 +500,9 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
     const cv::Scalar colours[] = {cv::Scalar(0, 120, 230), cv::Scalar(200, 120, 0)};
     for (int m = 0; m < 2; ++m) {
       report::ErrorSeries samples{
-          std::string(kMirrorNames[m]) + " landmarks", colours[m], {}, {}, true};
+          std::string(kMirrorKeys[m]) + " landmarks", colours[m], {}, {}, true};
       report::ErrorSeries curve{
-          std::string(kMirrorNames[m]) + (pano ? " f_r" : " model"), colours[m], {}, {}, false};
+          std::string(kMirrorKeys[m]) + (pano ? " f_r" : " model"), colours[m], {}, {}, false};
       const Eigen::Vector2d centre =
           pano ? pano->mirror[m].centre : fitted_camera->principal_point();
       double lowest = 0.0, highest = -kPi / 2.0;
@@ -580,7 +580,7 @@ int RunCalibrateCamera(const CalibrateCameraArgs& args, const Streams& io) {
     }
   }
   if (r.contains("pano_mapping")) {
-    for (const char* m : kMirrorNames) {
+    for (const char* m : kMirrorKeys) {
       const Json& t = r["pano_mapping"][m];
       io.out << fmt::format("  {} centre ({:.2f}, {:.2f}) px; f_r coefficients (Table 4.3):", m,
                             t["centre"][0].get<double>(), t["centre"][1].get<double>());
@@ -608,7 +608,7 @@ int RunCalibrateCamera(const CalibrateCameraArgs& args, const Streams& io) {
     }
   }
   if (r.contains("mei_export")) {
-    for (const char* m : kMirrorNames) {
+    for (const char* m : kMirrorKeys) {
       const Json& e = r["mei_export"][m];
       io.out << fmt::format(
           "  {} as an OpenCV omnidir camera: xi {:.4f}, f {:.1f} / {:.1f} px; "

@@ -12,7 +12,6 @@ namespace omniguide::calib {
 namespace {
 
 constexpr int kCalibrationFileVersion = 1;
-constexpr const char* kMirrorKeys[] = {"mirror1", "mirror2"};
 
 std::string Num(double value) {
   char buffer[64];

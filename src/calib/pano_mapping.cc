@@ -11,7 +11,6 @@ namespace omniguide::calib {
 namespace {
 
 constexpr optics::MirrorId kMirrors[] = {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2};
-const char* MirrorName(int index) { return index == 0 ? "mirror1" : "mirror2"; }
 
 struct Sample {
   double elevation = 0.0, azimuth = 0.0;  // rad, from the design's focus
@@ -54,14 +53,14 @@ Expected<MirrorPanoMapping> FitMirror(const std::vector<Sample>& samples, int in
                                       const PanoMappingOptions& options) {
   const int n = static_cast<int>(samples.size());
   if (n < options.min_landmarks_per_mirror) {
-    return Error::InvalidInput(std::string(MirrorName(index)) + ": " + std::to_string(n) +
+    return Error::InvalidInput(std::string(kMirrorKeys[index]) + ": " + std::to_string(n) +
                                " landmarks seen, pano-mapping needs at least " +
                                std::to_string(options.min_landmarks_per_mirror));
   }
   Eigen::Vector2d centre = first_centre;
   Expected<CentreFit> current = FitForCentre(samples, centre, options.degree);
   if (!current)
-    return Error::InvalidInput(std::string(MirrorName(index)) + ": " + current.error().message);
+    return Error::InvalidInput(std::string(kMirrorKeys[index]) + ": " + current.error().message);
   if (options.fit_centre) {
     // Gauss–Newton (Levenberg-damped) over the centre; f_r is re-solved at every evaluation.
     constexpr double kStep = 1e-3;  // px, central differences
@@ -115,7 +114,7 @@ Expected<MirrorPanoMapping> FitMirror(const std::vector<Sample>& samples, int in
   const double margin = options.range_margin * (mapping.elevation_max - mapping.elevation_min);
   mapping.elevation_min -= margin;
   mapping.elevation_max += margin;
-  if (Status status = BuildElevationTable(mapping, MirrorName(index)); !status) {
+  if (Status status = BuildElevationTable(mapping, kMirrorKeys[index]); !status) {
     return status.error();
   }
   return mapping;

@@ -181,18 +181,17 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
     }
     if (fit.points[index] >= options.min_landmarks_per_mirror &&
         static_cast<int>(distinct.size()) < options.min_landmarks_per_mirror) {
-      return Error::InvalidInput(
-          (index == 0 ? std::string("mirror1: ") : std::string("mirror2: ")) +
-          std::to_string(fit.points[index]) + " detections of only " +
-          std::to_string(distinct.size()) +
-          " distinct landmarks (1 mm apart); the model fit needs " +
-          std::to_string(options.min_landmarks_per_mirror));
+      return Error::InvalidInput(std::string(kMirrorKeys[index]) + ": " +
+                                 std::to_string(fit.points[index]) + " detections of only " +
+                                 std::to_string(distinct.size()) +
+                                 " distinct landmarks (1 mm apart); the model fit needs " +
+                                 std::to_string(options.min_landmarks_per_mirror));
     }
     if (fit.points[index] < options.min_landmarks_per_mirror) {
-      return Error::InvalidInput(
-          (index == 0 ? std::string("mirror1: ") : std::string("mirror2: ")) +
-          std::to_string(fit.points[index]) + " landmarks seen, the model fit needs at least " +
-          std::to_string(options.min_landmarks_per_mirror));
+      return Error::InvalidInput(std::string(kMirrorKeys[index]) + ": " +
+                                 std::to_string(fit.points[index]) +
+                                 " landmarks seen, the model fit needs at least " +
+                                 std::to_string(options.min_landmarks_per_mirror));
     }
   }
   const Vector13 design_vector = parameters;
@@ -226,7 +225,7 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
   // fit again, twice at most.
   constexpr double kOutlierShare = 4.0, kOutlierFloor = 4.0;
   for (int round = 0; round < 2 && summary.termination_type != ceres::FAILURE; ++round) {
-    std::vector<std::pair<int, std::size_t>> outliers;
+    bool dropped = false;
     double sum = 0.0;
     int count = 0;
     std::array<std::vector<double>, 2> norms;
@@ -253,10 +252,10 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
           kept.push_back(blocks[index][k]);
         }
       }
-      if (kept.size() != blocks[index].size()) outliers.emplace_back(index, kept.size());
+      dropped = dropped || kept.size() != blocks[index].size();
       blocks[index] = std::move(kept);
     }
-    if (outliers.empty()) break;
+    if (!dropped) break;
     ceres::Solve(solver, &problem, &summary);
     fit.iterations += static_cast<int>(summary.iterations.size());
   }

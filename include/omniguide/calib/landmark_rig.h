@@ -54,6 +54,8 @@ std::vector<LandmarkDetection> DetectLandmarksExactly(const optics::TwoMirrorCam
 
 /// Index of the mirror in LandmarkDetection::pixel.
 inline int MirrorIndex(optics::MirrorId id) { return id == optics::MirrorId::kMirror1 ? 0 : 1; }
+/// The name each mirror goes by in files, JSON and messages, by MirrorIndex.
+inline constexpr const char* kMirrorKeys[] = {"mirror1", "mirror2"};
 
 /// Mean and max 3-D error (m) of landmark estimates against the truth, over the landmarks
 /// that have an estimate; `located` counts them.
