@@ -3,6 +3,7 @@
 // or from landmark detections on disk; the calibration file, a report and the figures.
 #include <fmt/format.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "app/support.h"
 #include "app/verbs.h"
 #include "omniguide/calib/alignment_check.h"
+#include "omniguide/calib/board_detection.h"
 #include "omniguide/calib/calibration_io.h"
 #include "omniguide/calib/landmark_detection.h"
 #include "omniguide/calib/landmark_rig.h"
@@ -34,6 +36,10 @@ using optics::MirrorId;
 constexpr MirrorId kMirrors[] = {MirrorId::kMirror1, MirrorId::kMirror2};
 using calib::kMirrorKeys;
 constexpr double kArrowGain = 20.0;  // residual arrows drawn 20× their length
+// The simulated checkerboard session: four boards a frame, 0.9 m out, at −20° ± 6° from O₁:
+// whole in both mirrors' bands (Mirror 2's rim sees up to ≈ −12°, Mirror 1 from ≈ −57°).
+constexpr int kBoardsPerFrame = 4;
+constexpr double kBoardRange = 1.4, kBoardElevation = -0.37, kBoardSpread = 0.06;
 
 Expected<std::vector<Eigen::Vector3d>> RigLandmarks(const std::string& name,
                                                     const std::string& flag) {
@@ -166,12 +172,93 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
   if (!args.detections_path.empty() && (args.detect || !args.rig_image_path.empty())) {
     return Error::InvalidInput("--detections replaces the rig: drop --detect and --rig-image");
   }
-  const bool simulated = args.detections_path.empty() && args.rig_image_path.empty();
+  const bool boards_mode = args.rig == "checkerboard" || !args.board_images.empty();
+  if (boards_mode) {
+    if (!model_method) {
+      return Error::InvalidInput(
+          "--method pano-mapping needs landmarks at known positions; checkerboards calibrate "
+          "--method model (the boards' poses are fitted with the camera)");
+    }
+    if (!args.detections_path.empty() || args.detect || !args.rig_image_path.empty()) {
+      return Error::InvalidInput(
+          "checkerboards replace the landmark rig: drop --detections, --detect and --rig-image");
+    }
+    if (args.board_frames < 1 || args.board_frames > 100)
+      return Error::InvalidInput("--board-frames must be in [1, 100]");
+  }
+  const bool simulated =
+      args.detections_path.empty() && args.rig_image_path.empty() && args.board_images.empty();
   std::vector<calib::LandmarkDetection> detections;
   std::vector<Eigen::Vector3d> holdout;
   Json detection_json;
   cv::Mat rig_frame;
-  if (args.detections_path.empty()) {
+  calib::BoardLayout board_layout;
+  std::vector<calib::BoardSighting> sightings;
+  if (boards_mode) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(board_layout, calib::ParseBoardLayout(args.board, "--board"));
+    // The frames: from disk, or the simulated session rendered through the camera as built.
+    std::vector<cv::Mat> frames;
+    for (const std::string& path : args.board_images) {
+      frames.push_back(cv::imread(path, cv::IMREAD_COLOR));
+      if (frames.back().empty()) return Error::InvalidInput("cannot read image '" + path + "'");
+    }
+    if (frames.empty()) {
+      OMNIGUIDE_ASSIGN_OR_RETURN(
+          const std::string scenery,
+          support::ShippedFile("config/worlds/straight_short.yaml", "--rig checkerboard"));
+      OMNIGUIDE_ASSIGN_OR_RETURN(const sim::World world, sim::LoadWorldYaml(scenery));
+      const bool show_progress = isatty(STDERR_FILENO) != 0;
+      const std::vector<std::vector<sim::Checkerboard>> session = sim::CheckerboardSession(
+          args.board_frames, kBoardsPerFrame, board_layout.squares_x, board_layout.squares_y,
+          board_layout.square, kBoardRange, kBoardElevation, kBoardSpread);
+      for (std::size_t f = 0; f < session.size(); ++f) {
+        sim::CalibrationSceneOptions scene;
+        scene.noise_key = args.seed + f;
+        if (show_progress) {
+          io.err << fmt::format("  rendering checkerboard frame {} of {}\r", f + 1, session.size())
+                 << std::flush;
+        }
+        OMNIGUIDE_ASSIGN_OR_RETURN(
+            cv::Mat frame, sim::RenderCalibrationScene(truth, world, {}, scene, session[f]));
+        frames.push_back(std::move(frame));
+      }
+    }
+    OMNIGUIDE_ASSIGN_OR_RETURN(const calib::BoardDetector detector,
+                               calib::BoardDetector::Create(design, board_layout));
+    Json per_frame = Json::array();
+    std::array<int, 2> corners{};
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      OMNIGUIDE_ASSIGN_OR_RETURN(std::vector<calib::BoardSighting> found,
+                                 detector.Detect(frames[f], static_cast<int>(f)));
+      per_frame.push_back(found.size());
+      for (calib::BoardSighting& s : found) {
+        for (int m = 0; m < 2; ++m) corners[m] += s.corners_seen(m);
+        sightings.push_back(std::move(s));
+      }
+    }
+    if (sightings.empty()) {
+      return Error::InvalidInput(fmt::format(
+          "no {}x{}-square checkerboard found in any of the {} frames (is --board right? a "
+          "board must be whole in a mirror's view)",
+          board_layout.squares_x, board_layout.squares_y, frames.size()));
+    }
+    detection_json = {
+        {"source", args.board_images.empty() ? Json("rendered") : Json(args.board_images)},
+        {"board", args.board},
+        {"frames", frames.size()},
+        {"boards_per_frame", per_frame},
+        {"corners", {{"mirror1", corners[0]}, {"mirror2", corners[1]}}}};
+    rig_frame = frames.front();  // the alignment checks' frame
+    if (!args.report.empty()) {
+      if (Status st = EnsureDirectory(args.report); !st) return st.error();
+      if (Status st = support::WriteImage(args.report + "/boards.png", frames.front()); !st)
+        return st.error();
+    }
+    if (simulated && args.holdout != "none") {
+      OMNIGUIDE_ASSIGN_OR_RETURN(
+          holdout, RigLandmarks(args.holdout.empty() ? "table44" : args.holdout, "--holdout"));
+    }
+  } else if (args.detections_path.empty()) {
     OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3d> rig,
                                RigLandmarks(args.rig, "--rig"));
     if (args.detect || !args.rig_image_path.empty()) {
@@ -230,7 +317,24 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
   std::array<double, 2> rms{};
   std::array<std::optional<calib::MeiExport>, 2> mei_exports;
   if (model_method) {
-    OMNIGUIDE_ASSIGN_OR_RETURN(fit, calib::FitTwoMirrorModel(detections, design));
+    if (boards_mode) {
+      OMNIGUIDE_ASSIGN_OR_RETURN(fit,
+                                 calib::FitTwoMirrorModelToBoards(sightings, board_layout, design));
+      // The corners as landmarks where the fit put their boards: what the figures and the
+      // alignment check's invariance test take.
+      const std::vector<Eigen::Vector3d> corners = board_layout.InnerCorners();
+      for (std::size_t k = 0; k < fit->board_indices.size(); ++k) {
+        const calib::BoardSighting& s = sightings[fit->board_indices[k]];
+        for (int i = 0; i < board_layout.corner_count(); ++i) {
+          calib::LandmarkDetection d;
+          d.position = fit->T_cam_board[k] * corners[i];
+          d.pixel = {s.pixel[0][i], s.pixel[1][i]};
+          if (d.pixel[0] || d.pixel[1]) detections.push_back(d);
+        }
+      }
+    } else {
+      OMNIGUIDE_ASSIGN_OR_RETURN(fit, calib::FitTwoMirrorModel(detections, design));
+    }
     calibration.method = calib::CalibrationMethod::kModel;
     calibration.model = fit->config;
     calibration.model_sigma = fit->sigma;
@@ -261,17 +365,22 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
               return pano->Locate(q1, q2);
             });
 
-  Json result{{"version", 1},
-              {"method", args.method},
-              {"camera", camera_path},
-              {"source",
-               simulated ? Json{{"rig", args.rig}, {"noise_px", args.noise_px}, {"seed", args.seed}}
-                         : Json{{"detections", args.detections_path}}},
-              {"points_used", {{"mirror1", points[0]}, {"mirror2", points[1]}}},
-              {"points_rejected",
-               {{"mirror1", fit ? fit->rejected[0] : 0}, {"mirror2", fit ? fit->rejected[1] : 0}}},
-              {"rms_reprojection_px", {{"mirror1", rms[0]}, {"mirror2", rms[1]}}}};
+  Json result{
+      {"version", 1},
+      {"method", args.method},
+      {"camera", camera_path},
+      {"source", boards_mode ? Json{{"rig", "checkerboard"}, {"board", args.board}}
+                 : simulated
+                     ? Json{{"rig", args.rig}, {"noise_px", args.noise_px}, {"seed", args.seed}}
+                     : Json{{"detections", args.detections_path}}},
+      {"points_used", {{"mirror1", points[0]}, {"mirror2", points[1]}}},
+      {"points_rejected",
+       {{"mirror1", fit ? fit->rejected[0] : 0}, {"mirror2", fit ? fit->rejected[1] : 0}}},
+      {"rms_reprojection_px", {{"mirror1", rms[0]}, {"mirror2", rms[1]}}}};
   if (!detection_json.is_null()) result["detection"] = detection_json;
+  if (boards_mode) {
+    result["boards"] = {{"sightings", sightings.size()}, {"fitted", fit->board_indices.size()}};
+  }
   if (fit) {
     const Eigen::Matrix<double, calib::kTwoMirrorParameterCount, 1> truth_vector =
         calib::ToParameterVector(truth.config());
@@ -378,7 +487,7 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
     result["uncalibrated"] = ErrorsJson(uncalibrated);
     result["ratio_to_noise_floor"] = floor.mean > 0.0 ? calibrated.mean / floor.mean : 0.0;
     table_of(calib::DetectLandmarksExactly(truth, holdout, args.noise_px, eval_seed));
-  } else if (!simulated) {
+  } else if (!simulated && !boards_mode) {  // boards from disk: no truth to hold them against
     std::vector<Eigen::Vector3d> truth_points;
     std::vector<std::optional<Eigen::Vector3d>> estimates;
     for (const calib::LandmarkDetection& d : detections) {
@@ -396,7 +505,7 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
   if (!args.image_path.empty()) {
     frame = cv::imread(args.image_path, cv::IMREAD_COLOR);
     if (frame.empty()) return Error::InvalidInput("cannot read image '" + args.image_path + "'");
-  } else if (!args.rig_image_path.empty()) {
+  } else if (!args.rig_image_path.empty() || !args.board_images.empty()) {
     frame = rig_frame;  // the rig's frame shows the rims and the lens's reflection too
   } else if (simulated) {
     OMNIGUIDE_ASSIGN_OR_RETURN(
@@ -443,8 +552,13 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
 
   if (!args.out.empty()) {
     const std::string comment =
-        fmt::format("omniguide calibrate-camera --method {} ({} landmarks; camera {})", args.method,
-                    detections.size(), camera_path);
+        boards_mode
+            ? fmt::format(
+                  "omniguide calibrate-camera --method model ({} checkerboard sightings, "
+                  "{} corners; camera {})",
+                  sightings.size(), detections.size(), camera_path)
+            : fmt::format("omniguide calibrate-camera --method {} ({} landmarks; camera {})",
+                          args.method, detections.size(), camera_path);
     if (Status s = calib::SaveCalibrationYaml(args.out, calibration, comment); !s) return s.error();
     result["out"] = args.out;
   }
@@ -561,10 +675,16 @@ int RunCalibrateCamera(const CalibrateCameraArgs& args, const Streams& io) {
   }
   io.out << fmt::format("Camera calibration, method {} ({})\n", args.method,
                         r["camera"].get<std::string>());
+  if (r.contains("boards")) {
+    io.out << fmt::format(
+        "  checkerboards: {} sightings in {} frames, {} fitted with their poses\n",
+        r["boards"]["sightings"].get<int>(), r["detection"]["frames"].get<int>(),
+        r["boards"]["fitted"].get<int>());
+  }
   io.out << fmt::format(
-      "  landmarks used: mirror1 {}, mirror2 {}; RMS reprojection {:.3f} / {:.3f} px\n",
-      r["points_used"]["mirror1"].get<int>(), r["points_used"]["mirror2"].get<int>(),
-      r["rms_reprojection_px"]["mirror1"].get<double>(),
+      "  {} used: mirror1 {}, mirror2 {}; RMS reprojection {:.3f} / {:.3f} px\n",
+      r.contains("boards") ? "corners" : "landmarks", r["points_used"]["mirror1"].get<int>(),
+      r["points_used"]["mirror2"].get<int>(), r["rms_reprojection_px"]["mirror1"].get<double>(),
       r["rms_reprojection_px"]["mirror2"].get<double>());
   if (r.contains("parameters")) {
     io.out << "  parameter              value          sigma"

@@ -128,6 +128,57 @@ TEST(CalibrateCameraCliTest, MarkersFoundInARenderedRigCalibrateToTheNoiseFloor)
   EXPECT_TRUE(d["alignment"]["invariance_flagged"].get<bool>());
 }
 
+TEST(CalibrateCameraCliTest, CheckerboardFramesCalibrateTheAsBuiltCamera) {
+  const std::string dir = TempDir("boards");
+  // Rendered frames of four boards each: two here (the default is four), one under the
+  // sanitizers, where a frame's render and finder take tens of seconds.
+#ifdef OMNIGUIDE_SANITIZED
+  const int frames = 1;
+#else
+  const int frames = 2;
+#endif
+  const Result r =
+      RunVerb({"calibrate-camera", "--camera", kAsBuilt, "--rig", "checkerboard", "--board-frames",
+               std::to_string(frames), "--holdout", "ring", "--trials", "1", "--json", "--report",
+               dir, "--out", dir + "/calibration.yaml"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["source"]["rig"], "checkerboard");
+  EXPECT_EQ(j["boards"]["sightings"], 4 * frames);
+  EXPECT_EQ(j["boards"]["fitted"], 4 * frames);
+  EXPECT_GT(j["points_used"]["mirror2"].get<int>(), 4 * frames * 40);
+  EXPECT_LT(j["rms_reprojection_px"]["mirror1"].get<double>(), 0.6);
+  EXPECT_GT(j["uncalibrated"]["mean_3d_error_m"].get<double>(), 0.2);
+#ifndef OMNIGUIDE_SANITIZED  // one frame's four boards leave the camera less well pinned
+  EXPECT_GE(j["parameters_within_2_sigma"].get<int>(), 12);
+  EXPECT_LT(j["ratio_to_noise_floor"].get<double>(), 1.2);
+#endif
+  ASSERT_TRUE(std::filesystem::exists(dir + "/boards.png"));
+  ASSERT_TRUE(calib::LoadCalibrationYaml(dir + "/calibration.yaml"));
+  // The frame from disk: the same board found, no truth to hold the result against.
+  const Result disk = RunVerb(
+      {"calibrate-camera", "--camera", kAsBuilt, "--board-images", dir + "/boards.png", "--json"});
+  ASSERT_EQ(disk.code, 0) << disk.err;
+  const nlohmann::json d = nlohmann::json::parse(disk.out);
+  EXPECT_EQ(d["boards"]["sightings"], 4);
+  EXPECT_FALSE(d.contains("mean_3d_error_m"));
+  EXPECT_FALSE(d.contains("parameters_within_2_sigma"));
+  // Bad input: exit 2 and the reason.
+  const auto refused = [](const std::vector<std::string>& args, const std::string& reason) {
+    const Result bad = RunVerb(args);
+    EXPECT_EQ(bad.code, 2) << bad.err;
+    EXPECT_NE(bad.err.find(reason), std::string::npos) << bad.err;
+  };
+  refused({"calibrate-camera", "--rig", "checkerboard", "--method", "pano-mapping"},
+          "pano-mapping needs landmarks");
+  refused({"calibrate-camera", "--rig", "checkerboard", "--board", "7x7x0.05"}, "--board");
+  refused({"calibrate-camera", "--rig", "checkerboard", "--board-frames", "0"}, "--board-frames");
+  // A frame with a board the flag does not describe: nothing found, said so.
+  refused({"calibrate-camera", "--camera", kAsBuilt, "--board-images", dir + "/boards.png",
+           "--board", "8x6x0.06"},
+          "no 8x6-square checkerboard found");
+}
+
 TEST(CalibrateCameraCliTest, PanoMappingReportsTable43Coefficients) {
   const Result r =
       RunVerb({"calibrate-camera", "--method", "pano-mapping", "--json", "--trials", "5"});

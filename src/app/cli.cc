@@ -142,8 +142,10 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       ->capture_default_str();
   calibrate_cmd
       ->add_option("--rig", calibrate.rig,
-                   "simulated landmarks to calibrate from: table44 (the thesis grid, ERRATA 9, "
-                   "one side of the camera) or ring (all round it, for an as-built camera)")
+                   "what to calibrate from, simulated: table44 (the thesis landmark grid, "
+                   "ERRATA 9, one side of the camera), ring (landmarks all round it, for an "
+                   "as-built camera) or checkerboard (--board-frames rendered frames of four "
+                   "boards each, corners found per mirror, board poses fitted; --method model)")
       ->capture_default_str();
   calibrate_cmd->add_option("--holdout", calibrate.holdout,
                             "simulated landmarks to evaluate on, imaged afresh: table44 "
@@ -161,6 +163,20 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       ->add_option("--rig-image", calibrate.rig_image_path,
                    "find the --rig's markers in this frame of it (PNG/JPEG) instead")
       ->check(CLI::ExistingFile);
+  calibrate_cmd
+      ->add_option("--board-images", calibrate.board_images,
+                   "calibrate from these frames of a checkerboard (PNG/JPEG, comma-separated or "
+                   "repeated) instead of a simulated session; the board is --board")
+      ->delimiter(',')
+      ->check(CLI::ExistingFile);
+  calibrate_cmd
+      ->add_option("--board", calibrate.board,
+                   "the checkerboard: squares across x down x side in m (not square)")
+      ->capture_default_str();
+  calibrate_cmd
+      ->add_option("--board-frames", calibrate.board_frames,
+                   "simulated checkerboard frames (--rig checkerboard), four boards each")
+      ->capture_default_str();
   calibrate_cmd
       ->add_option("--noise", calibrate.noise_px, "simulated landmark noise (px, per axis)")
       ->capture_default_str();

@@ -11,6 +11,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "omniguide/core/expected.h"
 #include "omniguide/core/pose.h"
@@ -72,6 +73,9 @@ struct CalibrateCameraArgs {
   std::string image_path;      ///< a frame for the alignment checks (simulated: rendered)
   bool detect = false;         ///< find the rig's markers in a rendered frame instead of projecting
   std::string rig_image_path;  ///< … or in this frame of the rig
+  std::vector<std::string> board_images;  ///< checkerboard frames from disk
+  std::string board = "9x7x0.06";         ///< squares across x down x side (m)
+  int board_frames = 4;                   ///< simulated checkerboard frames (--rig checkerboard)
   double noise_px = 0.5;
   std::uint64_t seed = 1;
   int trials = 20;

@@ -1,6 +1,11 @@
 #include "omniguide/calib/two_mirror_fit.h"
 
+#include "omniguide/calib/board_pose.h"
+
 #include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <chrono>
@@ -33,7 +38,28 @@ void AlignmentTo(const optics::MirrorAlignment& a, double* p) {
   p[4] = tilt.y();
 }
 
-// One landmark in one mirror: the exact reprojection minus the detection (px).
+// A point's exact reprojection through `mirror` of the camera the blocks describe, minus its
+// detection, in units of the detection sigma. False outside the valid misalignments (the
+// solver then refuses the step) or where no reflection reaches the point.
+bool ExactResidual(const optics::TwoMirrorCameraConfig& design, optics::MirrorId mirror,
+                   const double* intrinsics, const double* alignment, const Eigen::Vector3d& point,
+                   const Eigen::Vector2d& pixel, double sigma, double* residual) {
+  optics::TwoMirrorCameraConfig config = design;
+  config.as_built.focal_length_error = intrinsics[0] / design.focal_length_px - 1.0;
+  config.as_built.principal_point_offset =
+      Eigen::Vector2d(intrinsics[1], intrinsics[2]) - design.principal_point;
+  (mirror == optics::MirrorId::kMirror1 ? config.as_built.mirror1 : config.as_built.mirror2) =
+      AlignmentFrom(alignment);
+  const Expected<optics::TwoMirrorCamera> camera = optics::TwoMirrorCamera::Create(config);
+  if (!camera) return false;
+  const std::optional<Eigen::Vector2d> q = camera->ProjectExact(point, mirror);
+  if (!q) return false;
+  residual[0] = (q->x() - pixel.x()) / sigma;
+  residual[1] = (q->y() - pixel.y()) / sigma;
+  return true;
+}
+
+// One landmark (known in the CCS) in one mirror.
 class ReprojectionResidual {
  public:
   ReprojectionResidual(const optics::TwoMirrorCameraConfig& design, optics::MirrorId mirror,
@@ -42,25 +68,38 @@ class ReprojectionResidual {
       : design_(design), mirror_(mirror), position_(position), pixel_(pixel), sigma_(sigma_px) {}
 
   bool operator()(const double* intrinsics, const double* alignment, double* residual) const {
-    optics::TwoMirrorCameraConfig config = design_;
-    config.as_built.focal_length_error = intrinsics[0] / design_.focal_length_px - 1.0;
-    config.as_built.principal_point_offset =
-        Eigen::Vector2d(intrinsics[1], intrinsics[2]) - design_.principal_point;
-    (mirror_ == optics::MirrorId::kMirror1 ? config.as_built.mirror1 : config.as_built.mirror2) =
-        AlignmentFrom(alignment);
-    const Expected<optics::TwoMirrorCamera> camera = optics::TwoMirrorCamera::Create(config);
-    if (!camera) return false;  // outside the valid misalignments: the step is refused
-    const std::optional<Eigen::Vector2d> q = camera->ProjectExact(position_, mirror_);
-    if (!q) return false;
-    residual[0] = (q->x() - pixel_.x()) / sigma_;
-    residual[1] = (q->y() - pixel_.y()) / sigma_;
-    return true;
+    return ExactResidual(design_, mirror_, intrinsics, alignment, position_, pixel_, sigma_,
+                         residual);
   }
 
  private:
   optics::TwoMirrorCameraConfig design_;
   optics::MirrorId mirror_;
   Eigen::Vector3d position_;
+  Eigen::Vector2d pixel_;
+  double sigma_;
+};
+
+// One board corner (known in the board frame) in one mirror; the board's pose is a block of
+// six: a rotation vector (rad) and a translation (m), T_cam_board.
+class BoardCornerResidual {
+ public:
+  BoardCornerResidual(const optics::TwoMirrorCameraConfig& design, optics::MirrorId mirror,
+                      const Eigen::Vector3d& corner, const Eigen::Vector2d& pixel, double sigma_px)
+      : design_(design), mirror_(mirror), corner_(corner), pixel_(pixel), sigma_(sigma_px) {}
+
+  bool operator()(const double* intrinsics, const double* alignment, const double* pose,
+                  double* residual) const {
+    double rotated[3];
+    ceres::AngleAxisRotatePoint(pose, corner_.data(), rotated);
+    const Eigen::Vector3d point(rotated[0] + pose[3], rotated[1] + pose[4], rotated[2] + pose[5]);
+    return ExactResidual(design_, mirror_, intrinsics, alignment, point, pixel_, sigma_, residual);
+  }
+
+ private:
+  optics::TwoMirrorCameraConfig design_;
+  optics::MirrorId mirror_;
+  Eigen::Vector3d corner_;
   Eigen::Vector2d pixel_;
   double sigma_;
 };
@@ -142,59 +181,35 @@ bool TwoMirrorFitOptions::IsValid(std::string* error) const {
   return true;
 }
 
-Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& detections,
-                                         const optics::TwoMirrorCamera& design,
-                                         const TwoMirrorFitOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  std::string reason;
-  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
-  optics::TwoMirrorCameraConfig design_config = design.config();
-  design_config.as_built = optics::AsBuilt();
+namespace {
 
-  Vector13 parameters = ToParameterVector(design_config);
-  double* intrinsics = parameters.data();
-  double* mirror_blocks[2] = {parameters.data() + kIntrinsicCount,
-                              parameters.data() + kIntrinsicCount + kMirrorCount};
+// The camera's parameter blocks and the residuals on them, per mirror; what the landmark and
+// the checkerboard fits share. The blocks live in `parameters`: it must not move once residuals
+// refer to it.
+struct FitProblem {
   ceres::Problem problem;
+  Vector13 parameters;
   std::array<std::vector<ceres::ResidualBlockId>, 2> blocks;
-  TwoMirrorFit fit;
-  for (const optics::MirrorId id : {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2}) {
-    const int index = MirrorIndex(id);
-    for (const LandmarkDetection& d : detections) {
-      if (!d.pixel[index] || !d.pixel[index]->allFinite() || !d.position.allFinite()) continue;
-      auto* cost = new ceres::NumericDiffCostFunction<ReprojectionResidual, ceres::CENTRAL, 2,
-                                                      kIntrinsicCount, kMirrorCount>(
-          new ReprojectionResidual(design_config, id, d.position, *d.pixel[index],
-                                   options.detection_sigma_px));
-      blocks[index].push_back(
-          problem.AddResidualBlock(cost, nullptr, intrinsics, mirror_blocks[index]));
-    }
-    fit.points[index] = static_cast<int>(blocks[index].size());
-    // Landmarks, not detections: the same point seen again adds no geometry.
-    std::vector<Eigen::Vector3d> distinct;
-    for (const LandmarkDetection& d : detections) {
-      if (!d.pixel[index] || !d.position.allFinite()) continue;
-      const bool seen = std::any_of(
-          distinct.begin(), distinct.end(),
-          [&](const Eigen::Vector3d& p) { return (p - d.position).norm() < kSameLandmark; });
-      if (!seen) distinct.push_back(d.position);
-    }
-    if (fit.points[index] >= options.min_landmarks_per_mirror &&
-        static_cast<int>(distinct.size()) < options.min_landmarks_per_mirror) {
-      return Error::InvalidInput(std::string(kMirrorKeys[index]) + ": " +
-                                 std::to_string(fit.points[index]) + " detections of only " +
-                                 std::to_string(distinct.size()) +
-                                 " distinct landmarks (1 mm apart); the model fit needs " +
-                                 std::to_string(options.min_landmarks_per_mirror));
-    }
-    if (fit.points[index] < options.min_landmarks_per_mirror) {
-      return Error::InvalidInput(std::string(kMirrorKeys[index]) + ": " +
-                                 std::to_string(fit.points[index]) +
-                                 " landmarks seen, the model fit needs at least " +
-                                 std::to_string(options.min_landmarks_per_mirror));
-    }
+  int nuisance_parameters = 0;  // beyond the camera's 13 (the boards' poses)
+  double* intrinsics() { return parameters.data(); }
+  double* mirror_block(int index) {
+    return parameters.data() + kIntrinsicCount + kMirrorCount * index;
   }
-  const Vector13 design_vector = parameters;
+};
+
+Status CheckCount(int index, int count, const TwoMirrorFitOptions& options, const char* what) {
+  if (count >= options.min_landmarks_per_mirror) return {};
+  return Error::InvalidInput(std::string(kMirrorKeys[index]) + ": " + std::to_string(count) + " " +
+                             what + " seen, the model fit needs at least " +
+                             std::to_string(options.min_landmarks_per_mirror));
+}
+
+// Priors, the solve, outlier rounds, the RMS and the camera's covariance.
+Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig& design_config,
+                             const TwoMirrorFitOptions& options, TwoMirrorFit fit,
+                             std::chrono::steady_clock::time_point start) {
+  ceres::Problem& problem = fp.problem;
+  const Vector13 design_vector = ToParameterVector(design_config);
   const Eigen::Vector3d intrinsic_sigma(
       options.prior_focal_length_share * design_config.focal_length_px,
       options.prior_principal_point_px, options.prior_principal_point_px);
@@ -202,15 +217,15 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
   mirror_sigma << options.prior_lateral_offset, options.prior_lateral_offset,
       options.prior_axial_offset, options.prior_tilt, options.prior_tilt;
   problem.AddResidualBlock(MakePrior<kIntrinsicCount>(design_vector.data(), intrinsic_sigma),
-                           nullptr, intrinsics);
+                           nullptr, fp.intrinsics());
   for (int index = 0; index < 2; ++index) {
     problem.AddResidualBlock(
         MakePrior<kMirrorCount>(design_vector.data() + kIntrinsicCount + kMirrorCount * index,
                                 mirror_sigma),
-        nullptr, mirror_blocks[index]);
+        nullptr, fp.mirror_block(index));
   }
   ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.linear_solver_type = fp.nuisance_parameters > 0 ? ceres::DENSE_SCHUR : ceres::DENSE_QR;
   solver.max_num_iterations = options.max_iterations;
   solver.function_tolerance = 1e-12;
   solver.parameter_tolerance = 1e-12;
@@ -224,6 +239,7 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
   // fitted model; drop those beyond kOutlierShare × the RMS (and beyond kOutlierFloor σ) and
   // fit again, twice at most.
   constexpr double kOutlierShare = 4.0, kOutlierFloor = 4.0;
+  std::array<std::vector<ceres::ResidualBlockId>, 2>& blocks = fp.blocks;
   for (int round = 0; round < 2 && summary.termination_type != ceres::FAILURE; ++round) {
     bool dropped = false;
     double sum = 0.0;
@@ -261,11 +277,11 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
   }
   fit.points = {static_cast<int>(blocks[0].size()), static_cast<int>(blocks[1].size())};
   fit.converged = summary.termination_type == ceres::CONVERGENCE;
-  if (summary.termination_type == ceres::FAILURE || !parameters.allFinite()) {
+  if (summary.termination_type == ceres::FAILURE || !fp.parameters.allFinite()) {
     return Error::Runtime("the model fit failed: " + summary.message);
   }
-  fit.parameters = parameters;
-  fit.config = FromParameterVector(design_config, parameters);
+  fit.parameters = fp.parameters;
+  fit.config = FromParameterVector(design_config, fp.parameters);
   if (Expected<optics::TwoMirrorCamera> check = optics::TwoMirrorCamera::Create(fit.config);
       !check) {
     return Error::Runtime("the model fit left the valid camera: " + check.error().message);
@@ -280,22 +296,50 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
     detection_cost += cost;
     fit.rms_px[index] = options.detection_sigma_px * std::sqrt(2.0 * cost / fit.points[index]);
   }
-  // Covariance of all 13 parameters, scaled by the residuals' variance.
-  ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::DENSE_SVD;
-  covariance_options.null_space_rank = -1;
-  ceres::Covariance covariance(covariance_options);
-  const std::vector<const double*> parameter_blocks = {intrinsics, mirror_blocks[0],
-                                                       mirror_blocks[1]};
-  if (!covariance.Compute(parameter_blocks, &problem)) {
-    return Error::InvalidInput(
-        "the landmarks do not determine the camera (singular covariance): use a rig that "
-        "surrounds the camera");
+  // Covariance of the camera's 13 parameters with any board poses left free: the camera's
+  // block of the inverse of the whole problem's JᵀJ (priors included), the poses marginalised.
+  // Computed here rather than by ceres::Covariance, whose pseudo-inverse drops the weakest
+  // directions — with boards' poses among the parameters, exactly the directions a camera
+  // parameter trades against a pose, which would make its σ look small.
+  std::vector<double*> ordered = {fp.intrinsics(), fp.mirror_block(0), fp.mirror_block(1)};
+  {
+    std::vector<double*> all;
+    problem.GetParameterBlocks(&all);
+    for (double* block : all) {
+      if (std::find(ordered.begin(), ordered.end(), block) == ordered.end())
+        ordered.push_back(block);
+    }
   }
-  covariance.GetCovarianceMatrix(parameter_blocks, fit.covariance.data());
+  ceres::Problem::EvaluateOptions jacobian_options;
+  jacobian_options.parameter_blocks = ordered;
+  ceres::CRSMatrix crs;
+  problem.Evaluate(jacobian_options, nullptr, nullptr, nullptr, &crs);
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int row = 0; row < crs.num_rows; ++row) {
+    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k)
+      jacobian(row, crs.cols[k]) = crs.values[k];
+  }
+  // Scaled to a unit diagonal (the parameters mix px, m and rad) before the rank test and the
+  // inverse, so that the test asks whether a direction is determined, not what its units are.
+  const Eigen::MatrixXd information = jacobian.transpose() * jacobian;
+  const Eigen::VectorXd scale = information.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd scaled = scale.asDiagonal() * information * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+  const Eigen::VectorXd& values = eigen.eigenvalues();
+  constexpr double kMinReciprocalCondition = 1e-12;
+  if (eigen.info() != Eigen::Success ||
+      !(values(0) > kMinReciprocalCondition * values.maxCoeff())) {
+    return Error::InvalidInput(
+        "the views do not determine the camera (singular covariance): use landmarks or boards "
+        "that surround the camera");
+  }
+  const Eigen::MatrixXd inverse = scale.asDiagonal() * eigen.eigenvectors() *
+                                  values.cwiseInverse().asDiagonal() *
+                                  eigen.eigenvectors().transpose() * scale.asDiagonal();
+  fit.covariance = inverse.topLeftCorner<kTwoMirrorParameterCount, kTwoMirrorParameterCount>();
   // The detections' residuals are in units of the assumed sigma; scale by what they showed
   // (the reduced χ²), so that the σ follow the detections' real noise.
-  const double dof = 2.0 * total - kTwoMirrorParameterCount;
+  const double dof = 2.0 * total - kTwoMirrorParameterCount - fp.nuisance_parameters;
   const double variance = dof > 0.0 ? 2.0 * detection_cost / dof : 0.0;
   fit.covariance *= variance;
   for (int k = 0; k < kTwoMirrorParameterCount; ++k) {
@@ -303,6 +347,153 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
   }
   fit.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return fit;
+}
+
+optics::TwoMirrorCameraConfig DesignConfig(const optics::TwoMirrorCamera& design) {
+  optics::TwoMirrorCameraConfig config = design.config();
+  config.as_built = optics::AsBuilt();
+  return config;
+}
+
+}  // namespace
+
+Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& detections,
+                                         const optics::TwoMirrorCamera& design,
+                                         const TwoMirrorFitOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string reason;
+  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
+  const optics::TwoMirrorCameraConfig design_config = DesignConfig(design);
+  FitProblem fp;
+  fp.parameters = ToParameterVector(design_config);
+  for (const optics::MirrorId id : {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2}) {
+    const int index = MirrorIndex(id);
+    for (const LandmarkDetection& d : detections) {
+      if (!d.pixel[index] || !d.pixel[index]->allFinite() || !d.position.allFinite()) continue;
+      auto* cost = new ceres::NumericDiffCostFunction<ReprojectionResidual, ceres::CENTRAL, 2,
+                                                      kIntrinsicCount, kMirrorCount>(
+          new ReprojectionResidual(design_config, id, d.position, *d.pixel[index],
+                                   options.detection_sigma_px));
+      fp.blocks[index].push_back(
+          fp.problem.AddResidualBlock(cost, nullptr, fp.intrinsics(), fp.mirror_block(index)));
+    }
+    const int seen = static_cast<int>(fp.blocks[index].size());
+    // Landmarks, not detections: the same point seen again adds no geometry.
+    std::vector<Eigen::Vector3d> distinct;
+    for (const LandmarkDetection& d : detections) {
+      if (!d.pixel[index] || !d.position.allFinite()) continue;
+      const bool repeated = std::any_of(
+          distinct.begin(), distinct.end(),
+          [&](const Eigen::Vector3d& p) { return (p - d.position).norm() < kSameLandmark; });
+      if (!repeated) distinct.push_back(d.position);
+    }
+    if (seen >= options.min_landmarks_per_mirror &&
+        static_cast<int>(distinct.size()) < options.min_landmarks_per_mirror) {
+      return Error::InvalidInput(std::string(kMirrorKeys[index]) + ": " + std::to_string(seen) +
+                                 " detections of only " + std::to_string(distinct.size()) +
+                                 " distinct landmarks (1 mm apart); the model fit needs " +
+                                 std::to_string(options.min_landmarks_per_mirror));
+    }
+    if (Status st = CheckCount(index, seen, options, "landmarks"); !st) return st.error();
+  }
+  return Solve(fp, design_config, options, TwoMirrorFit{}, start);
+}
+
+Expected<TwoMirrorFit> FitTwoMirrorModelToBoards(const std::vector<BoardSighting>& boards,
+                                                 const BoardLayout& layout,
+                                                 const optics::TwoMirrorCamera& camera,
+                                                 const TwoMirrorFitOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string reason;
+  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
+  if (!layout.IsValid(&reason)) return Error::InvalidInput("board: " + reason);
+  const optics::TwoMirrorCamera design = camera.Nominal();
+  const optics::TwoMirrorCameraConfig design_config = DesignConfig(design);
+  const std::vector<Eigen::Vector3d> corners = layout.InnerCorners();
+  FitProblem fp;
+  fp.parameters = ToParameterVector(design_config);
+  TwoMirrorFit fit;
+  // The poses, guessed from the design's rays; the blocks must not move once used.
+  std::vector<std::array<double, 6>> poses;
+  std::vector<const BoardSighting*> used;
+  poses.reserve(boards.size());
+  for (std::size_t index = 0; index < boards.size(); ++index) {
+    const BoardSighting& board = boards[index];
+    bool ok = false;
+    for (int m = 0; m < 2; ++m) {
+      if (static_cast<int>(board.pixel[m].size()) != layout.corner_count()) {
+        return Error::InvalidInput("a sighting of frame " + std::to_string(board.frame) + " has " +
+                                   std::to_string(board.pixel[m].size()) + " corners in " +
+                                   kMirrorKeys[m] + ", the board " +
+                                   std::to_string(layout.corner_count()));
+      }
+      std::vector<Eigen::Vector3d> points, rays;
+      for (int i = 0; i < layout.corner_count(); ++i) {
+        if (!board.pixel[m][i] || !board.pixel[m][i]->allFinite()) continue;
+        const std::optional<optics::MirrorRay> ray = design.BackProject(
+            *board.pixel[m][i], m == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2);
+        if (!ray) continue;
+        points.push_back(corners[i]);
+        rays.push_back(ray->direction);
+      }
+      std::optional<Eigen::Isometry3d> pose = BoardPoseFromRays(points, rays);
+      if (ok || !pose) continue;
+      pose->pretranslate(
+          design.focus(m == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2));
+      const Eigen::AngleAxisd rotation(pose->linear());
+      const Eigen::Vector3d r = rotation.angle() * rotation.axis();
+      poses.push_back({r.x(), r.y(), r.z(), pose->translation().x(), pose->translation().y(),
+                       pose->translation().z()});
+      used.push_back(&board);
+      fit.board_indices.push_back(static_cast<int>(index));
+      ok = true;
+    }
+  }
+  if (used.empty()) {
+    return Error::InvalidInput("no checkerboard sighting has 4 corners in a mirror (" +
+                               std::to_string(boards.size()) + " sightings)");
+  }
+  for (std::size_t b = 0; b < used.size(); ++b) {
+    for (int index = 0; index < 2; ++index) {
+      const optics::MirrorId id =
+          index == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2;
+      for (int i = 0; i < layout.corner_count(); ++i) {
+        const std::optional<Eigen::Vector2d>& px = used[b]->pixel[index][i];
+        if (!px || !px->allFinite()) continue;
+        auto* residual =
+            new BoardCornerResidual(design_config, id, corners[i], *px, options.detection_sigma_px);
+        // A corner the first guess cannot image (its guessed place beyond the mirror's rim)
+        // would stop the solver at its first step: it is left out, counted as rejected.
+        double r[2];
+        if (!(*residual)(fp.intrinsics(), fp.mirror_block(index), poses[b].data(), r)) {
+          delete residual;
+          ++fit.rejected[index];
+          continue;
+        }
+        auto* cost = new ceres::NumericDiffCostFunction<BoardCornerResidual, ceres::CENTRAL, 2,
+                                                        kIntrinsicCount, kMirrorCount, 6>(residual);
+        fp.blocks[index].push_back(fp.problem.AddResidualBlock(
+            cost, nullptr, fp.intrinsics(), fp.mirror_block(index), poses[b].data()));
+      }
+    }
+  }
+  fp.nuisance_parameters = 6 * static_cast<int>(used.size());
+  for (int index = 0; index < 2; ++index) {
+    if (Status st = CheckCount(index, static_cast<int>(fp.blocks[index].size()), options,
+                               "checkerboard corners");
+        !st) {
+      return st.error();
+    }
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(TwoMirrorFit solved, Solve(fp, design_config, options, fit, start));
+  for (const std::array<double, 6>& p : poses) {
+    const Eigen::Vector3d r(p[0], p[1], p[2]);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    if (r.norm() > 0.0) T.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(p[3], p[4], p[5]);
+    solved.T_cam_board.push_back(T);
+  }
+  return solved;
 }
 
 }  // namespace omniguide::calib

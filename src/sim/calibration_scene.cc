@@ -1,5 +1,6 @@
 #include "omniguide/sim/calibration_scene.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "omniguide/core/units.h"
@@ -52,6 +53,53 @@ Expected<cv::Mat> RenderCalibrationScene(const optics::TwoMirrorCamera& camera, 
   // The robot is elsewhere while the camera stands on the rig.
   frame.dynamic.robot_body = Scene::RobotBody(Pose2{1e4, 1e4, 0.0});
   return renderer.Render(frame, options.render);
+}
+
+Checkerboard BoardFacingAxis(int squares_x, int squares_y, double square, double azimuth,
+                             double range, double z, double yaw, double pitch, double roll) {
+  Checkerboard board;
+  board.cols = squares_x;
+  board.rows = squares_y;
+  board.square = square;
+  Eigen::Matrix3d facing;
+  facing.col(0) = Eigen::Vector3d(std::cos(azimuth), -std::sin(azimuth), 0.0);  // across
+  facing.col(1) = Eigen::Vector3d(0.0, 0.0, -1.0);                              // down
+  facing.col(2) = facing.col(0).cross(facing.col(1));  // away from the axis
+  const Eigen::Matrix3d turn = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) *
+                                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()))
+                                   .toRotationMatrix();
+  const Eigen::Matrix3d r = facing * turn;
+  const Eigen::Vector3d centre(range * std::sin(azimuth), range * std::cos(azimuth), z);
+  board.T_world_board.linear() = r;
+  board.T_world_board.translation() =
+      centre - r * Eigen::Vector3d(0.5 * squares_x * square, 0.5 * squares_y * square, 0.0);
+  return board;
+}
+
+std::vector<std::vector<Checkerboard>> CheckerboardSession(int frames, int per_frame, int squares_x,
+                                                           int squares_y, double square,
+                                                           double range, double elevation,
+                                                           double elevation_spread) {
+  // The pattern's turns (rad): enough to make the poses differ, small enough that the board
+  // stays whole in both mirrors' bands.
+  constexpr double kYaw = 0.35, kPitch = 0.2, kRoll = 0.15;
+  std::vector<std::vector<Checkerboard>> session;
+  const double spacing = 2.0 * kPi / per_frame;
+  for (int f = 0; f < frames; ++f) {
+    std::vector<Checkerboard> frame;
+    for (int b = 0; b < per_frame; ++b) {
+      const int k = f * per_frame + b;
+      const double azimuth = b * spacing + spacing * f / frames;
+      const double e = elevation + elevation_spread * ((k % 3) - 1);
+      const double yaw = kYaw * (((k + f) % 3) - 1), pitch = kPitch * ((k % 2) ? 1.0 : -1.0);
+      const double roll = kRoll * (((k / 2) % 3) - 1);
+      frame.push_back(BoardFacingAxis(squares_x, squares_y, square, azimuth, range,
+                                      range * std::tan(e), yaw, pitch, roll));
+    }
+    session.push_back(std::move(frame));
+  }
+  return session;
 }
 
 }  // namespace omniguide::sim

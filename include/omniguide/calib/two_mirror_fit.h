@@ -11,10 +11,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <string>
 #include <vector>
 
+#include "omniguide/calib/board_detection.h"
 #include "omniguide/calib/landmark_rig.h"
 #include "omniguide/core/expected.h"
 #include "omniguide/optics/two_mirror_camera.h"
@@ -56,15 +58,22 @@ struct TwoMirrorFitOptions {
 
 struct TwoMirrorFit {
   optics::TwoMirrorCameraConfig config;  ///< the design with the fitted as_built block
-  Eigen::Matrix<double, kTwoMirrorParameterCount, 1> parameters;
-  Eigen::Matrix<double, kTwoMirrorParameterCount, 1> sigma;  ///< 1-σ of each parameter
-  Eigen::Matrix<double, kTwoMirrorParameterCount, kTwoMirrorParameterCount> covariance;
+  Eigen::Matrix<double, kTwoMirrorParameterCount, 1> parameters =
+      Eigen::Matrix<double, kTwoMirrorParameterCount, 1>::Zero();
+  Eigen::Matrix<double, kTwoMirrorParameterCount, 1> sigma =  ///< 1-σ of each parameter
+      Eigen::Matrix<double, kTwoMirrorParameterCount, 1>::Zero();
+  Eigen::Matrix<double, kTwoMirrorParameterCount, kTwoMirrorParameterCount> covariance =
+      Eigen::Matrix<double, kTwoMirrorParameterCount, kTwoMirrorParameterCount>::Zero();
   std::array<int, 2> points{};     ///< detections used per mirror
   std::array<int, 2> rejected{};   ///< detections dropped as outliers per mirror
   std::array<double, 2> rms_px{};  ///< reprojection RMS per mirror
   int iterations = 0;
   bool converged = false;
   double seconds = 0.0;
+  /// Checkerboard fits: the sightings fitted (indices into the input; those left out had no
+  /// 4 corners in a mirror to guess a pose from) and each one's fitted pose T_cam_board (CCS).
+  std::vector<int> board_indices;
+  std::vector<Eigen::Isometry3d> T_cam_board;
 };
 
 /// Fits the model to landmark detections (positions known in the CCS). The design camera is
@@ -73,5 +82,16 @@ struct TwoMirrorFit {
 Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& detections,
                                          const optics::TwoMirrorCamera& design,
                                          const TwoMirrorFitOptions& options = {});
+
+/// Fits the model to checkerboard sightings (issue 12, item 5): the 13 camera parameters and
+/// each sighting's pose T_cam_board (6 more, guessed first from the design's rays of its
+/// Mirror 1 corners, else its Mirror 2 corners). The residuals are the corners' exact
+/// reprojections in both mirrors; `sigma` and `covariance` are the camera's with the poses
+/// left free (marginalised). `min_landmarks_per_mirror` counts corners here. Fails as the
+/// landmark fit does, and when no sighting has 4 corners in a mirror.
+Expected<TwoMirrorFit> FitTwoMirrorModelToBoards(const std::vector<BoardSighting>& boards,
+                                                 const BoardLayout& layout,
+                                                 const optics::TwoMirrorCamera& design,
+                                                 const TwoMirrorFitOptions& options = {});
 
 }  // namespace omniguide::calib

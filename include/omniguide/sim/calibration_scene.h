@@ -34,4 +34,21 @@ Expected<cv::Mat> RenderCalibrationScene(const optics::TwoMirrorCamera& camera, 
                                          const CalibrationSceneOptions& options = {},
                                          const std::vector<Checkerboard>& boards_in_camera = {});
 
+/// A board facing the camera's axis: its centre `range` m from the axis at `azimuth` (rad,
+/// atan2(X, Y)) and `z` m along it (CCS); its rows horizontal, then turned by `yaw` about its
+/// vertical, `pitch` about its horizontal and `roll` in its own plane (rad).
+Checkerboard BoardFacingAxis(int squares_x, int squares_y, double square, double azimuth,
+                             double range, double z, double yaw = 0.0, double pitch = 0.0,
+                             double roll = 0.0);
+
+/// A checkerboard session for a camera on the stand: `frames` frames of `per_frame` boards
+/// spread round the axis, `range` m out, centred at the elevation `elevation` (rad, from O₁)
+/// and `elevation_spread` above and below it in turn, each frame turned a share of the spacing
+/// and the boards yawed, pitched and rolled in a fixed pattern (what a person holding a
+/// board would do, without the randomness: the same session every run).
+std::vector<std::vector<Checkerboard>> CheckerboardSession(int frames, int per_frame, int squares_x,
+                                                           int squares_y, double square,
+                                                           double range, double elevation,
+                                                           double elevation_spread);
+
 }  // namespace omniguide::sim
