@@ -36,10 +36,13 @@ using optics::MirrorId;
 constexpr MirrorId kMirrors[] = {MirrorId::kMirror1, MirrorId::kMirror2};
 using calib::kMirrorKeys;
 constexpr double kArrowGain = 20.0;  // residual arrows drawn 20× their length
-// The simulated checkerboard session: four boards a frame, 0.9 m out, at −20° ± 6° from O₁:
-// whole in both mirrors' bands (Mirror 2's rim sees up to ≈ −12°, Mirror 1 from ≈ −57°).
+// The simulated checkerboard session: four boards a frame, 1.4 m out and 30 % nearer and
+// farther in turn, at −21° ± 3.4° from O₁: whole in Mirror 1's band (from −36°); Mirror 2 (up
+// to ≈ −7° at 1.4 m) sees the farther ones whole. One range left the design camera's fit at
+// 1.26× the noise floor on Table 4.4 (docs/calibration.md).
 constexpr int kBoardsPerFrame = 4;
-constexpr double kBoardRange = 1.4, kBoardElevation = -0.37, kBoardSpread = 0.06;
+constexpr double kBoardRange = 1.4, kBoardElevation = -0.37, kBoardSpread = 0.06,
+                 kBoardRangeShare = 0.3;
 
 Expected<std::vector<Eigen::Vector3d>> RigLandmarks(const std::string& name,
                                                     const std::string& flag) {
@@ -210,7 +213,7 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
       const bool show_progress = isatty(STDERR_FILENO) != 0;
       const std::vector<std::vector<sim::Checkerboard>> session = sim::CheckerboardSession(
           args.board_frames, kBoardsPerFrame, board_layout.squares_x, board_layout.squares_y,
-          board_layout.square, kBoardRange, kBoardElevation, kBoardSpread);
+          board_layout.square, kBoardRange, kBoardElevation, kBoardSpread, kBoardRangeShare);
       for (std::size_t f = 0; f < session.size(); ++f) {
         sim::CalibrationSceneOptions scene;
         scene.noise_key = args.seed + f;

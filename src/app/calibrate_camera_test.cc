@@ -146,7 +146,9 @@ TEST(CalibrateCameraCliTest, CheckerboardFramesCalibrateTheAsBuiltCamera) {
   EXPECT_EQ(j["source"]["rig"], "checkerboard");
   EXPECT_EQ(j["boards"]["sightings"], 4 * frames);
   EXPECT_EQ(j["boards"]["fitted"], 4 * frames);
-  EXPECT_GT(j["points_used"]["mirror2"].get<int>(), 4 * frames * 40);
+  // Mirror 1 sees every board whole; Mirror 2 the farther ones (the nearer reach past its rim).
+  EXPECT_EQ(j["points_used"]["mirror1"].get<int>(), 4 * frames * 48);
+  EXPECT_GT(j["points_used"]["mirror2"].get<int>(), 4 * frames * 48 / 3);
   EXPECT_LT(j["rms_reprojection_px"]["mirror1"].get<double>(), 0.6);
   EXPECT_GT(j["uncalibrated"]["mean_3d_error_m"].get<double>(), 0.2);
 #ifndef OMNIGUIDE_SANITIZED  // one frame's four boards leave the camera less well pinned

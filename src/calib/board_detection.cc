@@ -168,8 +168,8 @@ bool BoardDetectionOptions::IsValid(std::string* error) const {
     return fail("the views' azimuth step must be > 0 and below their field of view");
   if (!(lowest_elevation > -kPi / 2.0 && lowest_elevation < 0.5))
     return fail("the views' lowest elevation must be in (-pi/2, 0.5) rad");
-  if (!(view_sampling >= 0.25 && view_sampling <= 4.0))
-    return fail("the views' sampling must be in [0.25, 4]");
+  if (!(min_view_resolution >= 0.0 && min_view_resolution <= 5000.0))
+    return fail("the views' minimum resolution must be in [0, 5000] px/rad");
   if (!(subpixel_window_share > 0.05 && subpixel_window_share < 0.5))
     return fail("the sub-pixel window share must be in (0.05, 0.5)");
   if (!(rim_margin_px >= 0.0) || rim_margin_px > 50.0)
@@ -213,7 +213,7 @@ Expected<BoardDetector> BoardDetector::Create(const optics::TwoMirrorCamera& cam
       return Error::Runtime(std::string(kMirrorKeys[MirrorIndex(id)]) +
                             ": its band is not imaged; cannot build its views");
     }
-    const double focal = options.view_sampling * finest;
+    const double focal = std::max(finest, options.min_view_resolution);
     const int width =
         static_cast<int>(std::ceil(2.0 * focal * std::tan(0.5 * options.view_horizontal_fov)));
     const int height = static_cast<int>(std::ceil(2.0 * focal * std::tan(0.5 * vertical_fov)));

@@ -19,13 +19,14 @@ namespace {
 using optics::MirrorId;
 
 // The session the CLI simulates (calibrate-camera --rig checkerboard): 9 × 7 boards of 6 cm
-// squares 1.4 m out, four a frame, within both mirrors' bands.
+// squares 1.4 m out, four a frame, within both mirrors' bands; the CLI's also moves them 30 %
+// nearer and farther in turn.
 constexpr double kRange = 1.4, kElevation = -0.37, kSpread = 0.06;
 const BoardLayout kLayout{9, 7, 0.06};
 
-std::vector<std::vector<sim::Checkerboard>> Session(int frames) {
+std::vector<std::vector<sim::Checkerboard>> Session(int frames, double range_share = 0.0) {
   return sim::CheckerboardSession(frames, 4, kLayout.squares_x, kLayout.squares_y, kLayout.square,
-                                  kRange, kElevation, kSpread);
+                                  kRange, kElevation, kSpread, range_share);
 }
 
 struct CornerErrors {
@@ -130,7 +131,9 @@ TEST(BoardDetectionTest, FindsEachBoardInBothMirrorsWhereTheExactModelImagesIt) 
 TEST(BoardFitTest, RecoversTheAsBuiltCameraFromBoardsWithTheirPosesUnknown) {
   const optics::TwoMirrorCamera camera = testing::AsBuiltThesisCamera();
   std::vector<Eigen::Isometry3d> poses;
-  for (const std::vector<sim::Checkerboard>& frame : Session(4)) {
+  // The CLI's session: boards 30 % nearer and farther in turn (the nearer ones reach past
+  // Mirror 2's rim: their corners there are not seen).
+  for (const std::vector<sim::Checkerboard>& frame : Session(4, 0.3)) {
     for (const sim::Checkerboard& b : frame) poses.push_back(b.T_world_board);
   }
   constexpr double kSigmaPx = 0.5;

@@ -218,5 +218,32 @@ TEST(TwoMirrorFitTest, RefusesTooFewLandmarks) {
       << fit.error().message;
 }
 
+TEST(TwoMirrorFitTest, OutliersAreDroppedOnlyWhileTheMirrorKeepsItsMinimum) {
+  // The ring on the design, three of Mirror 2's detections 60 px off: all three are outliers,
+  // but with a minimum of all but two only two may go.
+  const optics::TwoMirrorCamera camera = ThesisCamera();
+  std::vector<LandmarkDetection> seen =
+      DetectLandmarksExactly(camera, RingRigLandmarks(), kSigmaPx, 3);
+  int mirror2 = 0;
+  for (const LandmarkDetection& d : seen) mirror2 += d.pixel[1].has_value();
+  int moved = 0;
+  for (LandmarkDetection& d : seen) {
+    if (d.pixel[1] && moved < 3) {
+      *d.pixel[1] += Eigen::Vector2d(60.0, 0.0);
+      ++moved;
+    }
+  }
+  TwoMirrorFitOptions options;
+  options.min_landmarks_per_mirror = mirror2 - 2;
+  const Expected<TwoMirrorFit> fit = FitTwoMirrorModel(seen, camera, options);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_EQ(fit->rejected[1], 2);
+  EXPECT_EQ(fit->points[1], options.min_landmarks_per_mirror);
+  // With the usual minimum all three go.
+  const Expected<TwoMirrorFit> usual = FitTwoMirrorModel(seen, camera);
+  ASSERT_TRUE(usual) << usual.error().message;
+  EXPECT_EQ(usual->rejected[1], 3);
+}
+
 }  // namespace
 }  // namespace omniguide::calib

@@ -259,9 +259,12 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
         std::max(kOutlierShare * std::sqrt(sum / std::max(1, count)), kOutlierFloor);
     for (int index = 0; index < 2; ++index) {
       std::vector<ceres::ResidualBlockId> kept;
+      // What remains, not what there was, is held against the minimum: many outliers at once
+      // must not leave a mirror with fewer points than its parameters need.
+      int remaining = static_cast<int>(blocks[index].size());
       for (std::size_t k = 0; k < blocks[index].size(); ++k) {
-        if (norms[index][k] > limit &&
-            static_cast<int>(blocks[index].size()) - 1 >= options.min_landmarks_per_mirror) {
+        if (norms[index][k] > limit && remaining - 1 >= options.min_landmarks_per_mirror) {
+          --remaining;
           problem.RemoveResidualBlock(blocks[index][k]);
           ++fit.rejected[index];
         } else {

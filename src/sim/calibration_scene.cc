@@ -80,7 +80,8 @@ Checkerboard BoardFacingAxis(int squares_x, int squares_y, double square, double
 std::vector<std::vector<Checkerboard>> CheckerboardSession(int frames, int per_frame, int squares_x,
                                                            int squares_y, double square,
                                                            double range, double elevation,
-                                                           double elevation_spread) {
+                                                           double elevation_spread,
+                                                           double range_share) {
   // The pattern's turns (rad): enough to make the poses differ, small enough that the board
   // stays whole in both mirrors' bands.
   constexpr double kYaw = 0.35, kPitch = 0.2, kRoll = 0.15;
@@ -92,10 +93,11 @@ std::vector<std::vector<Checkerboard>> CheckerboardSession(int frames, int per_f
       const int k = f * per_frame + b;
       const double azimuth = b * spacing + spacing * f / frames;
       const double e = elevation + elevation_spread * ((k % 3) - 1);
+      const double r = range * (1.0 + range_share * (((k + 1) % 3) - 1));
       const double yaw = kYaw * (((k + f) % 3) - 1), pitch = kPitch * ((k % 2) ? 1.0 : -1.0);
       const double roll = kRoll * (((k / 2) % 3) - 1);
-      frame.push_back(BoardFacingAxis(squares_x, squares_y, square, azimuth, range,
-                                      range * std::tan(e), yaw, pitch, roll));
+      frame.push_back(BoardFacingAxis(squares_x, squares_y, square, azimuth, r, r * std::tan(e),
+                                      yaw, pitch, roll));
     }
     session.push_back(std::move(frame));
   }

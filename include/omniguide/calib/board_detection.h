@@ -71,9 +71,11 @@ struct BoardDetectionOptions {
   double view_azimuth_step = 0.5236;    ///< rad (30°)
   double view_horizontal_fov = 1.3963;  ///< rad (80°)
   double lowest_elevation = -1.0472;    ///< rad (−60°)
-  /// The views sample the frame at its finest resolution over the band (px per rad) times
-  /// this: the finder wants squares of several pixels, and Mirror 2's are ≈ 6 px in the frame.
-  double view_sampling = 1.5;
+  /// The views sample the frame at its finest resolution over the band (px per rad), and at
+  /// least at this: Mirror 2 images at half Mirror 1's scale (≈ 280 against 580 px/rad), and
+  /// there a 6 cm square 1.4 m out came to 12 px and the finder missed half its boards; at 400
+  /// px/rad it is 17 px and it finds them all. Mirror 1 is not resampled finer than it is.
+  double min_view_resolution = 400.0;  ///< px per rad
   /// cornerSubPix's half window as a share of the local square side (px) in the frame, at
   /// least 2 px. A corner that moves farther than the half window is dropped (the refinement
   /// found another corner or a rim).

@@ -42,13 +42,15 @@ Checkerboard BoardFacingAxis(int squares_x, int squares_y, double square, double
                              double roll = 0.0);
 
 /// A checkerboard session for a camera on the stand: `frames` frames of `per_frame` boards
-/// spread round the axis, `range` m out, centred at the elevation `elevation` (rad, from O₁)
-/// and `elevation_spread` above and below it in turn, each frame turned a share of the spacing
-/// and the boards yawed, pitched and rolled in a fixed pattern (what a person holding a
-/// board would do, without the randomness: the same session every run).
+/// spread round the axis, `range` m out and `range_share` of it nearer and farther in turn,
+/// centred at the elevation `elevation` (rad, from O₁) and `elevation_spread` above and below
+/// it in turn, each frame turned a share of the spacing and the boards yawed, pitched and rolled
+/// in a fixed pattern (what a person holding a board would do, without the randomness: the
+/// same session every run). Boards at one distance leave the focal length trading against it.
 std::vector<std::vector<Checkerboard>> CheckerboardSession(int frames, int per_frame, int squares_x,
                                                            int squares_y, double square,
                                                            double range, double elevation,
-                                                           double elevation_spread);
+                                                           double elevation_spread,
+                                                           double range_share = 0.0);
 
 }  // namespace omniguide::sim
