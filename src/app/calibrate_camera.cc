@@ -372,10 +372,14 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
       {"version", 1},
       {"method", args.method},
       {"camera", camera_path},
-      {"source", boards_mode ? Json{{"rig", "checkerboard"}, {"board", args.board}}
-                 : simulated
-                     ? Json{{"rig", args.rig}, {"noise_px", args.noise_px}, {"seed", args.seed}}
-                     : Json{{"detections", args.detections_path}}},
+      {"source",
+       boards_mode ? (simulated ? Json{{"rig", "checkerboard"},
+                                       {"board", args.board},
+                                       {"frames", args.board_frames},
+                                       {"seed", args.seed}}
+                                : Json{{"board_images", args.board_images}, {"board", args.board}})
+       : simulated ? Json{{"rig", args.rig}, {"noise_px", args.noise_px}, {"seed", args.seed}}
+                   : Json{{"detections", args.detections_path}}},
       {"points_used", {{"mirror1", points[0]}, {"mirror2", points[1]}}},
       {"points_rejected",
        {{"mirror1", fit ? fit->rejected[0] : 0}, {"mirror2", fit ? fit->rejected[1] : 0}}},
@@ -759,8 +763,9 @@ int RunCalibrateCamera(const CalibrateCameraArgs& args, const Streams& io) {
   }
   if (r.contains("out")) io.out << "  wrote " << r["out"].get<std::string>() << "\n";
   if (r.contains("report")) {
-    io.out << "  report in " << r["report"].get<std::string>()
-           << ": landmarks.csv, residuals.png, elevation.png, f_r.png, invariance.csv"
+    io.out << "  report in " << r["report"].get<std::string>() << ": "
+           << (r.contains("boards") ? "boards.png, " : "")
+           << "landmarks.csv, residuals.png, elevation.png, f_r.png, invariance.csv"
            << (r.contains("mei_export") ? ", omnidir_mirror1.yml, omnidir_mirror2.yml" : "")
            << "\n";
   }

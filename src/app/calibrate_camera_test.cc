@@ -165,6 +165,7 @@ TEST(CalibrateCameraCliTest, CheckerboardFramesCalibrateTheAsBuiltCamera) {
   EXPECT_EQ(d["boards"]["sightings"], 4);
   EXPECT_FALSE(d.contains("mean_3d_error_m"));
   EXPECT_FALSE(d.contains("parameters_within_2_sigma"));
+  EXPECT_EQ(d["source"]["board_images"][0], dir + "/boards.png");
   // Bad input: exit 2 and the reason.
   const auto refused = [](const std::vector<std::string>& args, const std::string& reason) {
     const Result bad = RunVerb(args);

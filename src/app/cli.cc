@@ -130,9 +130,10 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   CalibrateCameraArgs calibrate;
   CLI::App* calibrate_cmd = app.add_subcommand(
       "calibrate-camera",
-      "Calibrate the two-mirror camera from landmarks: the thesis's pano-mapping (Alg. 4.2) or "
-      "the physical two-mirror model (lens + each mirror's pose, Ceres); with no flags, the "
-      "shipped camera from the simulated Table 4.4 rig with 0.5 px landmark noise");
+      "Calibrate the two-mirror camera from landmarks (the thesis's pano-mapping, Alg. 4.2, or "
+      "the physical two-mirror model: lens + each mirror's pose, Ceres) or from checkerboard "
+      "frames (the model, with each board's pose); with no flags, the shipped camera from the "
+      "simulated Table 4.4 rig with 0.5 px landmark noise");
   calibrate_cmd
       ->add_option("--camera", calibrate.camera_path,
                    "camera.yaml of the camera that takes the pictures; an as_built block is the "
@@ -219,6 +220,8 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       "  echo 0,2,-0.8 | omniguide project --camera config/thesis_camera.yaml\n"
       "  omniguide calibrate-odometer --data data/thesis/odometer_table_4_1.csv\n"
       "  omniguide calibrate-camera --camera config/as_built_camera.yaml --rig ring --out "
+      "cal.yaml\n"
+      "  omniguide calibrate-camera --board-images f1.png,f2.png --board 9x7x0.06 --out "
       "cal.yaml\n"
       "  omniguide perceive --world config/worlds/campus_loop.yaml --pose 6,0,5 --annotate p.png\n"
       "Run 'omniguide <verb> --help' for a verb's flags.");
