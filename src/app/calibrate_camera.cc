@@ -441,8 +441,11 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
       mei_exports[m] = e;
     }
     result["mei_export"] = mei;
-    result["solver"] = {
-        {"iterations", fit->iterations}, {"converged", fit->converged}, {"seconds", fit->seconds}};
+    result["solver"] = {{"iterations", fit->iterations},
+                        {"converged", fit->converged},
+                        {"seconds", fit->seconds},
+                        {"scope", calib::FitScopeName(fit->scope)},
+                        {"chi2", fit->chi2}};
   }
   if (pano) {
     Json mirrors = Json::object();
@@ -693,6 +696,12 @@ int RunCalibrateCamera(const CalibrateCameraArgs& args, const Streams& io) {
       r.contains("boards") ? "corners" : "landmarks", r["points_used"]["mirror1"].get<int>(),
       r["points_used"]["mirror2"].get<int>(), r["rms_reprojection_px"]["mirror1"].get<double>(),
       r["rms_reprojection_px"]["mirror2"].get<double>());
+  if (r.contains("solver") && r["solver"]["scope"] != "full") {
+    io.out << fmt::format(
+        "  fitted: {} (the BIC prefers it: these landmarks do not support all 13); the others "
+        "stay at the design, their sigma what the landmarks and the priors leave\n",
+        r["solver"]["scope"].get<std::string>());
+  }
   if (r.contains("parameters")) {
     io.out << "  parameter              value          sigma"
            << (r.contains("parameters_within_2_sigma") ? "          truth" : "") << "\n";

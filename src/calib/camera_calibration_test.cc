@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "omniguide/calib/landmark_rig.h"
 #include "omniguide/calib/pano_mapping.h"
@@ -169,6 +170,7 @@ TEST(TwoMirrorFitTest, RecoversTheAsBuiltCameraWithinTwoSigmaAtTheNoiseFloor) {
       DetectLandmarksExactly(camera, RingRigLandmarks(), kSigmaPx, 5000), camera.Nominal());
   ASSERT_TRUE(fit) << fit.error().message;
   EXPECT_TRUE(fit->converged);
+  EXPECT_EQ(fit->scope, FitScope::kFull);  // a misaligned camera all round: every parameter
   const auto truth = ToParameterVector(camera.config());
   for (int k = 0; k < kTwoMirrorParameterCount; ++k) {
     EXPECT_LE(std::abs(fit->parameters(k) - truth(k)), 2.0 * fit->sigma(k))
@@ -204,6 +206,42 @@ TEST(TwoMirrorFitTest, DesignCameraOnTheTable44Grid) {
       EvaluateLocator(camera, grid, TriangulationLocator(fitted), kSigmaPx, kTrials, 100);
   RecordProperty("model", Cm(model.mean));
   EXPECT_LE(model.mean, 0.022) << Cm(model.mean);
+}
+
+TEST(TwoMirrorFitTest, AOneSidedGridOfANearDesignCameraFitsFewerParameters) {
+  // The CLI's default case (Table 4.4, σ = 0.5 px, calibration seed 1, issue 12's first
+  // acceptance case): all 13 parameters fit the 52 detections' noise and locate the grid at
+  // 2.27 cm against a 1.88 cm floor; the BIC keeps the intrinsics and the axial offsets, 1.93.
+  const optics::TwoMirrorCamera camera = ThesisCamera();
+  const std::vector<Eigen::Vector3d> grid = ThesisTable44Landmarks();
+  const std::vector<LandmarkDetection> seen = DetectLandmarksExactly(camera, grid, kSigmaPx, 1);
+  TwoMirrorFitOptions all_13;
+  all_13.select_scope = false;
+  const Expected<TwoMirrorFit> full = FitTwoMirrorModel(seen, camera, all_13);
+  const Expected<TwoMirrorFit> selected = FitTwoMirrorModel(seen, camera);
+  ASSERT_TRUE(full && selected);
+  EXPECT_EQ(full->scope, FitScope::kFull);
+  EXPECT_NE(selected->scope, FitScope::kFull);
+  EXPECT_LT(full->chi2, selected->chi2);  // the freedom fits the noise …
+  const auto located = [&](const TwoMirrorFit& f) {
+    return EvaluateLocator(camera, grid,
+                           TriangulationLocator(*optics::TwoMirrorCamera::Create(f.config)),
+                           kSigmaPx, kTrials, 1 + 1000003)
+        .mean;
+  };
+  const double floor =
+      EvaluateLocator(camera, grid, TriangulationLocator(camera), kSigmaPx, kTrials, 1 + 1000003)
+          .mean;
+  std::printf("Table 4.4, seed 1: all 13 %s, %s %s, floor %s\n", Cm(located(*full)).c_str(),
+              FitScopeName(selected->scope), Cm(located(*selected)).c_str(), Cm(floor).c_str());
+  EXPECT_GT(located(*full), 0.022);  // … and costs the 3-D accuracy
+  EXPECT_LE(located(*selected), 0.022);
+  EXPECT_LE(located(*selected), 1.1 * floor);
+  // Held parameters stay at the design, their σ still reported.
+  if (selected->scope == FitScope::kIntrinsicsAndAxial) {
+    EXPECT_EQ(selected->parameters(3), 0.0);  // Mirror 1 lateral x
+    EXPECT_GT(selected->sigma(3), 0.0);
+  }
 }
 
 TEST(TwoMirrorFitTest, RefusesTooFewLandmarks) {

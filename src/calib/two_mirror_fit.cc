@@ -165,12 +165,25 @@ optics::TwoMirrorCameraConfig FromParameterVector(const optics::TwoMirrorCameraC
   return config;
 }
 
+const char* FitScopeName(FitScope scope) {
+  switch (scope) {
+    case FitScope::kIntrinsics:
+      return "intrinsics";
+    case FitScope::kIntrinsicsAndAxial:
+      return "intrinsics+axial";
+    case FitScope::kFull:
+      break;
+  }
+  return "full";
+}
+
 bool TwoMirrorFitOptions::IsValid(std::string* error) const {
   const auto fail = [&](const char* reason) {
     if (error) *error = reason;
     return false;
   };
   if (max_iterations < 1 || max_iterations > 10000) return fail("max iterations in [1, 10000]");
+  if (outlier_rounds < 0 || outlier_rounds > 10) return fail("outlier rounds in [0, 10]");
   if (min_landmarks_per_mirror < 7) return fail("at least 7 landmarks per mirror (5 unknowns)");
   if (!(detection_sigma_px > 0.0) || !std::isfinite(detection_sigma_px))
     return fail("the detection sigma must be > 0 px");
@@ -183,6 +196,18 @@ bool TwoMirrorFitOptions::IsValid(std::string* error) const {
 
 namespace {
 
+int FreeParameterCount(FitScope scope) {
+  switch (scope) {
+    case FitScope::kIntrinsics:
+      return kIntrinsicCount;
+    case FitScope::kIntrinsicsAndAxial:
+      return kIntrinsicCount + 2;
+    case FitScope::kFull:
+      break;
+  }
+  return kTwoMirrorParameterCount;
+}
+
 // The camera's parameter blocks and the residuals on them, per mirror; what the landmark and
 // the checkerboard fits share. The blocks live in `parameters`: it must not move once residuals
 // refer to it.
@@ -190,7 +215,9 @@ struct FitProblem {
   ceres::Problem problem;
   Vector13 parameters;
   std::array<std::vector<ceres::ResidualBlockId>, 2> blocks;
-  int nuisance_parameters = 0;  // beyond the camera's 13 (the boards' poses)
+  std::array<std::vector<int>, 2> sources;  // the input each residual block came from
+  int nuisance_parameters = 0;              // beyond the camera's 13 (the boards' poses)
+  FitScope scope = FitScope::kFull;
   double* intrinsics() { return parameters.data(); }
   double* mirror_block(int index) {
     return parameters.data() + kIntrinsicCount + kMirrorCount * index;
@@ -224,6 +251,16 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
                                 mirror_sigma),
         nullptr, fp.mirror_block(index));
   }
+  // A narrower scope holds the mirrors' other entries at the design (0).
+  if (fp.scope == FitScope::kIntrinsics) {
+    for (int index = 0; index < 2; ++index)
+      problem.SetParameterBlockConstant(fp.mirror_block(index));
+  } else if (fp.scope == FitScope::kIntrinsicsAndAxial) {
+    for (int index = 0; index < 2; ++index) {
+      problem.SetManifold(fp.mirror_block(index),
+                          new ceres::SubsetManifold(kMirrorCount, {0, 1, 3, 4}));
+    }
+  }
   ceres::Solver::Options solver;
   solver.linear_solver_type = fp.nuisance_parameters > 0 ? ceres::DENSE_SCHUR : ceres::DENSE_QR;
   solver.max_num_iterations = options.max_iterations;
@@ -240,7 +277,8 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
   // fit again, twice at most.
   constexpr double kOutlierShare = 4.0, kOutlierFloor = 4.0;
   std::array<std::vector<ceres::ResidualBlockId>, 2>& blocks = fp.blocks;
-  for (int round = 0; round < 2 && summary.termination_type != ceres::FAILURE; ++round) {
+  for (int round = 0; round < options.outlier_rounds && summary.termination_type != ceres::FAILURE;
+       ++round) {
     bool dropped = false;
     double sum = 0.0;
     int count = 0;
@@ -259,6 +297,7 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
         std::max(kOutlierShare * std::sqrt(sum / std::max(1, count)), kOutlierFloor);
     for (int index = 0; index < 2; ++index) {
       std::vector<ceres::ResidualBlockId> kept;
+      std::vector<int> kept_sources;
       // What remains, not what there was, is held against the minimum: many outliers at once
       // must not leave a mirror with fewer points than its parameters need.
       int remaining = static_cast<int>(blocks[index].size());
@@ -269,10 +308,12 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
           ++fit.rejected[index];
         } else {
           kept.push_back(blocks[index][k]);
+          if (k < fp.sources[index].size()) kept_sources.push_back(fp.sources[index][k]);
         }
       }
       dropped = dropped || kept.size() != blocks[index].size();
       blocks[index] = std::move(kept);
+      if (!fp.sources[index].empty()) fp.sources[index] = std::move(kept_sources);
     }
     if (!dropped) break;
     ceres::Solve(solver, &problem, &summary);
@@ -298,6 +339,14 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
     problem.Evaluate(evaluate, &cost, nullptr, nullptr, nullptr);
     detection_cost += cost;
     fit.rms_px[index] = options.detection_sigma_px * std::sqrt(2.0 * cost / fit.points[index]);
+  }
+  fit.chi2 = 2.0 * detection_cost;
+  fit.scope = fp.scope;
+  // The σ are the full model's at this solution, whatever the scope: a parameter held at the
+  // design shows how little the data and its prior pin it.
+  for (int index = 0; index < 2; ++index) {
+    problem.SetManifold(fp.mirror_block(index), nullptr);
+    problem.SetParameterBlockVariable(fp.mirror_block(index));
   }
   // Covariance of the camera's 13 parameters with any board poses left free: the camera's
   // block of the inverse of the whole problem's JᵀJ (priors included), the poses marginalised.
@@ -342,7 +391,7 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
   fit.covariance = inverse.topLeftCorner<kTwoMirrorParameterCount, kTwoMirrorParameterCount>();
   // The detections' residuals are in units of the assumed sigma; scale by what they showed
   // (the reduced χ²), so that the σ follow the detections' real noise.
-  const double dof = 2.0 * total - kTwoMirrorParameterCount - fp.nuisance_parameters;
+  const double dof = 2.0 * total - FreeParameterCount(fp.scope) - fp.nuisance_parameters;
   const double variance = dof > 0.0 ? 2.0 * detection_cost / dof : 0.0;
   fit.covariance *= variance;
   for (int k = 0; k < kTwoMirrorParameterCount; ++k) {
@@ -371,7 +420,8 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
   fp.parameters = ToParameterVector(design_config);
   for (const optics::MirrorId id : {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2}) {
     const int index = MirrorIndex(id);
-    for (const LandmarkDetection& d : detections) {
+    for (std::size_t k = 0; k < detections.size(); ++k) {
+      const LandmarkDetection& d = detections[k];
       if (!d.pixel[index] || !d.pixel[index]->allFinite() || !d.position.allFinite()) continue;
       auto* cost = new ceres::NumericDiffCostFunction<ReprojectionResidual, ceres::CENTRAL, 2,
                                                       kIntrinsicCount, kMirrorCount>(
@@ -379,6 +429,7 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
                                    options.detection_sigma_px));
       fp.blocks[index].push_back(
           fp.problem.AddResidualBlock(cost, nullptr, fp.intrinsics(), fp.mirror_block(index)));
+      fp.sources[index].push_back(static_cast<int>(k));
     }
     const int seen = static_cast<int>(fp.blocks[index].size());
     // Landmarks, not detections: the same point seen again adds no geometry.
@@ -399,7 +450,45 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
     }
     if (Status st = CheckCount(index, seen, options, "landmarks"); !st) return st.error();
   }
-  return Solve(fp, design_config, options, TwoMirrorFit{}, start);
+  OMNIGUIDE_ASSIGN_OR_RETURN(TwoMirrorFit full,
+                             Solve(fp, design_config, options, TwoMirrorFit{}, start));
+  if (!options.select_scope) return full;
+  // The narrower scopes on the detections the full fit kept, each without outlier rounds; the
+  // lowest BIC (χ² + free parameters × ln of the residual count) wins. On a rig that
+  // surrounds a misaligned camera the full model wins by hundreds; on a one-sided grid of a
+  // camera close to its design the extra ten parameters fit the noise (≈ 10 of χ²) and cost
+  // 10 ln(104) ≈ 46, and they would cost the 3-D accuracy (docs/calibration.md).
+  const double residual_count = 2.0 * (full.points[0] + full.points[1]);
+  const auto bic = [&](const TwoMirrorFit& f) {
+    return f.chi2 + FreeParameterCount(f.scope) * std::log(residual_count);
+  };
+  TwoMirrorFit best = full;
+  for (const FitScope scope : {FitScope::kIntrinsicsAndAxial, FitScope::kIntrinsics}) {
+    FitProblem narrow;
+    narrow.parameters = ToParameterVector(design_config);
+    narrow.scope = scope;
+    for (int index = 0; index < 2; ++index) {
+      const optics::MirrorId id =
+          index == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2;
+      for (const int k : fp.sources[index]) {
+        const LandmarkDetection& d = detections[k];
+        auto* cost = new ceres::NumericDiffCostFunction<ReprojectionResidual, ceres::CENTRAL, 2,
+                                                        kIntrinsicCount, kMirrorCount>(
+            new ReprojectionResidual(design_config, id, d.position, *d.pixel[index],
+                                     options.detection_sigma_px));
+        narrow.blocks[index].push_back(narrow.problem.AddResidualBlock(
+            cost, nullptr, narrow.intrinsics(), narrow.mirror_block(index)));
+      }
+    }
+    TwoMirrorFitOptions no_outliers = options;
+    no_outliers.outlier_rounds = 0;
+    Expected<TwoMirrorFit> f = Solve(narrow, design_config, no_outliers, TwoMirrorFit{}, start);
+    if (!f) continue;  // a narrower model that cannot be fitted is no candidate
+    f->rejected = full.rejected;
+    if (bic(*f) < bic(best)) best = *f;
+  }
+  best.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return best;
 }
 
 Expected<TwoMirrorFit> FitTwoMirrorModelToBoards(const std::vector<BoardSighting>& boards,

@@ -39,8 +39,23 @@ optics::TwoMirrorCameraConfig FromParameterVector(
     const optics::TwoMirrorCameraConfig& design,
     const Eigen::Matrix<double, kTwoMirrorParameterCount, 1>& parameters);
 
+/// Which camera parameters a fit frees; the rest stay at the design.
+enum class FitScope {
+  kIntrinsics,          ///< focal length and principal point (3)
+  kIntrinsicsAndAxial,  ///< … and each mirror's axial offset (5)
+  kFull,                ///< all 13
+};
+const char* FitScopeName(FitScope scope);
+
 struct TwoMirrorFitOptions {
   int max_iterations = 100;
+  /// Rounds of dropping detections beyond 4× the RMS (and 4σ) and fitting again.
+  int outlier_rounds = 2;
+  /// Landmark fits: also fit the narrower scopes on the same detections and keep the lowest
+  /// BIC. A one-sided grid (Table 4.4) of a camera near its design cannot support 13
+  /// parameters: their freedom fits the noise and costs 3-D accuracy. Checkerboard fits are
+  /// always full (the boards' poses need the mirrors' freedom to be told apart from them).
+  bool select_scope = true;
   int min_landmarks_per_mirror = 12;
   /// The detections' noise per axis (px): it weighs the detections against the priors.
   double detection_sigma_px = 0.5;
@@ -67,6 +82,10 @@ struct TwoMirrorFit {
   std::array<int, 2> points{};     ///< detections used per mirror
   std::array<int, 2> rejected{};   ///< detections dropped as outliers per mirror
   std::array<double, 2> rms_px{};  ///< reprojection RMS per mirror
+  /// The parameters the fit freed (the σ and covariance are the full model's either way) and
+  /// the detections' χ² (residuals in detection σ, squared, summed).
+  FitScope scope = FitScope::kFull;
+  double chi2 = 0.0;
   int iterations = 0;
   bool converged = false;
   double seconds = 0.0;
