@@ -181,6 +181,24 @@ TEST(BoardFitTest, RecoversTheAsBuiltCameraFromBoardsWithTheirPosesUnknown) {
   EXPECT_GT(design.mean, 5.0 * floor.mean);
 }
 
+TEST(BoardFitTest, ACornerTheEstimateCannotImageIsDroppedNotFatal) {
+  // Seed 1 of the CLI's session has Mirror 2 corners so near the rim that, partway, the
+  // estimate images them beyond it: the solver stopped there ("Residual and Jacobian
+  // evaluation failed"). The first stage now takes only corners the guess images with a
+  // margin, the second what the first estimate images; the rest are counted as rejected.
+  const optics::TwoMirrorCamera camera = testing::AsBuiltThesisCamera();
+  std::vector<Eigen::Isometry3d> poses;
+  for (const std::vector<sim::Checkerboard>& frame : Session(4, 0.3)) {
+    for (const sim::Checkerboard& b : frame) poses.push_back(b.T_world_board);
+  }
+  const Expected<TwoMirrorFit> fit = FitTwoMirrorModelToBoards(
+      ProjectBoardsExactly(camera, kLayout, poses, 0.5, 1), kLayout, camera.Nominal());
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_GT(fit->rejected[1], 0);
+  EXPECT_LT(fit->rejected[1], 10);
+  EXPECT_TRUE(fit->converged);
+}
+
 TEST(BoardFitTest, RefusesSightingsThatCannotCalibrate) {
   const optics::TwoMirrorCamera design = testing::ThesisCamera();
   EXPECT_FALSE(FitTwoMirrorModelToBoards({}, kLayout, design));

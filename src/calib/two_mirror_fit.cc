@@ -270,8 +270,12 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
   solver.num_threads = 1;  // deterministic
   solver.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
-  fit.iterations = static_cast<int>(summary.iterations.size());
+  const auto solve = [&] {
+    ceres::Solve(solver, &problem, &summary);
+    fit.iterations += static_cast<int>(summary.iterations.size());
+  };
+  fit.iterations = 0;
+  solve();
   // A detection matched to the wrong landmark (or a blob half hidden by a rim) is far off the
   // fitted model; drop those beyond kOutlierShare × the RMS (and beyond kOutlierFloor σ) and
   // fit again, twice at most.
@@ -316,8 +320,7 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
       if (!fp.sources[index].empty()) fp.sources[index] = std::move(kept_sources);
     }
     if (!dropped) break;
-    ceres::Solve(solver, &problem, &summary);
-    fit.iterations += static_cast<int>(summary.iterations.size());
+    solve();
   }
   fit.points = {static_cast<int>(blocks[0].size()), static_cast<int>(blocks[1].size())};
   fit.converged = summary.termination_type == ceres::CONVERGENCE;
@@ -545,46 +548,87 @@ Expected<TwoMirrorFit> FitTwoMirrorModelToBoards(const std::vector<BoardSighting
     return Error::InvalidInput("no checkerboard sighting has 4 corners in a mirror (" +
                                std::to_string(boards.size()) + " sightings)");
   }
-  for (std::size_t b = 0; b < used.size(); ++b) {
-    for (int index = 0; index < 2; ++index) {
-      const optics::MirrorId id =
-          index == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2;
-      for (int i = 0; i < layout.corner_count(); ++i) {
-        const std::optional<Eigen::Vector2d>& px = used[b]->pixel[index][i];
-        if (!px || !px->allFinite()) continue;
-        auto* residual =
-            new BoardCornerResidual(design_config, id, corners[i], *px, options.detection_sigma_px);
-        // A corner the first guess cannot image (its guessed place beyond the mirror's rim)
-        // would stop the solver at its first step: it is left out, counted as rejected.
-        double r[2];
-        if (!(*residual)(fp.intrinsics(), fp.mirror_block(index), poses[b].data(), r)) {
-          delete residual;
-          ++fit.rejected[index];
-          continue;
-        }
-        auto* cost = new ceres::NumericDiffCostFunction<BoardCornerResidual, ceres::CENTRAL, 2,
-                                                        kIntrinsicCount, kMirrorCount, 6>(residual);
-        fp.blocks[index].push_back(fp.problem.AddResidualBlock(
-            cost, nullptr, fp.intrinsics(), fp.mirror_block(index), poses[b].data()));
-      }
+  // Two stages. A point imaged near a rim can cross it as the estimate moves (the design's
+  // Mirror 2 image is ≈ 20 px from the built one's), and the solver stops at the first point
+  // it cannot image. So the first fit takes the corners the first guess images with a wide
+  // margin (kGuessMargin of elevation either way about the mirror's focus), the second starts
+  // from the first and takes every corner the first's estimate images with a narrow one.
+  constexpr double kGuessMargin = 0.06, kRefineMargin = 0.005;  // rad
+  const auto images_with_margin = [](const optics::TwoMirrorCamera& c, optics::MirrorId id,
+                                     const Eigen::Vector3d& point, double margin) {
+    const Eigen::Vector3d focus = c.focus(id), q = point - focus;
+    const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(q);
+    if (!(across.norm() > 0.0)) return false;
+    for (const double turn : {0.0, -margin, margin}) {
+      const Eigen::Vector3d moved =
+          focus + Eigen::AngleAxisd(turn, across.normalized()).toRotationMatrix() * q;
+      if (!c.ProjectExact(moved, id)) return false;
     }
-  }
-  fp.nuisance_parameters = 6 * static_cast<int>(used.size());
-  for (int index = 0; index < 2; ++index) {
-    if (Status st = CheckCount(index, static_cast<int>(fp.blocks[index].size()), options,
-                               "checkerboard corners");
-        !st) {
-      return st.error();
-    }
-  }
-  OMNIGUIDE_ASSIGN_OR_RETURN(TwoMirrorFit solved, Solve(fp, design_config, options, fit, start));
-  for (const std::array<double, 6>& p : poses) {
+    return true;
+  };
+  const auto pose_of = [](const std::array<double, 6>& p) {
     const Eigen::Vector3d r(p[0], p[1], p[2]);
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     if (r.norm() > 0.0) T.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
     T.translation() = Eigen::Vector3d(p[3], p[4], p[5]);
-    solved.T_cam_board.push_back(T);
+    return T;
+  };
+  // Adds the corners `estimate` images with `margin` to `problem`, its poses `stage_poses`.
+  const auto add_corners = [&](FitProblem& problem, std::vector<std::array<double, 6>>& stage_poses,
+                               const optics::TwoMirrorCamera& estimate, double margin,
+                               std::array<int, 2>& left_out) {
+    for (std::size_t b = 0; b < used.size(); ++b) {
+      const Eigen::Isometry3d T = pose_of(stage_poses[b]);
+      for (int index = 0; index < 2; ++index) {
+        const optics::MirrorId id =
+            index == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2;
+        for (int i = 0; i < layout.corner_count(); ++i) {
+          const std::optional<Eigen::Vector2d>& px = used[b]->pixel[index][i];
+          if (!px || !px->allFinite()) continue;
+          if (!images_with_margin(estimate, id, T * corners[i], margin)) {
+            ++left_out[index];
+            continue;
+          }
+          auto* cost = new ceres::NumericDiffCostFunction<BoardCornerResidual, ceres::CENTRAL, 2,
+                                                          kIntrinsicCount, kMirrorCount, 6>(
+              new BoardCornerResidual(design_config, id, corners[i], *px,
+                                      options.detection_sigma_px));
+          problem.blocks[index].push_back(
+              problem.problem.AddResidualBlock(cost, nullptr, problem.intrinsics(),
+                                               problem.mirror_block(index), stage_poses[b].data()));
+        }
+      }
+    }
+    problem.nuisance_parameters = 6 * static_cast<int>(used.size());
+    for (int index = 0; index < 2; ++index) {
+      if (Status st = CheckCount(index, static_cast<int>(problem.blocks[index].size()), options,
+                                 "checkerboard corners");
+          !st) {
+        return st;
+      }
+    }
+    return Status{};
+  };
+  std::array<int, 2> guess_left_out{};
+  if (Status st = add_corners(fp, poses, design, kGuessMargin, guess_left_out); !st) {
+    return st.error();
   }
+  OMNIGUIDE_ASSIGN_OR_RETURN(const TwoMirrorFit first,
+                             Solve(fp, design_config, options, fit, start));
+  OMNIGUIDE_ASSIGN_OR_RETURN(const optics::TwoMirrorCamera first_camera,
+                             optics::TwoMirrorCamera::Create(first.config));
+  FitProblem refine;
+  refine.parameters = first.parameters;
+  std::vector<std::array<double, 6>> refined_poses = poses;  // moved by the first solve
+  std::array<int, 2> left_out{};
+  if (Status st = add_corners(refine, refined_poses, first_camera, kRefineMargin, left_out); !st) {
+    return st.error();
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(TwoMirrorFit solved,
+                             Solve(refine, design_config, options, fit, start));
+  solved.iterations += first.iterations;
+  for (int index = 0; index < 2; ++index) solved.rejected[index] += left_out[index];
+  for (const std::array<double, 6>& p : refined_poses) solved.T_cam_board.push_back(pose_of(p));
   return solved;
 }
 
