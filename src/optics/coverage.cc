@@ -34,9 +34,14 @@ class GroundViewer {
   const Pose3& T_cam_base() const { return T_cam_base_; }
 
   GroundView View(const Eigen::Vector2d& ground_base) const {
-    const Eigen::Vector3d g(ground_base.x(), ground_base.y(), 0.0);
-    if (g.x() >= lo_.x() && g.x() <= hi_.x() && g.y() >= lo_.y() && g.y() <= hi_.y()) {
-      return GroundView::kNone;  // under the robot
+    return View(Eigen::Vector3d(ground_base.x(), ground_base.y(), 0.0));
+  }
+
+  // Any point in the base frame: on the ground, or above it (an obstacle's face).
+  GroundView View(const Eigen::Vector3d& g) const {
+    if (g.x() >= lo_.x() && g.x() <= hi_.x() && g.y() >= lo_.y() && g.y() <= hi_.y() &&
+        g.z() <= hi_.z()) {
+      return GroundView::kNone;  // under or in the robot
     }
     const Eigen::Vector3d p_ccs = T_cam_base_ * g;
     bool seen[2] = {false, false};
@@ -68,7 +73,7 @@ StereoProbe Probe(const GroundViewer& viewer, const CoverageOptions& options,
   StereoProbe probe;
   double run_start = -1.0;
   for (double s = 0.0; s <= options.probe_length; s += options.probe_step) {
-    const bool both = viewer.View(s * direction) == GroundView::kBoth;
+    const bool both = viewer.View(Eigen::Vector2d(s * direction)) == GroundView::kBoth;
     if (both && run_start < 0.0) run_start = s;
     const bool run_ends = !both || s + options.probe_step > options.probe_length;
     if (run_start >= 0.0 && run_ends) {
@@ -179,6 +184,76 @@ Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
   map.lens_height_m = (T_base_cam * camera.lens_centre()).z();
   map.lens_clearance_m = map.lens_height_m - options.body.height;
   return map;
+}
+
+GroundView ViewOfPoint(const TwoMirrorCamera& camera, const RobotBodyBox& body,
+                       const Eigen::Vector3d& point_base) {
+  return GroundViewer(camera, body).View(point_base);
+}
+
+bool StereoEnvelopeOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& reason) {
+    if (error) *error = reason;
+    return false;
+  };
+  if (!(min_distance >= 0.0 && max_distance > min_distance && max_distance <= 50.0))
+    return fail("the envelope's distances must satisfy 0 <= min < max <= 50 m");
+  if (!(distance_step > 0.0) || (max_distance - min_distance) / distance_step > 10000.0)
+    return fail("the envelope's distance step must be > 0 and give at most 10000 columns");
+  if (!(max_height > 0.0 && max_height <= 10.0)) return fail("the envelope's height in (0, 10] m");
+  if (!(height_step > 0.0) || max_height / height_step > 10000.0)
+    return fail("the envelope's height step must be > 0 and give at most 10000 rows");
+  if (!std::isfinite(lateral) || std::abs(lateral) > 10.0)
+    return fail("the envelope's lateral offset must be within 10 m");
+  if (!(pixel_sigma > 0.0) || !std::isfinite(pixel_sigma))
+    return fail("pixel_sigma must be > 0 px");
+  return true;
+}
+
+Expected<StereoEnvelope> ComputeStereoEnvelope(const TwoMirrorCamera& camera,
+                                               const StereoEnvelopeOptions& options) {
+  std::string reason;
+  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
+  const GroundViewer viewer(camera, options.body);
+  StereoEnvelope envelope;
+  envelope.max_height = options.max_height;
+  envelope.full_height_from_m = std::numeric_limits<double>::infinity();
+  const int rows = static_cast<int>(std::floor(options.max_height / options.height_step + 1e-9));
+  const int columns = static_cast<int>(
+      std::floor((options.max_distance - options.min_distance) / options.distance_step + 1e-9));
+  const auto range_sigma = [&](const Eigen::Vector3d& p_base) {
+    const Eigen::Vector3d p = viewer.T_cam_base() * p_base;
+    const std::optional<StereoPoint> stereo =
+        camera.Triangulate(camera.ProjectClosedForm(p, MirrorId::kMirror1),
+                           camera.ProjectClosedForm(p, MirrorId::kMirror2), options.pixel_sigma);
+    return stereo ? stereo->range_sigma : std::numeric_limits<double>::quiet_NaN();
+  };
+  for (int c = 0; c <= columns; ++c) {
+    StereoEnvelopeColumn column;
+    column.distance = options.min_distance + c * options.distance_step;
+    for (int r = 0; r <= rows; ++r) {
+      const double z = r * options.height_step;
+      const Eigen::Vector3d p(column.distance, options.lateral, z);
+      if (viewer.View(p) != GroundView::kBoth) continue;
+      if (!column.seen) {
+        column.seen = true;
+        column.low = z;
+      } else if (z - column.high > 1.5 * options.height_step) {
+        column.contiguous = false;
+      }
+      column.high = z;
+    }
+    if (column.seen) {
+      column.range_sigma_low = range_sigma({column.distance, options.lateral, column.low});
+      column.range_sigma_high = range_sigma({column.distance, options.lateral, column.high});
+      if (column.low <= 0.0 && column.high >= rows * options.height_step - 1e-9 &&
+          column.contiguous && !std::isfinite(envelope.full_height_from_m)) {
+        envelope.full_height_from_m = column.distance;
+      }
+    }
+    envelope.columns.push_back(column);
+  }
+  return envelope;
 }
 
 }  // namespace omniguide::optics

@@ -73,4 +73,42 @@ GroundView ViewOfGroundPoint(const TwoMirrorCamera& camera, const RobotBodyBox& 
 Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
                                             const CoverageOptions& options);
 
+/// What the camera sees of any point in the base frame (m): on the ground or above it.
+GroundView ViewOfPoint(const TwoMirrorCamera& camera, const RobotBodyBox& body,
+                       const Eigen::Vector3d& point_base);
+
+/// The stereo envelope ahead (issue 11, item 2): at each distance in front of the axle, which
+/// heights both mirrors see, so that an obstacle's top and bottom can be measured there. The
+/// height runs up to the guided person's (2.0 m), not the robot's: what the person walks into
+/// counts.
+struct StereoEnvelopeOptions {
+  double min_distance = 0.3;    ///< m ahead of the axle
+  double max_distance = 5.0;    ///< m
+  double distance_step = 0.05;  ///< m
+  double max_height = 2.0;      ///< m above the ground: the person's corridor
+  double height_step = 0.01;    ///< m
+  double lateral = 0.0;         ///< m to the left of the robot's axis (the slice's y)
+  double pixel_sigma = 0.5;     ///< px, for the range uncertainty
+  RobotBodyBox body;
+  bool IsValid(std::string* error) const;
+};
+
+struct StereoEnvelopeColumn {
+  double distance = 0.0;         ///< m ahead of the axle
+  bool seen = false;             ///< any height in stereo
+  double low = 0.0, high = 0.0;  ///< the lowest and highest heights in stereo (m)
+  bool contiguous = true;        ///< every height between low and high is in stereo
+  double range_sigma_low = 0.0, range_sigma_high = 0.0;  ///< m, at low and at high
+};
+
+struct StereoEnvelope {
+  std::vector<StereoEnvelopeColumn> columns;
+  double max_height = 0.0;
+  /// The nearest distance from which the whole corridor [0, max_height] is in stereo (inf: none).
+  double full_height_from_m = 0.0;
+};
+
+Expected<StereoEnvelope> ComputeStereoEnvelope(const TwoMirrorCamera& camera,
+                                               const StereoEnvelopeOptions& options = {});
+
 }  // namespace omniguide::optics
