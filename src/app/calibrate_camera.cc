@@ -252,15 +252,6 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
         {"boards_per_frame", per_frame},
         {"corners", {{"mirror1", corners[0]}, {"mirror2", corners[1]}}}};
     rig_frame = frames.front();  // the alignment checks' frame
-    if (!args.report.empty()) {
-      if (Status st = EnsureDirectory(args.report); !st) return st.error();
-      if (Status st = support::WriteImage(args.report + "/boards.png", frames.front()); !st)
-        return st.error();
-    }
-    if (simulated && args.holdout != "none") {
-      OMNIGUIDE_ASSIGN_OR_RETURN(
-          holdout, RigLandmarks(args.holdout.empty() ? "table44" : args.holdout, "--holdout"));
-    }
   } else if (args.detections_path.empty()) {
     OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3d> rig,
                                RigLandmarks(args.rig, "--rig"));
@@ -291,20 +282,24 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
                         {"image_shift_px",
                          {{"mirror1", {found.shift_px[0].x(), found.shift_px[0].y()}},
                           {"mirror2", {found.shift_px[1].x(), found.shift_px[1].y()}}}}};
-      if (!args.report.empty()) {
-        if (Status st = EnsureDirectory(args.report); !st) return st.error();
-        if (Status st = support::WriteImage(args.report + "/rig.png", rig_frame); !st)
-          return st.error();
-      }
     } else {
       detections = calib::DetectLandmarksExactly(truth, rig, args.noise_px, args.seed);
     }
-    const std::string holdout_rig = args.holdout.empty() ? "table44" : args.holdout;
-    if (simulated && holdout_rig != "none") {
-      OMNIGUIDE_ASSIGN_OR_RETURN(holdout, RigLandmarks(holdout_rig, "--holdout"));
-    }
   } else {
     OMNIGUIDE_ASSIGN_OR_RETURN(detections, ReadDetections(args.detections_path));
+  }
+  // The frame the calibration came from, in the report: the checkerboards' first, or the rig's.
+  if (!args.report.empty() && !rig_frame.empty()) {
+    if (Status st = EnsureDirectory(args.report); !st) return st.error();
+    if (Status st = support::WriteImage(args.report + (boards_mode ? "/boards.png" : "/rig.png"),
+                                        rig_frame);
+        !st) {
+      return st.error();
+    }
+  }
+  const std::string holdout_rig = args.holdout.empty() ? "table44" : args.holdout;
+  if (simulated && holdout_rig != "none") {
+    OMNIGUIDE_ASSIGN_OR_RETURN(holdout, RigLandmarks(holdout_rig, "--holdout"));
   }
 
   // The calibration, and how it predicts a landmark's pixel in each mirror.
@@ -489,9 +484,8 @@ Expected<Json> Calibrate(const CalibrateCameraArgs& args, const Streams& io) {
         calib::EvaluateLocator(truth, holdout, locate, args.noise_px, args.trials, eval_seed);
     const calib::LocationErrors uncalibrated = calib::EvaluateLocator(
         truth, holdout, calib::TriangulationLocator(design), args.noise_px, args.trials, eval_seed);
-    result["holdout"] = {{"rig", args.holdout.empty() ? "table44" : args.holdout},
-                         {"landmarks", holdout.size()},
-                         {"trials", args.trials}};
+    result["holdout"] = {
+        {"rig", holdout_rig}, {"landmarks", holdout.size()}, {"trials", args.trials}};
     result.update(ErrorsJson(calibrated));
     result["noise_floor"] = ErrorsJson(floor);
     result["uncalibrated"] = ErrorsJson(uncalibrated);

@@ -43,7 +43,6 @@ std::optional<Eigen::Vector2d> FramePixelOfViewPixel(const optics::TwoMirrorCame
 
 // One board found in one view, corners numbered as the finder returned them.
 struct Found {
-  int view = 0;
   std::vector<std::optional<Eigen::Vector2d>> pixel;  // frame px
   double off_centre = 0.0;                            // rad from the view's axis
 };
@@ -67,14 +66,20 @@ std::vector<std::optional<Eigen::Vector2d>> Reversed(
   return pixels;
 }
 
-// T_cam_board from the design's rays of the corners seen (nullopt: fewer than 4, degenerate).
-std::optional<Eigen::Isometry3d> DesignPose(const optics::TwoMirrorCamera& design, MirrorId mirror,
-                                            const std::vector<Eigen::Vector3d>& corners,
-                                            const std::vector<std::optional<Eigen::Vector2d>>& px) {
+double RotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a.transpose() * b).angle();
+}
+
+}  // namespace
+
+std::optional<Eigen::Isometry3d> BoardPoseFromDesign(
+    const optics::TwoMirrorCamera& design, MirrorId mirror,
+    const std::vector<Eigen::Vector3d>& corners,
+    const std::vector<std::optional<Eigen::Vector2d>>& pixels) {
   std::vector<Eigen::Vector3d> board, rays;
-  for (std::size_t i = 0; i < px.size(); ++i) {
-    if (!px[i]) continue;
-    const std::optional<optics::MirrorRay> ray = design.BackProject(*px[i], mirror);
+  for (std::size_t i = 0; i < pixels.size() && i < corners.size(); ++i) {
+    if (!pixels[i] || !pixels[i]->allFinite()) continue;
+    const std::optional<optics::MirrorRay> ray = design.BackProject(*pixels[i], mirror);
     if (!ray) continue;
     board.push_back(corners[i]);
     rays.push_back(ray->direction);
@@ -83,12 +88,6 @@ std::optional<Eigen::Isometry3d> DesignPose(const optics::TwoMirrorCamera& desig
   if (pose) pose->pretranslate(design.focus(mirror));
   return pose;
 }
-
-double RotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  return Eigen::AngleAxisd(a.transpose() * b).angle();
-}
-
-}  // namespace
 
 std::vector<Eigen::Vector3d> BoardLayout::InnerCorners() const {
   std::vector<Eigen::Vector3d> corners;
@@ -283,7 +282,6 @@ Expected<std::vector<BoardSighting>> BoardDetector::Detect(const cv::Mat& frame,
         break;
       }
       Found f;
-      f.view = k;
       Eigen::Vector2d mean_view = Eigen::Vector2d::Zero();
       for (const cv::Point2f& c : view_corners) {
         f.pixel.push_back(FramePixelOfViewPixel(design_, view, {c.x, c.y}));
@@ -379,7 +377,7 @@ Expected<std::vector<BoardSighting>> BoardDetector::Detect(const cv::Mat& frame,
                                0.5 * layout_.squares_y * layout_.square, 0.0);
   std::vector<std::optional<Eigen::Isometry3d>> pose1;
   for (const Found& f : found[0])
-    pose1.push_back(DesignPose(design_, MirrorId::kMirror1, corners, f.pixel));
+    pose1.push_back(BoardPoseFromDesign(design_, MirrorId::kMirror1, corners, f.pixel));
   std::vector<BoardSighting> sightings;
   for (const Found& f : found[0]) {
     BoardSighting s;
@@ -391,10 +389,10 @@ Expected<std::vector<BoardSighting>> BoardDetector::Detect(const cv::Mat& frame,
   std::vector<bool> paired(found[0].size(), false);
   for (const Found& f : found[1]) {
     const std::optional<Eigen::Isometry3d> as_found =
-        DesignPose(design_, MirrorId::kMirror2, corners, f.pixel);
+        BoardPoseFromDesign(design_, MirrorId::kMirror2, corners, f.pixel);
     const std::vector<std::optional<Eigen::Vector2d>> turned = Reversed(f.pixel);
     const std::optional<Eigen::Isometry3d> as_turned =
-        DesignPose(design_, MirrorId::kMirror2, corners, turned);
+        BoardPoseFromDesign(design_, MirrorId::kMirror2, corners, turned);
     int best = -1;
     double best_distance = 0.5 * board_extent;
     for (std::size_t j = 0; j < found[0].size(); ++j) {

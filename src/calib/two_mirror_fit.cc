@@ -1,7 +1,5 @@
 #include "omniguide/calib/two_mirror_fit.h"
 
-#include "omniguide/calib/board_pose.h"
-
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
@@ -404,6 +402,17 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
   return fit;
 }
 
+// A landmark's residual in one mirror (its pixel there present and finite), on fp's blocks.
+void AddLandmarkResidual(FitProblem& fp, const optics::TwoMirrorCameraConfig& design_config,
+                         optics::MirrorId id, const LandmarkDetection& d, double sigma_px) {
+  const int index = MirrorIndex(id);
+  auto* cost = new ceres::NumericDiffCostFunction<ReprojectionResidual, ceres::CENTRAL, 2,
+                                                  kIntrinsicCount, kMirrorCount>(
+      new ReprojectionResidual(design_config, id, d.position, *d.pixel[index], sigma_px));
+  fp.blocks[index].push_back(
+      fp.problem.AddResidualBlock(cost, nullptr, fp.intrinsics(), fp.mirror_block(index)));
+}
+
 optics::TwoMirrorCameraConfig DesignConfig(const optics::TwoMirrorCamera& design) {
   optics::TwoMirrorCameraConfig config = design.config();
   config.as_built = optics::AsBuilt();
@@ -426,12 +435,7 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
     for (std::size_t k = 0; k < detections.size(); ++k) {
       const LandmarkDetection& d = detections[k];
       if (!d.pixel[index] || !d.pixel[index]->allFinite() || !d.position.allFinite()) continue;
-      auto* cost = new ceres::NumericDiffCostFunction<ReprojectionResidual, ceres::CENTRAL, 2,
-                                                      kIntrinsicCount, kMirrorCount>(
-          new ReprojectionResidual(design_config, id, d.position, *d.pixel[index],
-                                   options.detection_sigma_px));
-      fp.blocks[index].push_back(
-          fp.problem.AddResidualBlock(cost, nullptr, fp.intrinsics(), fp.mirror_block(index)));
+      AddLandmarkResidual(fp, design_config, id, d, options.detection_sigma_px);
       fp.sources[index].push_back(static_cast<int>(k));
     }
     const int seen = static_cast<int>(fp.blocks[index].size());
@@ -474,13 +478,7 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
       const optics::MirrorId id =
           index == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2;
       for (const int k : fp.sources[index]) {
-        const LandmarkDetection& d = detections[k];
-        auto* cost = new ceres::NumericDiffCostFunction<ReprojectionResidual, ceres::CENTRAL, 2,
-                                                        kIntrinsicCount, kMirrorCount>(
-            new ReprojectionResidual(design_config, id, d.position, *d.pixel[index],
-                                     options.detection_sigma_px));
-        narrow.blocks[index].push_back(narrow.problem.AddResidualBlock(
-            cost, nullptr, narrow.intrinsics(), narrow.mirror_block(index)));
+        AddLandmarkResidual(narrow, design_config, id, detections[k], options.detection_sigma_px);
       }
     }
     TwoMirrorFitOptions no_outliers = options;
@@ -522,19 +520,11 @@ Expected<TwoMirrorFit> FitTwoMirrorModelToBoards(const std::vector<BoardSighting
                                    kMirrorKeys[m] + ", the board " +
                                    std::to_string(layout.corner_count()));
       }
-      std::vector<Eigen::Vector3d> points, rays;
-      for (int i = 0; i < layout.corner_count(); ++i) {
-        if (!board.pixel[m][i] || !board.pixel[m][i]->allFinite()) continue;
-        const std::optional<optics::MirrorRay> ray = design.BackProject(
-            *board.pixel[m][i], m == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2);
-        if (!ray) continue;
-        points.push_back(corners[i]);
-        rays.push_back(ray->direction);
-      }
-      std::optional<Eigen::Isometry3d> pose = BoardPoseFromRays(points, rays);
-      if (ok || !pose) continue;
-      pose->pretranslate(
-          design.focus(m == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2));
+      if (ok) continue;  // the count of the other mirror is still checked
+      const std::optional<Eigen::Isometry3d> pose = BoardPoseFromDesign(
+          design, m == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2, corners,
+          board.pixel[m]);
+      if (!pose) continue;
       const Eigen::AngleAxisd rotation(pose->linear());
       const Eigen::Vector3d r = rotation.angle() * rotation.axis();
       poses.push_back({r.x(), r.y(), r.z(), pose->translation().x(), pose->translation().y(),

@@ -68,6 +68,15 @@ class GroundViewer {
   Eigen::Vector3d lo_, hi_;
 };
 
+// The triangulated range's 1-σ (m) of a point both mirrors see (CCS), NaN where the pair
+// does not triangulate.
+double RangeSigma(const TwoMirrorCamera& camera, const Eigen::Vector3d& p_ccs, double pixel_sigma) {
+  const std::optional<StereoPoint> stereo =
+      camera.Triangulate(camera.ProjectClosedForm(p_ccs, MirrorId::kMirror1),
+                         camera.ProjectClosedForm(p_ccs, MirrorId::kMirror2), pixel_sigma);
+  return stereo ? stereo->range_sigma : std::numeric_limits<double>::quiet_NaN();
+}
+
 StereoProbe Probe(const GroundViewer& viewer, const CoverageOptions& options,
                   const Eigen::Vector2d& direction) {
   StereoProbe probe;
@@ -142,11 +151,8 @@ Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
         const std::size_t index = static_cast<std::size_t>(row) * map.cells_x + col;
         map.view[index] = view;
         if (view != GroundView::kBoth) continue;
-        const Eigen::Vector3d p = T_cam_base * Eigen::Vector3d(g.x(), g.y(), 0.0);
-        const std::optional<StereoPoint> stereo = camera.Triangulate(
-            camera.ProjectClosedForm(p, MirrorId::kMirror1),
-            camera.ProjectClosedForm(p, MirrorId::kMirror2), options.pixel_sigma);
-        if (stereo) map.range_sigma[index] = static_cast<float>(stereo->range_sigma);
+        map.range_sigma[index] = static_cast<float>(RangeSigma(
+            camera, T_cam_base * Eigen::Vector3d(g.x(), g.y(), 0.0), options.pixel_sigma));
       }
     }
   };
@@ -222,12 +228,9 @@ Expected<StereoEnvelope> ComputeStereoEnvelope(const TwoMirrorCamera& camera,
   const int columns = static_cast<int>(
       std::floor((options.max_distance - options.min_distance) / options.distance_step + 1e-9));
   const auto range_sigma = [&](const Eigen::Vector3d& p_base) {
-    const Eigen::Vector3d p = viewer.T_cam_base() * p_base;
-    const std::optional<StereoPoint> stereo =
-        camera.Triangulate(camera.ProjectClosedForm(p, MirrorId::kMirror1),
-                           camera.ProjectClosedForm(p, MirrorId::kMirror2), options.pixel_sigma);
-    return stereo ? stereo->range_sigma : std::numeric_limits<double>::quiet_NaN();
+    return RangeSigma(camera, viewer.T_cam_base() * p_base, options.pixel_sigma);
   };
+
   for (int c = 0; c <= columns; ++c) {
     StereoEnvelopeColumn column;
     column.distance = options.min_distance + c * options.distance_step;

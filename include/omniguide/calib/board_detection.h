@@ -55,6 +55,14 @@ struct BoardSighting {
   int corners_seen(int mirror) const;
 };
 
+/// T_cam_board from the design's rays of a sighting's corners in one mirror (pixels[i] is
+/// corners[i], nullopt: not seen), the view point at the mirror's focus; nullopt for fewer
+/// than 4 corners or a degenerate layout. The first guess of a board's pose.
+std::optional<Eigen::Isometry3d> BoardPoseFromDesign(
+    const optics::TwoMirrorCamera& design, optics::MirrorId mirror,
+    const std::vector<Eigen::Vector3d>& corners,
+    const std::vector<std::optional<Eigen::Vector2d>>& pixels);
+
 /// Boards posed at T_cam_board as `camera` (usually as built) images their corners, each pixel
 /// with Gaussian noise of `pixel_sigma` px per axis (fixed `seed`), one sighting per pose: a
 /// checkerboard session without the rendering and the finder. A corner a mirror does not show
