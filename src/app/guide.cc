@@ -118,6 +118,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   sim_options.render.threads = args.threads;
   sim_options.guided_person = true;
   sim_options.start_pose = args.start_offset;
+  sim_options.sonar.front_polling = robot::GuideFrontPolling();
   Expected<std::unique_ptr<sim::Simulator>> created =
       sim::Simulator::Create(world, inputs->camera, sim_options, seed);
   if (!created) return FailMission(err, created.error());
@@ -131,8 +132,6 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   mission::GuideMission mission(sim.camera(), sim.drive(), sim.sonar(), sim.clock(),
                                 inputs->perception_camera, inputs->odometer.model, map, options);
 
-  const int steps_per_cycle =
-      std::max(1, static_cast<int>(std::lround(options.cycle_period / sim_options.time_step)));
   const bool show_progress = args.progress && isatty(STDERR_FILENO);
   RouteTruth route_truth(scene, world);
   const std::vector<Eigen::Vector2d>& taught = map.truth_path;
@@ -201,8 +200,9 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       next_progress = r.time + 1.0;
     }
   };
-  const auto advance = [&](double) {
-    for (int k = 0; k < steps_per_cycle; ++k) sim.Step();
+  const auto advance = [&](double dt) {
+    const int steps = std::max(1, static_cast<int>(std::lround(dt / sim_options.time_step)));
+    for (int k = 0; k < steps; ++k) sim.Step();
   };
   Expected<mission::GuideResult> guided = mission.Run(advance, observe);
   if (show_progress) err << "\n";

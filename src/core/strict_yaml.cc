@@ -42,6 +42,10 @@ Error Object::Fail(std::string_view key, const std::string& reason) const {
 }
 
 Status Object::CheckKeys(std::initializer_list<std::string_view> known) const {
+  return CheckKeys(std::vector<std::string_view>(known));
+}
+
+Status Object::CheckKeys(const std::vector<std::string_view>& known) const {
   if (!node_.IsMap()) return Fail("", "expected a mapping of keys to values");
   for (const auto& entry : node_) {
     const std::string key = entry.first.as<std::string>();

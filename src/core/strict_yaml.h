@@ -25,6 +25,7 @@ class Object {
 
   /// Fails unless the node is a mapping whose keys are all in `known`.
   Status CheckKeys(std::initializer_list<std::string_view> known) const;
+  Status CheckKeys(const std::vector<std::string_view>& known) const;
   bool Has(std::string_view key) const;
   /// Length of the sequence at `key` (0 when absent or not a sequence).
   std::size_t SequenceSize(std::string_view key) const;

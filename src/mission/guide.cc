@@ -45,14 +45,20 @@ const char* ToString(GuideMode mode) {
 
 bool GuideOptions::IsValid(std::string* error) const {
   if (!perception.IsValid(error) || !follower.IsValid(error) || !sync.IsValid(error) ||
-      !route.IsValid(error) || !safety.IsValid(error) || !anchor.IsValid(error)) {
+      !route.IsValid(error) || !safety.IsValid(error) || !anchor.IsValid(error) ||
+      !collision.IsValid(error)) {
     return false;
   }
   if (!(cycle_period > 0.0 && cycle_period <= 1.0 && max_time > 0.0 && arrival_deceleration > 0.0 &&
         arrival_creep_speed > 0.0 && corner_zone >= 0.0 && turn_clearance >= 0.0 &&
         straight_threshold > 0.0 && start_offset_sigma > 0.0 && start_heading_sigma > 0.0 &&
-        reacquire_offset_sigma > 0.0 && reacquire_heading_sigma > 0.0 && steer_full_speed > 0.0)) {
-    if (error) *error = "guide: cycle period in (0, 1] s; max time, sigmas and speeds > 0";
+        monitor_period > 0.0 && monitor_period <= cycle_period && reacquire_offset_sigma > 0.0 &&
+        reacquire_heading_sigma > 0.0 && steer_full_speed > 0.0)) {
+    if (error) {
+      *error =
+          "guide: cycle period in (0, 1] s, monitor period in (0, cycle period]; max time, "
+          "sigmas and speeds > 0";
+    }
     return false;
   }
   return true;
@@ -137,6 +143,23 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   nav::SpeedSync sync(options_.sync);
   nav::RouteTracker tracker(map_.planned, options_.route);
   const nav::SafetySupervisor supervisor(options_.safety);
+  nav::CollisionMonitor monitor(options_.collision, drive_.limits());
+  nav::CollisionZone last_zone = nav::CollisionZone::kClear;
+  // The collision monitor's stop, between cycles too; logs and counts each new stop.
+  const auto monitor_gate = [&](const robot::VelocityCommand& wanted, const robot::SonarScan& scan,
+                                double speed) {
+    const nav::CollisionVerdict v = monitor.Gate(wanted, scan, clock_.Now(), speed);
+    if (v.zone == nav::CollisionZone::kStop && last_zone != nav::CollisionZone::kStop) {
+      ++result.obstacle_stops;
+      log(fmt::format("obstacle stop: {} at {:.2f} m ahead of the front edge", v.source,
+                      v.nearest_ahead));
+    } else if (v.zone != nav::CollisionZone::kStop && last_zone == nav::CollisionZone::kStop) {
+      log("obstacle stop: clear, going on");
+      sync.StartOff(clock_.Now());
+    }
+    last_zone = v.zone;
+    return v;
+  };
   // The map frame is the taught start: the robot believes it stands on the start node.
   DeadReckoner reckoner(odometer_, options_.straight_threshold, options_.anchor, curb_on_right,
                         Pose2{start.position.x(), start.position.y(), start.heading});
@@ -360,11 +383,35 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       sync.StartOff(record.time);
     }
     last_stop = verdict.reason;
-    record.sent = verdict.command;
-    if (Status s = drive_.Command(verdict.command); !s) log("drive refused: " + s.error().message);
+    // The collision monitor overrides every other command (close range: the front sonars).
+    const nav::CollisionVerdict collision = monitor_gate(
+        verdict.command, scan, odometry_ok ? odometry.velocity.linear : record.sync.speed);
+    if (collision.zone == nav::CollisionZone::kStop) sync.HoldSpeed(0.0);
+    record.collision = collision.zone;
+    record.nearest_ahead = collision.nearest_ahead;
+    record.sent = collision.command;
+    if (Status s = drive_.Command(record.sent); !s) log("drive refused: " + s.error().message);
     if (observer) observer(record);
     ++result.cycles;
-    advance(options_.cycle_period);
+    // Until the next cycle, the monitor runs on each firing; it can only stop the robot.
+    double waited = 0.0;
+    while (waited < options_.cycle_period - 1e-9) {
+      const double step = std::min(options_.monitor_period, options_.cycle_period - waited);
+      advance(step);
+      waited += step;
+      if (waited >= options_.cycle_period - 1e-9) break;
+      const robot::Odometry now = drive_.ReadOdometry();
+      const nav::CollisionVerdict between = monitor_gate(
+          record.sent, sonar_.Read(), Finite(now) ? now.velocity.linear : record.sent.linear);
+      if (between.zone == nav::CollisionZone::kStop && !record.sent.emergency_stop &&
+          (record.sent.linear != 0.0 || record.sent.angular != 0.0)) {
+        record.sent = between.command;
+        sync.HoldSpeed(0.0);
+        if (Status s = drive_.Command(record.sent); !s) {
+          log("drive refused: " + s.error().message);
+        }
+      }
+    }
   }
   (void)drive_.Command({});
   odometry = drive_.ReadOdometry();

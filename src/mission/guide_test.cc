@@ -53,6 +53,7 @@ GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {}) {
   world.faults = faults;
   sim::SimulatorOptions sim_options;
   sim_options.guided_person = true;
+  sim_options.sonar.front_polling = robot::GuideFrontPolling();
   sim_options.start_pose = start;
   std::unique_ptr<sim::Simulator> sim =
       *sim::Simulator::Create(world, rig.camera(), sim_options, 7);
@@ -144,6 +145,7 @@ TEST(GuideMissionTest, AMapWithoutPlannedNodesIsRefused) {
   testing::PerceptionRig rig("straight_short", 2);
   sim::SimulatorOptions sim_options;
   sim_options.guided_person = true;
+  sim_options.sonar.front_polling = robot::GuideFrontPolling();
   std::unique_ptr<sim::Simulator> sim =
       *sim::Simulator::Create(rig.world(), rig.camera(), sim_options);
   nav::PathMap map = StraightShortMap();

@@ -7,13 +7,23 @@
 namespace omniguide::robot {
 
 bool DriveLimits::IsValid(std::string* error) const {
-  for (double value : {max_linear, max_angular, acceleration, deceleration, angular_acceleration}) {
+  for (double value : {max_linear, max_angular, acceleration, deceleration, angular_acceleration,
+                       emergency_deceleration}) {
     if (!std::isfinite(value) || value <= 0.0) {
       if (error) *error = "drive limits must be positive and finite";
       return false;
     }
   }
+  if (emergency_deceleration < deceleration) {
+    if (error) *error = "the emergency deceleration must be at least the normal deceleration";
+    return false;
+  }
   return true;
+}
+
+const std::vector<int>& GuideFrontPolling() {
+  static const std::vector<int> sequence{3, 4, 2, 5, 3, 4, 1, 6};
+  return sequence;
 }
 
 const std::array<SonarMount, kSonarCount>& PioneerSonarRing() {

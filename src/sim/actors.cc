@@ -75,6 +75,57 @@ std::vector<VerticalCylinder> WalkerLegs(const Follower& gait, const Eigen::Vect
   return legs;
 }
 
+std::optional<double> AppearanceTime(const Presence& presence, double time, double distance,
+                                     bool guide_phase) {
+  if (presence.guide_only && !guide_phase) return std::nullopt;
+  if (presence.from_time) {
+    return time >= *presence.from_time ? presence.from_time : std::nullopt;
+  }
+  if (presence.from_distance) {
+    return distance >= *presence.from_distance ? std::optional<double>(time) : std::nullopt;
+  }
+  return 0.0;
+}
+
+std::optional<double> PresentFor(const Presence& presence, std::optional<double> appeared_at,
+                                 double time) {
+  if (!appeared_at || time < *appeared_at) return std::nullopt;
+  const double elapsed = time - *appeared_at;
+  if (presence.duration && elapsed >= *presence.duration) return std::nullopt;
+  return elapsed;
+}
+
+PedestrianState PedestrianAt(const Pedestrian& pedestrian, double elapsed) {
+  const std::vector<Eigen::Vector2d>& path = pedestrian.path;
+  PedestrianState state;
+  state.position = path.front();
+  if (path.size() > 1) {
+    const Eigen::Vector2d first = path[1] - path[0];
+    state.heading = std::atan2(first.y(), first.x());
+  }
+  double left = std::max(0.0, elapsed - pedestrian.wait) * pedestrian.speed;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector2d step = path[i] - path[i - 1];
+    const double length = step.norm();
+    state.heading = std::atan2(step.y(), step.x());
+    const double along = std::min(left, length);
+    state.position = path[i - 1] + step * (along / length);
+    state.walked += along;
+    left -= along;
+    if (left <= 0.0) break;
+  }
+  return state;
+}
+
+std::vector<VerticalCylinder> PedestrianSolids(const Pedestrian& pedestrian, const Follower& gait,
+                                               const PedestrianState& state) {
+  std::vector<VerticalCylinder> solids =
+      WalkerLegs(gait, state.position, state.heading, state.walked);
+  solids.push_back({state.position.cast<float>(), static_cast<float>(pedestrian.body_radius),
+                    static_cast<float>(gait.leg_height), static_cast<float>(pedestrian.height)});
+  return solids;
+}
+
 std::vector<VerticalCylinder> FollowerModel::LegsAt(double time) const {
   if (!follower_.enabled) return {};
   const double s = ArcLengthAt(time);

@@ -136,5 +136,50 @@ TEST(GuidedPersonTest, StandsAtTheStartUntilTheRobotSetsOff) {
   EXPECT_GT(person.walked(), 0.3);
 }
 
+TEST(PedestrianTest, StandsForItsWaitThenWalksThePathAtItsSpeedAndStaysAtTheEnd) {
+  Pedestrian pedestrian;
+  pedestrian.path = {{10.0, 0.0}, {10.0, 2.0}, {12.0, 2.0}};
+  pedestrian.speed = 1.0;
+  pedestrian.wait = 5.0;
+  EXPECT_EQ(PedestrianAt(pedestrian, 0.0).position, Eigen::Vector2d(10.0, 0.0));
+  EXPECT_EQ(PedestrianAt(pedestrian, 4.9).position, Eigen::Vector2d(10.0, 0.0));
+  EXPECT_NEAR(PedestrianAt(pedestrian, 4.9).heading, M_PI / 2, 1e-12);  // facing the path
+  EXPECT_TRUE(PedestrianAt(pedestrian, 6.5).position.isApprox(Eigen::Vector2d(10.0, 1.5)));
+  const PedestrianState turned = PedestrianAt(pedestrian, 8.0);
+  EXPECT_TRUE(turned.position.isApprox(Eigen::Vector2d(11.0, 2.0)));
+  EXPECT_NEAR(turned.heading, 0.0, 1e-12);
+  EXPECT_NEAR(turned.walked, 3.0, 1e-12);
+  EXPECT_TRUE(PedestrianAt(pedestrian, 60.0).position.isApprox(Eigen::Vector2d(12.0, 2.0)));
+  // Two shanks and the body above them, to the pedestrian's height.
+  const std::vector<VerticalCylinder> solids =
+      PedestrianSolids(pedestrian, Follower{}, PedestrianAt(pedestrian, 0.0));
+  ASSERT_EQ(solids.size(), 3u);
+  EXPECT_FLOAT_EQ(solids[2].z_max, static_cast<float>(pedestrian.height));
+  EXPECT_FLOAT_EQ(solids[2].z_min, solids[0].z_max);
+  EXPECT_FLOAT_EQ(solids[2].radius, static_cast<float>(pedestrian.body_radius));
+}
+
+TEST(PresenceTest, TriggersByTimeOrDistanceOnlyInTheirPhaseAndGoAfterTheirDuration) {
+  Presence always;
+  EXPECT_EQ(AppearanceTime(always, 3.0, 0.0, false), 0.0);
+  Presence guide;
+  guide.guide_only = true;
+  EXPECT_FALSE(AppearanceTime(guide, 3.0, 0.0, false).has_value());  // taught without it
+  EXPECT_EQ(AppearanceTime(guide, 3.0, 0.0, true), 0.0);
+  Presence timed;
+  timed.from_time = 4.0;
+  EXPECT_FALSE(AppearanceTime(timed, 3.9, 100.0, true).has_value());
+  EXPECT_EQ(AppearanceTime(timed, 9.0, 0.0, true), 4.0);
+  Presence near;
+  near.from_distance = 20.0;
+  near.duration = 12.0;
+  EXPECT_FALSE(AppearanceTime(near, 30.0, 19.9, true).has_value());
+  EXPECT_EQ(AppearanceTime(near, 30.0, 20.0, true), 30.0);
+  EXPECT_FALSE(PresentFor(near, std::nullopt, 31.0).has_value());
+  EXPECT_FALSE(PresentFor(near, 30.0, 29.0).has_value());
+  EXPECT_EQ(PresentFor(near, 30.0, 41.0), 11.0);
+  EXPECT_FALSE(PresentFor(near, 30.0, 42.0).has_value());  // cleared
+}
+
 }  // namespace
 }  // namespace omniguide::sim

@@ -31,8 +31,9 @@ DriveModel::DriveModel(const Drift& drift, const Noise& noise, std::uint64_t see
 
 void DriveModel::SetTarget(const robot::VelocityCommand& command) {
   const robot::DriveLimits& l = options_.limits;
-  target_.linear = std::clamp(command.linear, -l.max_linear, l.max_linear);
-  target_.angular = std::clamp(command.angular, -l.max_angular, l.max_angular);
+  emergency_ = command.emergency_stop;
+  target_.linear = emergency_ ? 0.0 : std::clamp(command.linear, -l.max_linear, l.max_linear);
+  target_.angular = emergency_ ? 0.0 : std::clamp(command.angular, -l.max_angular, l.max_angular);
 }
 
 void DriveModel::EndStraightRun() {
@@ -42,7 +43,8 @@ void DriveModel::EndStraightRun() {
 
 void DriveModel::Step(double dt) {
   const robot::DriveLimits& l = options_.limits;
-  velocity_.linear = Approach(velocity_.linear, target_.linear, l.acceleration, l.deceleration, dt);
+  const double deceleration = emergency_ ? l.emergency_deceleration : l.deceleration;
+  velocity_.linear = Approach(velocity_.linear, target_.linear, l.acceleration, deceleration, dt);
   velocity_.angular = Approach(velocity_.angular, target_.angular, l.angular_acceleration,
                                l.angular_acceleration, dt);
   const double ds = velocity_.linear * dt, dtheta = velocity_.angular * dt;

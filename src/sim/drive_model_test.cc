@@ -64,5 +64,24 @@ TEST(DriveModelTest, SameSeedSameTruthOtherSeedOtherNoise) {
   EXPECT_NE(a.true_distance(), a.distance());
 }
 
+TEST(DriveModelTest, AnEmergencyStopBrakesAtTheEmergencyDeceleration) {
+  const robot::DriveLimits limits;
+  for (const bool emergency : {false, true}) {
+    DriveModel drive(Drift{}, Noise{}, 1);
+    drive.SetTarget({0.9, 0.0});
+    while (drive.velocity().linear < 0.9 - 1e-9) drive.Step(0.01);
+    const double before = drive.distance();
+    robot::VelocityCommand stop;
+    stop.linear = 0.5;  // ignored by an emergency stop
+    stop.emergency_stop = emergency;
+    if (!emergency) stop.linear = 0.0;
+    drive.SetTarget(stop);
+    while (drive.velocity().linear > 0.0) drive.Step(0.01);
+    const double deceleration = emergency ? limits.emergency_deceleration : limits.deceleration;
+    // v²/(2a), to within a step's travel.
+    EXPECT_NEAR(drive.distance() - before, 0.81 / (2.0 * deceleration), 0.01) << emergency;
+  }
+}
+
 }  // namespace
 }  // namespace omniguide::sim

@@ -259,6 +259,9 @@ Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vect
     case SurfaceKind::kLeg:
       albedo = world.follower.colour;
       break;
+    case SurfaceKind::kPedestrian:
+      albedo = world.pedestrians[hit->index].colour;
+      break;
     case SurfaceKind::kRobotBody:
       albedo = kRobotBody;
       break;

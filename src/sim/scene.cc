@@ -295,7 +295,7 @@ Scene::Scene(const World& world) : world_(world), route_(world.route.centerline)
                                      0.0f, static_cast<float>(o.size.z())});
       obstacle_cylinder_index_.push_back(static_cast<int>(i));
     } else {
-      const Eigen::Vector3f centre(o.position.x(), o.position.y(), 0.5 * o.size.z());
+      const Eigen::Vector3f centre(o.position.x(), o.position.y(), o.bottom + 0.5 * o.size.z());
       obstacle_boxes_.push_back(
           OrientedBox::Make(centre, (0.5 * o.size).cast<float>(), static_cast<float>(o.yaw)));
       obstacle_box_index_.push_back(static_cast<int>(i));
@@ -399,12 +399,14 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
     test_curb();  // a level or rising ray from below the curb's top
   }
   for (std::size_t i = 0; i < obstacle_boxes_.size(); ++i) {
+    if (!dynamic.ObstaclePresent(obstacle_box_index_[i])) continue;
     if (HitBox(o, d, obstacle_boxes_[i], t_min, t_best, normal)) {
       hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_box_index_[i]);
       found = true;
     }
   }
   for (std::size_t i = 0; i < obstacle_cylinders_.size(); ++i) {
+    if (!dynamic.ObstaclePresent(obstacle_cylinder_index_[i])) continue;
     if (HitCylinder(o, d, obstacle_cylinders_[i], t_min, t_best, normal)) {
       hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_cylinder_index_[i]);
       found = true;
@@ -434,6 +436,12 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
   for (std::size_t i = 0; i < dynamic.legs.size(); ++i) {
     if (HitCylinder(o, d, dynamic.legs[i], t_min, t_best, normal)) {
       hit = MakeHit(t_best, normal, SurfaceKind::kLeg, static_cast<int>(i));
+      found = true;
+    }
+  }
+  for (std::size_t i = 0; i < dynamic.pedestrians.size(); ++i) {
+    if (HitCylinder(o, d, dynamic.pedestrians[i], t_min, t_best, normal)) {
+      hit = MakeHit(t_best, normal, SurfaceKind::kPedestrian, dynamic.pedestrian_of[i]);
       found = true;
     }
   }

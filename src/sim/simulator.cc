@@ -136,11 +136,31 @@ Simulator::Simulator(const World& world, const optics::TwoMirrorCamera& camera,
       drive_(std::make_unique<Drive>(*this)),
       sonar_(std::make_unique<Sonar>(*this)),
       clock_(std::make_unique<SimClock>(*this)),
-      hand_reached_at_(world_.hands.size()) {
+      hand_reached_at_(world_.hands.size()),
+      obstacle_appeared_at_(world_.obstacles.size()),
+      pedestrian_appeared_at_(world_.pedestrians.size()) {
   drive_model_.PlaceTruth(options_.start_pose);
   if (options_.guided_person) {
     person_ = std::make_unique<GuidedPersonModel>(world_.guided_person, world_.follower,
                                                   options_.start_pose, robot::kPioneerRearOffset);
+  }
+  UpdateAppearances();
+}
+
+void Simulator::UpdateAppearances() {
+  const bool guide_phase = person_ != nullptr;
+  const double distance = drive_model_.distance();
+  for (std::size_t i = 0; i < world_.obstacles.size(); ++i) {
+    if (!obstacle_appeared_at_[i]) {
+      obstacle_appeared_at_[i] =
+          AppearanceTime(world_.obstacles[i].presence, time_, distance, guide_phase);
+    }
+  }
+  for (std::size_t i = 0; i < world_.pedestrians.size(); ++i) {
+    if (!pedestrian_appeared_at_[i]) {
+      pedestrian_appeared_at_[i] =
+          AppearanceTime(world_.pedestrians[i].presence, time_, distance, guide_phase);
+    }
   }
 }
 
@@ -159,6 +179,31 @@ DynamicState Simulator::DynamicAt(const Pose2& pose, double time, double distanc
     dynamic.legs = person_->Legs();  // the present only: the person reacts, no replay
   } else if (follower_.enabled()) {
     dynamic.legs = follower_.LegsAt(time);
+  }
+  // Guide-time things: the simulation's own record of when each appeared, or (a single frame)
+  // when it would have at this time and distance.
+  const bool guide_phase = person_ != nullptr;
+  const auto appeared = [&](const Presence& presence, const std::optional<double>& record) {
+    return live ? record : AppearanceTime(presence, time, distance_driven, guide_phase);
+  };
+  if (!world_.obstacles.empty()) {
+    dynamic.obstacle_present.assign(world_.obstacles.size(), 0);
+    for (std::size_t i = 0; i < world_.obstacles.size(); ++i) {
+      const Presence& presence = world_.obstacles[i].presence;
+      dynamic.obstacle_present[i] =
+          PresentFor(presence, appeared(presence, obstacle_appeared_at_[i]), time).has_value();
+    }
+  }
+  for (std::size_t i = 0; i < world_.pedestrians.size(); ++i) {
+    const Pedestrian& pedestrian = world_.pedestrians[i];
+    const std::optional<double> elapsed = PresentFor(
+        pedestrian.presence, appeared(pedestrian.presence, pedestrian_appeared_at_[i]), time);
+    if (!elapsed) continue;
+    for (const VerticalCylinder& solid :
+         PedestrianSolids(pedestrian, world_.follower, PedestrianAt(pedestrian, *elapsed))) {
+      dynamic.pedestrians.push_back(solid);
+      dynamic.pedestrian_of.push_back(static_cast<int>(i));
+    }
   }
   // The world's hand script is the teacher's (teach phase); nobody touches the enclosure
   // while a person is being guided.
@@ -179,6 +224,7 @@ void Simulator::Step() {
   drive_model_.Step(options_.time_step);
   time_ += options_.time_step;
   if (person_) person_->Step(options_.time_step, time_, true_pose());
+  UpdateAppearances();
   // When each hand event starts: a fixed time, the time its distance was reached, or the
   // previous event's end plus its delay.
   for (std::size_t i = 0; i < world_.hands.size(); ++i) {

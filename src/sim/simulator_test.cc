@@ -91,5 +91,104 @@ TEST(SimulatorTest, DistanceTriggeredHandStaysForItsDuration) {
   EXPECT_NEAR(*last_seen - *first_seen, 1.0, 0.02);
 }
 
+// The nearest hit straight ahead of the robot at `pose` along a ray from `height` (m).
+std::optional<Hit> RayAhead(const Simulator& sim, const DynamicState& dynamic, double height,
+                            double pitch = 0.0) {
+  const Pose2& pose = dynamic.T_world_base;
+  const Eigen::Vector3f origin(static_cast<float>(pose.x), static_cast<float>(pose.y),
+                               static_cast<float>(height));
+  const Eigen::Vector3f direction(static_cast<float>(std::cos(pitch) * std::cos(pose.yaw)),
+                                  static_cast<float>(std::cos(pitch) * std::sin(pose.yaw)),
+                                  static_cast<float>(std::sin(pitch)));
+  return sim.scene().Intersect(origin, direction, dynamic, 0.3f, 30.0f);
+}
+
+TEST(SimulatorTest, GuideTimeObstaclesAreAbsentWhileTeachingAndAppearWhenTriggered) {
+  const World world = *LoadWorldYaml(testing::SourcePath("config/worlds/obstacles.yaml"));
+  const optics::TwoMirrorCamera camera =
+      *optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"));
+  SimulatorOptions teach_options, guide_options;
+  guide_options.guided_person = true;
+  std::unique_ptr<Simulator> teach = *Simulator::Create(world, camera, teach_options);
+  std::unique_ptr<Simulator> guide = *Simulator::Create(world, camera, guide_options);
+  // The box in mid-sidewalk at x = 14 m, 0.8 m tall: 0.5 m up, straight ahead from x = 10.
+  const Pose2 before_box{10.0, 0.0, 0.0};
+  const std::optional<Hit> taught = RayAhead(*teach, teach->DynamicAt(before_box, 1.0, 10.0), 0.5);
+  const std::optional<Hit> guided = RayAhead(*guide, guide->DynamicAt(before_box, 1.0, 10.0), 0.5);
+  EXPECT_TRUE(!taught || taught->kind != SurfaceKind::kObstacle);
+  ASSERT_TRUE(guided.has_value());
+  EXPECT_EQ(guided->kind, SurfaceKind::kObstacle);
+  EXPECT_NEAR(guided->t, 14.0 - 0.25 - 10.0, 1e-3);
+  // The road works at x = 62 m appear once the robot has driven 57 m and clear 12 s later.
+  const Pose2 before_works{58.0, 0.0, 0.0};
+  const auto works_hit = [&](double time, double distance) {
+    const std::optional<Hit> hit =
+        RayAhead(*guide, guide->DynamicAt(before_works, time, distance), 0.5);
+    return hit && hit->kind == SurfaceKind::kObstacle && hit->index == 5;
+  };
+  EXPECT_FALSE(works_hit(60.0, 56.0));
+  EXPECT_TRUE(works_hit(60.0, 58.0));
+  // The sign board: its underside 1.6 m up, so a ray at 1.0 m passes under it and one at
+  // 1.8 m meets it.
+  const Pose2 before_sign{64.0, 0.0, 0.0};
+  const DynamicState at_sign = guide->DynamicAt(before_sign, 60.0, 64.0);
+  const std::optional<Hit> low = RayAhead(*guide, at_sign, 1.0);
+  EXPECT_TRUE(!low || low->kind != SurfaceKind::kObstacle || low->index != 6);
+  const std::optional<Hit> high = RayAhead(*guide, at_sign, 1.8);
+  ASSERT_TRUE(high.has_value());
+  EXPECT_EQ(high->kind, SurfaceKind::kObstacle);
+  EXPECT_EQ(high->index, 6);
+  EXPECT_NEAR(high->t, 68.0 - 0.05 - 64.0, 1e-3);
+}
+
+TEST(SimulatorTest, APedestrianAppearsByDistanceIsSeenByTheFrontSonarsAndWalksAway) {
+  World world = *LoadWorldYaml(testing::SourcePath("config/worlds/straight_short.yaml"));
+  Pedestrian pedestrian;
+  pedestrian.path = {{2.0, 0.0}, {2.0, 2.8}};
+  pedestrian.speed = 1.0;
+  pedestrian.wait = 2.0;
+  pedestrian.presence.guide_only = true;
+  pedestrian.presence.from_distance = 0.2;
+  world.pedestrians = {pedestrian};
+  world.noise.sonar_dropout = 0.0;
+  const optics::TwoMirrorCamera camera =
+      *optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"));
+  SimulatorOptions options;
+  options.guided_person = true;
+  std::unique_ptr<Simulator> sim = *Simulator::Create(world, camera, options);
+  ASSERT_TRUE(sim->drive().Command({0.3, 0.0}).ok());
+  std::optional<double> appeared;
+  double nearest_ahead_while_there = 0.0;
+  while (sim->clock().Now() < 2.5) {
+    sim->Step();
+    if (sim->drive().ReadOdometry().distance >= 0.2 && !appeared) appeared = sim->time();
+  }
+  ASSERT_TRUE(appeared.has_value());
+  ASSERT_TRUE(sim->drive().Command({0.0, 0.0}).ok());
+  while (sim->clock().Now() < *appeared + 1.9) sim->Step();
+  // Transducers 3 and 4 face 10° either side of ahead: they see the nearer leg (the pedestrian
+  // faces across, legs 0.075 m either side of 2 m along x), less its radius, where the robot
+  // stopped and the sonar's 0.166 m before the axle.
+  const robot::SonarScan scan = sim->sonar().Read();
+  nearest_ahead_while_there = 1e9;
+  for (int i : {3, 4}) {
+    if (scan.ranges[i])
+      nearest_ahead_while_there = std::min(nearest_ahead_while_there, *scan.ranges[i]);
+  }
+  const double expected =
+      2.0 - 0.075 - 0.055 - sim->true_pose().x - robot::PioneerSonarRing()[3].position_base.x();
+  EXPECT_NEAR(nearest_ahead_while_there, expected, 0.05);
+  // After its wait it walks 2.8 m off the robot's line.
+  while (sim->clock().Now() < *appeared + 6.0) sim->Step();
+  const robot::SonarScan later = sim->sonar().Read();
+  for (int i : {3, 4}) {
+    EXPECT_TRUE(!later.ranges[i].has_value() || *later.ranges[i] > 1.5) << i;
+  }
+  // Not there in the teach phase.
+  std::unique_ptr<Simulator> teach = *Simulator::Create(world, camera);
+  const DynamicState taught = teach->DynamicAt({0.0, 0.0, 0.0}, 1.0, 1.0);
+  EXPECT_TRUE(taught.pedestrians.empty());
+}
+
 }  // namespace
 }  // namespace omniguide::sim

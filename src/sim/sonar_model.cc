@@ -15,6 +15,23 @@ bool SonarOptions::IsValid(std::string* error) const {
     if (error) *error = "invalid sonar options";
     return false;
   }
+  for (const auto& [sequence, first] :
+       {std::pair{&front_polling, 0}, std::pair{&rear_polling, 8}}) {
+    if (sequence->empty() || sequence->size() > 32) {
+      if (error) *error = "a sonar polling sequence has 1 to 32 slots";
+      return false;
+    }
+    for (const int transducer : *sequence) {
+      if (transducer < first || transducer >= first + 8) {
+        if (error) {
+          *error = "sonar polling: transducer " + std::to_string(transducer) +
+                   " is not in the array of " + std::to_string(first) + "-" +
+                   std::to_string(first + 7);
+        }
+        return false;
+      }
+    }
+  }
   return true;
 }
 
@@ -23,12 +40,19 @@ SonarModel::SonarModel(const Scene& scene, const Noise& noise, std::uint64_t see
     : scene_(scene), noise_(noise), seed_(seed), options_(options) {}
 
 std::optional<double> SonarModel::LastFiring(int transducer, double time) const {
-  // Each array (0–7, 8–15) fires its transducers in order, one every firing_period.
-  const int slot = transducer % 8;
-  const double cycle = 8.0 * options_.firing_period;
-  const double offset = slot * options_.firing_period;
-  if (time < offset) return std::nullopt;
-  return std::floor((time - offset) / cycle + 1e-9) * cycle + offset;
+  // Each array (0–7, 8–15) fires its polling sequence in order, one slot every firing_period.
+  const std::vector<int>& sequence =
+      transducer < 8 ? options_.front_polling : options_.rear_polling;
+  const double cycle = static_cast<double>(sequence.size()) * options_.firing_period;
+  std::optional<double> last;
+  for (std::size_t slot = 0; slot < sequence.size(); ++slot) {
+    if (sequence[slot] != transducer) continue;
+    const double offset = static_cast<double>(slot) * options_.firing_period;
+    if (time < offset) continue;
+    const double fired = std::floor((time - offset) / cycle + 1e-9) * cycle + offset;
+    if (!last || fired > *last) last = fired;
+  }
+  return last;
 }
 
 std::optional<double> SonarModel::TrueRange(int transducer, const DynamicState& dynamic) const {

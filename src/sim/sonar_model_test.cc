@@ -97,6 +97,23 @@ TEST(SonarModelTest, FiringScheduleAndDeterminism) {
   EXPECT_DOUBLE_EQ(*a.LastFiring(8, 0.33), 0.32);
   EXPECT_NEAR(*a.LastFiring(3, 0.33), 0.12, 1e-12);
   EXPECT_FALSE(a.LastFiring(7, 0.1).has_value());
+  // The guide phase's polling: 3 and 4 twice per 8 slots (every 160 ms), 0 and 7 never.
+  SonarOptions guide;
+  guide.front_polling = robot::GuideFrontPolling();
+  const SonarModel g(scene, world.noise, 5, guide);
+  EXPECT_NEAR(*g.LastFiring(3, 0.17), 0.16, 1e-12);
+  EXPECT_NEAR(*g.LastFiring(3, 0.15), 0.0, 1e-12);
+  EXPECT_NEAR(*g.LastFiring(4, 0.33), 0.20, 1e-12);
+  EXPECT_NEAR(*g.LastFiring(4, 0.37), 0.36, 1e-12);
+  EXPECT_NEAR(*g.LastFiring(6, 0.33), 0.28, 1e-12);
+  EXPECT_FALSE(g.LastFiring(0, 10.0).has_value());
+  EXPECT_FALSE(g.LastFiring(7, 10.0).has_value());
+  EXPECT_NEAR(*g.LastFiring(8, 0.33), 0.32, 1e-12);  // the rear array as before
+  std::string error;
+  EXPECT_TRUE(guide.IsValid(&error)) << error;
+  guide.front_polling = {3, 9};
+  EXPECT_FALSE(guide.IsValid(&error));
+  EXPECT_NE(error.find("transducer 9"), std::string::npos) << error;
   DynamicState dynamic;
   dynamic.robot_body = Scene::RobotBody(dynamic.T_world_base);
   int differ = 0;

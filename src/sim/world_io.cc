@@ -131,9 +131,44 @@ Status ReadCurb(const Object& root, World& world) {
   return Status::Ok();
 }
 
+Expected<Presence> ReadPresence(const Object& object) {
+  Presence presence;
+  if (object.Has("phase")) {
+    std::string phase;
+    OMNIGUIDE_ASSIGN_OR_RETURN(phase, object.String("phase"));
+    if (phase != "guide" && phase != "always") {
+      return object.Fail("phase", "must be guide (absent while teaching) or always");
+    }
+    presence.guide_only = phase == "guide";
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(presence.from_time, object.OptionalNumber("from_time"));
+  OMNIGUIDE_ASSIGN_OR_RETURN(presence.from_distance, object.OptionalNumber("from_distance"));
+  OMNIGUIDE_ASSIGN_OR_RETURN(presence.duration, object.OptionalNumber("duration"));
+  if (presence.from_time && presence.from_distance) {
+    return object.Fail("from_time", "give at most one of from_time (s) and from_distance (m)");
+  }
+  for (const auto& [key, value] :
+       {std::pair{"from_time", presence.from_time}, {"from_distance", presence.from_distance}}) {
+    if (value && !(*value >= 0.0)) return object.Fail(key, "must be >= 0");
+  }
+  if (presence.duration && !(*presence.duration > 0.0)) {
+    return object.Fail("duration", "must be > 0 s");
+  }
+  return presence;
+}
+
+// `keys` and the keys every guide-time thing shares (ReadPresence's).
+std::vector<std::string_view> WithPresenceKeys(std::initializer_list<std::string_view> keys) {
+  std::vector<std::string_view> all(keys);
+  for (const std::string_view key : {"phase", "from_time", "from_distance", "duration"}) {
+    all.push_back(key);
+  }
+  return all;
+}
+
 Expected<Obstacle> ReadObstacle(const Object& object) {
-  if (Status s =
-          object.CheckKeys({"type", "position", "yaw_deg", "size", "radius", "height", "colour"});
+  if (Status s = object.CheckKeys(WithPresenceKeys(
+          {"type", "position", "yaw_deg", "size", "radius", "height", "bottom", "colour"}));
       !s) {
     return s.error();
   }
@@ -146,15 +181,18 @@ Expected<Obstacle> ReadObstacle(const Object& object) {
     obstacle.type = ObstacleType::kCylinder;
   } else if (type == "mat") {
     obstacle.type = ObstacleType::kMat;
+  } else if (type == "overhang") {
+    obstacle.type = ObstacleType::kOverhang;
   } else {
-    return object.Fail("type", "must be box, cylinder or mat");
+    return object.Fail("type", "must be box, cylinder, mat or overhang");
   }
   std::vector<double> position;
   if (object.SequenceSize("position") == 3) {
     OMNIGUIDE_ASSIGN_OR_RETURN(position, object.Numbers("position", 3));
     if (std::abs(position[2]) > 1e-9) {
       return object.Fail("position", "obstacle off the ground: z = " + std::to_string(position[2]) +
-                                         " m (obstacles stand on the ground, z = 0)");
+                                         " m (obstacles stand on the ground, z = 0; an "
+                                         "overhang's height is its 'bottom')");
     }
   } else {
     OMNIGUIDE_ASSIGN_OR_RETURN(position, object.Numbers("position", 2));
@@ -179,10 +217,59 @@ Expected<Obstacle> ReadObstacle(const Object& object) {
     }
     obstacle.size = {size[0], size[1], dims == 3 ? size[2] : 0.01};  // a mat is 1 cm thick
   }
+  if (obstacle.type == ObstacleType::kOverhang) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(obstacle.bottom, ReadPositive(object, "bottom"));
+    if (obstacle.bottom < 1.2 || obstacle.bottom > 2.0) {
+      return object.Fail("bottom", "an overhang's underside is 1.2-2.0 m above the sidewalk");
+    }
+  } else if (object.Has("bottom")) {
+    return object.Fail("bottom", "only an overhang has a bottom height (the rest stand on z = 0)");
+  }
   if (object.Has("colour")) {
     OMNIGUIDE_ASSIGN_OR_RETURN(obstacle.colour, ReadColour(object, "colour"));
   }
+  OMNIGUIDE_ASSIGN_OR_RETURN(obstacle.presence, ReadPresence(object));
   return obstacle;
+}
+
+Expected<Pedestrian> ReadPedestrian(const Object& object) {
+  if (Status s = object.CheckKeys(
+          WithPresenceKeys({"path", "speed", "wait", "height", "body_radius", "colour"}));
+      !s) {
+    return s.error();
+  }
+  Pedestrian pedestrian;
+  std::vector<std::vector<double>> points;
+  OMNIGUIDE_ASSIGN_OR_RETURN(points, object.NumberRows("path", 2));
+  if (points.empty()) return object.Fail("path", "needs at least one point");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    pedestrian.path.emplace_back(points[i][0], points[i][1]);
+    if (i > 0 && (pedestrian.path[i] - pedestrian.path[i - 1]).norm() < 0.05) {
+      return object.Fail("path", "points " + std::to_string(i) + " and " + std::to_string(i + 1) +
+                                     " are closer than 5 cm");
+    }
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(pedestrian.speed,
+                             ReadNonNegativeOr(object, "speed", pedestrian.speed));
+  if (pedestrian.speed < 0.3 || pedestrian.speed > 2.0) {
+    return object.Fail("speed", "a pedestrian walks at 0.3-2.0 m/s");
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(pedestrian.wait, ReadNonNegativeOr(object, "wait", pedestrian.wait));
+  OMNIGUIDE_ASSIGN_OR_RETURN(pedestrian.height,
+                             ReadNonNegativeOr(object, "height", pedestrian.height));
+  if (pedestrian.height < 1.0 || pedestrian.height > 2.1) {
+    return object.Fail("height", "must be in [1.0, 2.1] m");
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(pedestrian.body_radius,
+                             ReadNonNegativeOr(object, "body_radius", pedestrian.body_radius));
+  if (pedestrian.body_radius < 0.1 || pedestrian.body_radius > 0.4) {
+    return object.Fail("body_radius", "must be in [0.1, 0.4] m");
+  }
+  if (object.Has("colour")) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(pedestrian.colour, ReadColour(object, "colour"));
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(pedestrian.presence, ReadPresence(object));
+  return pedestrian;
 }
 
 Status ReadLighting(const Object& root, World& world) {
@@ -470,9 +557,10 @@ Status CheckStartPose(const Object& root, const World& world) {
 }
 
 Expected<World> ReadWorld(const Object& root) {
-  if (Status s = root.CheckKeys({"version", "name", "seed", "route", "curb", "sidewalk", "road",
-                                 "planting", "obstacles", "markers", "lighting", "follower",
-                                 "guided_person", "hands", "noise", "drift_cm", "faults"});
+  if (Status s =
+          root.CheckKeys({"version", "name", "seed", "route", "curb", "sidewalk", "road",
+                          "planting", "obstacles", "pedestrians", "markers", "lighting", "follower",
+                          "guided_person", "hands", "noise", "drift_cm", "faults"});
       !s) {
     return s.error();
   }
@@ -504,6 +592,15 @@ Expected<World> ReadWorld(const Object& root) {
       Obstacle obstacle;
       OMNIGUIDE_ASSIGN_OR_RETURN(obstacle, ReadObstacle(object));
       world.obstacles.push_back(obstacle);
+    }
+  }
+  if (root.Has("pedestrians")) {
+    std::vector<Object> pedestrians;
+    OMNIGUIDE_ASSIGN_OR_RETURN(pedestrians, root.Children("pedestrians"));
+    for (const Object& object : pedestrians) {
+      Pedestrian pedestrian;
+      OMNIGUIDE_ASSIGN_OR_RETURN(pedestrian, ReadPedestrian(object));
+      world.pedestrians.push_back(pedestrian);
     }
   }
   if (root.Has("markers")) {

@@ -24,7 +24,7 @@ void ExpectRefused(const std::string& text, std::initializer_list<std::string> f
 }
 
 TEST(WorldIoTest, ShippedWorldsLoad) {
-  for (const char* name : {"campus_loop", "straight_short", "corner"}) {
+  for (const char* name : {"campus_loop", "straight_short", "corner", "obstacles"}) {
     const Expected<World> world =
         LoadWorldYaml(testing::SourcePath(std::string("config/worlds/") + name + ".yaml"));
     ASSERT_TRUE(world.has_value()) << name << ": " << world.error().message;
@@ -35,6 +35,53 @@ TEST(WorldIoTest, ShippedWorldsLoad) {
   EXPECT_EQ(campus.curb.disguised.size(), 1u);
   EXPECT_EQ(campus.hands.size(), 5u);
   EXPECT_TRUE(campus.lighting.glare.enabled);
+}
+
+TEST(WorldIoTest, GuideTimeObstaclesAndPedestriansLoad) {
+  const Expected<World> world = LoadWorldYaml(testing::SourcePath("config/worlds/obstacles.yaml"));
+  ASSERT_TRUE(world.has_value()) << world.error().message;
+  ASSERT_EQ(world->obstacles.size(), 8u);
+  ASSERT_EQ(world->pedestrians.size(), 2u);
+  for (const Obstacle& obstacle : world->obstacles) EXPECT_TRUE(obstacle.presence.guide_only);
+  const Obstacle& blocked = world->obstacles[5];
+  ASSERT_TRUE(blocked.presence.from_distance.has_value());
+  EXPECT_DOUBLE_EQ(*blocked.presence.from_distance, 57.0);
+  EXPECT_DOUBLE_EQ(*blocked.presence.duration, 12.0);
+  const Obstacle& sign = world->obstacles[6];
+  EXPECT_EQ(sign.type, ObstacleType::kOverhang);
+  EXPECT_DOUBLE_EQ(sign.bottom, 1.6);
+  const Pedestrian& standing = world->pedestrians[0];
+  EXPECT_EQ(standing.path.size(), 2u);
+  EXPECT_DOUBLE_EQ(standing.wait, 5.0);
+  EXPECT_DOUBLE_EQ(*standing.presence.from_distance, 41.0);
+}
+
+TEST(WorldIoTest, RefusesBadGuideTimeKeys) {
+  const std::string obstacle =
+      std::string(kMinimal) + "obstacles:\n  - {type: box, position: [5, 0], size: [0.5, 0.5, 1], ";
+  ExpectRefused(obstacle + "phase: later}\n", {"obstacles[0].phase", "guide"});
+  ExpectRefused(obstacle + "from_time: 2, from_distance: 3}\n",
+                {"obstacles[0].from_time", "at most one"});
+  ExpectRefused(obstacle + "from_distance: -1}\n", {"obstacles[0].from_distance", ">= 0"});
+  ExpectRefused(obstacle + "duration: 0}\n", {"obstacles[0].duration", "> 0"});
+  ExpectRefused(obstacle + "bottom: 1.5}\n", {"obstacles[0].bottom", "only an overhang"});
+  ExpectRefused(obstacle + "appear: 3}\n", {"obstacles[0].appear", "unknown key"});
+  ExpectRefused(std::string(kMinimal) +
+                    "obstacles:\n  - {type: overhang, position: [5, 0], size: [0.1, 1, 0.5], "
+                    "bottom: 0.8}\n",
+                {"obstacles[0].bottom", "1.2-2.0"});
+  ExpectRefused(std::string(kMinimal) +
+                    "obstacles:\n  - {type: overhang, position: [5, 0], size: [0.1, 1, 0.5]}\n",
+                {"obstacles[0].bottom"});
+  const std::string pedestrians = std::string(kMinimal) + "pedestrians:\n  - ";
+  ExpectRefused(pedestrians + "{path: [[5, 0]], speed: 3.0}\n",
+                {"pedestrians[0].speed", "0.3-2.0"});
+  ExpectRefused(pedestrians + "{path: []}\n", {"pedestrians[0].path", "at least one"});
+  ExpectRefused(pedestrians + "{path: [[5, 0], [5, 0.01]]}\n",
+                {"pedestrians[0].path", "closer than 5 cm"});
+  ExpectRefused(pedestrians + "{path: [[5, 0]], height: 3}\n", {"pedestrians[0].height"});
+  ExpectRefused(pedestrians + "{path: [[5, 0]], legs: 3}\n",
+                {"pedestrians[0].legs", "unknown key"});
 }
 
 TEST(WorldIoTest, MinimalWorldGetsDefaults) {

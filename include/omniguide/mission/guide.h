@@ -14,6 +14,7 @@
 
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/expected.h"
+#include "omniguide/nav/collision_monitor.h"
 #include "omniguide/nav/curb_anchor.h"
 #include "omniguide/nav/path_map.h"
 #include "omniguide/nav/route_tracker.h"
@@ -32,7 +33,11 @@ struct GuideOptions {
   nav::RouteTrackerOptions route;
   nav::SafetyOptions safety;
   nav::CurbAnchorOptions anchor;
-  double cycle_period = 0.2;         ///< s (5 Hz, as teach)
+  nav::CollisionMonitorOptions collision;
+  double cycle_period = 0.2;  ///< s (5 Hz, as teach)
+  /// s: the collision monitor also runs between cycles, on every front-array firing (40 ms,
+  /// reference/pioneer3dx.md), as Nav2's runs on every sensor message.
+  double monitor_period = 0.04;
   double max_time = 900.0;           ///< s: give up (not completed) after this long
   double straight_threshold = 0.02;  ///< rad/s, as TeachOptions
   /// 1-σ of the start pose against the taught one (m, rad): the robot is put down by hand,
@@ -72,6 +77,8 @@ struct GuideCycle {
   nav::SpeedSyncState sync;
   robot::VelocityCommand sent;
   std::string stop_reason;  ///< the supervisor's, when it stopped the robot
+  nav::CollisionZone collision = nav::CollisionZone::kClear;  ///< the monitor's zone
+  double nearest_ahead = 0.0;  ///< m from the front edge to the nearest thing ahead (∞: none)
 };
 
 struct GuideResult {
@@ -85,6 +92,7 @@ struct GuideResult {
   int person_lost_events = 0;
   int region_changes = 0;
   int safety_stops = 0;
+  int obstacle_stops = 0;  ///< times the collision monitor stopped the robot
 };
 
 class GuideMission {
@@ -94,6 +102,8 @@ class GuideMission {
                robot::Clock& clock, const optics::TwoMirrorCamera& camera_model,
                const calib::OdometerDriftModel& odometer, const nav::PathMap& map,
                const GuideOptions& options);
+  // The cycle runs at cycle_period; between cycles the collision monitor runs every
+  // monitor_period on the newest sonar readings and can only stop the robot.
 
   /// Calibrates perception at the start (the robot the start node's guide distance from the
   /// curb), then runs cycles until the end node or max_time. `advance(dt)` lets dt pass.

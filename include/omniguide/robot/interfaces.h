@@ -6,6 +6,7 @@
 #include <array>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <vector>
 
 #include "omniguide/core/expected.h"
 #include "omniguide/core/pose.h"
@@ -43,13 +44,19 @@ class OmniCamera {
 struct VelocityCommand {
   double linear = 0.0;
   double angular = 0.0;
+  /// Stop now at the drive's emergency deceleration (ARIA's ESTOP, which overrides the set
+  /// deceleration); linear and angular are then 0. The collision monitor's stop.
+  bool emergency_stop = false;
 };
 
 struct DriveLimits {
-  double max_linear = 1.6;             ///< m/s (thesis §2.2.1; firmware cap 2.2 m/s)
-  double max_angular = 5.236;          ///< rad/s (300 °/s, thesis)
-  double acceleration = 0.3;           ///< m/s² (reference/pioneer3dx.md)
-  double deceleration = 0.6;           ///< m/s²
+  double max_linear = 1.6;     ///< m/s (thesis §2.2.1; firmware cap 2.2 m/s)
+  double max_angular = 5.236;  ///< rad/s (300 °/s, thesis)
+  double acceleration = 0.3;   ///< m/s² (reference/pioneer3dx.md)
+  double deceleration = 0.6;   ///< m/s²
+  /// m/s² of an emergency stop. Not in reference/pioneer3dx.md: an assumption, a third of what
+  /// rubber tyres on dry paving allow (μ ≈ 0.6: 5.9 m/s²), stated in docs/obstacles.md.
+  double emergency_deceleration = 2.0;
   double angular_acceleration = 1.74;  ///< rad/s²
   bool IsValid(std::string* error) const;
 };
@@ -95,6 +102,12 @@ struct SonarMount {
 /// The Pioneer 3-DX ring, sonars 0–15 (reference/pioneer3dx.md, from ARIA's p3dx.p); the
 /// rear array is 8–15 and the thesis's guided-person sonars are 9–14.
 const std::array<SonarMount, kSonarCount>& PioneerSonarRing();
+
+/// The front array's firing order in the guide phase (ARIA's POLLING command sets it on the
+/// robot): the two transducers facing ahead (3, 4) every 160 ms instead of every 320 ms, then
+/// 2, 5 and 1, 6; the sideways 0 and 7 not at all. The collision monitor's latency is what the
+/// straight-ahead pair's period makes it.
+const std::vector<int>& GuideFrontPolling();
 
 /// Pioneer 3-DX body (reference/pioneer3dx.md: 511 × 425 mm): the rear edge is this far
 /// behind the axle, the front edge this far ahead, and the sides this far either side (m).

@@ -41,6 +41,30 @@ class FollowerModel {
 std::vector<VerticalCylinder> WalkerLegs(const Follower& gait, const Eigen::Vector2d& centre,
                                          double heading, double walked);
 
+/// When something with `presence` appears, given the time and the robot's distance driven now:
+/// a from_time trigger its time once reached, a from_distance trigger `time` once reached (the
+/// caller keeps the first such time), no trigger 0. `guide_phase` false: guide-only things
+/// never appear.
+std::optional<double> AppearanceTime(const Presence& presence, double time, double distance,
+                                     bool guide_phase);
+/// Seconds since it appeared when it is there at `time` (not yet, or gone: nullopt).
+std::optional<double> PresentFor(const Presence& presence, std::optional<double> appeared_at,
+                                 double time);
+
+/// Where a pedestrian (World::pedestrians) is `elapsed` s after appearing: at the path's first
+/// point for `wait` s, then along it at `speed`, then at its end.
+struct PedestrianState {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double heading = 0.0;  ///< rad, along the path (the first segment's while waiting)
+  double walked = 0.0;   ///< m, for the gait
+};
+PedestrianState PedestrianAt(const Pedestrian& pedestrian, double elapsed);
+
+/// A pedestrian's solids: two shanks (the follower's gait) and the body above them up to the
+/// pedestrian's height, in the world frame.
+std::vector<VerticalCylinder> PedestrianSolids(const Pedestrian& pedestrian, const Follower& gait,
+                                               const PedestrianState& state);
+
 /// What the guided person is doing (simulator truth).
 enum class PersonActivity { kWalking, kPaused, kSteppingAside, kAside, kReturning };
 const char* ToString(PersonActivity activity);

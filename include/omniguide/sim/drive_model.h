@@ -51,6 +51,7 @@ class DriveModel {
   Noise noise_;
   std::mt19937_64 rng_;
   robot::VelocityCommand target_, velocity_;
+  bool emergency_ = false;  // the last command was an emergency stop
   Pose2 true_pose_, odometry_pose_;
   double distance_ = 0.0;
   double odometry_distance_ = 0.0;

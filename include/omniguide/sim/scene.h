@@ -54,6 +54,7 @@ enum class SurfaceKind : std::uint8_t {
   kRobotBody,
   kHand,
   kBoard,
+  kPedestrian,
 };
 
 struct Hit {
@@ -105,6 +106,14 @@ struct DynamicState {
   OrientedBox robot_body;              ///< Scene::RobotBody(T_world_base), computed once
   std::vector<VerticalCylinder> legs;  ///< the follower's, in the world frame
   std::vector<Sphere> hand;            ///< in the world frame (empty: no hand)
+  /// Per world obstacle, whether it is there now; empty: all are (a static world).
+  std::vector<std::uint8_t> obstacle_present;
+  /// The pedestrians' solids (legs and body) in the world frame, and whose each is.
+  std::vector<VerticalCylinder> pedestrians;
+  std::vector<int> pedestrian_of;
+  bool ObstaclePresent(int index) const {
+    return obstacle_present.empty() || obstacle_present[static_cast<std::size_t>(index)] != 0;
+  }
 };
 
 class Scene {

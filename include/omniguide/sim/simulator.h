@@ -94,6 +94,9 @@ class Simulator {
   std::unique_ptr<SimClock> clock_;
   std::vector<std::optional<double>>
       hand_reached_at_;  // per hand event: when its distance was reached
+  // When each obstacle and pedestrian appeared (AppearanceTime, kept from its first time).
+  std::vector<std::optional<double>> obstacle_appeared_at_, pedestrian_appeared_at_;
+  void UpdateAppearances();
 };
 
 /// The lateral offset of the robot's start line from the centreline (left positive).

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "omniguide/core/units.h"
 #include "omniguide/robot/interfaces.h"
@@ -18,13 +19,21 @@ namespace omniguide::sim {
 // The transducer geometry is robot::PioneerSonarRing() (the mission code needs it too).
 
 struct SonarOptions {
-  double beam_width = DegToRad(15.0);       ///< full cone angle (rad)
+  /// Full cone angle (rad). 20°: the −6 dB width is 15° (reference/pioneer3dx.md; simulators
+  /// use 15°–30°), but a strong echo comes from beyond it, and with 15° hard-edged cones the
+  /// two forward transducers (±10°) leave a 5° gap straight ahead in which a leg at 1.2 m is
+  /// invisible: a gap no real ring has.
+  double beam_width = DegToRad(20.0);
   double min_range = 0.1, max_range = 5.0;  ///< m
   double height = 0.21;                     ///< above the ground (m)
   double firing_period = 0.040;             ///< s per transducer
-  double specular_limit = 1.22;             ///< rad (70°): steeper incidence returns no echo
-  int azimuth_samples = 9;                  ///< rays across the cone, horizontally
-  int elevation_samples = 3;                ///< and vertically
+  /// The order each array fires in, one slot of firing_period each (transducers may repeat
+  /// or be left out): the factory order, or robot::GuideFrontPolling() for the guide phase.
+  std::vector<int> front_polling{0, 1, 2, 3, 4, 5, 6, 7};
+  std::vector<int> rear_polling{8, 9, 10, 11, 12, 13, 14, 15};
+  double specular_limit = 1.22;  ///< rad (70°): steeper incidence returns no echo
+  int azimuth_samples = 9;       ///< rays across the cone, horizontally
+  int elevation_samples = 3;     ///< and vertically
   bool IsValid(std::string* error) const;
 };
 

@@ -44,14 +44,41 @@ struct Curb {
   std::vector<std::pair<double, double>> disguised;
 };
 
-enum class ObstacleType { kBox, kCylinder, kMat };
+/// When something is on the sidewalk (issue 11: what was not there when the route was taught).
+/// With no key it is always there. A distance or time trigger makes it appear then; `duration`
+/// makes it go again that long after it appeared.
+struct Presence {
+  bool guide_only = false;              ///< `phase: guide`: absent in the teach phase
+  std::optional<double> from_time;      ///< s from the run's start
+  std::optional<double> from_distance;  ///< m the robot has driven
+  std::optional<double> duration;       ///< s after appearing, gone (a blocked sidewalk clears)
+  bool Triggered() const { return from_time.has_value() || from_distance.has_value(); }
+};
+
+/// kOverhang: a sign board or a branch, a box of `size` whose underside is `bottom` m above
+/// the sidewalk (1.2–2.0 m: under a person's head, over the robot).
+enum class ObstacleType { kBox, kCylinder, kMat, kOverhang };
 
 struct Obstacle {
   ObstacleType type = ObstacleType::kBox;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< centre on the ground (m)
   double yaw = 0.0;                                    ///< rad
   Eigen::Vector3d size{0.5, 0.5, 0.5};  ///< box/mat: length, width, height; cylinder: 2r, 2r, h
+  double bottom = 0.0;                  ///< m, the underside's height (kOverhang; else 0)
   Colour colour{0.2f, 0.3f, 0.7f};
+  Presence presence;
+};
+
+/// Someone else on the sidewalk: two legs and a body, standing at the first point of `path`
+/// for `wait` s after appearing, then walking it at `speed` and standing at its end.
+struct Pedestrian {
+  std::vector<Eigen::Vector2d> path;  ///< m, world frame; one point: stands there
+  double speed = 1.2;                 ///< m/s, 0.3–2.0 (reference: people walk 0.6–1.5)
+  double wait = 0.0;                  ///< s
+  double height = 1.7;                ///< m, top of the body
+  double body_radius = 0.2;           ///< m, of the body above the legs
+  Colour colour{0.35f, 0.2f, 0.45f};
+  Presence presence;
 };
 
 struct Marker {
@@ -190,6 +217,7 @@ struct World {
   Surface road{{0.28f, 0.28f, 0.30f}, 0.15f, 0.0f};
   Surface planting{{0.20f, 0.45f, 0.25f}, 0.35f, 0.0f};
   std::vector<Obstacle> obstacles;
+  std::vector<Pedestrian> pedestrians;
   std::vector<Marker> markers;
   std::vector<Checkerboard> boards;
   Lighting lighting;

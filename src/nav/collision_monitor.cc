@@ -1,0 +1,126 @@
+#include "omniguide/nav/collision_monitor.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace omniguide::nav {
+
+bool CollisionMonitorOptions::IsValid(std::string* error) const {
+  const bool transducers = first_transducer >= 0 && last_transducer < robot::kSonarCount &&
+                           first_transducer <= last_transducer;
+  if (!transducers || !(beam_half_width >= 0.0 && beam_half_width < kPi / 4) ||
+      !(max_reading_age > 0.0) || !(stop_margin >= 0.0) || !(stop_side_margin >= 0.0) ||
+      !(slow_length > stop_margin) || !(slow_side_margin >= stop_side_margin) ||
+      !(slow_speed > 0.0) || !(clear_time >= 0.0)) {
+    if (error) {
+      *error =
+          "collision monitor: transducers in 0-15, beam half-width in [0, 45) deg, a reading age "
+          "> 0, margins >= 0, the slow zone longer and at least as wide as the stop zone, a slow "
+          "speed > 0";
+    }
+    return false;
+  }
+  return true;
+}
+
+const char* ToString(CollisionZone zone) {
+  switch (zone) {
+    case CollisionZone::kClear:
+      return "clear";
+    case CollisionZone::kSlow:
+      return "slow";
+    case CollisionZone::kStop:
+      return "stop";
+  }
+  return "?";
+}
+
+CollisionMonitor::CollisionMonitor(const CollisionMonitorOptions& options,
+                                   const robot::DriveLimits& limits)
+    : options_(options), limits_(limits) {}
+
+std::vector<Eigen::Vector2d> CollisionMonitor::SonarPoints(const robot::SonarScan& scan,
+                                                           robot::Time now) const {
+  std::vector<Eigen::Vector2d> points;
+  const auto& ring = robot::PioneerSonarRing();
+  for (int i = options_.first_transducer; i <= options_.last_transducer; ++i) {
+    const std::optional<double>& range = scan.ranges[i];
+    if (!range || !std::isfinite(*range) || *range <= 0.0) continue;
+    if (now - scan.stamps[i] > options_.max_reading_age) continue;
+    for (const double offset : {-options_.beam_half_width, 0.0, options_.beam_half_width}) {
+      const double heading = ring[i].heading + offset;
+      points.push_back(ring[i].position_base +
+                       *range * Eigen::Vector2d(std::cos(heading), std::sin(heading)));
+    }
+  }
+  return points;
+}
+
+double CollisionMonitor::StopReach(double speed) const {
+  const double v = std::max(0.0, speed);
+  return robot::kPioneerFrontOffset + options_.stop_margin +
+         v * v / (2.0 * limits_.emergency_deceleration);
+}
+
+CollisionVerdict CollisionMonitor::Gate(const robot::VelocityCommand& wanted,
+                                        const robot::SonarScan& scan, robot::Time now, double speed,
+                                        const std::vector<Eigen::Vector2d>& obstacle_points_base) {
+  CollisionVerdict verdict;
+  verdict.command = wanted;
+  verdict.nearest_ahead = std::numeric_limits<double>::infinity();
+  const double front = robot::kPioneerFrontOffset;
+  const double stop_reach = StopReach(speed);
+  const double slow_reach = front + options_.slow_length;
+  const double stop_half = robot::kPioneerHalfWidth + options_.stop_side_margin;
+  const double slow_half = robot::kPioneerHalfWidth + options_.slow_side_margin;
+  bool stop = false, slow = false;
+  const auto consider = [&](const Eigen::Vector2d& p, const std::string& source) {
+    // Only what lies ahead of the axle: the front array's side transducers (0, 7) also see
+    // the planting beside the robot, which is not in its way.
+    if (p.x() <= 0.0) return;
+    if (std::abs(p.y()) <= slow_half) {
+      verdict.nearest_ahead = std::min(verdict.nearest_ahead, p.x() - front);
+    }
+    if (std::abs(p.y()) <= stop_half && p.x() <= stop_reach) {
+      if (!stop) verdict.source = source;
+      stop = true;
+    } else if (std::abs(p.y()) <= slow_half && p.x() <= slow_reach) {
+      if (!stop && !slow) verdict.source = source;
+      slow = true;
+    }
+  };
+  const auto& ring = robot::PioneerSonarRing();
+  for (int i = options_.first_transducer; i <= options_.last_transducer; ++i) {
+    const std::optional<double>& range = scan.ranges[i];
+    if (!range || !std::isfinite(*range) || *range <= 0.0) continue;
+    if (now - scan.stamps[i] > options_.max_reading_age) continue;
+    for (const double offset : {-options_.beam_half_width, 0.0, options_.beam_half_width}) {
+      const double heading = ring[i].heading + offset;
+      consider(
+          ring[i].position_base + *range * Eigen::Vector2d(std::cos(heading), std::sin(heading)),
+          fmt::format("sonar {}", i));
+    }
+  }
+  for (const Eigen::Vector2d& p : obstacle_points_base) consider(p, "stereo obstacle");
+
+  if (stop) last_stop_seen_ = now;
+  // Hold the stop until the zone has been clear for clear_time (a missed echo is no clearance).
+  const bool holding = !stop && now - last_stop_seen_ < options_.clear_time;
+  if (stop || holding) {
+    verdict.zone = CollisionZone::kStop;
+    if (holding) verdict.source = "holding";
+    verdict.command = {};
+    verdict.command.emergency_stop = stop && speed > 0.0;
+    return verdict;
+  }
+  if (slow) {
+    verdict.zone = CollisionZone::kSlow;
+    verdict.command.linear = std::min(verdict.command.linear, options_.slow_speed);
+  }
+  return verdict;
+}
+
+}  // namespace omniguide::nav
