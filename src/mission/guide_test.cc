@@ -43,20 +43,38 @@ struct GuideRun {
   std::vector<std::string> stops;
   double end_x = 0.0, end_y = 0.0;
   double min_gap = 1e9;
+  /// m from the robot's front edge to the nearest pedestrian solid in front of its footprint,
+  /// every 10 ms (∞: none): any solid, and the legs (what stands at the robot's height; the
+  /// body cylinder starts 0.85 m up, above the robot and its camera); and to the first
+  /// pedestrian's leg when a leg first overlapped the footprint's width (the step in front).
+  double min_front_clearance = 1e9, min_front_leg_clearance = 1e9;
+  std::optional<double> clearance_when_stepped_in;
 };
+
+// m from the robot's front edge to a vertical cylinder's surface when the cylinder overlaps the
+// footprint's width (the robot heading along its pose), else ∞.
+double FrontClearance(const Pose2& robot, const sim::VerticalCylinder& solid) {
+  const Eigen::Vector2d local = robot.inverse() * solid.centre.cast<double>();
+  if (local.x() <= 0.0 || std::abs(local.y()) > robot::kPioneerHalfWidth + solid.radius) {
+    return 1e9;
+  }
+  return local.x() - solid.radius - robot::kPioneerFrontOffset;
+}
 
 // Guides the simulated person along straight_short on the half-resolution sensor (the mission
 // does not care; it keeps the test fast, also under the sanitizers).
-GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {}) {
+GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {},
+               const std::vector<sim::Pedestrian>& pedestrians = {}, std::uint64_t seed = 7) {
   testing::PerceptionRig rig("straight_short", 2);
   sim::World world = rig.world();
   world.faults = faults;
+  world.pedestrians = pedestrians;
   sim::SimulatorOptions sim_options;
   sim_options.guided_person = true;
   sim_options.sonar.front_polling = robot::GuideFrontPolling();
   sim_options.start_pose = start;
   std::unique_ptr<sim::Simulator> sim =
-      *sim::Simulator::Create(world, rig.camera(), sim_options, 7);
+      *sim::Simulator::Create(world, rig.camera(), sim_options, seed);
   GuideOptions options;
   options.max_time = 120.0;
   options.safety.max_sonar_age = 1.0;
@@ -70,7 +88,23 @@ GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {}) {
     run.min_gap = std::min(run.min_gap, sim->guided_person()->gap());
   };
   const auto advance = [&](double dt) {
-    for (int k = 0; k < static_cast<int>(std::lround(dt / 0.01)); ++k) sim->Step();
+    for (int k = 0; k < static_cast<int>(std::lround(dt / 0.01)); ++k) {
+      sim->Step();
+      if (pedestrians.empty()) continue;
+      const sim::DynamicState now = sim->DynamicAt(sim->true_pose(), sim->time(), 0.0, true);
+      for (std::size_t i = 0; i < now.pedestrians.size(); ++i) {
+        const double clearance = FrontClearance(sim->true_pose(), now.pedestrians[i]);
+        run.min_front_clearance = std::min(run.min_front_clearance, clearance);
+        if (now.pedestrians[i].z_min == 0.0f) {
+          run.min_front_leg_clearance = std::min(run.min_front_leg_clearance, clearance);
+        }
+        // Stepped in: a leg (on the ground) now overlaps the footprint's width.
+        if (now.pedestrian_of[i] == 0 && now.pedestrians[i].z_min == 0.0f && clearance < 1e9 &&
+            !run.clearance_when_stepped_in) {
+          run.clearance_when_stepped_in = clearance;
+        }
+      }
+    }
   };
   Expected<GuideResult> result = mission.Run(advance, observe);
   EXPECT_TRUE(result) << result.error().message;
@@ -138,6 +172,52 @@ TEST(GuideMissionTest, AStartOffTheTaughtPoseIsPulledBackWithinThreeMetres) {
         EXPECT_LT(e, 0.05) << "start y " << start.y << ", x " << x;
       }
     }
+  }
+}
+
+// Issue 11: a pedestrian steps briskly into the robot's path from beside it, a leg first in
+// front of the footprint 0.8 m ahead of the front edge, stands there 4 s and goes; the robot
+// must stop more than 0.35 m from them (from their legs: what is at the robot's height), on
+// every seed.
+TEST(GuideMissionTest, APedestrianSteppingInAheadIsStoppedForByTheFrontSonars) {
+  if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
+  // From 0.9 m beside the robot's line at 1.3 m/s, while the robot cruises at ≈ the person's
+  // 0.9 m/s. When a leg first overlaps the footprint's width, and where, comes from the
+  // pedestrian's own gait; it appears when the robot is that much travel short of 0.8 m.
+  constexpr double kAhead = 0.8, kFrom = 0.9, kSpeed = 1.3, kCruise = 0.9, kAt = 9.0;
+  sim::Pedestrian pedestrian;
+  pedestrian.path = {{kAt, kFrom}, {kAt, 0.0}};
+  pedestrian.speed = kSpeed;
+  pedestrian.presence.guide_only = true;
+  double step_in_time = 0.0, leg_face_x = 0.0;
+  for (double t = 0.0; leg_face_x == 0.0; t += 0.005) {
+    for (const sim::VerticalCylinder& leg :
+         sim::PedestrianSolids(pedestrian, sim::Follower{}, sim::PedestrianAt(pedestrian, t))) {
+      if (leg.z_min == 0.0f && std::abs(leg.centre.y()) <= robot::kPioneerHalfWidth + leg.radius) {
+        step_in_time = t;
+        leg_face_x = leg.centre.x() - leg.radius;
+      }
+    }
+  }
+  pedestrian.presence.from_distance =
+      leg_face_x - robot::kPioneerFrontOffset - kAhead - kCruise * step_in_time;
+  pedestrian.presence.duration = 4.0 + kFrom / kSpeed;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const GuideRun run = Guide({}, {}, {pedestrian}, seed);
+    ASSERT_TRUE(run.result.completed) << "seed " << seed << ": " << run.result.reason;
+    ASSERT_TRUE(run.clearance_when_stepped_in.has_value()) << seed;
+    std::printf(
+        "seed %d: stepped in %.2f m ahead; closest legs %.2f m (body, 0.85 m up: %.2f m); %d "
+        "obstacle stop(s)\n",
+        static_cast<int>(seed), *run.clearance_when_stepped_in, run.min_front_leg_clearance,
+        run.min_front_clearance, run.result.obstacle_stops);
+    EXPECT_NEAR(*run.clearance_when_stepped_in, kAhead, 0.1) << seed;  // the scenario is real
+    EXPECT_GT(run.min_front_leg_clearance, 0.35) << seed;
+    EXPECT_GE(run.result.obstacle_stops, 1) << seed;
+    EXPECT_TRUE(std::any_of(run.result.log.begin(), run.result.log.end(), [](const std::string& l) {
+      return l.find("obstacle stop: sonar") != std::string::npos;
+    })) << seed;
+    EXPECT_GE(run.min_gap, sim::GuidedPerson{}.comfort_gap - 1e-6) << seed;  // nor walked into
   }
 }
 

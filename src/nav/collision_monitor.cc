@@ -113,7 +113,9 @@ CollisionVerdict CollisionMonitor::Gate(const robot::VelocityCommand& wanted,
     verdict.zone = CollisionZone::kStop;
     if (holding) verdict.source = "holding";
     verdict.command = {};
-    verdict.command.emergency_stop = stop && speed > 0.0;
+    // Braking hard until it stands, holding or not: a zone that cleared for one reading is no
+    // reason to brake more gently.
+    verdict.command.emergency_stop = speed > 0.0;
     return verdict;
   }
   if (slow) {

@@ -28,7 +28,7 @@ TEST(CollisionMonitorTest, SomethingJustAheadStopsItFartherOnSlowsItBesideTheFoo
   EXPECT_NEAR(stop.nearest_ahead, 0.166 + 0.5 * std::cos(DegToRad(20.0)) - 0.210, 1e-3);
 
   CollisionMonitor fresh(options, robot::DriveLimits{});
-  // 1.1 m from the sonar: beyond the stop zone at a standstill (0.21 + 0.4 m), inside the
+  // 1.1 m from the sonar: beyond the stop zone at a standstill (0.21 + 0.6 m), inside the
   // slow zone (0.21 + 1.2 m).
   const CollisionVerdict slow = fresh.Gate(kCruise, ScanWith(3, 1.1, 9.9), 10.0, 0.0);
   EXPECT_EQ(slow.zone, CollisionZone::kSlow);
@@ -49,10 +49,10 @@ TEST(CollisionMonitorTest, TheStopZoneStretchesWithTheBrakingDistance) {
   EXPECT_DOUBLE_EQ(monitor.StopReach(0.0), robot::kPioneerFrontOffset + options.stop_margin);
   EXPECT_NEAR(monitor.StopReach(0.9) - monitor.StopReach(0.0),
               0.81 / (2.0 * limits.emergency_deceleration), 1e-12);
-  // 0.8 m from sonar 3: clear of a standing robot's stop zone, inside a 0.9 m/s one's.
-  EXPECT_EQ(monitor.Gate(kCruise, ScanWith(3, 0.55, 9.9), 10.0, 0.0).zone, CollisionZone::kSlow);
+  // 0.75 m from sonar 3: clear of a standing robot's stop zone, inside a 0.9 m/s one's.
+  EXPECT_EQ(monitor.Gate(kCruise, ScanWith(3, 0.75, 9.9), 10.0, 0.0).zone, CollisionZone::kSlow);
   CollisionMonitor moving(options, limits);
-  EXPECT_EQ(moving.Gate(kCruise, ScanWith(3, 0.55, 9.9), 10.0, 0.9).zone, CollisionZone::kStop);
+  EXPECT_EQ(moving.Gate(kCruise, ScanWith(3, 0.75, 9.9), 10.0, 0.9).zone, CollisionZone::kStop);
 }
 
 TEST(CollisionMonitorTest, StaleOrBadReadingsAreIgnoredAndAStopHoldsUntilClearForClearTime) {
@@ -63,11 +63,12 @@ TEST(CollisionMonitorTest, StaleOrBadReadingsAreIgnoredAndAStopHoldsUntilClearFo
     EXPECT_EQ(monitor.Gate(kCruise, ScanWith(3, bad, 9.9), 10.0, 0.5).zone, CollisionZone::kClear);
   }
   EXPECT_EQ(monitor.Gate(kCruise, ScanWith(4, 0.3, 10.0), 10.0, 0.5).zone, CollisionZone::kStop);
-  // The next round misses the leg: still stopped (holding), and no emergency braking needed.
-  const CollisionVerdict held = monitor.Gate(kCruise, robot::SonarScan{}, 10.3, 0.0);
+  // The next round misses the leg: still stopped (holding), braking hard while it moves.
+  const CollisionVerdict held = monitor.Gate(kCruise, robot::SonarScan{}, 10.3, 0.2);
   EXPECT_EQ(held.zone, CollisionZone::kStop);
   EXPECT_EQ(held.source, "holding");
-  EXPECT_FALSE(held.command.emergency_stop);
+  EXPECT_TRUE(held.command.emergency_stop);
+  EXPECT_FALSE(monitor.Gate(kCruise, robot::SonarScan{}, 10.35, 0.0).command.emergency_stop);
   EXPECT_EQ(monitor.Gate(kCruise, robot::SonarScan{}, 10.0 + options.clear_time + 0.01, 0.0).zone,
             CollisionZone::kClear);
 }

@@ -26,7 +26,7 @@ struct CollisionMonitorOptions {
   double max_reading_age = 0.5;
   /// The stop zone: the footprint's front edge + stop_margin + the braking distance at the
   /// present speed (at the emergency deceleration), side_margin either side (m).
-  double stop_margin = 0.4, stop_side_margin = 0.05;
+  double stop_margin = 0.6, stop_side_margin = 0.05;
   /// The slow-down zone: slow_length ahead of the front edge, slow_side_margin either side (m);
   /// inside it the speed is capped at slow_speed (m/s).
   double slow_length = 1.2, slow_side_margin = 0.25, slow_speed = 0.3;
