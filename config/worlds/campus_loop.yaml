@@ -31,10 +31,13 @@ road: {colour: [74, 74, 78], texture: 0.15}
 planting: {colour: [66, 118, 52], texture: 0.35}
 
 obstacles:
-  # type box | cylinder | mat; position [x, y] (or [x, y, 0]: obstacles stand on the ground)
-  - {type: box, position: [20.0, 0.0], yaw_deg: 10, size: [0.6, 0.6, 0.8], colour: [40, 80, 190]}
+  # type box | cylinder | mat | overhang; position [x, y] (or [x, y, 0]: obstacles stand on the
+  # ground). These were there while the route was taught, so they stand clear of the taught
+  # line (y = 0, then x = 40.5): the teach phase does not avoid. Guide-time obstacles
+  # (phase: guide) and pedestrians: config/worlds/obstacles.yaml.
+  - {type: box, position: [20.0, 0.95], yaw_deg: 10, size: [0.6, 0.6, 0.8], colour: [40, 80, 190]}
   - {type: mat, position: [30.0, 0.4], size: [1.2, 0.8], colour: [120, 60, 40]}
-  - {type: cylinder, position: [40.6, 12.0], radius: 0.12, height: 1.1, colour: [90, 90, 90]}
+  - {type: cylinder, position: [39.6, 12.0], radius: 0.12, height: 1.1, colour: [90, 90, 90]}
 
 lighting:
   sun: {azimuth_deg: 35, elevation_deg: 50, intensity: 0.75}   # azimuth from world +x, CCW

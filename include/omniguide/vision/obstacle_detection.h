@@ -1,0 +1,136 @@
+// Obstacles ahead from one omni image (issue 11, item 2; thesis §6.2.2 and Alg. 6.4 Steps
+// 1–3): in the frontal region of both mirrors, pixels that are not sidewalk by the learnt
+// colour model (Method 2, Eq. 5.9–5.10, as the teach phase trains it), scanned outward along
+// each CCS azimuth (the radial lines of Alg. 5.3, along which both mirrors image the same
+// vertical-in-CCS plane): the first run of obstacle pixels met from the ground is the
+// obstacle's bottom outline, where it gives way to the background again its top outline. The
+// bottom (and top) of the same azimuth in the two mirrors correspond, and triangulate (Eq.
+// 3.12–3.15) to the outline points MeasureObstacle (Eq. 6.1–6.2 as corrected) turns into D₀,
+// DEPTH, HEIGHT and the lateral extent, in the base frame.
+//
+// The frontal region is not a pixel rectangle (§6.2.2's W_small and W_big fit one image size):
+// it is the sidewalk strip `near`…`far` m ahead, each azimuth's scan starting where its rays
+// meet that ground, derived through the camera model. Where a mirror's scan runs out before
+// the obstacle's top (the stereo band's top, docs/obstacles.md), the height is a lower bound.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omniguide/core/expected.h"
+#include "omniguide/core/units.h"
+#include "omniguide/optics/two_mirror_camera.h"
+#include "omniguide/vision/colour.h"
+#include "omniguide/vision/obstacle_measure.h"
+
+namespace omniguide::vision {
+
+struct ObstacleDetectionOptions {
+  /// m ahead of the axle: the ground band in which an obstacle's foot is looked for. Stereo
+  /// sees the ground from 1.4 m (docs/obstacles.md), so the near end is there.
+  double near = 1.25, far = 3.5;
+  /// rad of CCS azimuth between scans: 2 cm across at 3.5 m.
+  double azimuth_step = 0.02 / 3.5;
+  /// px between samples along a scan.
+  double sample_step_px = 0.75;
+  /// Samples in a row that start an obstacle run (not sidewalk) and that end it (not the
+  /// obstacle's colour any more).
+  int run_start = 3, run_end = 3;
+  /// The obstacle's colour is its first samples' hue and saturation (faces differ in
+  /// shading, not chromaticity): a sample is still the obstacle within these of it (hue only
+  /// where both are saturated beyond chromatic_saturation) and within shading_ratio of its
+  /// intensity.
+  double saturation_tolerance = 0.15, chromatic_saturation = 0.15;
+  double hue_tolerance = DegToRad(25.0), shading_ratio = 2.5;
+  /// m inside the strip's edges where a foot may be (the curb's and the far edge's own
+  /// colours are not obstacles).
+  double edge_margin = 0.15;
+  /// Neighbouring scans whose bottom points are within this range of each other (m) belong
+  /// to one obstacle, and an obstacle needs `min_scans` of them.
+  /// (A side face seen nearly edge-on recedes fast from scan to scan, so the gap is wide.)
+  double group_gap = 1.0;
+  int min_scans = 4;
+  /// D₀ is this percentile of the feet's distances (the nearest face, robust to one foot).
+  double nearest_percentile = 0.1;
+  /// A sample is paving when the sidewalk model says so (hue and saturation, Eq. 5.10) and its
+  /// intensity is within these ratios of the paving's this frame: a grey bin on grey paving
+  /// differs only in brightness. Paving joints are 0.72 of the paving; a shadow (≈ 0.3) is
+  /// not paving, and measures flat.
+  double dark_ratio = 0.55, bright_ratio = 1.8;
+  /// A scan's top counts where it lies above its foot, less than top_consistency (m) nearer
+  /// or to either side of it and less than max_depth behind it.
+  double top_consistency = 0.15, max_depth = 1.5;
+  /// 1-σ pixel noise for the outline points' covariances (px).
+  double pixel_sigma = 0.5;
+  /// m either side of the robot's axis that the robot and the person behind it sweep (the
+  /// robot's 0.21 m half-width and a walker's shoulders, 0.25 m, plus margin).
+  double corridor_half_width = 0.35;
+  ObstacleMeasureOptions measure;
+  bool IsValid(std::string* error) const;
+};
+
+/// The sidewalk ahead in the base frame: its two edges as lines y = lateral + slope·x (m),
+/// right (negative y) and left. From the guide line and the sidewalk's width at guide time.
+struct SidewalkStrip {
+  double right = -1.0, left = 2.0;  ///< m, at x = 0
+  double slope = 0.0;               ///< tan of the edges' angle to the heading
+  double RightAt(double x) const { return right + slope * x; }
+  double LeftAt(double x) const { return left + slope * x; }
+};
+
+/// One scan's outline in both mirrors.
+struct OutlineScan {
+  double azimuth = 0.0;  ///< CCS (rad)
+  Eigen::Vector2d bottom_pixel[2], top_pixel[2];
+  bool top_open = false;                    ///< a scan ran out before the top
+  std::optional<OutlinePoint> bottom, top;  ///< triangulated, base frame
+};
+
+struct DetectedObstacle {
+  std::vector<OutlineScan> scans;
+  ObstacleMeasurement measurement;
+  /// The top was not seen in stereo: HEIGHT is a lower bound (m), from the highest point
+  /// both mirrors still saw at the obstacle's distance.
+  bool height_open = false;
+  /// Not flat and overlapping the corridor the robot and its person sweep.
+  bool blocking = false;
+};
+
+struct ObstacleDetectionResult {
+  std::vector<DetectedObstacle> obstacles;
+  int scans_with_outline = 0;  ///< scans where both mirrors had a bottom
+};
+
+class ObstacleDetector {
+ public:
+  /// Precomputes each azimuth's sample path in both mirrors (the camera is fixed).
+  static Expected<ObstacleDetector> Create(const optics::TwoMirrorCamera& camera,
+                                           const ObstacleDetectionOptions& options = {});
+
+  /// Fails on a frame of the wrong size or type.
+  Expected<ObstacleDetectionResult> Detect(const cv::Mat& bgr, const SidewalkColourModel& sidewalk,
+                                           const SidewalkStrip& strip) const;
+  const ObstacleDetectionOptions& options() const { return options_; }
+
+  struct Sample {
+    cv::Point2f pixel;
+    Eigen::Vector2d ground = Eigen::Vector2d::Zero();  ///< base frame, where the ray meets z = 0
+    bool meets_ground = false;
+  };
+  struct Scan {
+    double azimuth = 0.0;
+    std::vector<Sample> samples[2];  ///< per mirror, elevation rising
+  };
+
+ private:
+  ObstacleDetector(const optics::TwoMirrorCamera& camera, const ObstacleDetectionOptions& options)
+      : camera_(camera), options_(options) {}
+  optics::TwoMirrorCamera camera_;
+  ObstacleDetectionOptions options_;
+  std::vector<Scan> scans_;
+};
+
+}  // namespace omniguide::vision

@@ -1,0 +1,379 @@
+#include "omniguide/vision/obstacle_detection.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "omniguide/core/units.h"
+
+namespace omniguide::vision {
+namespace {
+
+using optics::MirrorId;
+constexpr MirrorId kMirrors[2] = {MirrorId::kMirror1, MirrorId::kMirror2};
+
+// Unit direction from O_k at CCS azimuth θ (atan2(X, Y)) and elevation α.
+Eigen::Vector3d CcsDirection(double azimuth, double elevation) {
+  return {std::cos(elevation) * std::sin(azimuth), std::cos(elevation) * std::cos(azimuth),
+          std::sin(elevation)};
+}
+
+// The samples in a row that are `want` (sidewalk or not) ending at i.
+struct RunCounter {
+  int count = 0;
+  bool Push(bool match, int needed) {
+    count = match ? count + 1 : 0;
+    return count >= needed;
+  }
+};
+
+}  // namespace
+
+bool ObstacleDetectionOptions::IsValid(std::string* error) const {
+  if (!(near > 0.0 && far > near) || !(azimuth_step > 0.0 && azimuth_step < 0.1) ||
+      !(sample_step_px > 0.1 && sample_step_px <= 5.0) || run_start < 1 || run_end < 1 ||
+      !(edge_margin >= 0.0) || !(group_gap > 0.0) || min_scans < 1 || !(pixel_sigma >= 0.0) ||
+      !(corridor_half_width > 0.0) || !(saturation_tolerance > 0.0) ||
+      !(chromatic_saturation > 0.0) || !(hue_tolerance > 0.0) || !(shading_ratio > 1.0) ||
+      !(dark_ratio > 0.0 && dark_ratio < 1.0) || !(bright_ratio > 1.0)) {
+    if (error) {
+      *error =
+          "obstacle detection: 0 < near < far (m), azimuth step in (0, 0.1) rad, sample step "
+          "in (0.1, 5] px, runs and min scans >= 1, margins and gaps >= 0, colour tolerances "
+          "> 0, shading ratio > 1";
+    }
+    return false;
+  }
+  return measure.IsValid(error);
+}
+
+Expected<ObstacleDetector> ObstacleDetector::Create(const optics::TwoMirrorCamera& camera,
+                                                    const ObstacleDetectionOptions& options) {
+  std::string reason;
+  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
+  ObstacleDetector detector(camera, options);
+  const Pose3 T_base_cam = camera.T_base_cam();
+  const Pose3 T_cam_base = T_base_cam.inverse();
+  // The CCS azimuths of the ground ahead: the band near…far, as wide as any sidewalk (4 m).
+  const Eigen::Vector3d ahead = T_cam_base * Eigen::Vector3d(options.far, 0.0, 0.0);
+  const double reference = std::atan2(ahead.x(), ahead.y());
+  double lo = 0.0, hi = 0.0;
+  for (double x = options.near; x <= options.far + 1e-9; x += 0.05) {
+    for (double y = -4.0; y <= 4.0 + 1e-9; y += 0.05) {
+      const Eigen::Vector3d p = T_cam_base * Eigen::Vector3d(x, y, 0.0);
+      const double relative = std::remainder(std::atan2(p.x(), p.y()) - reference, 2.0 * kPi);
+      lo = std::min(lo, relative);
+      hi = std::max(hi, relative);
+    }
+  }
+  for (double relative = lo; relative <= hi + 1e-12; relative += options.azimuth_step) {
+    Scan scan;
+    scan.azimuth = reference + relative;
+    for (int m = 0; m < 2; ++m) {
+      const MirrorId id = kMirrors[m];
+      const Eigen::Vector3d focus = camera.focus(id);
+      const Eigen::Vector3d origin_base = T_base_cam * focus;
+      const auto [elevation_lo, elevation_hi] = camera.visible_elevation_range(id);
+      const auto pixel_at = [&](double elevation) {
+        return camera.ProjectClosedForm(focus + 2.0 * CcsDirection(scan.azimuth, elevation), id);
+      };
+      // Elevation rising, one sample every sample_step_px along the image path.
+      double elevation = elevation_lo + 1e-4;
+      while (elevation < elevation_hi - 1e-4) {
+        const Eigen::Vector2d pixel = pixel_at(elevation);
+        const Eigen::Vector2d next = pixel_at(elevation + 1e-4);
+        const double px_per_rad = (next - pixel).norm() / 1e-4;
+        if (!pixel.allFinite() || !(px_per_rad > 1.0)) break;
+        const Eigen::Vector3d direction =
+            T_base_cam.linear() * CcsDirection(scan.azimuth, elevation);
+        Sample sample;
+        sample.pixel = cv::Point2f(static_cast<float>(pixel.x()), static_cast<float>(pixel.y()));
+        if (direction.z() < -1e-9) {
+          const double t = -origin_base.z() / direction.z();
+          sample.ground = (origin_base + t * direction).head<2>();
+          sample.meets_ground = true;
+        }
+        // Scans start a little before the near end of the band (the foot may sit right at it).
+        if (!sample.meets_ground || sample.ground.x() >= options.near - 0.3) {
+          scan.samples[m].push_back(sample);
+        }
+        elevation += options.sample_step_px / px_per_rad;
+      }
+    }
+    if (!scan.samples[0].empty() && !scan.samples[1].empty()) {
+      detector.scans_.push_back(std::move(scan));
+    }
+  }
+  if (detector.scans_.empty()) {
+    return Error::InvalidInput("obstacle detection: the camera sees no ground " +
+                               std::to_string(options.near) + "-" + std::to_string(options.far) +
+                               " m ahead in both mirrors");
+  }
+  return detector;
+}
+
+Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
+                                                           const SidewalkColourModel& sidewalk,
+                                                           const SidewalkStrip& strip) const {
+  const cv::Size expected(camera_.config().width, camera_.config().height);
+  if (bgr.type() != CV_8UC3 || bgr.size() != expected) {
+    return Error::InvalidInput("obstacle detection: expected a " + std::to_string(expected.width) +
+                               "x" + std::to_string(expected.height) + " BGR frame, got " +
+                               std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
+  }
+  const ObstacleDetectionOptions& o = options_;
+  const auto colour_at = [&](const cv::Point2f& p) {
+    const int u = std::clamp(static_cast<int>(std::lround(p.x)), 0, bgr.cols - 1);
+    const int v = std::clamp(static_cast<int>(std::lround(p.y)), 0, bgr.rows - 1);
+    return ToHsi(bgr.at<cv::Vec3b>(v, u));
+  };
+  // The paving's brightness in each mirror this frame: the median intensity of each scan's
+  // first ground sample in the band that has the paving's chromaticity. Paving's own hue and
+  // saturation say nothing about a grey obstacle on grey paving; its brightness does.
+  double paving[2] = {0.0, 0.0};
+  for (int m = 0; m < 2; ++m) {
+    std::vector<double> levels;
+    for (const Scan& scan : scans_) {
+      for (const Sample& s : scan.samples[m]) {
+        if (!s.meets_ground || s.ground.x() < o.near) continue;
+        const Hsi c = colour_at(s.pixel);
+        if (sidewalk.IsSidewalk(c)) levels.push_back(c.intensity);
+        break;
+      }
+    }
+    if (levels.empty()) continue;
+    std::nth_element(levels.begin(), levels.begin() + levels.size() / 2, levels.end());
+    paving[m] = levels[levels.size() / 2];
+  }
+  const auto is_paving = [&](const Hsi& c, int m) {
+    if (!sidewalk.IsSidewalk(c)) return false;
+    return paving[m] <= 0.0 ||
+           (c.intensity >= o.dark_ratio * paving[m] && c.intensity <= o.bright_ratio * paving[m]);
+  };
+  // Whether a colour still belongs to the obstacle whose first samples averaged `own`: the
+  // same chromaticity (its faces differ in shading, not in hue and saturation) and not
+  // sidewalk. What lies behind its top (far paving, planting, road, sky) differs in one.
+  const auto same_object = [&](const Hsi& own, const Hsi& c, int m) {
+    if (is_paving(c, m)) return false;
+    if (std::abs(c.saturation - own.saturation) > o.saturation_tolerance) return false;
+    const bool chromatic = std::min(c.saturation, own.saturation) > o.chromatic_saturation;
+    if (chromatic && std::abs(HueDifference(c.hue, own.hue)) > o.hue_tolerance) return false;
+    const double ratio = (c.intensity + 1e-3) / (own.intensity + 1e-3);
+    return ratio > 1.0 / o.shading_ratio && ratio < o.shading_ratio;
+  };
+  const auto inside_strip = [&](const Eigen::Vector2d& g) {
+    return g.y() >= strip.RightAt(g.x()) + o.edge_margin &&
+           g.y() <= strip.LeftAt(g.x()) - o.edge_margin;
+  };
+  const Pose3 T_base_cam = camera_.T_base_cam();
+  const Eigen::Matrix3d R = T_base_cam.linear();
+  const auto to_base = [&](const optics::StereoPoint& p) {
+    return OutlinePoint{T_base_cam * p.point, R * p.covariance * R.transpose()};
+  };
+
+  ObstacleDetectionResult result;
+  std::vector<OutlineScan> outlines(scans_.size());
+  std::vector<bool> has_bottom(scans_.size(), false);
+  for (std::size_t j = 0; j < scans_.size(); ++j) {
+    const Scan& scan = scans_[j];
+    OutlineScan& outline = outlines[j];
+    outline.azimuth = scan.azimuth;
+    bool found[2] = {false, false}, closed[2] = {false, false};
+    for (int m = 0; m < 2; ++m) {
+      const std::vector<Sample>& samples = scan.samples[m];
+      RunCounter obstacle_run, other_run;
+      int start = -1;
+      Hsi own;
+      for (int i = 0; i < static_cast<int>(samples.size()); ++i) {
+        const Sample& s = samples[i];
+        if (start < 0) {
+          // Looking for a foot: only on the sidewalk strip's ground in the band.
+          if (!s.meets_ground || s.ground.x() > o.far || !inside_strip(s.ground)) break;
+          if (obstacle_run.Push(!is_paving(colour_at(s.pixel), m), o.run_start)) {
+            start = i - o.run_start + 1;
+            // The edge: midway between the last sidewalk sample and the first obstacle one.
+            const cv::Point2f before = samples[std::max(0, start - 1)].pixel;
+            const cv::Point2f first = samples[start].pixel;
+            outline.bottom_pixel[m] = {0.5 * (before.x + first.x), 0.5 * (before.y + first.y)};
+            if (samples[start].ground.x() < o.near) {
+              start = -2;  // the run began before the band: something nearer, not judged here
+              break;
+            }
+            double sin_sum = 0.0, cos_sum = 0.0;
+            for (int r = start; r <= i; ++r) {
+              const Hsi c = colour_at(samples[r].pixel);
+              own.saturation += c.saturation / o.run_start;
+              own.intensity += c.intensity / o.run_start;
+              sin_sum += std::sin(c.hue);
+              cos_sum += std::cos(c.hue);
+            }
+            own.hue = std::atan2(sin_sum, cos_sum);
+            if (own.hue < 0.0) own.hue += 2.0 * kPi;
+          }
+        } else if (other_run.Push(!same_object(own, colour_at(s.pixel), m), o.run_end)) {
+          const int last = i - o.run_end;  // the last obstacle sample
+          const cv::Point2f a = samples[last].pixel, b = samples[last + 1].pixel;
+          outline.top_pixel[m] = {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+          closed[m] = true;
+          break;
+        }
+      }
+      found[m] = start >= 0;
+      if (found[m] && !closed[m]) {
+        const cv::Point2f last = samples.back().pixel;
+        outline.top_pixel[m] = {last.x, last.y};
+      }
+    }
+    if (!found[0] || !found[1]) continue;
+    const std::optional<optics::StereoPoint> bottom =
+        camera_.Triangulate(outline.bottom_pixel[0], outline.bottom_pixel[1], o.pixel_sigma);
+    if (!bottom) continue;
+    const OutlinePoint bottom_base = to_base(*bottom);
+    // A foot is on the ground, in the band: anything else was two different things matched.
+    if (std::abs(bottom_base.position.z()) > 0.2 || bottom_base.position.x() < o.near - 0.4 ||
+        bottom_base.position.x() > o.far + 0.6) {
+      continue;
+    }
+    // The foot is on the ground: where Mirror 1's ray (the finer of the two) meets z = 0 is
+    // the better place for it than the triangulation, whose range σ grows as the distance
+    // squared (11.8 cm at 3 m). The stereo point stays the check above that it is a foot.
+    const auto ground_hit = [&](const Eigen::Vector2d& pixel) -> std::optional<Eigen::Vector3d> {
+      const std::optional<optics::MirrorRay> ray = camera_.BackProject(pixel, MirrorId::kMirror1);
+      if (!ray) return std::nullopt;
+      const Eigen::Vector3d origin = T_base_cam * ray->origin, direction = R * ray->direction;
+      if (direction.z() > -1e-6) return std::nullopt;
+      return origin - (origin.z() / direction.z()) * direction;
+    };
+    const std::optional<Eigen::Vector3d> foot = ground_hit(outline.bottom_pixel[0]);
+    if (foot) {
+      OutlinePoint on_ground{*foot, Eigen::Matrix3d::Zero()};
+      for (const Eigen::Vector2d& step : {Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(0.0, 1.0)}) {
+        const std::optional<Eigen::Vector3d> moved = ground_hit(outline.bottom_pixel[0] + step);
+        if (!moved) continue;
+        const Eigen::Vector3d d = (*moved - *foot) * o.pixel_sigma;
+        on_ground.covariance += d * d.transpose();
+      }
+      outline.bottom = on_ground;
+    } else {
+      outline.bottom = bottom_base;
+    }
+    outline.top_open = !closed[0] || !closed[1];
+    if (!outline.top_open) {
+      const std::optional<optics::StereoPoint> top =
+          camera_.Triangulate(outline.top_pixel[0], outline.top_pixel[1], o.pixel_sigma);
+      // The same azimuth's top lies above its foot and not far behind it; an edge scan can
+      // pair a side face in one mirror with the background in the other.
+      const OutlinePoint top_base = top ? to_base(*top) : OutlinePoint{};
+      const Eigen::Vector3d rise = top_base.position - outline.bottom->position;
+      if (top && rise.z() > 0.0 && rise.x() > -o.top_consistency && rise.x() < o.max_depth &&
+          std::abs(rise.y()) < o.top_consistency) {
+        outline.top = top_base;
+      } else if (!top) {
+        outline.top_open = true;
+      }
+    }
+    has_bottom[j] = true;
+    ++result.scans_with_outline;
+  }
+
+  // Neighbouring scans with bottoms at about the same range are one obstacle.
+  std::size_t j = 0;
+  while (j < scans_.size()) {
+    if (!has_bottom[j]) {
+      ++j;
+      continue;
+    }
+    std::vector<OutlineScan> group{outlines[j]};
+    std::size_t k = j + 1;
+    while (k < scans_.size() && has_bottom[k] &&
+           std::abs(outlines[k].bottom->position.x() - outlines[k - 1].bottom->position.x()) <
+               o.group_gap) {
+      group.push_back(outlines[k]);
+      ++k;
+    }
+    j = k;
+    if (static_cast<int>(group.size()) < o.min_scans) continue;
+    DetectedObstacle obstacle;
+    // The first and last scans straddle the obstacle's side edges (mixed pixels, a side face
+    // in one mirror only): their feet give the lateral extent, not the distance.
+    std::vector<OutlinePoint> top, bottom;
+    double y_min = 1e9, y_max = -1e9;
+    int open = 0;
+    for (std::size_t i = 0; i < group.size(); ++i) {
+      const OutlineScan& s = group[i];
+      y_min = std::min(y_min, s.bottom->position.y());
+      y_max = std::max(y_max, s.bottom->position.y());
+
+      const bool edge = i == 0 || i + 1 == group.size();
+      if (!edge) bottom.push_back(*s.bottom);
+      if (s.top) top.push_back(*s.top);
+      open += s.top_open;
+    }
+    obstacle.height_open = 2 * open >= static_cast<int>(group.size()) ||
+                           static_cast<int>(top.size()) < o.measure.min_points_per_portion;
+    if (!obstacle.height_open) {
+      Expected<ObstacleMeasurement> measured = MeasureObstacle(top, bottom, o.measure);
+      if (!measured) continue;
+      obstacle.measurement = *measured;
+    } else {
+      // The top is above what both mirrors see: D₀ and the extent from the feet, the height
+      // at least that of the highest point both still saw (their scans' last samples) at the
+      // obstacle's distance.
+      ObstacleMeasurement& m = obstacle.measurement;
+      Expected<ObstacleMeasurement> from_feet = MeasureObstacle(bottom, bottom, o.measure);
+      if (!from_feet) continue;
+      m = *from_feet;
+      std::vector<double> bounds;
+      for (const OutlineScan& s : group) {
+        if (!s.top_open) continue;
+        double lowest = 1e9;
+        for (int mm = 0; mm < 2; ++mm) {
+          const std::optional<optics::MirrorRay> ray =
+              camera_.BackProject(s.top_pixel[mm], kMirrors[mm]);
+          if (!ray) continue;
+          const Eigen::Vector3d origin = T_base_cam * ray->origin;
+          const Eigen::Vector3d direction = R * ray->direction;
+          const double horizontal = direction.head<2>().norm();
+          const double reach = (s.bottom->position.head<2>() - origin.head<2>()).norm();
+          if (horizontal > 1e-9) {
+            lowest = std::min(lowest, origin.z() + direction.z() * reach / horizontal);
+          }
+        }
+        if (lowest < 1e8) bounds.push_back(lowest);
+      }
+      double foot_z = 0.0;
+      for (const OutlinePoint& p : bottom) foot_z += p.position.z() / bottom.size();
+      m.height = 0.0;
+      if (!bounds.empty()) {
+        std::nth_element(bounds.begin(), bounds.begin() + bounds.size() / 2, bounds.end());
+        m.height = std::max(0.0, bounds[bounds.size() / 2] - foot_z);
+      }
+      m.depth = 0.0;
+      m.flat = false;
+    }
+    // The extent over every scan's foot: ERRATA 14's extent of the outline, on the portion
+    // that lies on the ground (adding the tops made it 4-10 cm too wide: their lateral
+    // scatter at the side edges; a back corner that no foot shows is missed instead).
+    obstacle.measurement.y_right = y_min;
+    obstacle.measurement.y_left = y_max;
+    // D₀: the nearest face, not the mean foot (Eq. 6.1's x̄_B lies behind the nearest corner
+    // of a box turned to the robot or of a cylinder's front arc): a low percentile of the feet,
+    // which one noisy foot does not move.
+    {
+      std::vector<double> feet_x;
+      std::vector<double> feet_sigma;
+      for (const OutlinePoint& p : bottom) feet_x.push_back(p.position.x());
+      const std::size_t at = static_cast<std::size_t>(o.nearest_percentile * (feet_x.size() - 1));
+      std::nth_element(feet_x.begin(), feet_x.begin() + at, feet_x.end());
+      obstacle.measurement.nearest_distance = feet_x[at];
+      obstacle.measurement.nearest_distance_sigma = std::sqrt(bottom[0].covariance(0, 0));
+    }
+    const ObstacleMeasurement& m = obstacle.measurement;
+    obstacle.blocking =
+        !m.flat && m.y_right <= o.corridor_half_width && m.y_left >= -o.corridor_half_width;
+    obstacle.scans = std::move(group);
+    result.obstacles.push_back(std::move(obstacle));
+  }
+  return result;
+}
+
+}  // namespace omniguide::vision
