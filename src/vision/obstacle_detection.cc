@@ -28,6 +28,22 @@ struct RunCounter {
 
 }  // namespace
 
+PavingColours PavingColours::Build(const SidewalkColourModel& sidewalk) {
+  PavingColours colours;
+  colours.table_.resize(std::size_t{1} << 18);
+  for (int b = 0; b < 64; ++b) {
+    for (int g = 0; g < 64; ++g) {
+      for (int r = 0; r < 64; ++r) {
+        const cv::Vec3b centre(static_cast<std::uint8_t>(4 * b + 2),
+                               static_cast<std::uint8_t>(4 * g + 2),
+                               static_cast<std::uint8_t>(4 * r + 2));
+        colours.table_[b << 12 | g << 6 | r] = sidewalk.IsSidewalk(ToHsi(centre)) ? 1 : 0;
+      }
+    }
+  }
+  return colours;
+}
+
 bool ObstacleDetectionOptions::IsValid(std::string* error) const {
   if (!(near > 0.0 && far > near) || !(azimuth_step > 0.0 && azimuth_step < 0.1) ||
       !(sample_step_px > 0.1 && sample_step_px <= 5.0) || run_start < 1 || run_end < 1 ||
@@ -87,6 +103,11 @@ Expected<ObstacleDetector> ObstacleDetector::Create(const optics::TwoMirrorCamer
             T_base_cam.linear() * CcsDirection(scan.azimuth, elevation);
         Sample sample;
         sample.pixel = cv::Point2f(static_cast<float>(pixel.x()), static_cast<float>(pixel.y()));
+        const int u =
+            std::clamp(static_cast<int>(std::lround(pixel.x())), 0, camera.config().width - 1);
+        const int v =
+            std::clamp(static_cast<int>(std::lround(pixel.y())), 0, camera.config().height - 1);
+        sample.offset = v * camera.config().width + u;
         if (direction.z() < -1e-9) {
           const double t = -origin_base.z() / direction.z();
           sample.ground = (origin_base + t * direction).head<2>();
@@ -112,7 +133,7 @@ Expected<ObstacleDetector> ObstacleDetector::Create(const optics::TwoMirrorCamer
 }
 
 Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
-                                                           const SidewalkColourModel& sidewalk,
+                                                           const PavingColours& sidewalk,
                                                            const SidewalkStrip& strip) const {
   const cv::Size expected(camera_.config().width, camera_.config().height);
   if (bgr.type() != CV_8UC3 || bgr.size() != expected) {
@@ -121,11 +142,12 @@ Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
                                std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
   }
   const ObstacleDetectionOptions& o = options_;
-  const auto colour_at = [&](const cv::Point2f& p) {
-    const int u = std::clamp(static_cast<int>(std::lround(p.x)), 0, bgr.cols - 1);
-    const int v = std::clamp(static_cast<int>(std::lround(p.y)), 0, bgr.rows - 1);
-    return ToHsi(bgr.at<cv::Vec3b>(v, u));
-  };
+  // Frames of the camera's size, continuous (a view of a larger frame is copied once).
+  const cv::Mat frame = bgr.isContinuous() ? bgr : bgr.clone();
+  const cv::Vec3b* pixels = frame.ptr<cv::Vec3b>();
+  const auto bgr_at = [&](const Sample& s) { return pixels[s.offset]; };
+  const auto colour_at = [&](const Sample& s) { return ToHsi(bgr_at(s)); };
+  const auto intensity_of = [](const cv::Vec3b& c) { return (c[0] + c[1] + c[2]) / (3.0 * 255.0); };
   // The paving's brightness in each mirror this frame: the median intensity of each scan's
   // first ground sample in the band that has the paving's chromaticity. Paving's own hue and
   // saturation say nothing about a grey obstacle on grey paving; its brightness does.
@@ -135,8 +157,8 @@ Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
     for (const Scan& scan : scans_) {
       for (const Sample& s : scan.samples[m]) {
         if (!s.meets_ground || s.ground.x() < o.near) continue;
-        const Hsi c = colour_at(s.pixel);
-        if (sidewalk.IsSidewalk(c)) levels.push_back(c.intensity);
+        const cv::Vec3b c = bgr_at(s);
+        if (sidewalk.IsSidewalk(c)) levels.push_back(intensity_of(c));
         break;
       }
     }
@@ -144,16 +166,18 @@ Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
     std::nth_element(levels.begin(), levels.begin() + levels.size() / 2, levels.end());
     paving[m] = levels[levels.size() / 2];
   }
-  const auto is_paving = [&](const Hsi& c, int m) {
+  const auto is_paving = [&](const cv::Vec3b& c, int m) {
     if (!sidewalk.IsSidewalk(c)) return false;
+    const double intensity = intensity_of(c);
     return paving[m] <= 0.0 ||
-           (c.intensity >= o.dark_ratio * paving[m] && c.intensity <= o.bright_ratio * paving[m]);
+           (intensity >= o.dark_ratio * paving[m] && intensity <= o.bright_ratio * paving[m]);
   };
   // Whether a colour still belongs to the obstacle whose first samples averaged `own`: the
   // same chromaticity (its faces differ in shading, not in hue and saturation) and not
   // sidewalk. What lies behind its top (far paving, planting, road, sky) differs in one.
-  const auto same_object = [&](const Hsi& own, const Hsi& c, int m) {
-    if (is_paving(c, m)) return false;
+  const auto same_object = [&](const Hsi& own, const cv::Vec3b& bgr_colour, int m) {
+    if (is_paving(bgr_colour, m)) return false;
+    const Hsi c = ToHsi(bgr_colour);
     if (std::abs(c.saturation - own.saturation) > o.saturation_tolerance) return false;
     const bool chromatic = std::min(c.saturation, own.saturation) > o.chromatic_saturation;
     if (chromatic && std::abs(HueDifference(c.hue, own.hue)) > o.hue_tolerance) return false;
@@ -188,7 +212,7 @@ Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
         if (start < 0) {
           // Looking for a foot: only on the sidewalk strip's ground in the band.
           if (!s.meets_ground || s.ground.x() > o.far || !inside_strip(s.ground)) break;
-          if (obstacle_run.Push(!is_paving(colour_at(s.pixel), m), o.run_start)) {
+          if (obstacle_run.Push(!is_paving(bgr_at(s), m), o.run_start)) {
             start = i - o.run_start + 1;
             // The edge: midway between the last sidewalk sample and the first obstacle one.
             const cv::Point2f before = samples[std::max(0, start - 1)].pixel;
@@ -200,7 +224,7 @@ Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
             }
             double sin_sum = 0.0, cos_sum = 0.0;
             for (int r = start; r <= i; ++r) {
-              const Hsi c = colour_at(samples[r].pixel);
+              const Hsi c = colour_at(samples[r]);
               own.saturation += c.saturation / o.run_start;
               own.intensity += c.intensity / o.run_start;
               sin_sum += std::sin(c.hue);
@@ -209,7 +233,7 @@ Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
             own.hue = std::atan2(sin_sum, cos_sum);
             if (own.hue < 0.0) own.hue += 2.0 * kPi;
           }
-        } else if (other_run.Push(!same_object(own, colour_at(s.pixel), m), o.run_end)) {
+        } else if (other_run.Push(!same_object(own, bgr_at(s), m), o.run_end)) {
           const int last = i - o.run_end;  // the last obstacle sample
           const cv::Point2f a = samples[last].pixel, b = samples[last + 1].pixel;
           outline.top_pixel[m] = {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};

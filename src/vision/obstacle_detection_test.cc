@@ -32,6 +32,7 @@ struct Rig {
     perception.emplace(*TeachPerception::Calibrate(sim->RenderAt({0, 0, 0}, 0.0, {}), camera,
                                                    world.route.start_curb_distance, {}));
     detector.emplace(*ObstacleDetector::Create(camera));
+    paving.emplace(PavingColours::Build(perception->colours().sidewalk));
   }
   // Renders the robot at kRobot with `obstacles` (world frame) and detects.
   ObstacleDetectionResult Detect(const std::vector<sim::Obstacle>& obstacles,
@@ -40,8 +41,7 @@ struct Rig {
     w.obstacles = obstacles;
     const std::unique_ptr<sim::Simulator> sim = *sim::Simulator::Create(w, camera, {}, seed);
     const cv::Mat frame = sim->RenderAt(kRobot, 0.0, {});
-    Expected<ObstacleDetectionResult> r =
-        detector->Detect(frame, perception->colours().sidewalk, kStrip);
+    Expected<ObstacleDetectionResult> r = detector->Detect(frame, *paving, kStrip);
     EXPECT_TRUE(r) << r.error().message;
     return r ? *r : ObstacleDetectionResult{};
   }
@@ -49,6 +49,7 @@ struct Rig {
   sim::World world;
   std::optional<TeachPerception> perception;
   std::optional<ObstacleDetector> detector;
+  std::optional<PavingColours> paving;
 };
 
 const Rig& SharedRig() {
@@ -227,7 +228,7 @@ TEST(ObstacleDetectionTest, AMatIsFlatAndAnEmptySidewalkHasNoBlockingObstacle) {
 TEST(ObstacleDetectionTest, BadInputIsRefused) {
   const Rig& rig = SharedRig();
   const Expected<ObstacleDetectionResult> r =
-      rig.detector->Detect(cv::Mat(10, 10, CV_8UC3), rig.perception->colours().sidewalk, kStrip);
+      rig.detector->Detect(cv::Mat(10, 10, CV_8UC3), *rig.paving, kStrip);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("expected a 1600x1200"), std::string::npos);
   ObstacleDetectionOptions bad;

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -72,6 +73,20 @@ struct ObstacleDetectionOptions {
   bool IsValid(std::string* error) const;
 };
 
+/// The sidewalk colour model (Eq. 5.10 on hue and saturation) tabulated over BGR at 6 bits a
+/// channel (the decision of each 4-level cell at its centre), so the per-cycle scans read a
+/// table instead of converting every sample to HSI. Built once after calibration (≈ 15 ms).
+class PavingColours {
+ public:
+  static PavingColours Build(const SidewalkColourModel& sidewalk);
+  bool IsSidewalk(const cv::Vec3b& bgr) const {
+    return table_[(bgr[0] >> 2) << 12 | (bgr[1] >> 2) << 6 | (bgr[2] >> 2)] != 0;
+  }
+
+ private:
+  std::vector<std::uint8_t> table_;
+};
+
 /// The sidewalk ahead in the base frame: its two edges as lines y = lateral + slope·x (m),
 /// right (negative y) and left. From the guide line and the sidewalk's width at guide time.
 struct SidewalkStrip {
@@ -111,12 +126,13 @@ class ObstacleDetector {
                                            const ObstacleDetectionOptions& options = {});
 
   /// Fails on a frame of the wrong size or type.
-  Expected<ObstacleDetectionResult> Detect(const cv::Mat& bgr, const SidewalkColourModel& sidewalk,
+  Expected<ObstacleDetectionResult> Detect(const cv::Mat& bgr, const PavingColours& paving,
                                            const SidewalkStrip& strip) const;
   const ObstacleDetectionOptions& options() const { return options_; }
 
   struct Sample {
     cv::Point2f pixel;
+    int offset = 0;  ///< of the nearest pixel in a row-major frame of the camera's size
     Eigen::Vector2d ground = Eigen::Vector2d::Zero();  ///< base frame, where the ray meets z = 0
     bool meets_ground = false;
   };
