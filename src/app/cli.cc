@@ -307,9 +307,17 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       ->add_option("--thesis-windows", perceive_args.thesis_windows,
                    "draw the thesis's pixel rectangles too (config/thesis_windows.yaml)")
       ->check(CLI::ExistingFile);
+  perceive_cmd
+      ->add_option("--phase", perceive_args.phase,
+                   "teach or guide: guide adds the world's guide-time obstacles and "
+                   "pedestrians (phase: guide) and the guided person (--world)")
+      ->capture_default_str();
+  perceive_cmd->add_option("--sidewalk-width", perceive_args.sidewalk_width,
+                           "m, for the obstacle search's far edge (default: the world's, or 3.0 "
+                           "with --image)");
   perceive_cmd->add_flag("--json", sim_args.json,
                          "print JSON: guide_line.{found,gamma,distance,ahead,reason}, "
-                         "hand.command, exposure");
+                         "hand.command, exposure, obstacles[] (D0, extent, height, blocking)");
 
   LearnArgs learn_args;
   CLI::App* learn_cmd = app.add_subcommand(

@@ -27,6 +27,7 @@
 #include "omniguide/sim/preview.h"
 #include "omniguide/sim/simulator.h"
 #include "omniguide/sim/world.h"
+#include "omniguide/vision/obstacle_detection.h"
 #include "omniguide/vision/perception.h"
 #include "omniguide/vision/windows.h"
 
@@ -57,6 +58,40 @@ Expected<optics::TwoMirrorCamera> SoftwareCamera(const optics::TwoMirrorCamera& 
   OMNIGUIDE_ASSIGN_OR_RETURN(const calib::CameraCalibration calibration,
                              calib::LoadCalibrationYaml(args.calibration_path));
   return calib::ApplyCalibration(design, calibration, args.calibration_path);
+}
+
+// The sidewalk strip ahead as the robot knows it: the curb edge from the guide line (Eq.
+// 5.11–5.12: direction γ, distance d), the far edge `width` beyond it; without a line, the
+// calibration's curb distance straight along the heading.
+vision::SidewalkStrip StripFrom(const vision::GuideLineResult& g, bool curb_on_right,
+                                double fallback_curb_distance, double width) {
+  const double gamma = g.found ? g.gamma : 0.0;
+  const double distance = g.found ? g.distance : fallback_curb_distance;
+  vision::SidewalkStrip strip;
+  strip.slope = std::tan(gamma);
+  const double curb = distance / std::cos(gamma), across = width / std::cos(gamma);
+  strip.right = curb_on_right ? -curb : curb - across;
+  strip.left = curb_on_right ? -curb + across : curb;
+  return strip;
+}
+
+Json ObstaclesJson(const vision::ObstacleDetectionResult& r) {
+  Json list = Json::array();
+  for (const vision::DetectedObstacle& d : r.obstacles) {
+    const vision::ObstacleMeasurement& m = d.measurement;
+    list.push_back({{"nearest_distance", m.nearest_distance},
+                    {"nearest_distance_sigma", m.nearest_distance_sigma},
+                    {"y_right", m.y_right},
+                    {"y_left", m.y_left},
+                    {"width", m.width()},
+                    {"height", m.height},
+                    {"height_is_lower_bound", d.height_open},
+                    {"depth", m.depth},
+                    {"flat", m.flat},
+                    {"blocking", d.blocking},
+                    {"scans", d.scans.size()}});
+  }
+  return list;
 }
 
 }  // namespace
@@ -91,6 +126,15 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
   if (!(sim_args.exposure > 0.0) || !std::isfinite(sim_args.exposure)) {
     return Fail(io, Error::InvalidInput("--exposure must be > 0"));
   }
+  if (args.phase != "teach" && args.phase != "guide") {
+    return Fail(io,
+                Error::InvalidInput("--phase must be teach or guide, got '" + args.phase + "'"));
+  }
+  if (args.sidewalk_width && !(*args.sidewalk_width >= 2.0 && *args.sidewalk_width <= 6.0)) {
+    return Fail(io, Error::InvalidInput("--sidewalk-width must be 2-6 m"));
+  }
+  double sidewalk_width = args.sidewalk_width.value_or(3.0);
+  double curb_distance = args.curb_distance;
   std::vector<vision::ThesisWindow> thesis_windows;
   if (!args.thesis_windows.empty()) {
     Expected<std::vector<vision::ThesisWindow>> loaded =
@@ -109,10 +153,13 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
     if (!(sim_args.time >= 0.0)) return Fail(io, Error::InvalidInput("--time must be >= 0 s"));
     sim::SimulatorOptions sim_options;
     sim_options.render.threads = sim_args.threads;
+    sim_options.guided_person = args.phase == "guide";
     Expected<std::unique_ptr<sim::Simulator>> simulator = LoadSimulator(sim_args, sim_options);
     if (!simulator) return Fail(io, simulator.error());
     const sim::Simulator& sim = **simulator;
     options.guide_line.curb_on_right = sim.scene().world().curb.side == sim::CurbSide::kRight;
+    if (!args.sidewalk_width) sidewalk_width = sim.scene().world().route.width;
+    curb_distance = sim.scene().world().route.start_curb_distance;
     // Calibration at the teach start (the world's start pose, time 0), with Alg. 5.1.
     sim::RenderOptions render = sim_options.render;
     const auto grab = [&](double exposure) -> Expected<cv::Mat> {
@@ -165,9 +212,17 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
   // A frame of another size is no crash: every part reports why it found nothing.
   const vision::PerceptionResult result = perception->Perceive(frame, sim_args.exposure);
   const vision::GuideLineResult& g = result.guide_line;
+  // Obstacles ahead (§6.2.2) on the sidewalk strip the guide line places.
+  Expected<vision::ObstacleDetector> detector = vision::ObstacleDetector::Create(*software_camera);
+  if (!detector) return Fail(io, detector.error());
+  const vision::PavingColours paving = vision::PavingColours::Build(perception->colours().sidewalk);
+  const vision::SidewalkStrip strip =
+      StripFrom(g, options.guide_line.curb_on_right, curb_distance, sidewalk_width);
+  Expected<vision::ObstacleDetectionResult> obstacles = detector->Detect(frame, paving, strip);
+  if (!obstacles) return Fail(io, obstacles.error());
   if (!args.annotate.empty()) {
-    const cv::Mat figure =
-        report::RenderPerceptionFigure(frame, *perception, result, thesis_windows);
+    cv::Mat figure = report::RenderPerceptionFigure(frame, *perception, result, thesis_windows);
+    report::DrawObstacles(figure, *obstacles);
     if (Status s = WriteImage(args.annotate, figure); !s) return Fail(io, s.error());
     io.err << "omniguide: wrote " << args.annotate << "\n";
   }
@@ -201,7 +256,10 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
                    {"source", source},
                    {"guide_line", guide},
                    {"hand", hand},
-                   {"exposure", exposure}}
+                   {"exposure", exposure},
+                   {"sidewalk_strip",
+                    {{"right", strip.right}, {"left", strip.left}, {"slope", strip.slope}}},
+                   {"obstacles", ObstaclesJson(*obstacles)}}
                   .dump(2)
            << "\n";
     return kExitOk;
@@ -219,6 +277,17 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
          << (result.hand.note.empty() ? "" : " (" + result.hand.note + ")") << "\n";
   io.out << fmt::format("exposure: window intensity {:.1f} (base {:.1f}), next exposure {:.3f}\n",
                         result.intensity, perception->base_intensity(), result.next_exposure);
+  if (obstacles->obstacles.empty()) io.out << "obstacles: none on the sidewalk ahead\n";
+  for (const vision::DetectedObstacle& d : obstacles->obstacles) {
+    const vision::ObstacleMeasurement& m = d.measurement;
+    io.out << fmt::format(
+        "obstacle: {:.2f} m ahead, y {:+.2f} to {:+.2f} m ({:.2f} m wide), {} {:.2f} m tall{}\n",
+        m.nearest_distance, m.y_right, m.y_left, m.width(), d.height_open ? "at least" : "",
+        m.height,
+        m.flat       ? ", flat: driven over"
+        : d.blocking ? ", blocking"
+                     : ", beside the path");
+  }
   return kExitOk;
 }
 

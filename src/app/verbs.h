@@ -116,6 +116,8 @@ struct PerceiveArgs {
   double gain = 1.0;  // global light multiplier (simulator)
   std::string annotate;
   std::string thesis_windows;
+  std::string phase = "teach";           // teach or guide: which world things are there
+  std::optional<double> sidewalk_width;  // m; default the world's (--world) or 3.0
 };
 int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams& io);
 

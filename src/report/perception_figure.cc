@@ -1,5 +1,7 @@
 #include "omniguide/report/perception_figure.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
@@ -160,6 +162,40 @@ cv::Mat RenderPerceptionFigure(const cv::Mat& frame, const vision::TeachPercepti
                 cv::Scalar(255, 255, 255), thick, cv::LINE_AA);
   }
   return image;
+}
+
+void DrawObstacles(cv::Mat& figure, const vision::ObstacleDetectionResult& obstacles) {
+  if (figure.empty() || figure.type() != CV_8UC3) return;
+  const cv::Scalar kBottom(0, 255, 0), kTop(255, 0, 255), kOpen(160, 160, 160);
+  const double scale = figure.rows / 1200.0;
+  const int dot = std::max(1, static_cast<int>(std::lround(2 * scale)));
+  for (const vision::DetectedObstacle& d : obstacles.obstacles) {
+    cv::Point label(0, 0);
+    for (const vision::OutlineScan& s : d.scans) {
+      for (int m = 0; m < 2; ++m) {
+        const cv::Point bottom(static_cast<int>(std::lround(s.bottom_pixel[m].x())),
+                               static_cast<int>(std::lround(s.bottom_pixel[m].y())));
+        const cv::Point top(static_cast<int>(std::lround(s.top_pixel[m].x())),
+                            static_cast<int>(std::lround(s.top_pixel[m].y())));
+        cv::circle(figure, bottom, dot, kBottom, cv::FILLED, cv::LINE_AA);
+        cv::circle(figure, top, dot, s.top ? kTop : kOpen, cv::FILLED, cv::LINE_AA);
+        if (m == 0 && (label == cv::Point(0, 0) || bottom.y > label.y)) label = bottom;
+      }
+    }
+    const vision::ObstacleMeasurement& o = d.measurement;
+    const std::string text =
+        fmt::format("D0 {:.2f} m  y {:+.2f}..{:+.2f}  h {}{:.2f}{}", o.nearest_distance, o.y_right,
+                    o.y_left, d.height_open ? ">=" : "", o.height,
+                    o.flat       ? " flat"
+                    : d.blocking ? " BLOCKING"
+                                 : "");
+    cv::putText(figure, text, label + cv::Point(10, static_cast<int>(30 * scale)),
+                cv::FONT_HERSHEY_SIMPLEX, 0.6 * scale, cv::Scalar(0, 0, 0),
+                std::max(2, static_cast<int>(4 * scale)), cv::LINE_AA);
+    cv::putText(figure, text, label + cv::Point(10, static_cast<int>(30 * scale)),
+                cv::FONT_HERSHEY_SIMPLEX, 0.6 * scale, d.blocking ? cv::Scalar(0, 0, 255) : kBottom,
+                std::max(1, static_cast<int>(2 * scale)), cv::LINE_AA);
+  }
 }
 
 }  // namespace omniguide::report

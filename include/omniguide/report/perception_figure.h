@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "omniguide/vision/obstacle_detection.h"
 #include "omniguide/vision/perception.h"
 #include "omniguide/vision/windows.h"
 
@@ -22,5 +23,9 @@ cv::Mat RenderPerceptionFigure(const cv::Mat& frame, const vision::TeachPercepti
                                const vision::PerceptionResult& result,
                                const std::vector<vision::ThesisWindow>& thesis_windows = {},
                                const PerceptionFigureOptions& options = {});
+
+/// Draws detected obstacles on a figure of the frame (same pixels): each scan's bottom and top
+/// outline points in both mirrors (Fig. 6.9), and per obstacle its D₀, extent and height.
+void DrawObstacles(cv::Mat& figure, const vision::ObstacleDetectionResult& obstacles);
 
 }  // namespace omniguide::report
