@@ -60,21 +60,6 @@ Expected<optics::TwoMirrorCamera> SoftwareCamera(const optics::TwoMirrorCamera& 
   return calib::ApplyCalibration(design, calibration, args.calibration_path);
 }
 
-// The sidewalk strip ahead as the robot knows it: the curb edge from the guide line (Eq.
-// 5.11–5.12: direction γ, distance d), the far edge `width` beyond it; without a line, the
-// calibration's curb distance straight along the heading.
-vision::SidewalkStrip StripFrom(const vision::GuideLineResult& g, bool curb_on_right,
-                                double fallback_curb_distance, double width) {
-  const double gamma = g.found ? g.gamma : 0.0;
-  const double distance = g.found ? g.distance : fallback_curb_distance;
-  vision::SidewalkStrip strip;
-  strip.slope = std::tan(gamma);
-  const double curb = distance / std::cos(gamma), across = width / std::cos(gamma);
-  strip.right = curb_on_right ? -curb : curb - across;
-  strip.left = curb_on_right ? -curb + across : curb;
-  return strip;
-}
-
 Json ObstaclesJson(const vision::ObstacleDetectionResult& r) {
   Json list = Json::array();
   for (const vision::DetectedObstacle& d : r.obstacles) {
@@ -217,7 +202,8 @@ int RunPerceive(const SimArgs& sim_args, const PerceiveArgs& args, const Streams
   if (!detector) return Fail(io, detector.error());
   const vision::PavingColours paving = vision::PavingColours::Build(perception->colours().sidewalk);
   const vision::SidewalkStrip strip =
-      StripFrom(g, options.guide_line.curb_on_right, curb_distance, sidewalk_width);
+      vision::StripFromGuideLine(g.found, g.gamma, g.distance, options.guide_line.curb_on_right,
+                                 curb_distance, sidewalk_width);
   Expected<vision::ObstacleDetectionResult> obstacles = detector->Detect(frame, paving, strip);
   if (!obstacles) return Fail(io, obstacles.error());
   if (!args.annotate.empty()) {

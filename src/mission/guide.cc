@@ -37,6 +37,10 @@ const char* ToString(GuideMode mode) {
       return "blind";
     case GuideMode::kTurning:
       return "turning";
+    case GuideMode::kAvoiding:
+      return "avoiding";
+    case GuideMode::kBlocked:
+      return "blocked";
     case GuideMode::kArrived:
       return "arrived";
   }
@@ -46,7 +50,7 @@ const char* ToString(GuideMode mode) {
 bool GuideOptions::IsValid(std::string* error) const {
   if (!perception.IsValid(error) || !follower.IsValid(error) || !sync.IsValid(error) ||
       !route.IsValid(error) || !safety.IsValid(error) || !anchor.IsValid(error) ||
-      !collision.IsValid(error)) {
+      !collision.IsValid(error) || !obstacles.IsValid(error) || !avoidance.IsValid(error)) {
     return false;
   }
   if (!(cycle_period > 0.0 && cycle_period <= 1.0 && max_time > 0.0 && arrival_deceleration > 0.0 &&
@@ -57,7 +61,7 @@ bool GuideOptions::IsValid(std::string* error) const {
     if (error) {
       *error =
           "guide: cycle period in (0, 1] s, monitor period in (0, cycle period]; max time, "
-          "sigmas and speeds > 0";
+          "sigmas and speeds > 0; sidewalk width 2-6 m; avoidance distances and times > 0";
     }
     return false;
   }
@@ -137,6 +141,17 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   }
   log(fmt::format("calibrated: base intensity {:.1f}, exposure {:.3f}; route of {} nodes",
                   perception.base_intensity(), camera_.exposure(), map_.planned.size()));
+
+  // Obstacles (§6.2.2): the scans are fixed by the camera, the paving's colours by calibration.
+  Expected<vision::ObstacleDetector> detector =
+      vision::ObstacleDetector::Create(camera_model_, options_.obstacles);
+  if (!detector) return detector.error();
+  const vision::PavingColours paving = vision::PavingColours::Build(perception.colours().sidewalk);
+  std::optional<nav::AvoidancePlan> plan;
+  int avoid_leg = 0;  // 0: to the avoidance point, 1: alongside to the pass point, 2: to N_VD
+  double blocked_since = 0.0;
+  double clear_since = -1.0;  // s: when the blocked sidewalk was first seen clear (< 0: not)
+  bool gave_up = false;
 
   nav::CurbFollowerOptions follower_options = options_.follower;
   follower_options.curb_on_right = curb_on_right;
@@ -230,10 +245,143 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       }
     }
 
+    // Obstacles ahead (§6.2.2, Alg. 6.4): looked for in every curb or blind cycle, and while
+    // waiting at a blocked sidewalk; the nearest blocking one within avoid_distance is planned
+    // around (Alg. 6.5).
+    std::optional<nav::AvoidancePlan> fresh;
+    vision::ObstacleMeasurement fresh_measure;
+    if (options_.avoid_obstacles && frame &&
+        (mode == GuideMode::kCurb || mode == GuideMode::kBlind || mode == GuideMode::kBlocked)) {
+      const double set = tracker.SetDistance(estimate);
+      const vision::SidewalkStrip strip = vision::StripFromGuideLine(
+          mode == GuideMode::kCurb && record.guide.found, record.guide.gamma, record.guide.distance,
+          curb_on_right, set, options_.sidewalk_width);
+      Expected<vision::ObstacleDetectionResult> detected =
+          detector->Detect(frame->image, paving, strip);
+      if (!detected) {
+        log("obstacle detection: " + detected.error().message);
+      } else {
+        record.obstacles = detected->obstacles;
+        const vision::DetectedObstacle* nearest = nullptr;
+        for (const vision::DetectedObstacle& d : detected->obstacles) {
+          if (!d.blocking || d.measurement.nearest_distance > options_.avoid_distance) continue;
+          if (!nearest || d.measurement.nearest_distance < nearest->measurement.nearest_distance) {
+            nearest = &d;
+          }
+        }
+        if (nearest) {
+          nav::RouteContext context;
+          context.from = tracker.from().position;
+          context.to = tracker.to().position;
+          const std::size_t after = static_cast<std::size_t>(tracker.segment()) + 2;
+          if (after < map_.planned.size()) context.after = map_.planned[after].position;
+          context.to_is_turning = tracker.TurnAtEnd();
+          context.curb_offset = curb_on_right ? -set : set;
+          context.far_offset =
+              curb_on_right ? options_.sidewalk_width - set : -(options_.sidewalk_width - set);
+          const vision::ObstacleMeasurement& m = nearest->measurement;
+          fresh_measure = m;
+          fresh = nav::PlanAvoidance({estimate, m.nearest_distance, m.depth, m.y_right, m.y_left},
+                                     context, options_.avoidance);
+        }
+      }
+    }
+    const auto back_to_route = [&] {
+      mode = tracker.kind() == nav::SegmentKind::kCurb ? GuideMode::kCurb : GuideMode::kBlind;
+      anchor_segment(options_.reacquire_offset_sigma, options_.reacquire_heading_sigma);
+    };
+    const auto start_avoiding = [&](const nav::AvoidancePlan& p) {
+      plan = p;
+      avoid_leg = 0;
+      mode = GuideMode::kAvoiding;
+      log(fmt::format("obstacle {:.2f} m ahead, y {:+.2f} to {:+.2f} m: passing on the {}{}{}",
+                      fresh_measure.nearest_distance, fresh_measure.y_right, fresh_measure.y_left,
+                      nav::ToString(p.side),
+                      p.aims_past_turn ? ", on to the node after the turn" : "",
+                      p.reason.empty() ? "" : " (" + p.reason + ")"));
+    };
+    if (mode == GuideMode::kBlocked) {
+      if (fresh && !fresh->blocked) {
+        start_avoiding(*fresh);
+      } else if (!fresh) {
+        if (clear_since < 0.0) clear_since = record.time;
+        if (record.time - clear_since >= options_.clear_time) {
+          log(fmt::format("sidewalk clear after {:.1f} s: going on", record.time - blocked_since));
+          back_to_route();
+          sync.StartOff(record.time);
+        }
+      } else {
+        clear_since = -1.0;
+        if (record.time - blocked_since > options_.blocked_timeout) {
+          result.reason = fmt::format("sidewalk blocked for {:.0f} s, gave up: {}",
+                                      options_.blocked_timeout, fresh->reason);
+          log(result.reason);
+          gave_up = true;
+        }
+      }
+    } else if (fresh) {
+      ++result.obstacles_seen;
+      if (fresh->blocked) {
+        mode = GuideMode::kBlocked;
+        blocked_since = record.time;
+        clear_since = -1.0;
+        ++result.blocked_waits;
+        log(fmt::format("obstacle {:.2f} m ahead, y {:+.2f} to {:+.2f} m: {}: stopped, waiting",
+                        fresh_measure.nearest_distance, fresh_measure.y_right, fresh_measure.y_left,
+                        fresh->reason));
+      } else {
+        start_avoiding(*fresh);
+      }
+    }
+    if (gave_up) break;
+
     // Route (Alg. 6.2) and steering.
     robot::VelocityCommand wanted;
     bool anchored = false;
-    if (mode == GuideMode::kTurning) {
+    if (mode == GuideMode::kAvoiding) {
+      // To the avoidance point, then on to N_VD (or NODE_{D+1}): steering at the target, off
+      // the taught distance, so the curb does not anchor the estimate meanwhile.
+      if (odometry_ok) {
+        estimate = reckoner.Anchor(record.guide, false);
+        if (!plan->aims_past_turn) tracker.Advance(estimate);
+      }
+      const double direction = tracker.Direction(tracker.segment());
+      const Eigen::Vector2d along(std::cos(direction), std::sin(direction));
+      const auto target_of = [&](int leg) {
+        return leg == 0 ? plan->chosen : leg == 1 ? plan->pass : plan->aim;
+      };
+      for (int leg = avoid_leg; leg < 3; ++leg) {
+        const Eigen::Vector2d target = target_of(leg);
+        const Eigen::Vector2d to_target = target - estimate.translation();
+        if (to_target.norm() > options_.reach_radius && to_target.dot(along) > 0.0) break;
+        avoid_leg = leg + 1;
+      }
+      if (avoid_leg >= 3) {
+        ++result.obstacles_avoided;
+        result.avoidances.push_back(*plan);
+        if (plan->aims_past_turn && tracker.TurnAtEnd()) tracker.FinishTurn();
+        if (odometry_ok) tracker.Advance(estimate);
+        log(fmt::format("passed the obstacle on the {}: back to the route",
+                        nav::ToString(plan->side)));
+        plan.reset();
+        back_to_route();
+        if (tracker.arrived()) mode = GuideMode::kArrived;
+      } else {
+        const Eigen::Vector2d target = target_of(avoid_leg);
+        const Eigen::Vector2d to_target = target - estimate.translation();
+        const double error = WrapAngle(std::atan2(to_target.y(), to_target.x()) - estimate.yaw);
+        wanted.angular = std::clamp(options_.route.heading_gain * error,
+                                    -options_.route.max_angular, options_.route.max_angular);
+        const double cap = options_.avoid_speed * std::max(0.0, std::cos(error));
+        wanted.linear = std::min(record.sync.speed, cap);
+        if (record.sync.speed > cap) sync.HoldSpeed(cap);
+        wanted.angular *= std::min(1.0, wanted.linear / options_.steer_full_speed);
+      }
+    } else if (mode == GuideMode::kBlocked) {
+      wanted = {};
+      sync.HoldSpeed(0.0);
+      if (odometry_ok) estimate = reckoner.Anchor(record.guide, false);
+    } else if (mode == GuideMode::kTurning) {
       wanted = tracker.TurnCommand(estimate.yaw);
       if (odometry_ok) estimate = reckoner.Anchor(record.guide, false);
       if (tracker.TurnDone(estimate.yaw)) {
@@ -354,6 +502,7 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       }
     }
     record.mode = mode;
+    record.avoidance = plan;
     record.estimate = estimate;
     record.anchored = anchored;
     record.segment = tracker.segment();
@@ -418,7 +567,7 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   result.sim_time = clock_.Now() - t0;
   result.distance = odometry.distance;
   result.end_estimate = estimate;
-  if (!result.completed) {
+  if (!result.completed && result.reason.empty()) {
     result.reason = fmt::format("not at the end node after {:.0f} s (segment {} of {})",
                                 options_.max_time, tracker.segment() + 1, map_.planned.size() - 1);
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -48,8 +49,56 @@ struct GuideRun {
   /// body cylinder starts 0.85 m up, above the robot and its camera); and to the first
   /// pedestrian's leg when a leg first overlapped the footprint's width (the step in front).
   double min_front_clearance = 1e9, min_front_leg_clearance = 1e9;
+  /// m between the robot's footprint and the nearest obstacle box, and from the guided
+  /// person's body (0.25 m half-width) to it, every 10 ms (obstacle runs).
+  double min_obstacle_clearance = 1e9, min_person_obstacle_clearance = 1e9;
+  std::vector<Pose2> truth;  ///< the robot every 10 ms
   std::optional<double> clearance_when_stepped_in;
 };
+
+// The four corners of a footprint rectangle: centre, half extents, yaw.
+std::array<Eigen::Vector2d, 4> Corners(const Eigen::Vector2d& centre, double half_length,
+                                       double half_width, double yaw) {
+  const Eigen::Rotation2Dd r(yaw);
+  return {centre + r * Eigen::Vector2d(half_length, half_width),
+          centre + r * Eigen::Vector2d(-half_length, half_width),
+          centre + r * Eigen::Vector2d(-half_length, -half_width),
+          centre + r * Eigen::Vector2d(half_length, -half_width)};
+}
+double PointSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (p - (a + t * ab)).norm();
+}
+bool Inside(const Eigen::Vector2d& p, const std::array<Eigen::Vector2d, 4>& q) {
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d e = q[(i + 1) % 4] - q[i], w = p - q[i];
+    if (e.x() * w.y() - e.y() * w.x() < 0.0) return false;
+  }
+  return true;
+}
+// m between two convex quadrilaterals (counter-clockwise); 0 when they overlap.
+double QuadDistance(const std::array<Eigen::Vector2d, 4>& a,
+                    const std::array<Eigen::Vector2d, 4>& b) {
+  double best = 1e9;
+  for (int i = 0; i < 4; ++i) {
+    if (Inside(a[i], b) || Inside(b[i], a)) return 0.0;
+    for (int j = 0; j < 4; ++j) {
+      best = std::min(best, PointSegment(a[i], b[j], b[(j + 1) % 4]));
+      best = std::min(best, PointSegment(b[i], a[j], a[(j + 1) % 4]));
+    }
+  }
+  return best;
+}
+std::array<Eigen::Vector2d, 4> BoxCorners(const sim::Obstacle& o) {
+  return Corners(o.position, 0.5 * o.size.x(), 0.5 * o.size.y(), o.yaw);
+}
+std::array<Eigen::Vector2d, 4> RobotCorners(const Pose2& robot) {
+  const double half_length = 0.5 * (robot::kPioneerFrontOffset + robot::kPioneerRearOffset);
+  const Eigen::Vector2d centre =
+      robot * Eigen::Vector2d(0.5 * (robot::kPioneerFrontOffset - robot::kPioneerRearOffset), 0.0);
+  return Corners(centre, half_length, robot::kPioneerHalfWidth, robot.yaw);
+}
 
 // m from the robot's front edge to a vertical cylinder's surface when the cylinder overlaps the
 // footprint's width (the robot heading along its pose), else ∞.
@@ -64,11 +113,13 @@ double FrontClearance(const Pose2& robot, const sim::VerticalCylinder& solid) {
 // Guides the simulated person along straight_short on the half-resolution sensor (the mission
 // does not care; it keeps the test fast, also under the sanitizers).
 GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {},
-               const std::vector<sim::Pedestrian>& pedestrians = {}, std::uint64_t seed = 7) {
+               const std::vector<sim::Pedestrian>& pedestrians = {}, std::uint64_t seed = 7,
+               const std::vector<sim::Obstacle>& obstacles = {}) {
   testing::PerceptionRig rig("straight_short", 2);
   sim::World world = rig.world();
   world.faults = faults;
   world.pedestrians = pedestrians;
+  world.obstacles = obstacles;
   sim::SimulatorOptions sim_options;
   sim_options.guided_person = true;
   sim_options.sonar.front_polling = robot::GuideFrontPolling();
@@ -90,6 +141,18 @@ GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {},
   const auto advance = [&](double dt) {
     for (int k = 0; k < static_cast<int>(std::lround(dt / 0.01)); ++k) {
       sim->Step();
+      run.truth.push_back(sim->true_pose());
+      for (const sim::Obstacle& o : obstacles) {
+        if (o.type != sim::ObstacleType::kBox) continue;
+        run.min_obstacle_clearance =
+            std::min(run.min_obstacle_clearance,
+                     QuadDistance(RobotCorners(sim->true_pose()), BoxCorners(o)));
+        const Eigen::Vector2d person = sim->guided_person()->position();
+        const std::array<Eigen::Vector2d, 4> box = BoxCorners(o);
+        double d = Inside(person, box) ? 0.0 : 1e9;
+        for (int j = 0; j < 4; ++j) d = std::min(d, PointSegment(person, box[j], box[(j + 1) % 4]));
+        run.min_person_obstacle_clearance = std::min(run.min_person_obstacle_clearance, d - 0.25);
+      }
       if (pedestrians.empty()) continue;
       const sim::DynamicState now = sim->DynamicAt(sim->true_pose(), sim->time(), 0.0, true);
       for (std::size_t i = 0; i < now.pedestrians.size(); ++i) {
@@ -219,6 +282,34 @@ TEST(GuideMissionTest, APedestrianSteppingInAheadIsStoppedForByTheFrontSonars) {
     })) << seed;
     EXPECT_GE(run.min_gap, sim::GuidedPerson{}.comfort_gap - 1e-6) << seed;  // nor walked into
   }
+}
+
+// Issue 11: a box in mid-sidewalk that was not there when the route was taught is measured,
+// stepped around on the shorter side and the route taken up again.
+TEST(GuideMissionTest, ABoxInMidSidewalkIsSteppedAroundAndTheRouteTakenUpAgain) {
+  if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
+  sim::Obstacle box;
+  box.size = {0.5, 0.5, 0.8};
+  box.position = {9.0, 0.15};
+  box.colour = {0.75f, 0.31f, 0.16f};
+  box.presence.guide_only = true;
+  const GuideRun run = Guide({}, {}, {}, 7, {box});
+  for (const std::string& line : run.result.log) std::printf("  %s\n", line.c_str());
+  ASSERT_TRUE(run.result.completed) << run.result.reason;
+  EXPECT_EQ(run.result.obstacles_avoided, 1);
+  EXPECT_GT(run.min_obstacle_clearance, 0.05);
+  EXPECT_GT(run.min_person_obstacle_clearance, 0.15);
+  // Back on the taught line (y = 0) within 5 cm no more than 4 m past the box's far side.
+  double worst_after = 0.0;
+  for (const Pose2& p : run.truth) {
+    if (p.x >= box.position.x() + 0.25 + 4.0 && p.x <= 15.5)
+      worst_after = std::max(worst_after, std::abs(p.y));
+  }
+  double widest = 0.0;
+  for (const Pose2& p : run.truth) widest = std::max(widest, std::abs(p.y));
+  std::printf("box: robot clearance %.2f m, person %.2f m, widest %.2f m, |y| after 4 m %.3f m\n",
+              run.min_obstacle_clearance, run.min_person_obstacle_clearance, widest, worst_after);
+  EXPECT_LT(worst_after, 0.05);
 }
 
 TEST(GuideMissionTest, AMapWithoutPlannedNodesIsRefused) {

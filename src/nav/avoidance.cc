@@ -8,8 +8,13 @@ namespace omniguide::nav {
 
 bool AvoidanceOptions::IsValid(std::string* error) const {
   if (!(passer_half_width > 0.0 && passer_half_width < 1.0) || !(clearance >= 0.0) ||
-      !(edge_margin >= 0.0)) {
-    if (error) *error = "avoidance: passer half-width in (0, 1) m, clearance and margin >= 0";
+      !(edge_margin >= 0.0) || !(min_depth >= 0.0) || !(hold_past >= 0.0) ||
+      !(return_angle > 0.0 && return_angle < 1.2)) {
+    if (error) {
+      *error =
+          "avoidance: passer half-width in (0, 1) m, clearance, margin, depths >= 0, return "
+          "angle in (0, 1.2) rad";
+    }
     return false;
   }
   return true;
@@ -92,13 +97,27 @@ AvoidancePlan PlanAvoidance(const ObstacleSighting& obstacle, const RouteContext
   const bool ap1_is_left = x_u.dot(Eigen::Vector2d(-std::sin(T.yaw), std::cos(T.yaw))) >= 0.0;
   const AvoidSide side1 = ap1_is_left ? AvoidSide::kLeft : AvoidSide::kRight;
   const AvoidSide side2 = ap1_is_left ? AvoidSide::kRight : AvoidSide::kLeft;
+  // The pass point, and N_VD far enough past it to come back to the line.
+  const auto finish = [&](const Eigen::Vector2d& ap) {
+    const double hold = std::max(obstacle.depth, options.min_depth) + options.hold_past;
+    plan.pass = ap + hold * v;
+    const double pass_along = (plan.pass - route.from).dot(v);
+    const double lateral = std::abs((plan.pass - route.from).dot(left_normal));
+    const double needed = pass_along + lateral / std::tan(options.return_angle);
+    if (!plan.aims_past_turn && (plan.virtual_node - route.from).dot(v) < needed) {
+      plan.virtual_node = route.from + needed * v;
+      plan.aim = plan.virtual_node;
+    }
+  };
   if (plan.ap1_fits && (!plan.ap2_fits || plan.d1 <= plan.d2)) {
     plan.side = side1;
     plan.chosen = plan.ap1;
+    finish(plan.ap1);
     if (!plan.ap2_fits) plan.reason = fmt::format("{} side refused: {}", ToString(side2), why2);
   } else if (plan.ap2_fits) {
     plan.side = side2;
     plan.chosen = plan.ap2;
+    finish(plan.ap2);
     if (!plan.ap1_fits) plan.reason = fmt::format("{} side refused: {}", ToString(side1), why1);
   } else {
     plan.blocked = true;

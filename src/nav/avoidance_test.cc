@@ -49,6 +49,21 @@ TEST(AvoidanceTest, ErrataTwentyOneTheVirtualNodeIsTwoD0PlusDepthFromTheVehicles
   EXPECT_TRUE(plan.aim.isApprox(plan.virtual_node));
 }
 
+TEST(AvoidanceTest, TheOffsetIsHeldPastTheFarSideAndTheReturnIsNotSteeperThanTheApproach) {
+  const AvoidanceOptions options;
+  // DEPTH 0 (the top's far edge hidden): the offset is held min_depth + hold_past past the AP.
+  const AvoidancePlan plan = PlanAvoidance(Seen(2.0, 0.0, -0.1, 0.4), Straight(), options);
+  ASSERT_EQ(plan.side, AvoidSide::kRight);
+  EXPECT_TRUE(plan.pass.isApprox(plan.chosen +
+                                 Eigen::Vector2d(options.min_depth + options.hold_past, 0.0)));
+  // 2·D₀ + DEPTH = 4 m past the robot would come back at 0.6 m / 1.1 m: N_VD moves out to
+  // the return angle's length past the pass point.
+  const double lateral = std::abs(plan.pass.y());
+  EXPECT_NEAR(plan.virtual_node.x(), plan.pass.x() + lateral / std::tan(options.return_angle),
+              1e-9);
+  EXPECT_NEAR(plan.virtual_node.y(), 0.0, 1e-12);
+}
+
 TEST(AvoidanceTest, NearTheCurbItPassesOnTheFarSide) {
   const AvoidancePlan plan = PlanAvoidance(Seen(2.0, 0.5, -0.7, -0.2), Straight());
   EXPECT_FALSE(plan.ap2_fits);  // 1.2 m right of the line: over the curb
@@ -89,7 +104,8 @@ TEST(AvoidanceTest, ErrataTwentyPastATurningNodeItAimsForTheNodeAfterTheTurn) {
   corner.to_is_turning = false;
   const AvoidancePlan straight_on = PlanAvoidance(Seen(1.0, 0.5, -0.2, 0.2), corner);
   EXPECT_FALSE(straight_on.aims_past_turn);
-  EXPECT_TRUE(straight_on.aim.isApprox(Eigen::Vector2d(12.5, 0.0)));
+  EXPECT_NEAR(straight_on.aim.y(), 0.0, 1e-12);
+  EXPECT_GE(straight_on.aim.x(), 12.5);
   // N_VD short of the turning node: no change.
   const AvoidancePlan early = PlanAvoidance(Seen(0.6, 0.2, -0.2, 0.2, {8.0, 0.0, 0.0}), Straight());
   EXPECT_FALSE(early.aims_past_turn);

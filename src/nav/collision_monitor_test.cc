@@ -25,7 +25,7 @@ TEST(CollisionMonitorTest, SomethingJustAheadStopsItFartherOnSlowsItBesideTheFoo
   EXPECT_EQ(stop.command.linear, 0.0);
   EXPECT_EQ(stop.command.angular, 0.0);
   EXPECT_EQ(stop.source, "sonar 3");
-  EXPECT_NEAR(stop.nearest_ahead, 0.166 + 0.5 * std::cos(DegToRad(20.0)) - 0.210, 1e-3);
+  EXPECT_NEAR(stop.nearest_ahead, 0.166 + 0.5 * std::cos(DegToRad(17.5)) - 0.210, 1e-3);
 
   CollisionMonitor fresh(options, robot::DriveLimits{});
   // 1.1 m from the sonar: beyond the stop zone at a standstill (0.21 + 0.6 m), inside the

@@ -28,6 +28,20 @@ struct RunCounter {
 
 }  // namespace
 
+SidewalkStrip StripFromGuideLine(bool found, double gamma, double distance, bool curb_on_right,
+                                 double curb_distance, double width) {
+  if (!found) {
+    gamma = 0.0;
+    distance = curb_distance;
+  }
+  SidewalkStrip strip;
+  strip.slope = std::tan(gamma);
+  const double curb = distance / std::cos(gamma), across = width / std::cos(gamma);
+  strip.right = curb_on_right ? -curb : curb - across;
+  strip.left = curb_on_right ? -curb + across : curb;
+  return strip;
+}
+
 PavingColours PavingColours::Build(const SidewalkColourModel& sidewalk) {
   PavingColours colours;
   colours.table_.resize(std::size_t{1} << 18);

@@ -14,6 +14,7 @@
 
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/expected.h"
+#include "omniguide/nav/avoidance.h"
 #include "omniguide/nav/collision_monitor.h"
 #include "omniguide/nav/curb_anchor.h"
 #include "omniguide/nav/path_map.h"
@@ -22,6 +23,7 @@
 #include "omniguide/nav/teach_control.h"
 #include "omniguide/optics/two_mirror_camera.h"
 #include "omniguide/robot/interfaces.h"
+#include "omniguide/vision/obstacle_detection.h"
 #include "omniguide/vision/perception.h"
 
 namespace omniguide::mission {
@@ -34,6 +36,19 @@ struct GuideOptions {
   nav::SafetyOptions safety;
   nav::CurbAnchorOptions anchor;
   nav::CollisionMonitorOptions collision;
+  /// Obstacles on the route (§6.2.2–6.2.4): detected in every curb or blind cycle's frame;
+  /// one that blocks the corridor within avoid_distance (m, Alg. 6.4 Step 5's "near enough")
+  /// is stepped around (Alg. 6.5) at no more than avoid_speed (m/s); a blocked sidewalk is
+  /// waited at until it has been clear for clear_time (s), for at most blocked_timeout (s).
+  bool avoid_obstacles = true;
+  vision::ObstacleDetectionOptions obstacles;
+  nav::AvoidanceOptions avoidance;
+  double sidewalk_width = 3.0;  ///< m: the map does not learn it (the world's in simulation)
+  double avoid_distance = 2.2;
+  double avoid_speed = 0.5;
+  double clear_time = 1.0, blocked_timeout = 60.0;
+  /// m within which an avoidance point or the virtual node counts as reached.
+  double reach_radius = 0.25;
   double cycle_period = 0.2;  ///< s (5 Hz, as teach)
   /// s: the collision monitor also runs between cycles, on every front-array firing (40 ms,
   /// reference/pioneer3dx.md), as Nav2's runs on every sensor message.
@@ -62,8 +77,9 @@ struct GuideOptions {
   bool IsValid(std::string* error) const;
 };
 
-enum class GuideMode { kCurb, kBlind, kTurning, kArrived };
-const char* ToString(GuideMode mode);  ///< "curb", "blind", "turning", "arrived"
+enum class GuideMode { kCurb, kBlind, kTurning, kAvoiding, kBlocked, kArrived };
+/// "curb", "blind", "turning", "avoiding", "blocked", "arrived"
+const char* ToString(GuideMode mode);
 
 /// One cycle, for logs, figures and ground-truth checks in simulation.
 struct GuideCycle {
@@ -78,6 +94,9 @@ struct GuideCycle {
   robot::VelocityCommand sent;
   std::string stop_reason;  ///< the supervisor's, when it stopped the robot
   nav::CollisionZone collision = nav::CollisionZone::kClear;  ///< the monitor's zone
+  /// The obstacles seen this cycle (base frame) and the avoidance under way, if any.
+  std::vector<vision::DetectedObstacle> obstacles;
+  std::optional<nav::AvoidancePlan> avoidance;
   double nearest_ahead = 0.0;  ///< m from the front edge to the nearest thing ahead (∞: none)
 };
 
@@ -92,7 +111,11 @@ struct GuideResult {
   int person_lost_events = 0;
   int region_changes = 0;
   int safety_stops = 0;
-  int obstacle_stops = 0;  ///< times the collision monitor stopped the robot
+  int obstacle_stops = 0;     ///< times the collision monitor stopped the robot
+  int obstacles_seen = 0;     ///< blocking obstacles that came within avoid_distance
+  int obstacles_avoided = 0;  ///< stepped around and passed
+  int blocked_waits = 0;      ///< times the sidewalk was blocked and the robot waited
+  std::vector<nav::AvoidancePlan> avoidances;  ///< each plan carried out, for figures
 };
 
 class GuideMission {

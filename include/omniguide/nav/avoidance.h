@@ -25,6 +25,15 @@ struct AvoidanceOptions {
   double clearance = 0.25;
   /// m the passer's side keeps inside the curb's edge and the sidewalk's other edge.
   double edge_margin = 0.1;
+  /// The offset is held alongside the obstacle to a pass point: its depth (DEPTH, at least
+  /// min_depth: the measured DEPTH is ≈ 0 where the top's far edge is hidden) plus hold_past
+  /// (m, the robot's front half) past the AP. The thesis goes from the AP straight to N_VD,
+  /// which turns the robot back in alongside the obstacle (its corner then lies in the
+  /// collision monitor's stop zone).
+  double min_depth = 0.6, hold_past = 0.3;
+  /// rad: N_VD lies at least far enough past the pass point to come back to the line at this
+  /// approach angle (Eq. 6.4's 2·D₀ + DEPTH can be too short for that).
+  double return_angle = 0.35;
   bool IsValid(std::string* error) const;
 };
 
@@ -57,7 +66,8 @@ struct AvoidancePlan {
   Eigen::Vector2d virtual_node = Eigen::Vector2d::Zero();  ///< N_VD (Eq. 6.3–6.4, ERRATA 21)
   /// ERRATA 20: N_VD would fall past a turning NODE_D, so the robot aims for NODE_{D+1}.
   bool aims_past_turn = false;
-  Eigen::Vector2d aim = Eigen::Vector2d::Zero();     ///< where it goes after the AP
+  Eigen::Vector2d pass = Eigen::Vector2d::Zero();    ///< alongside, past the far side
+  Eigen::Vector2d aim = Eigen::Vector2d::Zero();     ///< where it goes after the pass point
   Eigen::Vector2d chosen = Eigen::Vector2d::Zero();  ///< the AP of `side`
   double d1 = 0.0, d2 = 0.0;  ///< path lengths through AP₁ and AP₂ (m, Alg. 6.5 Step 5)
   bool ap1_fits = false, ap2_fits = false;

@@ -21,7 +21,7 @@ struct CollisionMonitorOptions {
   int first_transducer = 0, last_transducer = 7;  ///< the front array (reference/pioneer3dx.md)
   /// rad: half the beam's width (15° at −6 dB, echoes from a little beyond): an echo can come
   /// from anywhere on that arc, so each reading stands for the arc's ends and middle.
-  double beam_half_width = DegToRad(10.0);
+  double beam_half_width = DegToRad(7.5);
   /// s: a reading older than this is ignored (each transducer fires every 0.32 s).
   double max_reading_age = 0.5;
   /// The stop zone: the footprint's front edge + stop_margin + the braking distance at the

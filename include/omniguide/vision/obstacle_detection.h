@@ -96,6 +96,12 @@ struct SidewalkStrip {
   double LeftAt(double x) const { return left + slope * x; }
 };
 
+/// The strip as the robot knows it: the curb's edge from the guide line (Eq. 5.11–5.12:
+/// direction γ relative to the heading, distance d from the axle), or, without one,
+/// `curb_distance` straight along the heading; the other edge `width` beyond the curb's.
+SidewalkStrip StripFromGuideLine(bool found, double gamma, double distance, bool curb_on_right,
+                                 double curb_distance, double width);
+
 /// One scan's outline in both mirrors.
 struct OutlineScan {
   double azimuth = 0.0;  ///< CCS (rad)
