@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
@@ -20,6 +21,7 @@
 #include "omniguide/nav/path_map.h"
 #include "omniguide/report/error_figure.h"
 #include "omniguide/report/map_figure.h"
+#include "omniguide/sim/clearance.h"
 #include "omniguide/sim/simulator.h"
 
 namespace omniguide::app {
@@ -127,6 +129,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
 
   mission::GuideOptions options;
   options.follower.set_distance = map.set_distance;
+  options.sidewalk_width = world.route.width;  // a real robot is told it (the map has no width)
   options.max_time = args.max_time;
   options.safety.max_sonar_age = 1.0;
   mission::GuideMission mission(sim.camera(), sim.drive(), sim.sonar(), sim.clock(),
@@ -200,9 +203,48 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       next_progress = r.time + 1.0;
     }
   };
+  // Obstacle clearances from the truth, every simulator step: the robot's footprint to what
+  // stands on the sidewalk (not mats, which it drives over, nor overhangs, which it passes
+  // under), the guided person's body (a 0.25 m disc) to all but mats (an overhang below 1.9 m
+  // is at their head), both to other pedestrians' bodies.
+  constexpr double kPersonHalfWidth = 0.25, kPersonHeadroom = 1.9;
+  double min_obstacle_clearance = std::numeric_limits<double>::infinity();
+  double min_person_obstacle_clearance = std::numeric_limits<double>::infinity();
+  const auto observe_obstacles = [&] {
+    if (world.obstacles.empty() && world.pedestrians.empty()) return;
+    const Pose2& pose = sim.true_pose();
+    const sim::DynamicState now =
+        sim.DynamicAt(pose, sim.time(), sim.drive().ReadOdometry().distance,
+                      /*live=*/true);
+    const auto footprint = sim::RobotFootprint(pose);
+    const Eigen::Vector2d person = sim.guided_person()->position();
+    for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+      const sim::Obstacle& o = world.obstacles[i];
+      if (!now.ObstaclePresent(static_cast<int>(i)) || o.type == sim::ObstacleType::kMat) continue;
+      if (o.type != sim::ObstacleType::kOverhang) {
+        min_obstacle_clearance =
+            std::min(min_obstacle_clearance, sim::FootprintClearance(footprint, o));
+      }
+      if (o.type != sim::ObstacleType::kOverhang || o.bottom < kPersonHeadroom) {
+        min_person_obstacle_clearance = std::min(min_person_obstacle_clearance,
+                                                 sim::DiscClearance(person, kPersonHalfWidth, o));
+      }
+    }
+    for (const sim::VerticalCylinder& solid : now.pedestrians) {
+      const Eigen::Vector2d centre = solid.centre.cast<double>();
+      min_obstacle_clearance = std::min(
+          min_obstacle_clearance, sim::FootprintDiscClearance(footprint, centre, solid.radius));
+      min_person_obstacle_clearance =
+          std::min(min_person_obstacle_clearance,
+                   std::max(0.0, (centre - person).norm() - solid.radius - kPersonHalfWidth));
+    }
+  };
   const auto advance = [&](double dt) {
     const int steps = std::max(1, static_cast<int>(std::lround(dt / sim_options.time_step)));
-    for (int k = 0; k < steps; ++k) sim.Step();
+    for (int k = 0; k < steps; ++k) {
+      sim.Step();
+      observe_obstacles();
+    }
   };
   Expected<mission::GuideResult> guided = mission.Run(advance, observe);
   if (show_progress) err << "\n";
@@ -298,35 +340,45 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     }
   }
 
-  const Json summary = {{"version", 1},
-                        {"world", args.world_path},
-                        {"map", args.map_path},
-                        {"seed", seed},
-                        {"completed", result.completed},
-                        {"reason", result.reason},
-                        {"distance_m", result.distance},
-                        {"arrival_error_m", arrival_error},
-                        {"lateral_error_rms_m", rms},
-                        {"lateral_error_p95_m", Percentile(curb_lateral, 0.95)},
-                        {"lateral_samples", curb_lateral.size()},
-                        {"blind_lateral_error_max_m", blind_lateral_max},
-                        {"start_settle_distance_m", settle_distance},
-                        {"left_sidewalk", route_truth.left_sidewalk()},
-                        {"curb_contacts", route_truth.curb_contacts()},
-                        {"min_curb_clearance_m", route_truth.min_curb_clearance()},
-                        {"gap_middle_fraction", sync.middle_fraction()},
-                        {"gap_max_m", sync.gap_max},
-                        {"gap_max_estimated_m", sync.gap_max_estimated},
-                        {"stop_reaction_max_s", sync.stop_reaction_max},
-                        {"person_lost_events", result.person_lost_events},
-                        {"region_changes_per_min", sync.region_changes / minutes},
-                        {"region_changes_max_per_s", sync.region_changes_max_per_s},
-                        {"acceleration_max_mps2", sync.acceleration_max},
-                        {"deceleration_max_mps2", sync.deceleration_max},
-                        {"safety_stops", result.safety_stops},
-                        {"wall_s", wall},
-                        {"sim_s", result.sim_time},
-                        {"cycles", result.cycles}};
+  const Json summary = {
+      {"version", 1},
+      {"world", args.world_path},
+      {"map", args.map_path},
+      {"seed", seed},
+      {"completed", result.completed},
+      {"reason", result.reason},
+      {"distance_m", result.distance},
+      {"arrival_error_m", arrival_error},
+      {"lateral_error_rms_m", rms},
+      {"lateral_error_p95_m", Percentile(curb_lateral, 0.95)},
+      {"lateral_samples", curb_lateral.size()},
+      {"blind_lateral_error_max_m", blind_lateral_max},
+      {"start_settle_distance_m", settle_distance},
+      {"left_sidewalk", route_truth.left_sidewalk()},
+      {"curb_contacts", route_truth.curb_contacts()},
+      {"min_curb_clearance_m", route_truth.min_curb_clearance()},
+      {"gap_middle_fraction", sync.middle_fraction()},
+      {"gap_max_m", sync.gap_max},
+      {"gap_max_estimated_m", sync.gap_max_estimated},
+      {"stop_reaction_max_s", sync.stop_reaction_max},
+      {"person_lost_events", result.person_lost_events},
+      {"region_changes_per_min", sync.region_changes / minutes},
+      {"region_changes_max_per_s", sync.region_changes_max_per_s},
+      {"acceleration_max_mps2", sync.acceleration_max},
+      {"deceleration_max_mps2", sync.deceleration_max},
+      {"safety_stops", result.safety_stops},
+      {"obstacles_seen", result.obstacles_seen},
+      {"obstacles_avoided", result.obstacles_avoided},
+      {"obstacle_stops", result.obstacle_stops},
+      {"blocked_waits", result.blocked_waits},
+      {"min_obstacle_clearance_m",
+       std::isfinite(min_obstacle_clearance) ? Json(min_obstacle_clearance) : Json(nullptr)},
+      {"min_person_obstacle_clearance_m", std::isfinite(min_person_obstacle_clearance)
+                                              ? Json(min_person_obstacle_clearance)
+                                              : Json(nullptr)},
+      {"wall_s", wall},
+      {"sim_s", result.sim_time},
+      {"cycles", result.cycles}};
   if (!args.summary_out.empty()) {
     if (Status s = WriteFileAtomically(args.summary_out, summary.dump(2) + "\n"); !s) {
       return FailMission(err, s.error());
@@ -342,14 +394,22 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
         "curb: {} contacts, min clearance {:.2f} m; left the sidewalk: {}\n"
         "person: middle region {:.0f} % of walking time, gap max {:.2f} m, stop reaction max "
         "{:.2f} s, lost {} times; {:.1f} region changes/min (max {} in 1 s)\n"
-        "drive: acceleration max {:.2f} m/s^2, deceleration max {:.2f} m/s^2; {} safety stops\n",
+        "drive: acceleration max {:.2f} m/s^2, deceleration max {:.2f} m/s^2; {} safety stops\n"
+        "obstacles: {} seen, {} stepped around, {} blocked waits, {} collision-monitor stops; "
+        "closest robot {}, person {}\n",
         result.completed ? "arrived" : "NOT arrived (" + result.reason + ")", result.distance,
         result.sim_time, wall, result.sim_time / std::max(wall, 1e-9), arrival_error, rms,
         Percentile(curb_lateral, 0.95), blind_lateral_max, route_truth.curb_contacts(),
         route_truth.min_curb_clearance(), route_truth.left_sidewalk() ? "yes" : "no",
         100.0 * sync.middle_fraction(), sync.gap_max, sync.stop_reaction_max,
         result.person_lost_events, sync.region_changes / minutes, sync.region_changes_max_per_s,
-        sync.acceleration_max, sync.deceleration_max, result.safety_stops);
+        sync.acceleration_max, sync.deceleration_max, result.safety_stops, result.obstacles_seen,
+        result.obstacles_avoided, result.blocked_waits, result.obstacle_stops,
+        std::isfinite(min_obstacle_clearance) ? fmt::format("{:.2f} m", min_obstacle_clearance)
+                                              : "-",
+        std::isfinite(min_person_obstacle_clearance)
+            ? fmt::format("{:.2f} m", min_person_obstacle_clearance)
+            : "-");
     for (const std::string& line : result.log) err << "  " << line << "\n";
   }
   return result.completed ? 0 : 1;

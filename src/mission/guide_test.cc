@@ -8,6 +8,7 @@
 #include <string>
 
 #include "omniguide/core/units.h"
+#include "omniguide/sim/clearance.h"
 #include "omniguide/sim/simulator.h"
 #include "testing/perception_rig.h"
 
@@ -56,50 +57,6 @@ struct GuideRun {
   std::optional<double> clearance_when_stepped_in;
 };
 
-// The four corners of a footprint rectangle: centre, half extents, yaw.
-std::array<Eigen::Vector2d, 4> Corners(const Eigen::Vector2d& centre, double half_length,
-                                       double half_width, double yaw) {
-  const Eigen::Rotation2Dd r(yaw);
-  return {centre + r * Eigen::Vector2d(half_length, half_width),
-          centre + r * Eigen::Vector2d(-half_length, half_width),
-          centre + r * Eigen::Vector2d(-half_length, -half_width),
-          centre + r * Eigen::Vector2d(half_length, -half_width)};
-}
-double PointSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (p - (a + t * ab)).norm();
-}
-bool Inside(const Eigen::Vector2d& p, const std::array<Eigen::Vector2d, 4>& q) {
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector2d e = q[(i + 1) % 4] - q[i], w = p - q[i];
-    if (e.x() * w.y() - e.y() * w.x() < 0.0) return false;
-  }
-  return true;
-}
-// m between two convex quadrilaterals (counter-clockwise); 0 when they overlap.
-double QuadDistance(const std::array<Eigen::Vector2d, 4>& a,
-                    const std::array<Eigen::Vector2d, 4>& b) {
-  double best = 1e9;
-  for (int i = 0; i < 4; ++i) {
-    if (Inside(a[i], b) || Inside(b[i], a)) return 0.0;
-    for (int j = 0; j < 4; ++j) {
-      best = std::min(best, PointSegment(a[i], b[j], b[(j + 1) % 4]));
-      best = std::min(best, PointSegment(b[i], a[j], a[(j + 1) % 4]));
-    }
-  }
-  return best;
-}
-std::array<Eigen::Vector2d, 4> BoxCorners(const sim::Obstacle& o) {
-  return Corners(o.position, 0.5 * o.size.x(), 0.5 * o.size.y(), o.yaw);
-}
-std::array<Eigen::Vector2d, 4> RobotCorners(const Pose2& robot) {
-  const double half_length = 0.5 * (robot::kPioneerFrontOffset + robot::kPioneerRearOffset);
-  const Eigen::Vector2d centre =
-      robot * Eigen::Vector2d(0.5 * (robot::kPioneerFrontOffset - robot::kPioneerRearOffset), 0.0);
-  return Corners(centre, half_length, robot::kPioneerHalfWidth, robot.yaw);
-}
-
 // m from the robot's front edge to a vertical cylinder's surface when the cylinder overlaps the
 // footprint's width (the robot heading along its pose), else ∞.
 double FrontClearance(const Pose2& robot, const sim::VerticalCylinder& solid) {
@@ -146,12 +103,10 @@ GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {},
         if (o.type != sim::ObstacleType::kBox) continue;
         run.min_obstacle_clearance =
             std::min(run.min_obstacle_clearance,
-                     QuadDistance(RobotCorners(sim->true_pose()), BoxCorners(o)));
-        const Eigen::Vector2d person = sim->guided_person()->position();
-        const std::array<Eigen::Vector2d, 4> box = BoxCorners(o);
-        double d = Inside(person, box) ? 0.0 : 1e9;
-        for (int j = 0; j < 4; ++j) d = std::min(d, PointSegment(person, box[j], box[(j + 1) % 4]));
-        run.min_person_obstacle_clearance = std::min(run.min_person_obstacle_clearance, d - 0.25);
+                     sim::FootprintClearance(sim::RobotFootprint(sim->true_pose()), o));
+        run.min_person_obstacle_clearance =
+            std::min(run.min_person_obstacle_clearance,
+                     sim::DiscClearance(sim->guided_person()->position(), 0.25, o));
       }
       if (pedestrians.empty()) continue;
       const sim::DynamicState now = sim->DynamicAt(sim->true_pose(), sim->time(), 0.0, true);
