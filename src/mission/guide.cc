@@ -250,7 +250,11 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
     // around (Alg. 6.5).
     std::optional<nav::AvoidancePlan> fresh;
     vision::ObstacleMeasurement fresh_measure;
-    if (options_.avoid_obstacles && frame &&
+    // Not just after a turning node: the strip is drawn straight along the heading, and there
+    // the sidewalk still bends (the planting of the corner's far side would be an obstacle).
+    const bool leaving_turn = tracker.from().type == nav::NodeType::kTurning &&
+                              tracker.Along(estimate) < options_.corner_zone;
+    if (options_.avoid_obstacles && frame && !leaving_turn &&
         (mode == GuideMode::kCurb || mode == GuideMode::kBlind || mode == GuideMode::kBlocked)) {
       const double set = tracker.SetDistance(estimate);
       const vision::SidewalkStrip strip = vision::StripFromGuideLine(
@@ -265,6 +269,11 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
         const vision::DetectedObstacle* nearest = nullptr;
         for (const vision::DetectedObstacle& d : detected->obstacles) {
           if (!d.blocking || d.measurement.nearest_distance > options_.avoid_distance) continue;
+          // Past a turning node at the segment's end the strip is not the sidewalk any more.
+          if (tracker.TurnAtEnd() &&
+              d.measurement.nearest_distance > tracker.Remaining(estimate) + options_.corner_zone) {
+            continue;
+          }
           if (!nearest || d.measurement.nearest_distance < nearest->measurement.nearest_distance) {
             nearest = &d;
           }

@@ -42,9 +42,9 @@ CollisionMonitor::CollisionMonitor(const CollisionMonitorOptions& options,
                                    const robot::DriveLimits& limits)
     : options_(options), limits_(limits) {}
 
-std::vector<Eigen::Vector2d> CollisionMonitor::SonarPoints(const robot::SonarScan& scan,
-                                                           robot::Time now) const {
-  std::vector<Eigen::Vector2d> points;
+std::vector<std::pair<Eigen::Vector2d, int>> CollisionMonitor::ArcPoints(
+    const robot::SonarScan& scan, robot::Time now) const {
+  std::vector<std::pair<Eigen::Vector2d, int>> points;
   const auto& ring = robot::PioneerSonarRing();
   for (int i = options_.first_transducer; i <= options_.last_transducer; ++i) {
     const std::optional<double>& range = scan.ranges[i];
@@ -52,10 +52,18 @@ std::vector<Eigen::Vector2d> CollisionMonitor::SonarPoints(const robot::SonarSca
     if (now - scan.stamps[i] > options_.max_reading_age) continue;
     for (const double offset : {-options_.beam_half_width, 0.0, options_.beam_half_width}) {
       const double heading = ring[i].heading + offset;
-      points.push_back(ring[i].position_base +
-                       *range * Eigen::Vector2d(std::cos(heading), std::sin(heading)));
+      points.emplace_back(
+          ring[i].position_base + *range * Eigen::Vector2d(std::cos(heading), std::sin(heading)),
+          i);
     }
   }
+  return points;
+}
+
+std::vector<Eigen::Vector2d> CollisionMonitor::SonarPoints(const robot::SonarScan& scan,
+                                                           robot::Time now) const {
+  std::vector<Eigen::Vector2d> points;
+  for (const auto& [point, transducer] : ArcPoints(scan, now)) points.push_back(point);
   return points;
 }
 
@@ -92,17 +100,8 @@ CollisionVerdict CollisionMonitor::Gate(const robot::VelocityCommand& wanted,
       slow = true;
     }
   };
-  const auto& ring = robot::PioneerSonarRing();
-  for (int i = options_.first_transducer; i <= options_.last_transducer; ++i) {
-    const std::optional<double>& range = scan.ranges[i];
-    if (!range || !std::isfinite(*range) || *range <= 0.0) continue;
-    if (now - scan.stamps[i] > options_.max_reading_age) continue;
-    for (const double offset : {-options_.beam_half_width, 0.0, options_.beam_half_width}) {
-      const double heading = ring[i].heading + offset;
-      consider(
-          ring[i].position_base + *range * Eigen::Vector2d(std::cos(heading), std::sin(heading)),
-          fmt::format("sonar {}", i));
-    }
+  for (const auto& [point, transducer] : ArcPoints(scan, now)) {
+    consider(point, fmt::format("sonar {}", transducer));
   }
   for (const Eigen::Vector2d& p : obstacle_points_base) consider(p, "stereo obstacle");
 

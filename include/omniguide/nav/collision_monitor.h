@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "omniguide/core/units.h"
@@ -63,6 +64,9 @@ class CollisionMonitor {
   double StopReach(double speed) const;
 
  private:
+  /// The readings' arc points (base frame) with the transducer each came from.
+  std::vector<std::pair<Eigen::Vector2d, int>> ArcPoints(const robot::SonarScan& scan,
+                                                         robot::Time now) const;
   CollisionMonitorOptions options_;
   robot::DriveLimits limits_;
   robot::Time last_stop_seen_ = -1e9;
