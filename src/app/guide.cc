@@ -239,11 +239,18 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
                    std::max(0.0, (centre - person).norm() - solid.radius - kPersonHalfWidth));
     }
   };
+  // The robot's and the person's true tracks (every 0.1 s), for the avoidance figures.
+  std::vector<Eigen::Vector2d> robot_track, person_track;
+  int track_step = 0;
   const auto advance = [&](double dt) {
     const int steps = std::max(1, static_cast<int>(std::lround(dt / sim_options.time_step)));
     for (int k = 0; k < steps; ++k) {
       sim.Step();
       observe_obstacles();
+      if (track_step++ % 10 == 0) {
+        robot_track.push_back(sim.true_pose().translation());
+        person_track.push_back(sim.guided_person()->position());
+      }
     }
   };
   Expected<mission::GuideResult> guided = mission.Run(advance, observe);
@@ -285,6 +292,94 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     if (Status s = write("guide_path.png", report::RenderMapFigure(map.planned, picture, fig));
         !s) {
       return FailMission(err, s.error());
+    }
+    // Each avoidance, top-down (world frame = the map frame of a run started on the taught
+    // start): the tracks, the obstacles' truth, the measured near face O_R–O_L, AP₁, AP₂, the
+    // pass point and where it went next, the sidewalk's edges and the curb, 3 m around.
+    for (std::size_t k = 0; k < result.avoidances.size(); ++k) {
+      const nav::AvoidancePlan& plan = result.avoidances[k];
+      const Eigen::Vector2d centre = 0.5 * (plan.o_left + plan.o_right);
+      const double half = 3.0;
+      const auto inside = [&](const Eigen::Vector2d& p) {
+        return (p - centre).cwiseAbs().maxCoeff() <= half;
+      };
+      // Polylines cut to the window (sampled every 5 cm).
+      const auto clip = [&](const std::vector<std::vector<Eigen::Vector2d>>& lines) {
+        std::vector<std::vector<Eigen::Vector2d>> out;
+        for (const auto& line : lines) {
+          std::vector<Eigen::Vector2d> run;
+          for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+            const double length = (line[i + 1] - line[i]).norm();
+            const int n = std::max(1, static_cast<int>(length / 0.05));
+            for (int j = 0; j <= n; ++j) {
+              const Eigen::Vector2d p = line[i] + (line[i + 1] - line[i]) * (double(j) / n);
+              if (inside(p)) {
+                run.push_back(p);
+              } else if (!run.empty()) {
+                out.push_back(run);
+                run.clear();
+              }
+            }
+          }
+          if (run.size() > 1) out.push_back(run);
+        }
+        return out;
+      };
+      report::MapFigureScene scene;
+      scene.outlines = clip(route_truth.FigureScene().outlines);
+      scene.curbs = clip(route_truth.FigureScene().curbs);
+      const auto add = [&](const std::vector<Eigen::Vector2d>& points, const cv::Scalar& colour,
+                           int thickness, const std::string& label) {
+        for (const auto& run : clip({points})) {
+          scene.paths.push_back({run, colour, thickness, label});
+        }
+      };
+      add(person_track, cv::Scalar(200, 120, 0), 4, "person (truth)");
+      add(robot_track, cv::Scalar(40, 40, 40), 1, "robot (truth)");
+      for (const sim::Obstacle& o : world.obstacles) {
+        if (o.type == sim::ObstacleType::kMat) continue;
+        std::vector<Eigen::Vector2d> outline;
+        if (o.type == sim::ObstacleType::kCylinder) {
+          for (int a = 0; a <= 24; ++a) {
+            outline.push_back(o.position +
+                              0.5 * o.size.x() *
+                                  Eigen::Vector2d(std::cos(a * kPi / 12), std::sin(a * kPi / 12)));
+          }
+        } else {
+          const Eigen::Rotation2Dd r(o.yaw);
+          for (const auto& c :
+               {Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1), Eigen::Vector2d(-1, -1),
+                Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 1)}) {
+            outline.push_back(o.position + r * (0.5 * o.size.head<2>().cwiseProduct(c)));
+          }
+        }
+        add(outline, cv::Scalar(0, 140, 255), 2, "obstacle (truth)");
+      }
+      add({plan.o_right, plan.o_left}, cv::Scalar(0, 0, 255), 3, "measured near face");
+      const auto mark = [&](const Eigen::Vector2d& p, const cv::Scalar& colour,
+                            const std::string& label) {
+        const double r = 0.08;
+        add({p + Eigen::Vector2d(r, 0), p + Eigen::Vector2d(0, r), p + Eigen::Vector2d(-r, 0),
+             p + Eigen::Vector2d(0, -r), p + Eigen::Vector2d(r, 0)},
+            colour, 2, label);
+      };
+      mark(plan.ap1, cv::Scalar(255, 0, 255), "AP1");
+      mark(plan.ap2, cv::Scalar(255, 0, 128), "AP2");
+      mark(plan.pass, cv::Scalar(0, 160, 0), "pass point");
+      mark(plan.aim, cv::Scalar(0, 200, 200), plan.aims_past_turn ? "NODE_D+1" : "N_VD");
+      report::MapFigureOptions avoid_fig;
+      avoid_fig.title =
+          fmt::format("avoidance {}: passed on the {}", k + 1, nav::ToString(plan.side));
+      avoid_fig.margin_m = 0.3;
+      std::vector<nav::PathNode> nodes;
+      for (const nav::PathNode& n : map.planned) {
+        if (inside(n.position)) nodes.push_back(n);
+      }
+      if (Status s = write(fmt::format("avoidance_{}.png", k + 1),
+                           report::RenderMapFigure(nodes, scene, avoid_fig));
+          !s) {
+        return FailMission(err, s.error());
+      }
     }
     const nav::SpeedSyncOptions& so = options.sync;
     report::ErrorSeries measured{"gap d (speed sync filter)", {200, 90, 20}, {}, {}};
