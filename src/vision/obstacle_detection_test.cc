@@ -24,6 +24,8 @@ const Pose2 kRobot{2.0, 0.0, 0.0};
 const SidewalkStrip kStrip{-1.0, 2.0, 0.0};
 
 struct Rig {
+  // The shipped camera at its full 1600x1200 (the figures are the acceptance's; under the
+  // sanitizers fewer cases run, at the same resolution).
   Rig() : camera(*optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"))) {
     world = *sim::LoadWorldYaml(testing::SourcePath("config/worlds/straight_short.yaml"));
     world.follower.enabled = false;
@@ -230,7 +232,8 @@ TEST(ObstacleDetectionTest, BadInputIsRefused) {
   const Expected<ObstacleDetectionResult> r =
       rig.detector->Detect(cv::Mat(10, 10, CV_8UC3), *rig.paving, kStrip);
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("expected a 1600x1200"), std::string::npos);
+  EXPECT_NE(r.error().message.find("expected a " + std::to_string(rig.camera.config().width) + "x"),
+            std::string::npos);
   ObstacleDetectionOptions bad;
   bad.far = bad.near;
   EXPECT_FALSE(ObstacleDetector::Create(rig.camera, bad));

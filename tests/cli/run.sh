@@ -78,11 +78,13 @@ fi
 # perceive: obstacles ahead (issue 11). The box in mid-sidewalk of obstacles.yaml appears only
 # in the guide phase: 2.05 m ahead of the robot at x = 11.7, y -0.10 to +0.40, 0.8 m tall.
 obstacles="$repo/config/worlds/obstacles.yaml"
-check "perceive obstacles teach" 0 "$cli" perceive --world "$obstacles" --pose 11.7,0,0 --json
-expect_in "perceive no obstacle while teaching" "$work/out" '"obstacles": \[\]'
-check "perceive obstacles guide" 0 "$cli" perceive --world "$obstacles" --pose 11.7,0,0 --phase guide --json
-expect_in "perceive obstacle blocking" "$work/out" '"blocking": true'
-expect_in "perceive obstacle distance" "$work/out" '"nearest_distance": 2.0'
+if [ -z "${OMNIGUIDE_SANITIZED:-}" ]; then  # each renders a dozen frames; ObstacleDetectionTest runs there
+  check "perceive obstacles teach" 0 "$cli" perceive --world "$obstacles" --pose 11.7,0,0 --json
+  expect_in "perceive no obstacle while teaching" "$work/out" '"obstacles": \[\]'
+  check "perceive obstacles guide" 0 "$cli" perceive --world "$obstacles" --pose 11.7,0,0 --phase guide --json
+  expect_in "perceive obstacle blocking" "$work/out" '"blocking": true'
+  expect_in "perceive obstacle distance" "$work/out" '"nearest_distance": 2.0'
+fi
 check "perceive bad phase" 2 "$cli" perceive --world "$obstacles" --pose 11.7,0,0 --phase later
 expect_in "perceive bad phase message" "$work/err" "teach or guide"
 printf 'P6\n8 6\n255\n' >"$work/small.ppm"; head -c 144 /dev/zero >>"$work/small.ppm"
