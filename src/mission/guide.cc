@@ -147,6 +147,20 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       vision::ObstacleDetector::Create(camera_model_, options_.obstacles);
   if (!detector) return detector.error();
   const vision::PavingColours paving = vision::PavingColours::Build(perception.colours().sidewalk);
+  // Where the route bends: turning nodes, and any node whose segments differ in direction by
+  // more than the turn threshold (the tracker turns in place there too).
+  std::vector<Eigen::Vector2d> corners;
+  for (std::size_t i = 0; i < map_.planned.size(); ++i) {
+    const nav::PathNode& n = map_.planned[i];
+    bool bends = n.type == nav::NodeType::kTurning;
+    if (i > 0 && i + 1 < map_.planned.size()) {
+      const Eigen::Vector2d a = n.position - map_.planned[i - 1].position;
+      const Eigen::Vector2d b = map_.planned[i + 1].position - n.position;
+      const double turn = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+      bends = bends || std::abs(turn) > options_.route.turn_threshold;
+    }
+    if (bends) corners.push_back(n.position);
+  }
   std::optional<nav::AvoidancePlan> plan;
   int avoid_leg = 0;  // 0: to the avoidance point, 1: alongside to the pass point, 2: to N_VD
   double blocked_since = 0.0;
@@ -250,10 +264,17 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
     // around (Alg. 6.5).
     std::optional<nav::AvoidancePlan> fresh;
     vision::ObstacleMeasurement fresh_measure;
-    // Not just after a turning node: the strip is drawn straight along the heading, and there
-    // the sidewalk still bends (the planting of the corner's far side would be an obstacle).
-    const bool leaving_turn = tracker.from().type == nav::NodeType::kTurning &&
-                              tracker.Along(estimate) < options_.corner_zone;
+    // Not near a turning node: the strip is drawn straight along the heading, and there the
+    // sidewalk bends (the corner's curb and its far side would be obstacles).
+    // A taught corner is often several nodes where the route bends (campus: an inserted node
+    // turned 28.6° before the turning node), so: not within corner_zone + 0.5 m of any.
+    bool leaving_turn = false;
+    for (const Eigen::Vector2d& corner : corners) {
+      if ((corner - estimate.translation()).norm() < options_.corner_zone + 0.5) {
+        leaving_turn = true;
+        break;
+      }
+    }
     if (options_.avoid_obstacles && frame && !leaving_turn &&
         (mode == GuideMode::kCurb || mode == GuideMode::kBlind || mode == GuideMode::kBlocked)) {
       const double set = tracker.SetDistance(estimate);
@@ -269,9 +290,11 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
         const vision::DetectedObstacle* nearest = nullptr;
         for (const vision::DetectedObstacle& d : detected->obstacles) {
           if (!d.blocking || d.measurement.nearest_distance > options_.avoid_distance) continue;
-          // Past a turning node at the segment's end the strip is not the sidewalk any more.
+          // Past a turning node at the segment's end the strip is not the sidewalk any more:
+          // the corner's curb crosses it the node's guide distance beyond the node (campus
+          // corners read as obstacles 1.5-1.7 m ahead), so half that is the limit.
           if (tracker.TurnAtEnd() &&
-              d.measurement.nearest_distance > tracker.Remaining(estimate) + options_.corner_zone) {
+              d.measurement.nearest_distance > tracker.Remaining(estimate) + 0.5 * set) {
             continue;
           }
           if (!nearest || d.measurement.nearest_distance < nearest->measurement.nearest_distance) {
