@@ -147,20 +147,6 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       vision::ObstacleDetector::Create(camera_model_, options_.obstacles);
   if (!detector) return detector.error();
   const vision::PavingColours paving = vision::PavingColours::Build(perception.colours().sidewalk);
-  // Where the route bends: turning nodes, and any node whose segments differ in direction by
-  // more than the turn threshold (the tracker turns in place there too).
-  std::vector<Eigen::Vector2d> corners;
-  for (std::size_t i = 0; i < map_.planned.size(); ++i) {
-    const nav::PathNode& n = map_.planned[i];
-    bool bends = n.type == nav::NodeType::kTurning;
-    if (i > 0 && i + 1 < map_.planned.size()) {
-      const Eigen::Vector2d a = n.position - map_.planned[i - 1].position;
-      const Eigen::Vector2d b = map_.planned[i + 1].position - n.position;
-      const double turn = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
-      bends = bends || std::abs(turn) > options_.route.turn_threshold;
-    }
-    if (bends) corners.push_back(n.position);
-  }
   std::optional<nav::AvoidancePlan> plan;
   int avoid_leg = 0;  // 0: to the avoidance point, 1: alongside to the pass point, 2: to N_VD
   double blocked_since = 0.0;
@@ -171,6 +157,13 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   follower_options.curb_on_right = curb_on_right;
   nav::SpeedSync sync(options_.sync);
   nav::RouteTracker tracker(map_.planned, options_.route);
+  // Where the route bends: turning nodes, and any node the tracker turns in place at.
+  std::vector<Eigen::Vector2d> corners;
+  for (std::size_t i = 0; i < map_.planned.size(); ++i) {
+    if (map_.planned[i].type == nav::NodeType::kTurning || tracker.TurnsAt(static_cast<int>(i))) {
+      corners.push_back(map_.planned[i].position);
+    }
+  }
   const nav::SafetySupervisor supervisor(options_.safety);
   nav::CollisionMonitor monitor(options_.collision, drive_.limits());
   nav::CollisionZone last_zone = nav::CollisionZone::kClear;
@@ -286,9 +279,9 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       if (!detected) {
         log("obstacle detection: " + detected.error().message);
       } else {
-        record.obstacles = detected->obstacles;
+        record.obstacles = std::move(detected->obstacles);
         const vision::DetectedObstacle* nearest = nullptr;
-        for (const vision::DetectedObstacle& d : detected->obstacles) {
+        for (const vision::DetectedObstacle& d : record.obstacles) {
           if (!d.blocking || d.measurement.nearest_distance > options_.avoid_distance) continue;
           // Past a turning node at the segment's end the strip is not the sidewalk any more:
           // the corner's curb crosses it the node's guide distance beyond the node (campus

@@ -85,7 +85,11 @@ CollisionVerdict CollisionMonitor::Gate(const robot::VelocityCommand& wanted,
   const double stop_half = robot::kPioneerHalfWidth + options_.stop_side_margin;
   const double slow_half = robot::kPioneerHalfWidth + options_.slow_side_margin;
   bool stop = false, slow = false;
-  const auto consider = [&](const Eigen::Vector2d& p, const std::string& source) {
+  // `transducer` < 0: a stereo point. The source is named only for the zone's first point.
+  const auto source_of = [](int transducer) {
+    return transducer < 0 ? std::string("stereo obstacle") : fmt::format("sonar {}", transducer);
+  };
+  const auto consider = [&](const Eigen::Vector2d& p, int transducer) {
     // Only what lies ahead of the axle: the front array's side transducers (0, 7) also see
     // the planting beside the robot, which is not in its way.
     if (p.x() <= 0.0) return;
@@ -93,17 +97,15 @@ CollisionVerdict CollisionMonitor::Gate(const robot::VelocityCommand& wanted,
       verdict.nearest_ahead = std::min(verdict.nearest_ahead, p.x() - front);
     }
     if (std::abs(p.y()) <= stop_half && p.x() <= stop_reach) {
-      if (!stop) verdict.source = source;
+      if (!stop) verdict.source = source_of(transducer);
       stop = true;
     } else if (std::abs(p.y()) <= slow_half && p.x() <= slow_reach) {
-      if (!stop && !slow) verdict.source = source;
+      if (!stop && !slow) verdict.source = source_of(transducer);
       slow = true;
     }
   };
-  for (const auto& [point, transducer] : ArcPoints(scan, now)) {
-    consider(point, fmt::format("sonar {}", transducer));
-  }
-  for (const Eigen::Vector2d& p : obstacle_points_base) consider(p, "stereo obstacle");
+  for (const auto& [point, transducer] : ArcPoints(scan, now)) consider(point, transducer);
+  for (const Eigen::Vector2d& p : obstacle_points_base) consider(p, -1);
 
   if (stop) last_stop_seen_ = now;
   // Hold the stop until the zone has been clear for clear_time (a missed echo is no clearance).

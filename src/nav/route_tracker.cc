@@ -65,10 +65,11 @@ double RouteTracker::CrossTrack(const Pose2& estimate) const {
   return (estimate.translation() - nodes_[reference].position).dot(LeftOf(Direction(reference)));
 }
 
-bool RouteTracker::TurnAtEnd() const {
-  if (arrived_ || segment_ + 2 >= static_cast<int>(nodes_.size())) return false;
-  return std::abs(WrapAngle(Direction(segment_ + 1) - Direction(segment_))) >
-         options_.turn_threshold;
+bool RouteTracker::TurnAtEnd() const { return !arrived_ && TurnsAt(segment_ + 1); }
+
+bool RouteTracker::TurnsAt(int node) const {
+  if (node <= 0 || node + 1 >= static_cast<int>(nodes_.size())) return false;
+  return std::abs(WrapAngle(Direction(node) - Direction(node - 1))) > options_.turn_threshold;
 }
 
 int RouteTracker::Advance(const Pose2& estimate) {

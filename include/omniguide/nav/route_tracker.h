@@ -79,6 +79,9 @@ class RouteTracker {
   int Reference(int segment) const;
   /// Whether reaching the present segment's end needs a turn in place, and to which heading.
   bool TurnAtEnd() const;
+  /// Whether the route turns in place at planned node `node` (its segments' directions differ
+  /// by more than turn_threshold); never at the start or the end node.
+  bool TurnsAt(int node) const;
   double TurnHeading() const { return Direction(segment_ + 1); }
   /// Marks the turn at the end of the present segment done: passes its end node.
   void FinishTurn();
