@@ -3,7 +3,10 @@
 // - BM_ObstacleDetect_Empty: the frontal scans on a sidewalk with nothing on it (each scan
 //   stops at the band's far end);
 // - BM_ObstacleDetect_Box: a 0.5 m box 2 m ahead (the scans through it run up its face);
-// - BM_ObstacleDetector_Create: the per-camera precomputation (once per run).
+// - BM_ObstacleDetector_Create: the per-camera precomputation (once per run);
+// - BM_OverheadUpdate_Sign: one frame of the overhead (motion stereo) detector, driving toward
+//   a sign 1.6 m up (18 frames 0.18 m apart, from 9 m to 5.9 m: the sign in view throughout);
+//   it runs in every guide cycle beside the frontal scans.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -12,6 +15,7 @@
 #include "omniguide/optics/camera_io.h"
 #include "omniguide/sim/simulator.h"
 #include "omniguide/vision/obstacle_detection.h"
+#include "omniguide/vision/overhead_detection.h"
 #include "omniguide/vision/perception.h"
 
 namespace {
@@ -51,7 +55,21 @@ struct Fixture {
     world.obstacles = {o};
     auto with_box = *omniguide::sim::Simulator::Create(world, *camera);
     box = with_box->RenderAt(Pose2{2.0, 0.0, 0.0}, 0.0, {});
+    omniguide::sim::Obstacle sign;
+    sign.type = omniguide::sim::ObstacleType::kOverhang;
+    sign.size = {0.1, 1.2, 0.6};
+    sign.bottom = 1.6;
+    sign.position = {9.05, 0.0};
+    sign.colour = {0.63f, 0.35f, 0.12f};
+    world.obstacles = {sign};
+    auto with_sign = *omniguide::sim::Simulator::Create(world, *camera);
+    for (int k = 0; k < 18; ++k) {
+      approach_poses.push_back(Pose2{0.18 * k, 0.0, 0.0});
+      approach.push_back(with_sign->RenderAt(approach_poses.back(), 0.2 * k, {}));
+    }
   }
+  std::vector<cv::Mat> approach;
+  std::vector<Pose2> approach_poses;
 };
 
 Fixture& Get() {
@@ -98,6 +116,35 @@ void BM_ObstacleDetect_Box_NoCovariance(benchmark::State& state) {
   Detect(state, Get().box, 1, &detector);
 }
 BENCHMARK(BM_ObstacleDetect_Box_NoCovariance)->Unit(benchmark::kMicrosecond);
+
+void BM_OverheadUpdate_Sign(benchmark::State& state) {
+  cv::setNumThreads(1);
+  Fixture& f = Get();
+  auto detector = *vision::OverheadDetector::Create(*f.camera);
+  std::size_t k = 0;
+  std::size_t found = 0;
+  for (auto _ : state) {
+    if (k == f.approach.size()) {
+      state.PauseTiming();
+      detector.Reset();
+      k = 0;
+      state.ResumeTiming();
+    }
+    const auto r =
+        detector.Update(f.approach[k], f.approach_poses[k], 0.2 * static_cast<double>(k));
+    if (!r) {
+      state.SkipWithError("overhead detection failed");
+      break;
+    }
+    found += r->obstacles.size();
+    ++k;
+  }
+  if (state.iterations() > static_cast<benchmark::IterationCount>(f.approach.size()) &&
+      found == 0) {
+    state.SkipWithError("the sign was never found");
+  }
+}
+BENCHMARK(BM_OverheadUpdate_Sign)->Unit(benchmark::kMicrosecond);
 
 void BM_ObstacleDetector_Create(benchmark::State& state) {
   Fixture& f = Get();

@@ -50,14 +50,15 @@ const char* ToString(GuideMode mode) {
 bool GuideOptions::IsValid(std::string* error) const {
   if (!perception.IsValid(error) || !follower.IsValid(error) || !sync.IsValid(error) ||
       !route.IsValid(error) || !safety.IsValid(error) || !anchor.IsValid(error) ||
-      !collision.IsValid(error) || !obstacles.IsValid(error) || !avoidance.IsValid(error)) {
+      !collision.IsValid(error) || !obstacles.IsValid(error) || !overhead.IsValid(error) ||
+      !avoidance.IsValid(error)) {
     return false;
   }
   if (!(cycle_period > 0.0 && cycle_period <= 1.0 && max_time > 0.0 && arrival_deceleration > 0.0 &&
         arrival_creep_speed > 0.0 && corner_zone >= 0.0 && turn_clearance >= 0.0 &&
-        straight_threshold > 0.0 && start_offset_sigma > 0.0 && start_heading_sigma > 0.0 &&
-        monitor_period > 0.0 && monitor_period <= cycle_period && reacquire_offset_sigma > 0.0 &&
-        reacquire_heading_sigma > 0.0 && steer_full_speed > 0.0)) {
+        straight_threshold > 0.0 && merge_gap >= 0.0 && start_offset_sigma > 0.0 &&
+        start_heading_sigma > 0.0 && monitor_period > 0.0 && monitor_period <= cycle_period &&
+        reacquire_offset_sigma > 0.0 && reacquire_heading_sigma > 0.0 && steer_full_speed > 0.0)) {
     if (error) {
       *error =
           "guide: cycle period in (0, 1] s, monitor period in (0, cycle period]; max time, "
@@ -147,6 +148,9 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       vision::ObstacleDetector::Create(camera_model_, options_.obstacles);
   if (!detector) return detector.error();
   const vision::PavingColours paving = vision::PavingColours::Build(perception.colours().sidewalk);
+  Expected<vision::OverheadDetector> overhead =
+      vision::OverheadDetector::Create(camera_model_, options_.overhead);
+  if (!overhead) return overhead.error();
   std::optional<nav::AvoidancePlan> plan;
   int avoid_leg = 0;  // 0: to the avoidance point, 1: alongside to the pass point, 2: to N_VD
   double blocked_since = 0.0;
@@ -252,11 +256,24 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       }
     }
 
+    // Overhead obstacles: every frame adds to what motion stereo on Mirror 1 knows (the
+    // robot sees a sign from 5-10 m, drives under Mirror 1's view of it, and remembers it).
+    if (options_.avoid_obstacles && frame && odometry_ok) {
+      Expected<vision::OverheadResult> above =
+          overhead->Update(frame->image, odometry.pose, record.time);
+      if (!above) {
+        log("overhead detection: " + above.error().message);
+      } else {
+        record.overhead = std::move(above->obstacles);
+      }
+    }
+
     // Obstacles ahead (§6.2.2, Alg. 6.4): looked for in every curb or blind cycle, and while
     // waiting at a blocked sidewalk; the nearest blocking one within avoid_distance is planned
     // around (Alg. 6.5).
     std::optional<nav::AvoidancePlan> fresh;
     vision::ObstacleMeasurement fresh_measure;
+    bool fresh_overhead = false;
     // Not near a turning node: the strip is drawn straight along the heading, and there the
     // sidewalk bends (the corner's curb and its far side would be obstacles).
     // A taught corner is often several nodes where the route bends (campus: an inserted node
@@ -280,19 +297,50 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
         log("obstacle detection: " + detected.error().message);
       } else {
         record.obstacles = std::move(detected->obstacles);
-        const vision::DetectedObstacle* nearest = nullptr;
-        for (const vision::DetectedObstacle& d : record.obstacles) {
-          if (!d.blocking || d.measurement.nearest_distance > options_.avoid_distance) continue;
+        // The blocking ones within reach, on the sidewalk or overhead.
+        std::vector<std::pair<vision::ObstacleMeasurement, bool>> candidates;  // (m, overhead)
+        const auto consider = [&](const vision::ObstacleMeasurement& m, bool is_overhead) {
+          if (m.nearest_distance > options_.avoid_distance) return;
           // Past a turning node at the segment's end the strip is not the sidewalk any more:
           // the corner's curb crosses it the node's guide distance beyond the node (campus
           // corners read as obstacles 1.5-1.7 m ahead), so half that is the limit.
-          if (tracker.TurnAtEnd() &&
-              d.measurement.nearest_distance > tracker.Remaining(estimate) + 0.5 * set) {
+          if (tracker.TurnAtEnd() && m.nearest_distance > tracker.Remaining(estimate) + 0.5 * set) {
+            return;
+          }
+          candidates.emplace_back(m, is_overhead);
+        };
+        for (const vision::DetectedObstacle& d : record.obstacles) {
+          if (d.blocking) consider(d.measurement, false);
+        }
+        for (const vision::OverheadObstacle& o : record.overhead) {
+          if (!o.blocking) continue;
+          vision::ObstacleMeasurement m;
+          m.nearest_distance = o.nearest_distance;
+          m.depth = o.depth;
+          m.y_right = o.y_right;
+          m.y_left = o.y_left;
+          m.height = o.bottom;  // the underside: what the person would walk into
+          consider(m, true);
+        }
+        // The nearest, with everything that overlaps it along the route merged in (one
+        // barrier: a tall thing's top seen overhead and its foot seen in stereo, or two
+        // obstacles side by side, are passed as one, never between).
+        std::optional<vision::ObstacleMeasurement> nearest;
+        std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
+          return a.first.nearest_distance < b.first.nearest_distance;
+        });
+        for (const auto& [m, is_overhead] : candidates) {
+          if (!nearest) {
+            nearest = m;
+            fresh_overhead = is_overhead;
             continue;
           }
-          if (!nearest || d.measurement.nearest_distance < nearest->measurement.nearest_distance) {
-            nearest = &d;
-          }
+          const double end = nearest->nearest_distance + nearest->depth;
+          if (m.nearest_distance > end + options_.merge_gap) continue;
+          nearest->y_right = std::min(nearest->y_right, m.y_right);
+          nearest->y_left = std::max(nearest->y_left, m.y_left);
+          nearest->depth = std::max(end, m.nearest_distance + m.depth) - nearest->nearest_distance;
+          if (!is_overhead) fresh_overhead = false;
         }
         if (nearest) {
           nav::RouteContext context;
@@ -304,7 +352,7 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
           context.curb_offset = curb_on_right ? -set : set;
           context.far_offset =
               curb_on_right ? options_.sidewalk_width - set : -(options_.sidewalk_width - set);
-          const vision::ObstacleMeasurement& m = nearest->measurement;
+          const vision::ObstacleMeasurement& m = *nearest;
           fresh_measure = m;
           fresh = nav::PlanAvoidance({estimate, m.nearest_distance, m.depth, m.y_right, m.y_left},
                                      context, options_.avoidance);
@@ -319,11 +367,13 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       plan = p;
       avoid_leg = 0;
       mode = GuideMode::kAvoiding;
-      log(fmt::format("obstacle {:.2f} m ahead, y {:+.2f} to {:+.2f} m: passing on the {}{}{}",
-                      fresh_measure.nearest_distance, fresh_measure.y_right, fresh_measure.y_left,
-                      nav::ToString(p.side),
-                      p.aims_past_turn ? ", on to the node after the turn" : "",
-                      p.reason.empty() ? "" : " (" + p.reason + ")"));
+      log(fmt::format(
+          "{} {:.2f} m ahead, y {:+.2f} to {:+.2f} m: passing on the {}{}{}",
+          fresh_overhead ? fmt::format("overhead obstacle ({:.2f} m up)", fresh_measure.height)
+                         : std::string("obstacle"),
+          fresh_measure.nearest_distance, fresh_measure.y_right, fresh_measure.y_left,
+          nav::ToString(p.side), p.aims_past_turn ? ", on to the node after the turn" : "",
+          p.reason.empty() ? "" : " (" + p.reason + ")"));
     };
     if (mode == GuideMode::kBlocked) {
       if (fresh && !fresh->blocked) {

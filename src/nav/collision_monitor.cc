@@ -86,17 +86,35 @@ CollisionVerdict CollisionMonitor::Gate(const robot::VelocityCommand& wanted,
   const double slow_half = robot::kPioneerHalfWidth + options_.slow_side_margin;
   bool stop = false, slow = false;
   // `transducer` < 0: a stereo point. The source is named only for the zone's first point.
-  const auto source_of = [](int transducer) {
-    return transducer < 0 ? std::string("stereo obstacle") : fmt::format("sonar {}", transducer);
+  const auto source_of = [&scan](int transducer) {
+    return transducer < 0
+               ? std::string("stereo obstacle")
+               : fmt::format("sonar {} ({:.2f} m)", transducer,
+                             scan.ranges[static_cast<std::size_t>(transducer)].value_or(0.0));
   };
+  // A turn in place sweeps the circle through the footprint's rear corners (about the axle):
+  // only what is inside it (plus the side margin) stops a turn. What stands beside the robot
+  // (the person after a turn, who walks the robot's track) does not.
+  const bool turning_in_place = wanted.linear == 0.0 && wanted.angular != 0.0;
+  const double sweep_radius =
+      std::hypot(robot::kPioneerRearOffset, robot::kPioneerHalfWidth) + options_.stop_side_margin;
+  bool spin_blocked = false;
   const auto consider = [&](const Eigen::Vector2d& p, int transducer) {
+    if (turning_in_place && p.norm() <= sweep_radius) {
+      if (!spin_blocked) verdict.source = source_of(transducer);
+      spin_blocked = true;
+    }
     // Only what lies ahead of the axle: the front array's side transducers (0, 7) also see
     // the planting beside the robot, which is not in its way.
     if (p.x() <= 0.0) return;
     if (std::abs(p.y()) <= slow_half) {
       verdict.nearest_ahead = std::min(verdict.nearest_ahead, p.x() - front);
     }
-    if (std::abs(p.y()) <= stop_half && p.x() <= stop_reach) {
+    // The stop zone starts at the front edge (less the side margin, the bumper's corners):
+    // what is beside the body is not in the way of driving forward, and a short reading's arc
+    // reaches in beside the front corners.
+    if (std::abs(p.y()) <= stop_half && p.x() >= front - options_.stop_side_margin &&
+        p.x() <= stop_reach) {
       if (!stop) verdict.source = source_of(transducer);
       stop = true;
     } else if (std::abs(p.y()) <= slow_half && p.x() <= slow_reach) {
@@ -107,6 +125,16 @@ CollisionVerdict CollisionMonitor::Gate(const robot::VelocityCommand& wanted,
   for (const auto& [point, transducer] : ArcPoints(scan, now)) consider(point, transducer);
   for (const Eigen::Vector2d& p : obstacle_points_base) consider(p, -1);
 
+  if (turning_in_place) {
+    // Not driving forward: the forward zones do not apply (nor start a hold).
+    if (spin_blocked) {
+      verdict.zone = CollisionZone::kStop;
+      verdict.command = {};
+    } else {
+      verdict.source.clear();
+    }
+    return verdict;
+  }
   if (stop) last_stop_seen_ = now;
   // Hold the stop until the zone has been clear for clear_time (a missed echo is no clearance).
   const bool holding = !stop && now - last_stop_seen_ < options_.clear_time;

@@ -24,7 +24,7 @@ TEST(CollisionMonitorTest, SomethingJustAheadStopsItFartherOnSlowsItBesideTheFoo
   EXPECT_TRUE(stop.command.emergency_stop);
   EXPECT_EQ(stop.command.linear, 0.0);
   EXPECT_EQ(stop.command.angular, 0.0);
-  EXPECT_EQ(stop.source, "sonar 3");
+  EXPECT_EQ(stop.source, "sonar 3 (0.50 m)");
   EXPECT_NEAR(stop.nearest_ahead, 0.166 + 0.5 * std::cos(DegToRad(17.5)) - 0.210, 1e-3);
 
   CollisionMonitor fresh(options, robot::DriveLimits{});
@@ -40,6 +40,26 @@ TEST(CollisionMonitorTest, SomethingJustAheadStopsItFartherOnSlowsItBesideTheFoo
   EXPECT_DOUBLE_EQ(side.command.linear, kCruise.linear);
   // The rear array is speed sync's, not the monitor's.
   EXPECT_EQ(fresh.Gate(kCruise, ScanWith(11, 0.3, 9.9), 10.0, 0.9).zone, CollisionZone::kClear);
+}
+
+// At a turning node the person, who walks the robot's track, stands beside the robot once it
+// has turned: seen by transducer 1 (50° left) 0.3 m out, beside the front corner. That neither
+// stops the turn in place nor driving forward (obstacles.yaml stood still for 450 s there).
+// Something inside the circle the turn sweeps does stop the turn.
+TEST(CollisionMonitorTest, ATurnInPlaceIsStoppedOnlyByWhatItsSweepWouldHit) {
+  const CollisionMonitorOptions options;
+  const robot::VelocityCommand spin{0.0, 0.6};
+  CollisionMonitor monitor(options, robot::DriveLimits{});
+  const CollisionVerdict beside = monitor.Gate(spin, ScanWith(1, 0.3, 9.9), 10.0, 0.0);
+  EXPECT_EQ(beside.zone, CollisionZone::kClear);
+  EXPECT_DOUBLE_EQ(beside.command.angular, spin.angular);
+  EXPECT_EQ(monitor.Gate(kCruise, ScanWith(1, 0.3, 10.0), 10.1, 0.0).zone, CollisionZone::kSlow);
+  // Every arc point of a 0.05 m reading from transducer 3 is within the sweep (0.42 m).
+  CollisionMonitor close(options, robot::DriveLimits{});
+  const CollisionVerdict blocked = close.Gate(spin, ScanWith(3, 0.05, 9.9), 10.0, 0.0);
+  EXPECT_EQ(blocked.zone, CollisionZone::kStop);
+  EXPECT_EQ(blocked.command.angular, 0.0);
+  EXPECT_EQ(blocked.source, "sonar 3 (0.05 m)");
 }
 
 TEST(CollisionMonitorTest, TheStopZoneStretchesWithTheBrakingDistance) {

@@ -1,8 +1,8 @@
 #include "omniguide/vision/overhead_detection.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 #include <unordered_map>
 
@@ -43,8 +43,8 @@ bool OverheadDetectionOptions::IsValid(std::string* error) const {
     return fail(fmt::format("near {} / far {} m must satisfy 0.5 < near < far <= 30", near, far));
   }
   if (!(min_height > 0.0 && max_height > min_height && max_height < 5.0)) {
-    return fail(fmt::format("heights {}–{} m must satisfy 0 < min < max < 5", min_height,
-                            max_height));
+    return fail(
+        fmt::format("heights {}–{} m must satisfy 0 < min < max < 5", min_height, max_height));
   }
   if (!(half_width > 0.0 && half_width <= 5.0)) return fail("half_width must be in (0, 5] m");
   if (!(bearing_step > 0.0 && bearing_step <= DegToRad(2.0))) {
@@ -87,7 +87,8 @@ Expected<OverheadDetector> OverheadDetector::Create(const optics::TwoMirrorCamer
         "overhead detection: max_height {} m is not above Mirror 1's focus ({:.2f} m up)",
         options.max_height, height));
   }
-  const auto pixel_of = [&](const Eigen::Vector3d& direction_base) -> std::optional<Eigen::Vector2d> {
+  const auto pixel_of =
+      [&](const Eigen::Vector3d& direction_base) -> std::optional<Eigen::Vector2d> {
     const Eigen::Vector3d p = T_cam_base * (d.origin_base_ + 2.0 * direction_base);
     if (camera.CheckVisibility(p, MirrorId::kMirror1) != optics::Visibility::kVisible) {
       return std::nullopt;
@@ -127,8 +128,10 @@ Expected<OverheadDetector> OverheadDetector::Create(const optics::TwoMirrorCamer
         "overhead detection: Mirror 1 sees only {:.1f} deg above {:.1f} deg ahead; too little",
         RadToDeg(seen_top - d.elevation0_), RadToDeg(d.elevation0_)));
   }
-  d.map_x_ = cv::Mat(d.rows_, d.cols_, CV_32F, cv::Scalar(-1.0f));
-  d.map_y_ = cv::Mat(d.rows_, d.cols_, CV_32F, cv::Scalar(-1.0f));
+  // Cells Mirror 1 does not see read pixel (0, 0), inside the frame (no border handling in
+  // the remap); valid_ marks them.
+  d.map_x_ = cv::Mat(d.rows_, d.cols_, CV_32F, cv::Scalar(0.0f));
+  d.map_y_ = cv::Mat(d.rows_, d.cols_, CV_32F, cv::Scalar(0.0f));
   d.valid_ = cv::Mat(d.rows_, d.cols_, CV_8U, cv::Scalar(0));
   for (int r = 0; r < d.rows_; ++r) {
     for (int c = 0; c < d.cols_; ++c) {
@@ -140,6 +143,8 @@ Expected<OverheadDetector> OverheadDetector::Create(const optics::TwoMirrorCamer
       d.valid_.at<std::uint8_t>(r, c) = 1;
     }
   }
+  // Fixed-point maps (remap's fast path).
+  cv::convertMaps(d.map_x_, d.map_y_, d.map_fixed_, d.map_fraction_, CV_16SC2);
   return d;
 }
 
@@ -161,9 +166,9 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
                                                   double time) {
   const optics::TwoMirrorCameraConfig& config = camera_.config();
   if (bgr.type() != CV_8UC3 || bgr.cols != config.width || bgr.rows != config.height) {
-    return Error::InvalidInput(fmt::format(
-        "overhead detection: the frame is {}x{} (type {}), the camera's is {}x{} BGR", bgr.cols,
-        bgr.rows, bgr.type(), config.width, config.height));
+    return Error::InvalidInput(
+        fmt::format("overhead detection: the frame is {}x{} (type {}), the camera's is {}x{} BGR",
+                    bgr.cols, bgr.rows, bgr.type(), config.width, config.height));
   }
   if (!std::isfinite(T_odom_base.x) || !std::isfinite(T_odom_base.y) ||
       !std::isfinite(T_odom_base.yaw) || !std::isfinite(time)) {
@@ -174,7 +179,7 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
 
   // The grid's grey levels and their vertical gradient (0 where a neighbour is not seen).
   cv::Mat sampled;
-  cv::remap(bgr, sampled, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  cv::remap(bgr, sampled, map_fixed_, map_fraction_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   cv::Mat grey(rows_, cols_, CV_32F);
   for (int r = 0; r < rows_; ++r) {
     const cv::Vec3b* in = sampled.ptr<cv::Vec3b>(r);
@@ -237,7 +242,8 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
     const Eigen::Matrix2d R = T_older_now.rotation();
     const Eigen::Vector2d t = T_older_now.translation();
     const Eigen::Vector2d origin_xy = origin_base_.head<2>();
-    constexpr int kCoarse = 48;
+    constexpr int kCoarse = 24;
+    constexpr double kCurveStep = 0.5;  // range samples; the curve is densified between them
     const double log_near = std::log(options_.near), log_far = std::log(options_.far);
     struct Step {
       double col, row, log_range;
@@ -262,7 +268,8 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
         const Eigen::Vector3d direction = BaseDirection(bearing, elevation);
         const Eigen::Vector2d horizontal = direction.head<2>() / direction.head<2>().norm();
         const double rise = std::tan(elevation);
-        // The curve, densified to ≤ 0.25 cell per step between coarse range samples.
+        // The curve, densified to ≤ kCurveStep cell per step between coarse range samples (an
+        // edge's response is ≈ 3 rows wide: the peak is interpolated below).
         const auto older_cell = [&](double log_range, Step* step) {
           const double range = std::exp(log_range);
           const Eigen::Vector2d p_now = origin_xy + range * horizontal;
@@ -272,16 +279,22 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
           step->log_range = log_range;
           return GridOf(ray, &step->col, &step->row);
         };
+        // Only the ranges that put the edge in the height band.
+        const double lowest = std::max(
+            log_near, std::log(std::max(1e-3, (options_.min_height - origin_base_.z()) / rise)));
+        const double highest =
+            std::min(log_far, std::log((options_.max_height - origin_base_.z()) / rise));
+        if (!(highest > lowest)) continue;
         curve.clear();
         Step previous{};
         bool previous_ok = false;
         for (int k = 0; k <= kCoarse; ++k) {
           Step s{};
-          const bool ok = older_cell(log_far + (log_near - log_far) * k / kCoarse, &s);
+          const bool ok = older_cell(highest + (lowest - highest) * k / kCoarse, &s);
           if (ok && previous_ok) {
             const double cells =
                 std::max(std::abs(s.col - previous.col), std::abs(s.row - previous.row));
-            const int n = std::max(1, static_cast<int>(std::ceil(cells / 0.25)));
+            const int n = std::max(1, static_cast<int>(std::ceil(cells / kCurveStep)));
             for (int i = 1; i <= n; ++i) {
               const double f = static_cast<double>(i) / n;
               curve.push_back({previous.col + f * (s.col - previous.col),
@@ -312,9 +325,9 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
         for (std::size_t i = 1; i + 1 < score.size(); ++i) {
           const bool peak = score[i] >= score[i - 1] && score[i] >= score[i + 1];
           // Another peak: more than 2 cells along the curve from the best.
-          if (peak && std::abs(curve[i].row - curve[best].row) +
-                              std::abs(curve[i].col - curve[best].col) >
-                          2.0) {
+          if (peak &&
+              std::abs(curve[i].row - curve[best].row) + std::abs(curve[i].col - curve[best].col) >
+                  2.0) {
             second = std::max(second, score[i]);
           }
         }
@@ -322,9 +335,8 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
         const double sm = score[best - 1], s0 = score[best], sp = score[best + 1];
         const double curvature = sm - 2.0 * s0 + sp;
         const double shift = curvature < 0.0 ? 0.5 * (sm - sp) / curvature : 0.0;
-        const double step_log = shift >= 0.0
-                                    ? curve[best + 1].log_range - curve[best].log_range
-                                    : curve[best].log_range - curve[best - 1].log_range;
+        const double step_log = shift >= 0.0 ? curve[best + 1].log_range - curve[best].log_range
+                                             : curve[best].log_range - curve[best - 1].log_range;
         const double range = std::exp(curve[best].log_range + shift * step_log);
         const double z = origin_base_.z() + range * rise;
         if (z < options_.min_height || z > options_.max_height) continue;
@@ -363,8 +375,7 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
 
   // Keep the views within max_baseline of this one (and this one).
   std::erase_if(views_, [&](const View& v) {
-    return (T_odom_base.translation() - v.T_odom_base.translation()).norm() >
-           options_.max_baseline;
+    return (T_odom_base.translation() - v.T_odom_base.translation()).norm() > options_.max_baseline;
   });
   views_.push_back(std::move(view));
 
@@ -383,7 +394,8 @@ std::vector<OverheadObstacle> OverheadDetector::Cluster(const Pose2& T_odom_base
   std::unordered_map<std::int64_t, std::vector<int>> cells;
   const auto key = [](std::int64_t i, std::int64_t j) { return (i << 32) ^ (j & 0xffffffff); };
   for (std::size_t k = 0; k < points_.size(); ++k) {
-    const Eigen::Vector2d xy = T_base_odom * Eigen::Vector2d(points_[k].odom.x(), points_[k].odom.y());
+    const Eigen::Vector2d xy =
+        T_base_odom * Eigen::Vector2d(points_[k].odom.x(), points_[k].odom.y());
     base[k] = Eigen::Vector3d(xy.x(), xy.y(), points_[k].odom.z());
     const auto i = static_cast<std::int64_t>(std::floor(xy.x() / cell));
     const auto j = static_cast<std::int64_t>(std::floor(xy.y() / cell));
@@ -443,8 +455,7 @@ std::vector<OverheadObstacle> OverheadDetector::Cluster(const Pose2& T_odom_base
     o.depth = std::max(0.0, Percentile(xs, 0.9) - o.nearest_distance);
     // The lowest point: a low percentile (one wrong match is not the sign's underside).
     o.bottom = Percentile(zs, 0.05);
-    o.blocking = o.bottom < options_.person_height &&
-                 o.y_right < options_.corridor_half_width &&
+    o.blocking = o.bottom < options_.person_height && o.y_right < options_.corridor_half_width &&
                  o.y_left > -options_.corridor_half_width;
     obstacles.push_back(o);
   }

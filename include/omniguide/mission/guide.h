@@ -24,6 +24,7 @@
 #include "omniguide/optics/two_mirror_camera.h"
 #include "omniguide/robot/interfaces.h"
 #include "omniguide/vision/obstacle_detection.h"
+#include "omniguide/vision/overhead_detection.h"
 #include "omniguide/vision/perception.h"
 
 namespace omniguide::mission {
@@ -42,9 +43,15 @@ struct GuideOptions {
   /// waited at until it has been clear for clear_time (s), for at most blocked_timeout (s).
   bool avoid_obstacles = true;
   vision::ObstacleDetectionOptions obstacles;
+  /// Overhanging things (a sign below the person's height) by motion stereo on Mirror 1 in
+  /// every frame the robot drives; they are stepped around as the obstacles above are.
+  vision::OverheadDetectionOptions overhead;
   nav::AvoidanceOptions avoidance;
   double sidewalk_width = 3.0;  ///< m: the map does not learn it (the world's in simulation)
   double avoid_distance = 2.2;
+  /// m: obstacles whose near faces lie within this of the nearest one's far face are passed
+  /// as one (the avoiding robot and person are 0.5 m wide: no squeezing between them).
+  double merge_gap = 0.5;
   double avoid_speed = 0.5;
   double clear_time = 1.0, blocked_timeout = 60.0;
   /// m within which an avoidance point or the virtual node counts as reached.
@@ -96,6 +103,7 @@ struct GuideCycle {
   nav::CollisionZone collision = nav::CollisionZone::kClear;  ///< the monitor's zone
   /// The obstacles seen this cycle (base frame) and the avoidance under way, if any.
   std::vector<vision::DetectedObstacle> obstacles;
+  std::vector<vision::OverheadObstacle> overhead;  ///< known overhead obstacles, base frame
   std::optional<nav::AvoidancePlan> avoidance;
   double nearest_ahead = 0.0;  ///< m from the front edge to the nearest thing ahead (∞: none)
 };

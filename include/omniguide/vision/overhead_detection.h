@@ -35,9 +35,10 @@ struct OverheadDetectionOptions {
   /// still sees the band's top (2.2 m at 7.8 m, 1.2 m at 3.0 m) out to where the range's σ
   /// grows past a few cm.
   double near = 3.0, far = 10.0;
-  /// m above the sidewalk: the heights looked at. Below 1.0 m the two-mirror stereo sees
-  /// what stands on the sidewalk; the person is 2.0 m tall (issue 11), with margin.
-  double min_height = 1.0, max_height = 2.2;
+  /// m above the sidewalk: the heights looked at. Overhangs the person must not walk into
+  /// are 1.2–2.0 m up (issue 11), and the person is 2.0 m tall; the margins are the height's
+  /// error. (What stands on the sidewalk is the two-mirror stereo's: its foot is seen there.)
+  double min_height = 1.1, max_height = 2.2;
   /// m either side of the axis covered at `near` (the grid's bearing span): the sidewalk's
   /// width, so a sign's far end is measured too.
   double half_width = 2.0;
@@ -71,8 +72,8 @@ struct OverheadDetectionOptions {
 
 /// An overhead obstacle in the current base frame.
 struct OverheadObstacle {
-  double nearest_distance = 0.0;  ///< m ahead of the axle, the nearest point (10th percentile)
-  double depth = 0.0;             ///< m, the points' extent along x
+  double nearest_distance = 0.0;       ///< m ahead of the axle, the nearest point (10th percentile)
+  double depth = 0.0;                  ///< m, the points' extent along x
   double y_right = 0.0, y_left = 0.0;  ///< m, lateral extent
   double bottom = 0.0, top = 0.0;      ///< m above the sidewalk, lowest and highest point seen
   int points = 0, frames = 0;
@@ -128,8 +129,9 @@ class OverheadDetector {
   Eigen::Vector3d origin_base_ = Eigen::Vector3d::Zero();  ///< O₁ in the base frame
   double bearing0_ = 0.0, elevation0_ = 0.0, elevation_step_ = 0.0;
   int rows_ = 0, cols_ = 0;
-  cv::Mat map_x_, map_y_;  ///< CV_32F: the Mirror 1 pixel of each grid cell (−1: none)
-  cv::Mat valid_;          ///< CV_8U: the cell is seen through Mirror 1
+  cv::Mat map_x_, map_y_;             ///< CV_32F: the Mirror 1 pixel of each grid cell
+  cv::Mat map_fixed_, map_fraction_;  ///< the same as remap's fixed-point maps
+  cv::Mat valid_;                     ///< CV_8U: the cell is seen through Mirror 1
   std::vector<View> views_;
   std::vector<OverheadPoint> points_;
   int frame_ = 0;
