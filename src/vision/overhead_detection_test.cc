@@ -76,10 +76,10 @@ TEST_F(OverheadDetectionTest, ASignAboveTheRobotIsMeasuredOnTheApproachAndRememb
   const double x = drive.poses.back().x;
   ASSERT_EQ(last.obstacles.size(), 1u) << "edges " << last.edges;
   const OverheadObstacle& o = last.obstacles.front();
-  std::printf("sign at %.2f m: seen %.3f m, y %+.3f..%+.3f (truth -0.50..+0.70), bottom %.3f, top "
-              "%.3f, %d points from %d frames\n",
-              face - x, o.nearest_distance, o.y_right, o.y_left, o.bottom, o.top, o.points,
-              o.frames);
+  std::printf(
+      "sign at %.2f m: seen %.3f m, y %+.3f..%+.3f (truth -0.50..+0.70), bottom %.3f, top "
+      "%.3f, %d points from %d frames\n",
+      face - x, o.nearest_distance, o.y_right, o.y_left, o.bottom, o.top, o.points, o.frames);
   EXPECT_NEAR(o.nearest_distance, face - x, 0.10);
   EXPECT_NEAR(o.y_right, -0.5, 0.10);
   EXPECT_NEAR(o.y_left, 0.7, 0.10);
