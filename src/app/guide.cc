@@ -207,36 +207,59 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   // stands on the sidewalk (not mats, which it drives over, nor overhangs, which it passes
   // under), the guided person's body (a 0.25 m disc) to all but mats (an overhang below 1.9 m
   // is at their head), both to other pedestrians' bodies.
+  // The same per obstacle and pedestrian (in the world file's order), for the scenario table.
+  // A contact is a clearance of 0 (the footprint touches it).
   constexpr double kPersonHalfWidth = 0.25, kPersonHeadroom = 1.9;
-  double min_obstacle_clearance = std::numeric_limits<double>::infinity();
-  double min_person_obstacle_clearance = std::numeric_limits<double>::infinity();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double min_obstacle_clearance = kInf;
+  double min_person_obstacle_clearance = kInf;
+  std::vector<double> robot_clearance_of(world.obstacles.size(), kInf),
+      person_clearance_of(world.obstacles.size(), kInf);
+  std::vector<double> robot_clearance_of_pedestrian(world.pedestrians.size(), kInf),
+      person_clearance_of_pedestrian(world.pedestrians.size(), kInf);
+  bool person_left_sidewalk = false;
   const auto observe_obstacles = [&] {
+    const Eigen::Vector2d person = sim.guided_person()->position();
+    // The person's centre off the sidewalk (beyond the curb's edge or the far edge).
+    if (std::abs(scene.route().Locate(person).lateral) > 0.5 * world.route.width) {
+      person_left_sidewalk = true;
+    }
     if (world.obstacles.empty() && world.pedestrians.empty()) return;
     const Pose2& pose = sim.true_pose();
     const sim::DynamicState now =
         sim.DynamicAt(pose, sim.time(), sim.drive().ReadOdometry().distance,
                       /*live=*/true);
     const auto footprint = sim::RobotFootprint(pose);
-    const Eigen::Vector2d person = sim.guided_person()->position();
     for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
       const sim::Obstacle& o = world.obstacles[i];
       if (!now.ObstaclePresent(static_cast<int>(i)) || o.type == sim::ObstacleType::kMat) continue;
       if (o.type != sim::ObstacleType::kOverhang) {
-        min_obstacle_clearance =
-            std::min(min_obstacle_clearance, sim::FootprintClearance(footprint, o));
+        robot_clearance_of[i] =
+            std::min(robot_clearance_of[i], sim::FootprintClearance(footprint, o));
+        min_obstacle_clearance = std::min(min_obstacle_clearance, robot_clearance_of[i]);
       }
       if (o.type != sim::ObstacleType::kOverhang || o.bottom < kPersonHeadroom) {
-        min_person_obstacle_clearance = std::min(min_person_obstacle_clearance,
-                                                 sim::DiscClearance(person, kPersonHalfWidth, o));
+        person_clearance_of[i] =
+            std::min(person_clearance_of[i], sim::DiscClearance(person, kPersonHalfWidth, o));
+        min_person_obstacle_clearance =
+            std::min(min_person_obstacle_clearance, person_clearance_of[i]);
       }
     }
-    for (const sim::VerticalCylinder& solid : now.pedestrians) {
+    for (std::size_t k = 0; k < now.pedestrians.size(); ++k) {
+      const sim::VerticalCylinder& solid = now.pedestrians[k];
+      const auto who = static_cast<std::size_t>(now.pedestrian_of[k]);
       const Eigen::Vector2d centre = solid.centre.cast<double>();
-      min_obstacle_clearance = std::min(
-          min_obstacle_clearance, sim::FootprintDiscClearance(footprint, centre, solid.radius));
-      min_person_obstacle_clearance =
-          std::min(min_person_obstacle_clearance,
-                   std::max(0.0, (centre - person).norm() - solid.radius - kPersonHalfWidth));
+      const double robot_clear = sim::FootprintDiscClearance(footprint, centre, solid.radius);
+      const double person_clear =
+          std::max(0.0, (centre - person).norm() - solid.radius - kPersonHalfWidth);
+      min_obstacle_clearance = std::min(min_obstacle_clearance, robot_clear);
+      min_person_obstacle_clearance = std::min(min_person_obstacle_clearance, person_clear);
+      if (who < world.pedestrians.size()) {
+        robot_clearance_of_pedestrian[who] =
+            std::min(robot_clearance_of_pedestrian[who], robot_clear);
+        person_clearance_of_pedestrian[who] =
+            std::min(person_clearance_of_pedestrian[who], person_clear);
+      }
     }
   };
   // The robot's and the person's true tracks (every 0.1 s), for the avoidance figures.
@@ -276,6 +299,29 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   const double minutes = std::max(result.sim_time / 60.0, 1e-9);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  // Per obstacle: once the robot's axle has passed its far side (along the route), the
+  // distance driven until the robot is back within 5 cm of the taught path (issue 11's
+  // "back within 5 cm ≤ 4 m after passing"); null if it never came back.
+  constexpr double kBackWithin = 0.05;
+  std::vector<double> back_after(world.obstacles.size(), std::nan(""));
+  for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+    const sim::Obstacle& o = world.obstacles[i];
+    const double far_side = scene.route().Locate(o.position).s + 0.5 * o.size.head<2>().norm();
+    double driven = 0.0;
+    bool passed = false;
+    for (std::size_t k = 1; k < samples.size(); ++k) {
+      if (!passed) {
+        passed = scene.route().Locate(samples[k].position).s > far_side;
+        continue;
+      }
+      driven += (samples[k].position - samples[k - 1].position).norm();
+      if (samples[k].lateral <= kBackWithin) {
+        back_after[i] = driven;
+        break;
+      }
+    }
+  }
 
   if (!args.figures.empty()) {
     const auto write = [&](const std::string& name, const cv::Mat& image) -> Status {
@@ -435,6 +481,23 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     }
   }
 
+  const auto finite_or_null = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  Json per_obstacle = Json::array(), per_pedestrian = Json::array();
+  for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+    const sim::Obstacle& o = world.obstacles[i];
+    per_obstacle.push_back({{"type", sim::ToString(o.type)},
+                            {"position", {o.position.x(), o.position.y()}},
+                            {"robot_clearance_m", finite_or_null(robot_clearance_of[i])},
+                            {"person_clearance_m", finite_or_null(person_clearance_of[i])},
+                            {"back_within_5cm_after_m", finite_or_null(back_after[i])}});
+  }
+  for (std::size_t j = 0; j < world.pedestrians.size(); ++j) {
+    per_pedestrian.push_back(
+        {{"path_start",
+          {world.pedestrians[j].path.front().x(), world.pedestrians[j].path.front().y()}},
+         {"robot_clearance_m", finite_or_null(robot_clearance_of_pedestrian[j])},
+         {"person_clearance_m", finite_or_null(person_clearance_of_pedestrian[j])}});
+  }
   const Json summary = {
       {"version", 1},
       {"world", args.world_path},
@@ -471,6 +534,9 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       {"min_person_obstacle_clearance_m", std::isfinite(min_person_obstacle_clearance)
                                               ? Json(min_person_obstacle_clearance)
                                               : Json(nullptr)},
+      {"person_left_sidewalk", person_left_sidewalk},
+      {"obstacles", per_obstacle},
+      {"pedestrians", per_pedestrian},
       {"wall_s", wall},
       {"sim_s", result.sim_time},
       {"cycles", result.cycles}};
@@ -505,6 +571,27 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
         std::isfinite(min_person_obstacle_clearance)
             ? fmt::format("{:.2f} m", min_person_obstacle_clearance)
             : "-");
+    // The scenario table's rows: each obstacle and pedestrian, from the truth.
+    const auto metres = [](double v) {
+      return std::isfinite(v) ? fmt::format("{:.2f} m", v) : std::string("-");
+    };
+    if (!world.obstacles.empty() || !world.pedestrians.empty()) {
+      out << fmt::format("person off the sidewalk: {}\n", person_left_sidewalk ? "yes" : "no");
+    }
+    for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+      const sim::Obstacle& o = world.obstacles[i];
+      out << fmt::format(
+          "  obstacle {} {} at ({:.2f}, {:.2f}): robot {}, person {} clear; back within 5 cm "
+          "{} after passing\n",
+          i + 1, sim::ToString(o.type), o.position.x(), o.position.y(),
+          metres(robot_clearance_of[i]), metres(person_clearance_of[i]), metres(back_after[i]));
+    }
+    for (std::size_t j = 0; j < world.pedestrians.size(); ++j) {
+      const Eigen::Vector2d& from = world.pedestrians[j].path.front();
+      out << fmt::format("  pedestrian {} from ({:.2f}, {:.2f}): robot {}, person {} clear\n",
+                         j + 1, from.x(), from.y(), metres(robot_clearance_of_pedestrian[j]),
+                         metres(person_clearance_of_pedestrian[j]));
+    }
     for (const std::string& line : result.log) err << "  " << line << "\n";
   }
   return result.completed ? 0 : 1;

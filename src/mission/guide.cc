@@ -56,9 +56,10 @@ bool GuideOptions::IsValid(std::string* error) const {
   }
   if (!(cycle_period > 0.0 && cycle_period <= 1.0 && max_time > 0.0 && arrival_deceleration > 0.0 &&
         arrival_creep_speed > 0.0 && corner_zone >= 0.0 && turn_clearance >= 0.0 &&
-        straight_threshold > 0.0 && merge_gap >= 0.0 && start_offset_sigma > 0.0 &&
-        start_heading_sigma > 0.0 && monitor_period > 0.0 && monitor_period <= cycle_period &&
-        reacquire_offset_sigma > 0.0 && reacquire_heading_sigma > 0.0 && steer_full_speed > 0.0)) {
+        straight_threshold > 0.0 && merge_gap >= 0.0 && return_lookahead > 0.0 &&
+        return_settled > 0.0 && start_offset_sigma > 0.0 && start_heading_sigma > 0.0 &&
+        monitor_period > 0.0 && monitor_period <= cycle_period && reacquire_offset_sigma > 0.0 &&
+        reacquire_heading_sigma > 0.0 && steer_full_speed > 0.0)) {
     if (error) {
       *error =
           "guide: cycle period in (0, 1] s, monitor period in (0, cycle period]; max time, "
@@ -258,9 +259,11 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
 
     // Overhead obstacles: every frame adds to what motion stereo on Mirror 1 knows (the
     // robot sees a sign from 5-10 m, drives under Mirror 1's view of it, and remembers it).
+    // Its poses are the odometer model's estimate, not the raw odometer: the raw heading
+    // drifts by degrees over the 5 m a sign is remembered (26 m over obstacles.yaml's 93 m).
     if (options_.avoid_obstacles && frame && odometry_ok) {
       Expected<vision::OverheadResult> above =
-          overhead->Update(frame->image, odometry.pose, record.time);
+          overhead->Update(frame->image, estimate, record.time);
       if (!above) {
         log("overhead detection: " + above.error().message);
       } else {
@@ -425,10 +428,22 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       const auto target_of = [&](int leg) {
         return leg == 0 ? plan->chosen : leg == 1 ? plan->pass : plan->aim;
       };
+      // The last leg, back to the line through N_VD along the segment: the lateral offset.
+      const Eigen::Vector2d normal(-along.y(), along.x());
+      const double off_line = (estimate.translation() - plan->aim).dot(normal);
+      const bool merging = !plan->aims_past_turn;
       for (int leg = avoid_leg; leg < 3; ++leg) {
         const Eigen::Vector2d target = target_of(leg);
         const Eigen::Vector2d to_target = target - estimate.translation();
-        if (to_target.norm() > options_.reach_radius && to_target.dot(along) > 0.0) break;
+        if (leg == 2 && merging) {
+          // Done when back on the line, or (never back) return_lookahead past N_VD.
+          if (std::abs(off_line) > options_.return_settled &&
+              to_target.dot(along) > -options_.return_lookahead) {
+            break;
+          }
+        } else if (to_target.norm() > options_.reach_radius && to_target.dot(along) > 0.0) {
+          break;
+        }
         avoid_leg = leg + 1;
       }
       if (avoid_leg >= 3) {
@@ -442,9 +457,21 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
         back_to_route();
         if (tracker.arrived()) mode = GuideMode::kArrived;
       } else {
-        const Eigen::Vector2d target = target_of(avoid_leg);
+        Eigen::Vector2d target = target_of(avoid_leg);
+        if (avoid_leg == 2 && merging) {
+          // Back to the line by pure pursuit: at the point return_lookahead ahead of the
+          // robot's foot on the line, the heading at most the avoidance's return angle off
+          // the segment. It meets the line tangentially; steering straight at N_VD crossed
+          // it at the return angle and the curb follower overshot (8.5 cm past a 1.2 m sign).
+          target = estimate.translation() - off_line * normal + options_.return_lookahead * along;
+        }
         const Eigen::Vector2d to_target = target - estimate.translation();
-        const double error = WrapAngle(std::atan2(to_target.y(), to_target.x()) - estimate.yaw);
+        double bearing = std::atan2(to_target.y(), to_target.x());
+        if (avoid_leg == 2 && merging) {
+          const double limit = options_.avoidance.return_angle;
+          bearing = direction + std::clamp(WrapAngle(bearing - direction), -limit, limit);
+        }
+        const double error = WrapAngle(bearing - estimate.yaw);
         wanted.angular = std::clamp(options_.route.heading_gain * error,
                                     -options_.route.max_angular, options_.route.max_angular);
         const double cap = options_.avoid_speed * std::max(0.0, std::cos(error));

@@ -100,10 +100,13 @@ GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {},
       sim->Step();
       run.truth.push_back(sim->true_pose());
       for (const sim::Obstacle& o : obstacles) {
-        if (o.type != sim::ObstacleType::kBox) continue;
-        run.min_obstacle_clearance =
-            std::min(run.min_obstacle_clearance,
-                     sim::FootprintClearance(sim::RobotFootprint(sim->true_pose()), o));
+        // The robot passes under an overhang; the person (0.25 m) does not.
+        if (o.type != sim::ObstacleType::kBox && o.type != sim::ObstacleType::kOverhang) continue;
+        if (o.type == sim::ObstacleType::kBox) {
+          run.min_obstacle_clearance =
+              std::min(run.min_obstacle_clearance,
+                       sim::FootprintClearance(sim::RobotFootprint(sim->true_pose()), o));
+        }
         run.min_person_obstacle_clearance =
             std::min(run.min_person_obstacle_clearance,
                      sim::DiscClearance(sim->guided_person()->position(), 0.25, o));
@@ -264,6 +267,33 @@ TEST(GuideMissionTest, ABoxInMidSidewalkIsSteppedAroundAndTheRouteTakenUpAgain) 
   for (const Pose2& p : run.truth) widest = std::max(widest, std::abs(p.y));
   std::printf("box: robot clearance %.2f m, person %.2f m, widest %.2f m, |y| after 4 m %.3f m\n",
               run.min_obstacle_clearance, run.min_person_obstacle_clearance, widest, worst_after);
+  EXPECT_LT(worst_after, 0.05);
+}
+
+// A sign board 1.6 m up across the taught line (issue 11's overhang): the robot would fit
+// under it, its person would not. Never in two-mirror stereo; motion stereo on Mirror 1 sees it
+// from ≈ 5–10 m and the robot steps around it as around a box.
+TEST(GuideMissionTest, ASignAtThePersonsHeadIsSteppedAroundThoughTheRobotFitsUnderIt) {
+  if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
+  sim::Obstacle sign;
+  sign.type = sim::ObstacleType::kOverhang;
+  sign.size = {0.1, 1.2, 0.6};
+  sign.bottom = 1.6;
+  sign.position = {10.05, 0.0};
+  sign.colour = {0.63f, 0.35f, 0.12f};
+  sign.presence.guide_only = true;
+  const GuideRun run = Guide({}, {}, {}, 7, {sign});
+  for (const std::string& line : run.result.log) std::printf("  %s\n", line.c_str());
+  ASSERT_TRUE(run.result.completed) << run.result.reason;
+  EXPECT_EQ(run.result.obstacles_avoided, 1);
+  EXPECT_GT(run.min_person_obstacle_clearance, 0.15);
+  double worst_after = 0.0;
+  for (const Pose2& p : run.truth) {
+    if (p.x >= sign.position.x() + 0.05 + 4.0 && p.x <= 18.5)
+      worst_after = std::max(worst_after, std::abs(p.y));
+  }
+  std::printf("sign: person clearance %.2f m, |y| 4 m after %.3f m\n",
+              run.min_person_obstacle_clearance, worst_after);
   EXPECT_LT(worst_after, 0.05);
 }
 

@@ -50,7 +50,8 @@ TEST(AvoidanceTest, ErrataTwentyOneTheVirtualNodeIsTwoD0PlusDepthFromTheVehicles
 }
 
 TEST(AvoidanceTest, TheOffsetIsHeldPastTheFarSideAndTheReturnIsNotSteeperThanTheApproach) {
-  const AvoidanceOptions options;
+  AvoidanceOptions options;
+  options.return_angle = 0.35;  // 20°: shallower than Eq. 6.4's N_VD here
   // DEPTH 0 (the top's far edge hidden): the offset is held min_depth + hold_past past the AP.
   const AvoidancePlan plan = PlanAvoidance(Seen(2.0, 0.0, -0.1, 0.4), Straight(), options);
   ASSERT_EQ(plan.side, AvoidSide::kRight);

@@ -6,6 +6,20 @@
 #include "omniguide/sim/world.h"
 
 namespace omniguide::sim {
+
+const char* ToString(ObstacleType type) {
+  switch (type) {
+    case ObstacleType::kBox:
+      return "box";
+    case ObstacleType::kCylinder:
+      return "cylinder";
+    case ObstacleType::kMat:
+      return "mat";
+    case ObstacleType::kOverhang:
+      return "overhang";
+  }
+  return "?";
+}
 namespace {
 
 constexpr int kWorldFileVersion = 1;

@@ -56,6 +56,10 @@ struct GuideOptions {
   double clear_time = 1.0, blocked_timeout = 60.0;
   /// m within which an avoidance point or the virtual node counts as reached.
   double reach_radius = 0.25;
+  /// The last avoidance leg, back to the line: pure pursuit `return_lookahead` (m) ahead
+  /// along the segment, done within return_settled (m) of the line (or return_lookahead
+  /// past N_VD), when the curb follower takes over.
+  double return_lookahead = 1.0, return_settled = 0.03;
   double cycle_period = 0.2;  ///< s (5 Hz, as teach)
   /// s: the collision monitor also runs between cycles, on every front-array firing (40 ms,
   /// reference/pioneer3dx.md), as Nav2's runs on every sensor message.

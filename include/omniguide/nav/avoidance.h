@@ -32,8 +32,10 @@ struct AvoidanceOptions {
   /// collision monitor's stop zone).
   double min_depth = 0.6, hold_past = 0.3;
   /// rad: N_VD lies at least far enough past the pass point to come back to the line at this
-  /// approach angle (Eq. 6.4's 2·D₀ + DEPTH can be too short for that).
-  double return_angle = 0.35;
+  /// approach angle (Eq. 6.4's 2·D₀ + DEPTH can be too short for that); the guide's return
+  /// leg steers no steeper than this either (28.6°: a 1.3 m offset past a 1.2 m wide sign is
+  /// made up within 4 m).
+  double return_angle = 0.5;
   bool IsValid(std::string* error) const;
 };
 

@@ -58,6 +58,8 @@ struct Presence {
 /// kOverhang: a sign board or a branch, a box of `size` whose underside is `bottom` m above
 /// the sidewalk (1.2–2.0 m: under a person's head, over the robot).
 enum class ObstacleType { kBox, kCylinder, kMat, kOverhang };
+/// "box", "cylinder", "mat", "overhang" (the world file's `type`).
+const char* ToString(ObstacleType type);
 
 struct Obstacle {
   ObstacleType type = ObstacleType::kBox;
