@@ -71,14 +71,12 @@ table="$out/table.md"
       row="| $name |"
       for seed in $seeds; do
         line=$(grep -F "  $name:" "$out/seed$seed.txt" || true)
-        cell=$(echo "$line" | awk -F'[:,;]' '{
-          robot=$2; person=$3; back=$4;
-          sub(/^ *robot /, "", robot); sub(/ *$/, "", robot);
-          sub(/^ *person /, "", person); sub(/ clear$/, "", person);
-          sub(/^ *back within 5 cm /, "", back); sub(/ after passing$/, "", back);
-          if (back == "") printf "%s / %s", robot, person;
-          else printf "%s / %s, back %s", robot, person, back;
-        }')
+        robot=$(echo "$line" | sed -nE 's/.*: robot ([^,]*), .*/\1/p')
+        person=$(echo "$line" | sed -nE 's/.*, person (.*) clear.*/\1/p')
+        back=$(echo "$line" | sed -nE 's/.*back within 5 cm (.*) after passing.*/\1/p')
+        cell="$robot / $person"
+        [[ -n "$back" ]] && cell="$cell, back $back"
+        [[ -z "$line" ]] && cell=""
         row="$row ${cell:-?} |"
       done
       echo "$row"
@@ -87,10 +85,9 @@ table="$out/table.md"
     row="| $what |"
     for seed in $seeds; do
       case "$what" in
-        arrived) cell=$(head -1 "$out/seed$seed.txt" | grep -q '^arrived' && echo yes ||
-                          head -1 "$out/seed$seed.txt" | sed 's/:.*//') ;;
+        arrived) cell=$(grep -E '^(arrived|NOT arrived)' "$out/seed$seed.txt" | sed -E 's/: [0-9.]+ m in / in /; s/ simulated.*//') ;;
         "left the sidewalk") cell=$(grep -o 'left the sidewalk: [a-z]*' "$out/seed$seed.txt" |
-                                     head -1 | sed 's/.*: //') ;;
+                                     tail -1 | sed 's/.*: //') ;;
         "person off the sidewalk") cell=$(grep -o 'person off the sidewalk: [a-z]*' \
                                            "$out/seed$seed.txt" | sed 's/.*: //') ;;
         *) cell=$(grep '^obstacles:' "$out/seed$seed.txt" | sed 's/^obstacles: //; s/;.*//') ;;
@@ -105,7 +102,7 @@ cat "$table"
 # Fail on a run that did not arrive, touched an obstacle or left the sidewalk.
 status=0
 for seed in $seeds; do
-  if ! head -1 "$out/seed$seed.txt" | grep -q '^arrived'; then
+  if ! grep -q '^arrived' "$out/seed$seed.txt"; then
     echo "obstacle_acceptance: seed $seed did not arrive (see $out/seed$seed.log)" >&2
     status=1
   fi
