@@ -81,7 +81,8 @@ table="$out/table.md"
       done
       echo "$row"
     done
-  for what in "arrived" "left the sidewalk" "person off the sidewalk" "obstacles:"; do
+  for what in "arrived" "left the sidewalk" "person off the sidewalk" "obstacles:" \
+              "blocking on empty frames" "blocking on mat frames"; do
     row="| $what |"
     for seed in $seeds; do
       case "$what" in
@@ -90,6 +91,12 @@ table="$out/table.md"
                                      tail -1 | sed 's/.*: //') ;;
         "person off the sidewalk") cell=$(grep -o 'person off the sidewalk: [a-z]*' \
                                            "$out/seed$seed.txt" | sed 's/.*: //') ;;
+        "blocking on empty frames") cell=$(sed -nE \
+            's/^detection: a blocking obstacle on ([0-9]+) of ([0-9]+) frames with nothing.*/\1 of \2/p' \
+            "$out/seed$seed.txt") ;;
+        "blocking on mat frames") cell=$(sed -nE \
+            's/^detection: .*, on ([0-9]+) of ([0-9]+) with only a mat/\1 of \2/p' \
+            "$out/seed$seed.txt") ;;
         *) cell=$(grep '^obstacles:' "$out/seed$seed.txt" | sed 's/^obstacles: //; s/;.*//') ;;
       esac
       row="$row ${cell:-?} |"

@@ -150,6 +150,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       "speed_mps,person_x,person_y,person_gap_true_m,person_speed_mps,person_activity,"
       "curb_clearance_m,stop,person_speed_estimated_mps,person_leg_gap_true_m\n";
   double next_progress = 0.0;
+  int empty_frames = 0, empty_frames_blocking = 0, mat_frames = 0, mat_frames_blocking = 0;
   const auto observe = [&](const mission::GuideCycle& r) {
     const Pose2& pose = sim.true_pose();
     route_truth.ObserveBody(pose);
@@ -179,6 +180,38 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     sample.mode = r.mode;
     sample.position = pose.translation();
     samples.push_back(sample);
+    // Detection against the truth (issue 11: a blocking obstacle on < 0.5 % of the frames
+    // with nothing on the sidewalk; flat vs blocking right on ≥ 99 %): a frame is empty when
+    // nothing present stands within 0.5–4.5 m ahead on the sidewalk, a mat frame when only
+    // mats do.
+    if (r.obstacles_checked) {
+      bool blocking = false;
+      for (const vision::DetectedObstacle& d : r.obstacles) blocking = blocking || d.blocking;
+      const sim::DynamicState now =
+          sim.DynamicAt(pose, sim.time(), sim.drive().ReadOdometry().distance, /*live=*/true);
+      const auto ahead = [&](const Eigen::Vector2d& p, double reach) {
+        const Eigen::Vector2d local = pose.inverse() * p;
+        return local.x() > 0.5 - reach && local.x() < 4.5 + reach &&
+               std::abs(local.y()) < 0.5 * world.route.width + 1.0 + reach;
+      };
+      bool standing = false, mat = false;
+      for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+        const sim::Obstacle& o = world.obstacles[i];
+        if (!now.ObstaclePresent(static_cast<int>(i))) continue;
+        if (!ahead(o.position, 0.5 * o.size.head<2>().norm())) continue;
+        (o.type == sim::ObstacleType::kMat ? mat : standing) = true;
+      }
+      for (const sim::VerticalCylinder& solid : now.pedestrians) {
+        standing = standing || ahead(solid.centre.cast<double>(), solid.radius);
+      }
+      if (!standing && !mat) {
+        ++empty_frames;
+        empty_frames_blocking += blocking;
+      } else if (!standing) {
+        ++mat_frames;
+        mat_frames_blocking += blocking;
+      }
+    }
     if (!args.trace.empty()) {
       const Eigen::Vector2d pp = person.position();
       trace += fmt::format(
@@ -535,6 +568,10 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
                                               ? Json(min_person_obstacle_clearance)
                                               : Json(nullptr)},
       {"person_left_sidewalk", person_left_sidewalk},
+      {"empty_frames", empty_frames},
+      {"empty_frames_blocking", empty_frames_blocking},
+      {"mat_frames", mat_frames},
+      {"mat_frames_blocking", mat_frames_blocking},
       {"obstacles", per_obstacle},
       {"pedestrians", per_pedestrian},
       {"wall_s", wall},
@@ -575,6 +612,10 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
     const auto metres = [](double v) {
       return std::isfinite(v) ? fmt::format("{:.2f} m", v) : std::string("-");
     };
+    out << fmt::format(
+        "detection: a blocking obstacle on {} of {} frames with nothing ahead, on {} of {} "
+        "with only a mat\n",
+        empty_frames_blocking, empty_frames, mat_frames_blocking, mat_frames);
     if (!world.obstacles.empty() || !world.pedestrians.empty()) {
       out << fmt::format("person off the sidewalk: {}\n", person_left_sidewalk ? "yes" : "no");
     }

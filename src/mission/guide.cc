@@ -299,6 +299,7 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       if (!detected) {
         log("obstacle detection: " + detected.error().message);
       } else {
+        record.obstacles_checked = true;
         record.obstacles = std::move(detected->obstacles);
         // The blocking ones within reach, on the sidewalk or overhead.
         std::vector<std::pair<vision::ObstacleMeasurement, bool>> candidates;  // (m, overhead)

@@ -157,6 +157,7 @@ TEST(ObstacleDetectionTest, ABoxAheadIsMeasuredInTheBaseFrame) {
 TEST(ObstacleDetectionTest, MeasuredWithinFiveCentimetresOverIssue11sCases) {
   const Rig& rig = SharedRig();
   std::vector<double> nearest, right, left, height;
+  std::vector<double> right_seen, left_seen;  // the top in stereo: every corner seen
   int cases = 0, blocking_right = 0, open = 0;
   const std::vector<sim::Obstacle> all = MeasurementCases(40);
   for (std::size_t k = 0; k < all.size(); k += testing::SampleStride()) {
@@ -174,6 +175,10 @@ TEST(ObstacleDetectionTest, MeasuredWithinFiveCentimetresOverIssue11sCases) {
     nearest.push_back(std::abs(m.nearest_distance - truth.nearest));
     right.push_back(std::abs(m.y_right - truth.y_right));
     left.push_back(std::abs(m.y_left - truth.y_left));
+    if (!found->height_open) {
+      right_seen.push_back(std::abs(m.y_right - truth.y_right));
+      left_seen.push_back(std::abs(m.y_left - truth.y_left));
+    }
     if (found->height_open) {
       ++open;
       EXPECT_LE(m.height, truth.height + 0.05) << "case " << k << ": 'at least' above the truth";
@@ -192,9 +197,15 @@ TEST(ObstacleDetectionTest, MeasuredWithinFiveCentimetresOverIssue11sCases) {
       cases);
   EXPECT_LT(p95(nearest), 0.05);
   EXPECT_LT(p95(height), 0.05);
-  // Issue 11 asks 5 cm for each side of the extent; the feet give 5.4-6.3 cm (p95) on these
-  // cases: a turned box's back corner hidden behind it shows no foot. Not met yet (the
-  // issue stays open); this pins what there is.
+  std::printf("extent where the top is in stereo (%zu cases): y_right p95 %.3f m, y_left p95 %.3f m\n",
+              right_seen.size(), p95(right_seen), p95(left_seen));
+  // Issue 11 asks 5 cm for each side of the extent. Where the top is in stereo (a box lower
+  // than the camera) every corner is seen, and it holds. A turned box taller than the camera
+  // hides its receding back corner from the robot's line altogether (behind its near face,
+  // with no top to show it): 5.4-6.3 cm over all cases, up to 19 cm on one. Not met there
+  // (docs/obstacles.md); this pins what there is.
+  EXPECT_LT(p95(right_seen), 0.05);
+  EXPECT_LT(p95(left_seen), 0.05);
   EXPECT_LT(p95(right), 0.07);
   EXPECT_LT(p95(left), 0.07);
   EXPECT_EQ(blocking_right, cases);

@@ -107,6 +107,7 @@ struct GuideCycle {
   nav::CollisionZone collision = nav::CollisionZone::kClear;  ///< the monitor's zone
   /// The obstacles seen this cycle (base frame) and the avoidance under way, if any.
   std::vector<vision::DetectedObstacle> obstacles;
+  bool obstacles_checked = false;  ///< the frontal detection ran on this cycle's frame
   std::vector<vision::OverheadObstacle> overhead;  ///< known overhead obstacles, base frame
   std::optional<nav::AvoidancePlan> avoidance;
   double nearest_ahead = 0.0;  ///< m from the front edge to the nearest thing ahead (∞: none)
