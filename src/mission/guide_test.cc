@@ -39,6 +39,31 @@ nav::PathMap StraightShortMap() {
   return map;
 }
 
+// corner.yaml taught 1 m from the curb: east along y = 0 to the turning node at x = 14.25
+// (the south stretch's curb is x = 13.25), then south to the end (a hand-made map with the
+// teach phase's node types and guide distances).
+nav::PathMap CornerMap() {
+  nav::PathMap map;
+  const auto add = [&](nav::NodeType type, double x, double y, double heading, double travelled) {
+    nav::PathNode n;
+    n.type = type;
+    n.position = {x, y};
+    n.heading = heading;
+    n.guide_distance = 1.0;
+    n.travelled = travelled;
+    map.planned.push_back(n);
+  };
+  add(nav::NodeType::kStart, 0.0, 0.0, 0.0, 0.0);
+  for (double x = 3.2; x < 10.0; x += 3.2) add(nav::NodeType::kInserted, x, 0.0, 0.0, x);
+  add(nav::NodeType::kTurning, 14.25, 0.0, -kPi / 2.0, 14.25);
+  for (double y = -3.5; y > -9.9; y -= 3.5) {
+    add(nav::NodeType::kInserted, 14.25, y, -kPi / 2.0, 14.25 - y);
+  }
+  add(nav::NodeType::kEnd, 14.25, -10.0, -kPi / 2.0, 24.25);
+  map.nodes = map.planned;
+  return map;
+}
+
 struct GuideRun {
   GuideResult result;
   std::vector<std::pair<double, double>> lateral;  // (m driven, |true y|) on the curb
@@ -71,8 +96,10 @@ double FrontClearance(const Pose2& robot, const sim::VerticalCylinder& solid) {
 // does not care; it keeps the test fast, also under the sanitizers).
 GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {},
                const std::vector<sim::Pedestrian>& pedestrians = {}, std::uint64_t seed = 7,
-               const std::vector<sim::Obstacle>& obstacles = {}) {
-  testing::PerceptionRig rig("straight_short", 2);
+               const std::vector<sim::Obstacle>& obstacles = {},
+               const std::string& world_name = "straight_short",
+               const nav::PathMap& map = StraightShortMap()) {
+  testing::PerceptionRig rig(world_name, 2);
   sim::World world = rig.world();
   world.faults = faults;
   world.pedestrians = pedestrians;
@@ -87,7 +114,7 @@ GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {},
   options.max_time = 120.0;
   options.safety.max_sonar_age = 1.0;
   GuideMission mission(sim->camera(), sim->drive(), sim->sonar(), sim->clock(), rig.camera(),
-                       OdometerModel(), StraightShortMap(), options);
+                       OdometerModel(), map, options);
   GuideRun run;
   const auto observe = [&](const GuideCycle& r) {
     const Pose2& pose = sim->true_pose();
@@ -295,6 +322,36 @@ TEST(GuideMissionTest, ASignAtThePersonsHeadIsSteppedAroundThoughTheRobotFitsUnd
   std::printf("sign: person clearance %.2f m, |y| 4 m after %.3f m\n",
               run.min_person_obstacle_clearance, worst_after);
   EXPECT_LT(worst_after, 0.05);
+}
+
+// ERRATA 20 in the closed loop: a box 1.6 m before the turning node, so that Eq. 6.4's N_VD
+// (2·D₀ + DEPTH on) falls past the turn: the robot aims for the node after the turn instead,
+// rounds the corner on the sidewalk and goes on along the second stretch.
+TEST(GuideMissionTest, ABoxJustBeforeATurnIsPassedOnToTheNodeAfterTheTurn) {
+  if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
+  sim::Obstacle box;
+  box.size = {0.5, 0.5, 0.7};
+  box.position = {12.65, 0.05};
+  box.colour = {0.55f, 0.16f, 0.59f};
+  box.presence.guide_only = true;
+  const GuideRun run = Guide({}, {}, {}, 7, {box}, "corner", CornerMap());
+  for (const std::string& line : run.result.log) std::printf("  %s\n", line.c_str());
+  ASSERT_TRUE(run.result.completed) << run.result.reason;
+  EXPECT_EQ(run.result.obstacles_avoided, 1);
+  ASSERT_EQ(run.result.avoidances.size(), 1u);
+  EXPECT_TRUE(run.result.avoidances[0].aims_past_turn);
+  EXPECT_GT(run.min_obstacle_clearance, 0.05);
+  EXPECT_GT(run.min_person_obstacle_clearance, 0.15);
+  // On the sidewalk throughout: the east stretch's curb is y = -1.0, the south stretch's
+  // x = 13.25 (the robot's half-width 0.21 m inside them).
+  double worst = 1e9;
+  for (const Pose2& p : run.truth) {
+    const double clear = p.x < 13.25 ? p.y + 1.0 : (p.y > -1.0 ? 1e9 : p.x - 13.25);
+    worst = std::min(worst, clear);
+  }
+  std::printf("corner box: robot %.2f m, person %.2f m, axle to curb min %.2f m\n",
+              run.min_obstacle_clearance, run.min_person_obstacle_clearance, worst);
+  EXPECT_GT(worst, robot::kPioneerHalfWidth);
 }
 
 TEST(GuideMissionTest, AMapWithoutPlannedNodesIsRefused) {
