@@ -197,8 +197,9 @@ TEST(ObstacleDetectionTest, MeasuredWithinFiveCentimetresOverIssue11sCases) {
       cases);
   EXPECT_LT(p95(nearest), 0.05);
   EXPECT_LT(p95(height), 0.05);
-  std::printf("extent where the top is in stereo (%zu cases): y_right p95 %.3f m, y_left p95 %.3f m\n",
-              right_seen.size(), p95(right_seen), p95(left_seen));
+  std::printf(
+      "extent where the top is in stereo (%zu cases): y_right p95 %.3f m, y_left p95 %.3f m\n",
+      right_seen.size(), p95(right_seen), p95(left_seen));
   // Issue 11 asks 5 cm for each side of the extent. Where the top is in stereo (a box lower
   // than the camera) every corner is seen, and it holds. A turned box taller than the camera
   // hides its receding back corner from the robot's line altogether (behind its near face,
