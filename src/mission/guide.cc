@@ -437,9 +437,13 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
         const Eigen::Vector2d target = target_of(leg);
         const Eigen::Vector2d to_target = target - estimate.translation();
         if (leg == 2 && merging) {
-          // Done when back on the line, or (never back) return_lookahead past N_VD.
-          if (std::abs(off_line) > options_.return_settled &&
-              to_target.dot(along) > -options_.return_lookahead) {
+          // Done when back on the line, or (never back) return_lookahead past N_VD; before a
+          // turn at N_VD itself or within the corner zone of the turning node, where the
+          // route's turn takes over (merging on past it drove into the next stretch's curb).
+          const bool turn_near = tracker.TurnAtEnd();
+          const double slack = turn_near ? 0.0 : options_.return_lookahead;
+          if (std::abs(off_line) > options_.return_settled && to_target.dot(along) > -slack &&
+              !(turn_near && tracker.Remaining(estimate) < options_.corner_zone)) {
             break;
           }
         } else if (to_target.norm() > options_.reach_radius && to_target.dot(along) > 0.0) {
