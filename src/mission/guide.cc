@@ -157,6 +157,7 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   double blocked_since = 0.0;
   double clear_since = -1.0;  // s: when the blocked sidewalk was first seen clear (< 0: not)
   bool gave_up = false;
+  double monitor_stop_since = -1.0;  // s: since when the collision monitor holds the robot
 
   nav::CurbFollowerOptions follower_options = options_.follower;
   follower_options.curb_on_right = curb_on_right;
@@ -643,6 +644,22 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
     const nav::CollisionVerdict collision = monitor_gate(
         verdict.command, scan, odometry_ok ? odometry.velocity.linear : record.sync.speed);
     if (collision.zone == nav::CollisionZone::kStop) sync.HoldSpeed(0.0);
+    // Held by the monitor as long as a blocked sidewalk may be waited at: something stands
+    // still in front (a wall, a curb across the way); stop with the reason instead of
+    // waiting out max_time in silence.
+    if (collision.zone == nav::CollisionZone::kStop) {
+      if (monitor_stop_since < 0.0) monitor_stop_since = record.time;
+      if (record.time - monitor_stop_since > options_.blocked_timeout) {
+        result.reason =
+            fmt::format("stopped by the collision monitor for {:.0f} s: {} at {:.2f} m",
+                        options_.blocked_timeout, collision.source, collision.nearest_ahead);
+        log(result.reason);
+        (void)drive_.Command({});
+        break;
+      }
+    } else {
+      monitor_stop_since = -1.0;
+    }
     record.collision = collision.zone;
     record.nearest_ahead = collision.nearest_ahead;
     record.sent = collision.command;

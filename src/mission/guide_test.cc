@@ -354,6 +354,25 @@ TEST(GuideMissionTest, ABoxJustBeforeATurnIsPassedOnToTheNodeAfterTheTurn) {
   EXPECT_GT(worst, robot::kPioneerHalfWidth);
 }
 
+// Road works across the whole sidewalk that never clear: the robot stops before them, waits
+// blocked_timeout and gives up with the reason (issue 11: "stops with the reason").
+TEST(GuideMissionTest, ASidewalkBlockedForGoodIsWaitedAtThenGivenUpWithTheReason) {
+  if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
+  sim::Obstacle works;
+  works.size = {0.4, 3.4, 1.0};
+  works.position = {9.0, 0.5};
+  works.colour = {0.12f, 0.47f, 0.9f};
+  works.presence.guide_only = true;
+  const GuideRun run = Guide({}, {}, {}, 7, {works});
+  for (const std::string& line : run.result.log) std::printf("  %s\n", line.c_str());
+  EXPECT_FALSE(run.result.completed);
+  EXPECT_NE(run.result.reason.find("sidewalk blocked for 60 s, gave up"), std::string::npos)
+      << run.result.reason;
+  EXPECT_EQ(run.result.blocked_waits, 1);
+  EXPECT_EQ(run.result.obstacles_avoided, 0);
+  EXPECT_GT(run.min_obstacle_clearance, 0.3);
+}
+
 TEST(GuideMissionTest, AMapWithoutPlannedNodesIsRefused) {
   testing::PerceptionRig rig("straight_short", 2);
   sim::SimulatorOptions sim_options;
