@@ -57,9 +57,9 @@ bool GuideOptions::IsValid(std::string* error) const {
   if (!(cycle_period > 0.0 && cycle_period <= 1.0 && max_time > 0.0 && arrival_deceleration > 0.0 &&
         arrival_creep_speed > 0.0 && corner_zone >= 0.0 && turn_clearance >= 0.0 &&
         straight_threshold > 0.0 && merge_gap >= 0.0 && return_lookahead > 0.0 &&
-        return_settled > 0.0 && start_offset_sigma > 0.0 && start_heading_sigma > 0.0 &&
-        monitor_period > 0.0 && monitor_period <= cycle_period && reacquire_offset_sigma > 0.0 &&
-        reacquire_heading_sigma > 0.0 && steer_full_speed > 0.0)) {
+        held_turn_reach >= 0.0 && return_settled > 0.0 && start_offset_sigma > 0.0 &&
+        start_heading_sigma > 0.0 && monitor_period > 0.0 && monitor_period <= cycle_period &&
+        reacquire_offset_sigma > 0.0 && reacquire_heading_sigma > 0.0 && steer_full_speed > 0.0)) {
     if (error) {
       *error =
           "guide: cycle period in (0, 1] s, monitor period in (0, cycle period]; max time, "
@@ -538,7 +538,13 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
           // it turns (a taught corner cut on a diagonal ends pointing at the next curb).
           const bool sweep_tight =
               in_window && tracker.TurnSweepClearance(estimate) <= options_.turn_clearance;
-          if (corner_seen || sweep_tight || remaining <= 0.0) {
+          // Or where the collision monitor holds the robot within held_turn_reach of the
+          // node: the next stretch's curb in front (a taught corner node can lie 0.6 m from
+          // it; the robot stood 2.6 cm short of one for good, obstacles.yaml seed 5). The
+          // turn in place is gated by its own sweep.
+          const bool held =
+              last_zone == nav::CollisionZone::kStop && remaining <= options_.held_turn_reach;
+          if (corner_seen || sweep_tight || held || remaining <= 0.0) {
             if (corner_seen) {
               const double direction = tracker.Direction(tracker.segment());
               const Eigen::Vector2d fixed =
@@ -550,6 +556,7 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
             log(fmt::format("turning node {}{}: turning to {:.1f} deg", tracker.segment() + 1,
                             corner_seen   ? " (curb seen ahead)"
                             : sweep_tight ? " (turning here keeps clear of the curb)"
+                            : held        ? " (held by the collision monitor at the node)"
                                           : "",
                             RadToDeg(tracker.TurnHeading())));
             mode = GuideMode::kTurning;

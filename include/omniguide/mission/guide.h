@@ -84,6 +84,9 @@ struct GuideOptions {
   /// here, would come nearer the taught curb lines than this (the acceptance's 0.3 m plus the
   /// map's ≈ 0.1 m error along the route at a corner).
   double turn_clearance = 0.4;
+  /// m: a turn also starts this near the turning node when the collision monitor holds the
+  /// robot there (the next stretch's curb ahead).
+  double held_turn_reach = 0.3;
   bool calibrate_exposure = true;
   bool IsValid(std::string* error) const;
 };
