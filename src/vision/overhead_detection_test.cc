@@ -10,6 +10,7 @@
 #include "omniguide/core/units.h"
 #include "omniguide/optics/camera_io.h"
 #include "omniguide/sim/simulator.h"
+#include "testing/perception_rig.h"
 #include "testing/test_support.h"
 
 namespace omniguide::vision {
@@ -105,6 +106,9 @@ TEST_F(OverheadDetectionTest, ASignAboveTheRobotIsMeasuredOnTheApproachAndRememb
 // sidewalk (the sky, the planting and the road are no obstacles); a sign beside the
 // corridor is not blocking.
 TEST_F(OverheadDetectionTest, OnlyWhatTheCorridorMeetsBelowThePersonsHeightBlocks) {
+  // 107 rendered 1600x1200 frames: 185 s under the sanitizers, where the test above runs the
+  // same code.
+  if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
   {
     const Drive drive = DriveToward({}, 6.0);
     for (const OverheadResult& r : drive.results) EXPECT_TRUE(r.obstacles.empty());
