@@ -191,16 +191,16 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
   View view;
   view.T_odom_base = T_odom_base;
   view.gradient = cv::Mat(rows_, cols_, CV_32F, cv::Scalar(0.0f));
-  for (int r = 1; r + 1 < rows_; ++r) {
+  for (int r = 2; r + 2 < rows_; ++r) {
     const float* up = grey.ptr<float>(r + 1);
     const float* down = grey.ptr<float>(r - 1);
     // Two rows of margin: the rim's and Mirror 2's outlines are edges of the camera, not the
     // scene, and bilinear sampling smears them one row into the grid.
-    const std::uint8_t* v_up = valid_.ptr<std::uint8_t>(std::min(r + 2, rows_ - 1));
-    const std::uint8_t* v_down = valid_.ptr<std::uint8_t>(std::max(r - 2, 0));
+    const std::uint8_t* v_up = valid_.ptr<std::uint8_t>(r + 2);
+    const std::uint8_t* v_down = valid_.ptr<std::uint8_t>(r - 2);
     float* g = view.gradient.ptr<float>(r);
     for (int c = 0; c < cols_; ++c) {
-      if (v_up[c] && v_down[c] && r >= 2 && r + 2 < rows_) g[c] = up[c] - down[c];
+      if (v_up[c] && v_down[c]) g[c] = up[c] - down[c];
     }
   }
 
@@ -249,6 +249,7 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
       double col, row, log_range;
     };
     std::vector<Step> curve;
+    std::vector<float> score;
     for (int c = 0; c < cols_; ++c) {
       const double bearing = bearing0_ + c * options_.bearing_step;
       for (int r = 2; r + 2 < rows_; ++r) {
@@ -259,6 +260,7 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
           continue;
         }
         ++result.edges;
+        const float polarity = g > 0 ? 1.0f : -1.0f;  // the match must be the same kind of edge
         // Sub-row peak (parabola through |g| at r−1, r, r+1).
         const double gm = std::abs(view.gradient.at<float>(r - 1, c));
         const double gp = std::abs(view.gradient.at<float>(r + 1, c));
@@ -273,11 +275,8 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
         const auto older_cell = [&](double log_range, Step* step) {
           const double range = std::exp(log_range);
           const Eigen::Vector2d p_now = origin_xy + range * horizontal;
-          const Eigen::Vector2d p_older = R * p_now + t;
-          const Eigen::Vector3d ray(p_older.x() - origin_xy.x(), p_older.y() - origin_xy.y(),
-                                    range * rise);
           step->log_range = log_range;
-          return GridOf(ray, &step->col, &step->row);
+          return GridOfPoint(R * p_now + t, range * rise, &step->col, &step->row);
         };
         // Only the ranges that put the edge in the height band.
         const double lowest = std::max(
@@ -309,9 +308,9 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
         }
         if (curve.size() < 3) continue;
         // The best same-polarity response along the curve, and the best other peak.
-        std::vector<float> score(curve.size());
+        score.resize(curve.size());
         for (std::size_t i = 0; i < curve.size(); ++i) {
-          score[i] = Bilinear(older->gradient, curve[i].col, curve[i].row) * (g > 0 ? 1.0f : -1.0f);
+          score[i] = Bilinear(older->gradient, curve[i].col, curve[i].row) * polarity;
         }
         std::size_t best = 0;
         for (std::size_t i = 1; i < score.size(); ++i) {
@@ -341,14 +340,11 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
         const double z = origin_base_.z() + range * rise;
         if (z < options_.min_height || z > options_.max_height) continue;
         const Eigen::Vector2d base_xy = origin_xy + range * horizontal;
-        {
-          const Eigen::Vector2d p_middle = T_middle_now * base_xy;
-          const Eigen::Vector3d ray(p_middle.x() - origin_xy.x(), p_middle.y() - origin_xy.y(),
-                                    range * rise);
-          double col = 0.0, row = 0.0;
-          if (!GridOf(ray, &col, &row)) continue;
-          const float there = Bilinear(middle->gradient, col, row) * (g > 0 ? 1.0f : -1.0f);
-          if (there < options_.match_ratio * a) continue;
+        double middle_col = 0.0, middle_row = 0.0;
+        if (!GridOfPoint(T_middle_now * base_xy, range * rise, &middle_col, &middle_row) ||
+            Bilinear(middle->gradient, middle_col, middle_row) * polarity <
+                options_.match_ratio * a) {
+          continue;
         }
         const Eigen::Vector2d odom_xy = T_odom_base * base_xy;
         points_.push_back({Eigen::Vector3d(odom_xy.x(), odom_xy.y(), z), time, frame_});
@@ -363,11 +359,12 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
     const Eigen::Vector2d xy = T_base_odom * Eigen::Vector2d(p.odom.x(), p.odom.y());
     if (xy.x() < -options_.behind) return true;
     if (time - p.seen <= options_.refresh_time) return false;
-    const Eigen::Vector3d ray(xy.x() - origin_base_.x(), xy.y() - origin_base_.y(),
-                              p.odom.z() - origin_base_.z());
-    const double range = ray.head<2>().norm();
+    const double range = (xy - origin_base_.head<2>()).norm();
     double col = 0.0, row = 0.0;
-    if (range < options_.near || range > options_.far || !GridOf(ray, &col, &row)) return false;
+    if (range < options_.near || range > options_.far ||
+        !GridOfPoint(xy, p.odom.z() - origin_base_.z(), &col, &row)) {
+      return false;
+    }
     // In view only where Mirror 1 sees the cell and the rows about it.
     const int c = static_cast<int>(std::lround(col)), r = static_cast<int>(std::lround(row));
     return valid_.at<std::uint8_t>(r - 1, c) && valid_.at<std::uint8_t>(r + 1, c);

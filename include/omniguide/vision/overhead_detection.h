@@ -117,11 +117,14 @@ class OverheadDetector {
       : camera_(camera), options_(options) {}
   struct View {
     Pose2 T_odom_base;
-    double distance = 0.0;  ///< m driven (sum of the steps between views)
-    cv::Mat gradient;       ///< CV_32F rows × cols: grey(r+1) − grey(r−1), 0 where invalid
+    cv::Mat gradient;  ///< CV_32F rows × cols: grey(r+1) − grey(r−1), 0 where invalid
   };
   /// Grid coordinates (fractional col, row) of a base-frame direction from O₁; false outside.
   bool GridOf(const Eigen::Vector3d& direction_base, double* col, double* row) const;
+  /// The same for a point at `xy` (base frame, m) `rise` m above O₁.
+  bool GridOfPoint(const Eigen::Vector2d& xy, double rise, double* col, double* row) const {
+    return GridOf({xy.x() - origin_base_.x(), xy.y() - origin_base_.y(), rise}, col, row);
+  }
   std::vector<OverheadObstacle> Cluster(const Pose2& T_odom_base) const;
 
   optics::TwoMirrorCamera camera_;
