@@ -29,6 +29,10 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
+// m from an obstacle's centre to its farthest point on the ground (a box's half diagonal, a
+// cylinder's radius and a little: what the truth checks treat as its extent).
+double HorizontalReach(const sim::Obstacle& o) { return 0.5 * o.size.head<2>().norm(); }
+
 // The first line (comments and blank lines aside) where two camera.yaml texts differ.
 std::optional<std::string> CameraDifference(const std::string& taught, const std::string& now) {
   const auto lines = [](const std::string& text) {
@@ -198,7 +202,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
         const sim::Obstacle& o = world.obstacles[i];
         if (!now.ObstaclePresent(static_cast<int>(i))) continue;
-        if (!ahead(o.position, 0.5 * o.size.head<2>().norm())) continue;
+        if (!ahead(o.position, HorizontalReach(o))) continue;
         (o.type == sim::ObstacleType::kMat ? mat : standing) = true;
       }
       for (const sim::VerticalCylinder& solid : now.pedestrians) {
@@ -340,7 +344,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
   std::vector<double> back_after(world.obstacles.size(), std::nan(""));
   for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
     const sim::Obstacle& o = world.obstacles[i];
-    const double far_side = scene.route().Locate(o.position).s + 0.5 * o.size.head<2>().norm();
+    const double far_side = scene.route().Locate(o.position).s + HorizontalReach(o);
     double driven = 0.0;
     bool passed = false;
     for (std::size_t k = 1; k < samples.size(); ++k) {

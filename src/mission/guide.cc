@@ -463,17 +463,19 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
         back_to_route();
         if (tracker.arrived()) mode = GuideMode::kArrived;
       } else {
-        Eigen::Vector2d target = target_of(avoid_leg);
-        if (avoid_leg == 2 && merging) {
-          // Back to the line by pure pursuit: at the point return_lookahead ahead of the
-          // robot's foot on the line, the heading at most the avoidance's return angle off
-          // the segment. It meets the line tangentially; steering straight at N_VD crossed
-          // it at the return angle and the curb follower overshot (8.5 cm past a 1.2 m sign).
-          target = estimate.translation() - off_line * normal + options_.return_lookahead * along;
-        }
+        // Back to the line (the last leg, merging) by pure pursuit: at the point
+        // return_lookahead ahead of the robot's foot on the line, the heading at most the
+        // avoidance's return angle off the segment. It meets the line tangentially; steering
+        // straight at N_VD crossed it at the return angle and the curb follower overshot
+        // (8.5 cm past a 1.2 m sign).
+        const bool merge_leg = avoid_leg == 2 && merging;
+        const Eigen::Vector2d target =
+            merge_leg ? Eigen::Vector2d(estimate.translation() - off_line * normal +
+                                        options_.return_lookahead * along)
+                      : target_of(avoid_leg);
         const Eigen::Vector2d to_target = target - estimate.translation();
         double bearing = std::atan2(to_target.y(), to_target.x());
-        if (avoid_leg == 2 && merging) {
+        if (merge_leg) {
           const double limit = options_.avoidance.return_angle;
           bearing = direction + std::clamp(WrapAngle(bearing - direction), -limit, limit);
         }

@@ -92,6 +92,27 @@ double FrontClearance(const Pose2& robot, const sim::VerticalCylinder& solid) {
   return local.x() - solid.radius - robot::kPioneerFrontOffset;
 }
 
+// An obstacle that appears only in the guide phase (the route was taught without it).
+sim::Obstacle GuideTimeObstacle(sim::ObstacleType type, const Eigen::Vector3d& size,
+                                const Eigen::Vector2d& position, const sim::Colour& colour) {
+  sim::Obstacle o;
+  o.type = type;
+  o.size = size;
+  o.position = position;
+  o.colour = colour;
+  o.presence.guide_only = true;
+  return o;
+}
+
+// The largest |y| (m off the taught line y = 0) of the true track between from_x and to_x.
+double WorstOffLine(const std::vector<Pose2>& truth, double from_x, double to_x) {
+  double worst = 0.0;
+  for (const Pose2& p : truth) {
+    if (p.x >= from_x && p.x <= to_x) worst = std::max(worst, std::abs(p.y));
+  }
+  return worst;
+}
+
 // Guides the simulated person along straight_short on the half-resolution sensor (the mission
 // does not care; it keeps the test fast, also under the sanitizers).
 GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {},
@@ -273,11 +294,8 @@ TEST(GuideMissionTest, APedestrianSteppingInAheadIsStoppedForByTheFrontSonars) {
 // stepped around on the shorter side and the route taken up again.
 TEST(GuideMissionTest, ABoxInMidSidewalkIsSteppedAroundAndTheRouteTakenUpAgain) {
   if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
-  sim::Obstacle box;
-  box.size = {0.5, 0.5, 0.8};
-  box.position = {9.0, 0.15};
-  box.colour = {0.75f, 0.31f, 0.16f};
-  box.presence.guide_only = true;
+  const sim::Obstacle box = GuideTimeObstacle(sim::ObstacleType::kBox, {0.5, 0.5, 0.8}, {9.0, 0.15},
+                                              {0.75f, 0.31f, 0.16f});
   const GuideRun run = Guide({}, {}, {}, 7, {box});
   for (const std::string& line : run.result.log) std::printf("  %s\n", line.c_str());
   ASSERT_TRUE(run.result.completed) << run.result.reason;
@@ -285,11 +303,7 @@ TEST(GuideMissionTest, ABoxInMidSidewalkIsSteppedAroundAndTheRouteTakenUpAgain) 
   EXPECT_GT(run.min_obstacle_clearance, 0.05);
   EXPECT_GT(run.min_person_obstacle_clearance, 0.15);
   // Back on the taught line (y = 0) within 5 cm no more than 4 m past the box's far side.
-  double worst_after = 0.0;
-  for (const Pose2& p : run.truth) {
-    if (p.x >= box.position.x() + 0.25 + 4.0 && p.x <= 15.5)
-      worst_after = std::max(worst_after, std::abs(p.y));
-  }
+  const double worst_after = WorstOffLine(run.truth, box.position.x() + 0.25 + 4.0, 15.5);
   double widest = 0.0;
   for (const Pose2& p : run.truth) widest = std::max(widest, std::abs(p.y));
   std::printf("box: robot clearance %.2f m, person %.2f m, widest %.2f m, |y| after 4 m %.3f m\n",
@@ -302,23 +316,15 @@ TEST(GuideMissionTest, ABoxInMidSidewalkIsSteppedAroundAndTheRouteTakenUpAgain) 
 // from ≈ 5–10 m and the robot steps around it as around a box.
 TEST(GuideMissionTest, ASignAtThePersonsHeadIsSteppedAroundThoughTheRobotFitsUnderIt) {
   if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
-  sim::Obstacle sign;
-  sign.type = sim::ObstacleType::kOverhang;
-  sign.size = {0.1, 1.2, 0.6};
+  sim::Obstacle sign = GuideTimeObstacle(sim::ObstacleType::kOverhang, {0.1, 1.2, 0.6},
+                                         {10.05, 0.0}, {0.63f, 0.35f, 0.12f});
   sign.bottom = 1.6;
-  sign.position = {10.05, 0.0};
-  sign.colour = {0.63f, 0.35f, 0.12f};
-  sign.presence.guide_only = true;
   const GuideRun run = Guide({}, {}, {}, 7, {sign});
   for (const std::string& line : run.result.log) std::printf("  %s\n", line.c_str());
   ASSERT_TRUE(run.result.completed) << run.result.reason;
   EXPECT_EQ(run.result.obstacles_avoided, 1);
   EXPECT_GT(run.min_person_obstacle_clearance, 0.15);
-  double worst_after = 0.0;
-  for (const Pose2& p : run.truth) {
-    if (p.x >= sign.position.x() + 0.05 + 4.0 && p.x <= 18.5)
-      worst_after = std::max(worst_after, std::abs(p.y));
-  }
+  const double worst_after = WorstOffLine(run.truth, sign.position.x() + 0.05 + 4.0, 18.5);
   std::printf("sign: person clearance %.2f m, |y| 4 m after %.3f m\n",
               run.min_person_obstacle_clearance, worst_after);
   EXPECT_LT(worst_after, 0.05);
@@ -329,11 +335,8 @@ TEST(GuideMissionTest, ASignAtThePersonsHeadIsSteppedAroundThoughTheRobotFitsUnd
 // rounds the corner on the sidewalk and goes on along the second stretch.
 TEST(GuideMissionTest, ABoxJustBeforeATurnIsPassedOnToTheNodeAfterTheTurn) {
   if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
-  sim::Obstacle box;
-  box.size = {0.5, 0.5, 0.7};
-  box.position = {12.65, 0.05};
-  box.colour = {0.55f, 0.16f, 0.59f};
-  box.presence.guide_only = true;
+  const sim::Obstacle box = GuideTimeObstacle(sim::ObstacleType::kBox, {0.5, 0.5, 0.7},
+                                              {12.65, 0.05}, {0.55f, 0.16f, 0.59f});
   const GuideRun run = Guide({}, {}, {}, 7, {box}, "corner", CornerMap());
   for (const std::string& line : run.result.log) std::printf("  %s\n", line.c_str());
   ASSERT_TRUE(run.result.completed) << run.result.reason;
@@ -358,11 +361,8 @@ TEST(GuideMissionTest, ABoxJustBeforeATurnIsPassedOnToTheNodeAfterTheTurn) {
 // blocked_timeout and gives up with the reason (issue 11: "stops with the reason").
 TEST(GuideMissionTest, ASidewalkBlockedForGoodIsWaitedAtThenGivenUpWithTheReason) {
   if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
-  sim::Obstacle works;
-  works.size = {0.4, 3.4, 1.0};
-  works.position = {9.0, 0.5};
-  works.colour = {0.12f, 0.47f, 0.9f};
-  works.presence.guide_only = true;
+  const sim::Obstacle works =
+      GuideTimeObstacle(sim::ObstacleType::kBox, {0.4, 3.4, 1.0}, {9.0, 0.5}, {0.12f, 0.47f, 0.9f});
   const GuideRun run = Guide({}, {}, {}, 7, {works});
   for (const std::string& line : run.result.log) std::printf("  %s\n", line.c_str());
   EXPECT_FALSE(run.result.completed);
