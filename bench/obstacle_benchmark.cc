@@ -3,6 +3,8 @@
 // - BM_ObstacleDetect_Empty: the frontal scans on a sidewalk with nothing on it (each scan
 //   stops at the band's far end);
 // - BM_ObstacleDetect_Box: a 0.5 m box 2 m ahead (the scans through it run up its face);
+// - BM_ObstacleMemory_Update: the feet of earlier frames that a box hides now (per cycle,
+//   after the detection);
 // - BM_ObstacleDetector_Create: the per-camera precomputation (once per run);
 // - BM_OverheadUpdate_Sign: one frame of the overhead (motion stereo) detector, driving toward
 //   a sign 1.6 m up (18 frames 0.18 m apart, from 9 m to 5.9 m: the sign in view throughout);
@@ -116,6 +118,32 @@ void BM_ObstacleDetect_Box_NoCovariance(benchmark::State& state) {
   Detect(state, Get().box, 1, &detector);
 }
 BENCHMARK(BM_ObstacleDetect_Box_NoCovariance)->Unit(benchmark::kMicrosecond);
+
+// The obstacle memory's update alone, on the box's detection every cycle (the robot standing):
+// each update tests the previous frame's feet against this frame's scans of the box.
+void BM_ObstacleMemory_Update(benchmark::State& state) {
+  Fixture& f = Get();
+  const auto detected = f.detector->Detect(f.box, *f.paving, f.strip);
+  if (!detected || detected->obstacles.size() != 1) {
+    state.SkipWithError("unexpected detection in the benchmark frame");
+    return;
+  }
+  double time = 0.0;
+  auto memory = *vision::ObstacleMemory::Create(*f.detector);
+  for (auto _ : state) {
+    state.PauseTiming();
+    vision::ObstacleDetectionResult r = *detected;
+    state.ResumeTiming();
+    time += 0.2;
+    if (!memory.Update(Pose2{0.0, 0.0, 0.0}, time, &r)) {
+      state.SkipWithError("memory update failed");
+      break;
+    }
+    benchmark::DoNotOptimize(r.obstacles[0].measurement.y_left);
+  }
+  state.counters["feet"] = static_cast<double>(memory.size());
+}
+BENCHMARK(BM_ObstacleMemory_Update)->Unit(benchmark::kMicrosecond);
 
 void BM_OverheadUpdate_Sign(benchmark::State& state) {
   cv::setNumThreads(1);

@@ -50,8 +50,8 @@ const char* ToString(GuideMode mode) {
 bool GuideOptions::IsValid(std::string* error) const {
   if (!perception.IsValid(error) || !follower.IsValid(error) || !sync.IsValid(error) ||
       !route.IsValid(error) || !safety.IsValid(error) || !anchor.IsValid(error) ||
-      !collision.IsValid(error) || !obstacles.IsValid(error) || !overhead.IsValid(error) ||
-      !avoidance.IsValid(error)) {
+      !collision.IsValid(error) || !obstacles.IsValid(error) || !obstacle_memory.IsValid(error) ||
+      !overhead.IsValid(error) || !avoidance.IsValid(error)) {
     return false;
   }
   if (!(cycle_period > 0.0 && cycle_period <= 1.0 && max_time > 0.0 && arrival_deceleration > 0.0 &&
@@ -149,6 +149,9 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       vision::ObstacleDetector::Create(camera_model_, options_.obstacles);
   if (!detector) return detector.error();
   const vision::PavingColours paving = vision::PavingColours::Build(perception.colours().sidewalk);
+  Expected<vision::ObstacleMemory> obstacle_memory =
+      vision::ObstacleMemory::Create(*detector, options_.obstacle_memory);
+  if (!obstacle_memory) return obstacle_memory.error();
   Expected<vision::OverheadDetector> overhead =
       vision::OverheadDetector::Create(camera_model_, options_.overhead);
   if (!overhead) return overhead.error();
@@ -297,6 +300,12 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
           curb_on_right, set, options_.sidewalk_width);
       Expected<vision::ObstacleDetectionResult> detected =
           detector->Detect(frame->image, paving, strip);
+      if (detected && odometry_ok) {
+        // Same frame as the overhead detector: the odometer model's estimate.
+        if (Status s = obstacle_memory->Update(estimate, record.time, &*detected); !s) {
+          log("obstacle memory: " + s.error().message);
+        }
+      }
       if (!detected) {
         log("obstacle detection: " + detected.error().message);
       } else {
@@ -439,12 +448,11 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
         const Eigen::Vector2d to_target = target - estimate.translation();
         if (leg == 2 && merging) {
           // Done when back on the line, or (never back) return_lookahead past N_VD; before a
-          // turn at N_VD itself or within the corner zone of the turning node, where the
-          // route's turn takes over (merging on past it drove into the next stretch's curb).
-          const bool turn_near = tracker.TurnAtEnd();
-          const double slack = turn_near ? 0.0 : options_.return_lookahead;
-          if (std::abs(off_line) > options_.return_settled && to_target.dot(along) > -slack &&
-              !(turn_near && tracker.Remaining(estimate) < options_.corner_zone)) {
+          // turn, at N_VD itself (merging on past it drove into the next stretch's curb).
+          // Not ended at the corner zone: a box 2 m before a turn left the robot 0.8 m off
+          // the line there, and it turned early, off the taught corner (5.5 m to get back).
+          const double slack = tracker.TurnAtEnd() ? 0.0 : options_.return_lookahead;
+          if (std::abs(off_line) > options_.return_settled && to_target.dot(along) > -slack) {
             break;
           }
         } else if (to_target.norm() > options_.reach_radius && to_target.dot(along) > 0.0) {

@@ -76,6 +76,19 @@ bool ObstacleDetectionOptions::IsValid(std::string* error) const {
   return measure.IsValid(error);
 }
 
+bool ObstacleMemoryOptions::IsValid(std::string* error) const {
+  if (!(max_age > 0.0) || !(max_gap > 0.0) || !(behind >= 0.0) || !(max_depth > behind) ||
+      !(azimuth_margin >= 0.0 && azimuth_margin < 0.1)) {
+    if (error) {
+      *error =
+          "obstacle memory: max age and max gap > 0 s, 0 <= behind < max depth (m), azimuth "
+          "margin in [0, 0.1) rad";
+    }
+    return false;
+  }
+  return true;
+}
+
 Expected<ObstacleDetector> ObstacleDetector::Create(const optics::TwoMirrorCamera& camera,
                                                     const ObstacleDetectionOptions& options) {
   std::string reason;
@@ -412,6 +425,75 @@ Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
     result.obstacles.push_back(std::move(obstacle));
   }
   return result;
+}
+
+Expected<ObstacleMemory> ObstacleMemory::Create(const ObstacleDetector& detector,
+                                                const ObstacleMemoryOptions& options) {
+  std::string reason;
+  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
+  return ObstacleMemory(detector.camera().T_base_cam(), detector.options().corridor_half_width,
+                        options);
+}
+
+Status ObstacleMemory::Update(const Pose2& T_odom_base, double time,
+                              ObstacleDetectionResult* result) {
+  if (!std::isfinite(T_odom_base.x) || !std::isfinite(T_odom_base.y) ||
+      !std::isfinite(T_odom_base.yaw) || !std::isfinite(time)) {
+    return Error::InvalidInput("obstacle memory: non-finite pose or time");
+  }
+  if (any_update_ && !(time - last_update_ <= options_.max_gap && time >= last_update_)) {
+    feet_.clear();  // frames were not looked at in between: nothing to follow across
+  }
+  any_update_ = true;
+  last_update_ = time;
+  const Pose2 T_base_odom = T_odom_base.inverse();
+  // A ground point's CCS azimuth (the scans' atan2(X, Y)) and its distance from the axis.
+  const auto in_camera = [&](const Eigen::Vector2d& base) {
+    const Eigen::Vector3d c = T_cam_base_ * Eigen::Vector3d(base.x(), base.y(), 0.0);
+    return std::pair<double, double>{std::atan2(c.x(), c.y()), std::hypot(c.x(), c.y())};
+  };
+  std::vector<Foot> kept;
+  for (DetectedObstacle& obstacle : result->obstacles) {
+    if (obstacle.measurement.flat || obstacle.scans.empty()) continue;
+    const std::vector<OutlineScan>& scans = obstacle.scans;
+    // The scans' azimuths relative to the first (rising), and each foot's distance now.
+    std::vector<double> relative(scans.size()), reach(scans.size());
+    for (std::size_t i = 0; i < scans.size(); ++i) {
+      relative[i] = std::remainder(scans[i].azimuth - scans[0].azimuth, 2.0 * kPi);
+      reach[i] = in_camera(scans[i].bottom->position.head<2>()).second;
+    }
+    for (Foot& foot : feet_) {
+      if (foot.seen < 0.0 || time - foot.seen > options_.max_age) continue;
+      const Eigen::Vector2d base = T_base_odom * foot.odom;
+      const auto [azimuth, distance] = in_camera(base);
+      const double at = std::remainder(azimuth - scans[0].azimuth, 2.0 * kPi);
+      // Just beyond the first or last scan counts too: a side face seen nearly edge-on shows
+      // few feet before it is hidden (its last scans fail the stereo check on the foot), and
+      // the corner it ends in would be forgotten one frame before it goes behind the box.
+      if (at < -options_.azimuth_margin || at > relative.back() + options_.azimuth_margin) {
+        continue;
+      }
+      const std::size_t i = static_cast<std::size_t>(
+          std::lower_bound(relative.begin(), relative.end(), at) - relative.begin());
+      const std::size_t nearest =
+          i > 0 && (i == relative.size() || at - relative[i - 1] < relative[i] - at) ? i - 1 : i;
+      const double behind = distance - reach[nearest];
+      if (behind < options_.behind || behind > options_.max_depth) continue;
+      ObstacleMeasurement& m = obstacle.measurement;
+      m.y_right = std::min(m.y_right, base.y());
+      m.y_left = std::max(m.y_left, base.y());
+      ++obstacle.remembered_feet;
+      kept.push_back(foot);
+      foot.seen = -1.0;  // taken: one obstacle hides it
+    }
+    const ObstacleMeasurement& m = obstacle.measurement;
+    obstacle.blocking = m.y_right <= corridor_half_width_ && m.y_left >= -corridor_half_width_;
+    for (const OutlineScan& scan : scans) {
+      kept.push_back({T_odom_base * Eigen::Vector2d(scan.bottom->position.head<2>()), time});
+    }
+  }
+  feet_ = std::move(kept);
+  return Status::Ok();
 }
 
 }  // namespace omniguide::vision

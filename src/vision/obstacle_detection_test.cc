@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -46,6 +47,34 @@ struct Rig {
     Expected<ObstacleDetectionResult> r = detector->Detect(frame, *paving, kStrip);
     EXPECT_TRUE(r) << r.error().message;
     return r ? *r : ObstacleDetectionResult{};
+  }
+  // As the guide measures them: the robot drives up to kRobot along y = 0 at its guide pace
+  // (0.9 m/s, a frame every 0.2 s), from where the nearest face `nearest` m ahead of kRobot
+  // enters the detector's band, each frame's feet remembered (ObstacleMemory). Also returns
+  // the last frame's detection alone in `single`.
+  ObstacleDetectionResult DetectApproaching(const std::vector<sim::Obstacle>& obstacles,
+                                            double nearest, std::uint64_t seed,
+                                            ObstacleDetectionResult* single) const {
+    sim::World w = world;
+    w.obstacles = obstacles;
+    const std::unique_ptr<sim::Simulator> sim = *sim::Simulator::Create(w, camera, {}, seed);
+    constexpr double kStep = 0.18, kPeriod = 0.2;
+    const int frames = 1 + static_cast<int>((detector->options().far - nearest) / kStep);
+    ObstacleMemory memory = *ObstacleMemory::Create(*detector);
+    ObstacleDetectionResult r;
+    for (int k = frames - 1; k >= 0; --k) {
+      const Pose2 pose{kRobot.x - k * kStep, 0.0, 0.0};
+      const double time = (frames - 1 - k) * kPeriod;
+      Expected<ObstacleDetectionResult> seen =
+          detector->Detect(sim->RenderAt(pose, time, {}), *paving, kStrip);
+      EXPECT_TRUE(seen) << seen.error().message;
+      if (!seen) return {};
+      // kStrip is the sidewalk ahead of kRobot, and the robot drives along it.
+      r = *seen;
+      if (k == 0 && single) *single = r;
+      EXPECT_TRUE(memory.Update(pose, time, &r));
+    }
+    return r;
   }
   optics::TwoMirrorCamera camera;
   sim::World world;
@@ -157,28 +186,37 @@ TEST(ObstacleDetectionTest, ABoxAheadIsMeasuredInTheBaseFrame) {
 TEST(ObstacleDetectionTest, MeasuredWithinFiveCentimetresOverIssue11sCases) {
   const Rig& rig = SharedRig();
   std::vector<double> nearest, right, left, height;
-  std::vector<double> right_seen, left_seen;  // the top in stereo: every corner seen
-  int cases = 0, blocking_right = 0, open = 0;
+  std::vector<double> right_single, left_single;  // the last frame alone
+  int cases = 0, blocking_right = 0, open = 0, remembered = 0;
   const std::vector<sim::Obstacle> all = MeasurementCases(40);
-  for (std::size_t k = 0; k < all.size(); k += testing::SampleStride()) {
-    const sim::Obstacle& o = all[k];
-    const Truth truth = TruthOf(o);
-    const ObstacleDetectionResult r = rig.Detect({o}, 100 + k);
-    ++cases;
-    ASSERT_GE(r.obstacles.size(), 1u) << "case " << k << " at " << truth.nearest << " m";
-    // The nearest detected obstacle is this one.
+  // The largest detection of a frame is the case's obstacle.
+  const auto largest = [](const ObstacleDetectionResult& r) {
     const DetectedObstacle* found = &r.obstacles[0];
     for (const DetectedObstacle& d : r.obstacles) {
       if (d.scans.size() > found->scans.size()) found = &d;
     }
+    return found;
+  };
+  for (std::size_t k = 0; k < all.size(); k += testing::SampleStride()) {
+    const sim::Obstacle& o = all[k];
+    const Truth truth = TruthOf(o);
+    ObstacleDetectionResult last;
+    const ObstacleDetectionResult r = rig.DetectApproaching({o}, truth.nearest, 100 + k, &last);
+    ++cases;
+    ASSERT_GE(r.obstacles.size(), 1u) << "case " << k << " at " << truth.nearest << " m";
+    ASSERT_GE(last.obstacles.size(), 1u) << "case " << k << " at " << truth.nearest << " m";
+    const DetectedObstacle* found = largest(r);
     const ObstacleMeasurement& m = found->measurement;
     nearest.push_back(std::abs(m.nearest_distance - truth.nearest));
     right.push_back(std::abs(m.y_right - truth.y_right));
     left.push_back(std::abs(m.y_left - truth.y_left));
-    if (!found->height_open) {
-      right_seen.push_back(std::abs(m.y_right - truth.y_right));
-      left_seen.push_back(std::abs(m.y_left - truth.y_left));
-    }
+    remembered += found->remembered_feet > 0;
+    const ObstacleMeasurement& alone = largest(last)->measurement;
+    right_single.push_back(std::abs(alone.y_right - truth.y_right));
+    left_single.push_back(std::abs(alone.y_left - truth.y_left));
+    // What memory adds is never less than the frame saw (it only widens).
+    EXPECT_LE(m.y_right, alone.y_right);
+    EXPECT_GE(m.y_left, alone.y_left);
     if (found->height_open) {
       ++open;
       EXPECT_LE(m.height, truth.height + 0.05) << "case " << k << ": 'at least' above the truth";
@@ -197,18 +235,21 @@ TEST(ObstacleDetectionTest, MeasuredWithinFiveCentimetresOverIssue11sCases) {
       cases);
   EXPECT_LT(p95(nearest), 0.05);
   EXPECT_LT(p95(height), 0.05);
+  const auto worst = [](const std::vector<double>& v) {
+    return *std::max_element(v.begin(), v.end());
+  };
   std::printf(
-      "extent where the top is in stereo (%zu cases): y_right p95 %.3f m, y_left p95 %.3f m\n",
-      right_seen.size(), p95(right_seen), p95(left_seen));
-  // Issue 11 asks 5 cm for each side of the extent. Where the top is in stereo (a box lower
-  // than the camera) every corner is seen, and it holds. A turned box taller than the camera
-  // hides its receding back corner from the robot's line altogether (behind its near face,
-  // with no top to show it): 5.4-6.3 cm over all cases, up to 19 cm on one. Not met there
-  // (docs/obstacles.md); this pins what there is.
-  EXPECT_LT(p95(right_seen), 0.05);
-  EXPECT_LT(p95(left_seen), 0.05);
-  EXPECT_LT(p95(right), 0.07);
-  EXPECT_LT(p95(left), 0.07);
+      "extent on the approach: y_right p95 %.3f m (worst %.3f), y_left p95 %.3f m (worst %.3f); "
+      "%d cases widened by remembered feet\n"
+      "extent from the last frame alone: y_right p95 %.3f m (worst %.3f), y_left p95 %.3f m "
+      "(worst %.3f)\n",
+      p95(right), worst(right), p95(left), worst(left), remembered, p95(right_single),
+      worst(right_single), p95(left_single), worst(left_single));
+  // Issue 11's 5 cm for each side of the extent, as the guide measures it (on the approach).
+  // A turned box taller than the camera hides its receding back corner from near by, so the
+  // last frame alone misses it (up to 19 cm); from farther out that corner was in view.
+  EXPECT_LT(p95(right), 0.05);
+  EXPECT_LT(p95(left), 0.05);
   EXPECT_EQ(blocking_right, cases);
 }
 
@@ -237,6 +278,140 @@ TEST(ObstacleDetectionTest, AMatIsFlatAndAnEmptySidewalkHasNoBlockingObstacle) {
   std::printf("mats flat %d/%d; empty frames with a blocking obstacle %d/%d\n", flat, mats,
               blocking, frames);
   EXPECT_EQ(blocking, 0);
+}
+
+// An obstacle as Detect reports it, from its feet (base frame, on the ground): one scan per
+// foot at the foot's CCS azimuth, in the scans' order (azimuth rising).
+DetectedObstacle ObstacleFromFeet(const optics::TwoMirrorCamera& camera,
+                                  const std::vector<Eigen::Vector2d>& feet, bool flat = false) {
+  const Pose3 T_cam_base = camera.T_base_cam().inverse();
+  const auto azimuth_of = [&](double x, double y) {
+    const Eigen::Vector3d c = T_cam_base * Eigen::Vector3d(x, y, 0.0);
+    return std::atan2(c.x(), c.y());
+  };
+  // Unwrapped about straight ahead, as the detector's scans are (near ±π in the CCS).
+  const double ahead = azimuth_of(3.0, 0.0);
+  DetectedObstacle d;
+  for (const Eigen::Vector2d& f : feet) {
+    OutlineScan scan;
+    scan.azimuth = ahead + std::remainder(azimuth_of(f.x(), f.y()) - ahead, 2.0 * kPi);
+    scan.bottom = OutlinePoint{Eigen::Vector3d(f.x(), f.y(), 0.0), Eigen::Matrix3d::Zero()};
+    d.scans.push_back(scan);
+  }
+  std::sort(d.scans.begin(), d.scans.end(),
+            [](const OutlineScan& a, const OutlineScan& b) { return a.azimuth < b.azimuth; });
+  d.measurement.y_right = 1e9;
+  d.measurement.y_left = -1e9;
+  for (const Eigen::Vector2d& f : feet) {
+    d.measurement.y_right = std::min(d.measurement.y_right, f.y());
+    d.measurement.y_left = std::max(d.measurement.y_left, f.y());
+  }
+  d.measurement.nearest_distance = feet.front().x();
+  d.measurement.flat = flat;
+  d.blocking = !flat;
+  return d;
+}
+
+// Feet along a segment of the ground (base frame), every 2 cm.
+std::vector<Eigen::Vector2d> FeetAlong(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+  std::vector<Eigen::Vector2d> feet;
+  const int n = std::max(2, static_cast<int>((to - from).norm() / 0.02) + 1);
+  for (int i = 0; i < n; ++i) feet.push_back(from + (to - from) * (i / (n - 1.0)));
+  return feet;
+}
+
+TEST(ObstacleMemoryTest, ACornerSeenFromFartherOutWidensTheBoxThatHidesItNow) {
+  const Rig& rig = SharedRig();
+  ObstacleMemory memory = *ObstacleMemory::Create(*rig.detector);
+  // From the odometer's origin: a box's near face x = 2.2 m, y -0.3..0.45, and its left side
+  // face receding to the back corner (2.8, 0.55).
+  std::vector<Eigen::Vector2d> first = FeetAlong({2.2, -0.3}, {2.2, 0.45});
+  for (const Eigen::Vector2d& f : FeetAlong({2.2, 0.45}, {2.8, 0.55})) first.push_back(f);
+  ObstacleDetectionResult far{{ObstacleFromFeet(rig.camera, first)}, 0};
+  ASSERT_TRUE(memory.Update({0.0, 0.0, 0.0}, 0.0, &far));
+  EXPECT_EQ(far.obstacles[0].remembered_feet, 0);
+  // 0.36 m on, the side face is hidden: only the near face, now 1.84 m ahead, is seen.
+  ObstacleDetectionResult near{
+      {ObstacleFromFeet(rig.camera, FeetAlong({1.84, -0.3}, {1.84, 0.45}))}, 0};
+  ASSERT_TRUE(memory.Update({0.36, 0.0, 0.0}, 0.4, &near));
+  const DetectedObstacle& d = near.obstacles[0];
+  EXPECT_GT(d.remembered_feet, 0);
+  EXPECT_NEAR(d.measurement.y_left, 0.55, 1e-9);  // the back corner, in the base frame
+  EXPECT_NEAR(d.measurement.y_right, -0.3, 1e-9);
+  // It stays remembered while hidden, in the frames after.
+  ObstacleDetectionResult nearer{
+      {ObstacleFromFeet(rig.camera, FeetAlong({1.66, -0.3}, {1.66, 0.45}))}, 0};
+  ASSERT_TRUE(memory.Update({0.54, 0.0, 0.0}, 0.6, &nearer));
+  EXPECT_NEAR(nearer.obstacles[0].measurement.y_left, 0.55, 1e-9);
+}
+
+TEST(ObstacleMemoryTest, WhatIsNeitherSeenAgainNorHiddenIsForgotten) {
+  const Rig& rig = SharedRig();
+  ObstacleMemory memory = *ObstacleMemory::Create(*rig.detector);
+  // A pedestrian's feet left of the line, then right of it: where they were is in view now.
+  const std::vector<Eigen::Vector2d> left = FeetAlong({2.0, 0.3}, {2.0, 0.6});
+  const std::vector<Eigen::Vector2d> right = FeetAlong({2.0, -0.6}, {2.0, -0.3});
+  ObstacleDetectionResult before{{ObstacleFromFeet(rig.camera, left)}, 0};
+  ASSERT_TRUE(memory.Update({0.0, 0.0, 0.0}, 0.0, &before));
+  EXPECT_EQ(memory.size(), left.size());
+  ObstacleDetectionResult after{{ObstacleFromFeet(rig.camera, right)}, 0};
+  ASSERT_TRUE(memory.Update({0.0, 0.0, 0.0}, 0.2, &after));
+  EXPECT_EQ(after.obstacles[0].remembered_feet, 0);
+  EXPECT_NEAR(after.obstacles[0].measurement.y_left, -0.3, 1e-9);
+  EXPECT_EQ(memory.size(), right.size());
+  // Nothing seen: nothing remembered.
+  ObstacleDetectionResult empty;
+  ASSERT_TRUE(memory.Update({0.0, 0.0, 0.0}, 0.4, &empty));
+  EXPECT_EQ(memory.size(), 0u);
+  // A mat hides nothing and is not remembered.
+  ObstacleDetectionResult mat{{ObstacleFromFeet(rig.camera, left, /*flat=*/true)}, 0};
+  ASSERT_TRUE(memory.Update({0.0, 0.0, 0.0}, 0.6, &mat));
+  EXPECT_EQ(memory.size(), 0u);
+}
+
+TEST(ObstacleMemoryTest, AHiddenFootIsForgottenWhenOldOrWhenFramesWereMissed) {
+  const Rig& rig = SharedRig();
+  const ObstacleMemoryOptions options;
+  const std::vector<Eigen::Vector2d> face = FeetAlong({2.0, -0.3}, {2.0, 0.45});
+  std::vector<Eigen::Vector2d> with_corner = face;
+  with_corner.push_back({2.6, 0.55});
+  // The robot stands still with the box ahead: the corner stays hidden, and is kept for
+  // max_age (s) after it was last seen.
+  ObstacleMemory memory = *ObstacleMemory::Create(*rig.detector, options);
+  ObstacleDetectionResult first{{ObstacleFromFeet(rig.camera, with_corner)}, 0};
+  ASSERT_TRUE(memory.Update({0.0, 0.0, 0.0}, 0.0, &first));
+  double last_widened = -1.0;
+  for (double t = 0.2; t < options.max_age + 1.0; t += 0.2) {
+    ObstacleDetectionResult r{{ObstacleFromFeet(rig.camera, face)}, 0};
+    ASSERT_TRUE(memory.Update({0.0, 0.0, 0.0}, t, &r));
+    if (r.obstacles[0].measurement.y_left > 0.5) last_widened = t;
+  }
+  EXPECT_GT(last_widened, options.max_age - 0.3);
+  EXPECT_LE(last_widened, options.max_age + 1e-9);
+  // Frames not looked at for longer than max_gap: the memory starts afresh.
+  ObstacleMemory gap = *ObstacleMemory::Create(*rig.detector, options);
+  ObstacleDetectionResult seen{{ObstacleFromFeet(rig.camera, with_corner)}, 0};
+  ASSERT_TRUE(gap.Update({0.0, 0.0, 0.0}, 0.0, &seen));
+  ObstacleDetectionResult later{{ObstacleFromFeet(rig.camera, face)}, 0};
+  ASSERT_TRUE(gap.Update({0.0, 0.0, 0.0}, options.max_gap + 0.1, &later));
+  EXPECT_EQ(later.obstacles[0].remembered_feet, 0);
+  EXPECT_NEAR(later.obstacles[0].measurement.y_left, 0.45, 1e-9);
+}
+
+TEST(ObstacleMemoryTest, BadPosesAndOptionsAreRefused) {
+  const Rig& rig = SharedRig();
+  ObstacleMemory memory = *ObstacleMemory::Create(*rig.detector);
+  ObstacleDetectionResult r;
+  const Status s = memory.Update({std::nan(""), 0.0, 0.0}, 0.0, &r);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("non-finite"), std::string::npos);
+  EXPECT_FALSE(memory.Update({0.0, 0.0, 0.0}, std::nan(""), &r));
+  ObstacleMemoryOptions bad;
+  bad.max_depth = 0.0;
+  EXPECT_FALSE(ObstacleMemory::Create(*rig.detector, bad));
+  bad = {};
+  bad.max_age = -1.0;
+  EXPECT_FALSE(ObstacleMemory::Create(*rig.detector, bad));
 }
 
 TEST(ObstacleDetectionTest, BadInputIsRefused) {

@@ -43,6 +43,9 @@ struct GuideOptions {
   /// waited at until it has been clear for clear_time (s), for at most blocked_timeout (s).
   bool avoid_obstacles = true;
   vision::ObstacleDetectionOptions obstacles;
+  /// Feet of earlier frames that an obstacle hides now widen its extent (a turned box's back
+  /// corner, seen from farther out).
+  vision::ObstacleMemoryOptions obstacle_memory;
   /// Overhanging things (a sign below the person's height) by motion stereo on Mirror 1 in
   /// every frame the robot drives; they are stepped around as the obstacles above are.
   vision::OverheadDetectionOptions overhead;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "omniguide/core/expected.h"
+#include "omniguide/core/pose.h"
 #include "omniguide/core/units.h"
 #include "omniguide/optics/two_mirror_camera.h"
 #include "omniguide/vision/colour.h"
@@ -73,6 +74,24 @@ struct ObstacleDetectionOptions {
   bool IsValid(std::string* error) const;
 };
 
+/// What ObstacleMemory keeps of earlier frames' feet (issue 11: the extent of a box turned
+/// away from the robot). A box taller than the camera that is turned hides its receding back
+/// corner from near by: no foot and no top of this frame shows it. From farther out the side
+/// face that ends in that corner faced the robot, and its feet were seen.
+struct ObstacleMemoryOptions {
+  /// s: feet older than this are forgotten, hidden or not. And when the detector was not run
+  /// for longer than max_gap (avoiding, turning), the memory starts afresh.
+  double max_age = 4.0, max_gap = 0.5;
+  /// m: a remembered foot is hidden behind an obstacle seen now when it lies at an azimuth the
+  /// obstacle spans, at least `behind` (the feet's scatter) and at most `max_depth` farther
+  /// from the camera's axis than that azimuth's foot now.
+  double behind = 0.03, max_depth = 1.5;
+  /// rad beyond the obstacle's first and last scans that still count as its span: two scans
+  /// (ObstacleDetectionOptions::azimuth_step), as the side face about to go hidden shows.
+  double azimuth_margin = 2.0 * 0.02 / 3.5;
+  bool IsValid(std::string* error) const;
+};
+
 /// The sidewalk colour model (Eq. 5.10 on hue and saturation) tabulated over BGR at 6 bits a
 /// channel (the decision of each 4-level cell at its centre), so the per-cycle scans read a
 /// table instead of converting every sample to HSI. Built once after calibration (≈ 15 ms).
@@ -105,7 +124,8 @@ SidewalkStrip StripFromGuideLine(bool found, double gamma, double distance, bool
 /// One scan's outline in both mirrors.
 struct OutlineScan {
   double azimuth = 0.0;  ///< CCS (rad)
-  Eigen::Vector2d bottom_pixel[2], top_pixel[2];
+  Eigen::Vector2d bottom_pixel[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  Eigen::Vector2d top_pixel[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   bool top_open = false;                    ///< a scan ran out before the top
   std::optional<OutlinePoint> bottom, top;  ///< triangulated, base frame
 };
@@ -118,6 +138,9 @@ struct DetectedObstacle {
   bool height_open = false;
   /// Not flat and overlapping the corridor the robot and its person sweep.
   bool blocking = false;
+  /// Feet of earlier frames that this obstacle hides now, counted into its extent
+  /// (ObstacleMemory; 0 from Detect alone).
+  int remembered_feet = 0;
 };
 
 struct ObstacleDetectionResult {
@@ -135,6 +158,7 @@ class ObstacleDetector {
   Expected<ObstacleDetectionResult> Detect(const cv::Mat& bgr, const PavingColours& paving,
                                            const SidewalkStrip& strip) const;
   const ObstacleDetectionOptions& options() const { return options_; }
+  const optics::TwoMirrorCamera& camera() const { return camera_; }
 
   struct Sample {
     cv::Point2f pixel;
@@ -153,6 +177,39 @@ class ObstacleDetector {
   optics::TwoMirrorCamera camera_;
   ObstacleDetectionOptions options_;
   std::vector<Scan> scans_;
+};
+
+/// Feet seen in earlier frames, kept in the odometer frame while an obstacle seen now hides
+/// them, and counted into that obstacle's lateral extent. A foot that is neither seen again
+/// nor hidden is forgotten: it was never there (a mismatch) or has moved (a pedestrian), so
+/// what is remembered is only ever what the robot cannot check from where it stands.
+class ObstacleMemory {
+ public:
+  static Expected<ObstacleMemory> Create(const ObstacleDetector& detector,
+                                         const ObstacleMemoryOptions& options = {});
+  /// `result` was detected at `T_odom_base` at `time` (s): widens each of its obstacles by
+  /// the remembered feet it hides (and marks it blocking if that makes it overlap the
+  /// corridor), then remembers its feet and those. Fails on a non-finite pose or time.
+  Status Update(const Pose2& T_odom_base, double time, ObstacleDetectionResult* result);
+  void Clear() { feet_.clear(); }
+  std::size_t size() const { return feet_.size(); }
+
+ private:
+  ObstacleMemory(const Pose3& T_base_cam, double corridor_half_width,
+                 const ObstacleMemoryOptions& options)
+      : T_cam_base_(T_base_cam.inverse()),
+        corridor_half_width_(corridor_half_width),
+        options_(options) {}
+  struct Foot {
+    Eigen::Vector2d odom;  ///< m, odometer frame, on the ground
+    double seen = 0.0;     ///< s, when a frame last showed it
+  };
+  Pose3 T_cam_base_;
+  double corridor_half_width_;
+  ObstacleMemoryOptions options_;
+  std::vector<Foot> feet_;
+  double last_update_ = 0.0;
+  bool any_update_ = false;
 };
 
 }  // namespace omniguide::vision
