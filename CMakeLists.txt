@@ -84,6 +84,7 @@ target_link_libraries(omniguide_cli PRIVATE omniguide)
 if(OMNIGUIDE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
+  include(GoogleTest)
   file(GLOB_RECURSE OMNIGUIDE_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*_test.cc)
   add_executable(omniguide_tests ${OMNIGUIDE_TESTS} ${PROJECT_SOURCE_DIR}/src/testing/source_dir.cc)
   target_include_directories(omniguide_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -94,7 +95,6 @@ if(OMNIGUIDE_BUILD_TESTS)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/testing/source_dir.cc PROPERTIES
     COMPILE_DEFINITIONS "OMNIGUIDE_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
   add_dependencies(omniguide_tests omniguide_cli)
-  include(GoogleTest)
   gtest_discover_tests(omniguide_tests DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "OMNIGUIDE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   # End-to-end checks of the real executable (exit codes, stdout/stderr), see tests/cli/.
@@ -104,6 +104,26 @@ if(OMNIGUIDE_BUILD_TESTS)
   if(OMNIGUIDE_SANITIZE)
     # The script leaves out its slowest rendering runs there (the unit tests cover that code).
     set_tests_properties(cli_end_to_end PROPERTIES ENVIRONMENT "OMNIGUIDE_SANITIZED=1")
+  endif()
+endif()
+
+# ---- the ROS 1 adapter (ros/) ------------------------------------------------------------
+# AUTO: built when Debian's ROS 1 development packages are found; ON: required; OFF: never.
+set(OMNIGUIDE_ROS AUTO CACHE STRING "Build the ROS 1 adapter (AUTO, ON, OFF)")
+set_property(CACHE OMNIGUIDE_ROS PROPERTY STRINGS AUTO ON OFF)
+if(NOT OMNIGUIDE_ROS STREQUAL "OFF")
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(OMNIGUIDE_ROS_DEPS QUIET IMPORTED_TARGET roscpp tf2_ros)
+  endif()
+  if(OMNIGUIDE_ROS_DEPS_FOUND)
+    message(STATUS "omniguide: building the ROS 1 adapter (ros/)")
+    add_subdirectory(ros)
+  elseif(OMNIGUIDE_ROS STREQUAL "ON")
+    message(FATAL_ERROR "OMNIGUIDE_ROS=ON but the ROS 1 development packages were not found "
+                        "(scripts/install-deps.sh installs them)")
+  else()
+    message(STATUS "omniguide: ROS 1 development packages not found; not building ros/")
   endif()
 endif()
 

@@ -8,6 +8,11 @@ packages=(
   libeigen3-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev nlohmann-json3-dev
   libcli11-dev libfmt-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev ccache
   libceres-dev
+  # The ROS 1 adapter (ros/, issue 13): roscpp and the message packages, the master and the
+  # command-line tools the integration test uses, rosbag for recording and replay.
+  libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+  libvisualization-msgs-dev libstd-msgs-dev libros-rosgraph-msgs-dev librosbag-storage-dev
+  python3-rosmaster python3-rosparam python3-rostopic python3-rosbag
 )
 
 missing=()

@@ -12,12 +12,9 @@
 
 namespace omniguide::app {
 
-Expected<MissionInputs> LoadMissionInputs(const std::string& world_path,
-                                          const std::string& camera_path,
-                                          const std::string& odometer_data,
-                                          const std::string& calibration_path) {
-  Expected<sim::World> world = sim::LoadWorldYaml(world_path);
-  if (!world) return world.error();
+Expected<RobotInputs> LoadRobotInputs(const std::string& camera_path,
+                                      const std::string& odometer_data,
+                                      const std::string& calibration_path) {
   std::string camera_file = camera_path;
   if (camera_file.empty()) {
     Expected<std::string> found = support::DefaultCameraPath();
@@ -46,9 +43,25 @@ Expected<MissionInputs> LoadMissionInputs(const std::string& world_path,
     OMNIGUIDE_ASSIGN_OR_RETURN(design,
                                calib::ApplyCalibration(design, calibration, calibration_path));
   }
-  return MissionInputs{
-      world_path,         std::move(*world), camera_file,         std::move(*camera_text),
-      std::move(*camera), std::move(design), std::move(*odometer)};
+  return RobotInputs{camera_file, std::move(*camera_text), std::move(*camera), std::move(design),
+                     std::move(*odometer)};
+}
+
+Expected<MissionInputs> LoadMissionInputs(const std::string& world_path,
+                                          const std::string& camera_path,
+                                          const std::string& odometer_data,
+                                          const std::string& calibration_path) {
+  Expected<sim::World> world = sim::LoadWorldYaml(world_path);
+  if (!world) return world.error();
+  OMNIGUIDE_ASSIGN_OR_RETURN(RobotInputs robot,
+                             LoadRobotInputs(camera_path, odometer_data, calibration_path));
+  return MissionInputs{world_path,
+                       std::move(*world),
+                       std::move(robot.camera_path),
+                       std::move(robot.camera_yaml),
+                       std::move(robot.camera),
+                       std::move(robot.perception_camera),
+                       std::move(robot.odometer)};
 }
 
 int FailMission(std::ostream& err, const Error& error) {

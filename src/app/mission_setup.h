@@ -30,6 +30,21 @@ struct MissionInputs {
   calib::OdometerCalibration odometer;
 };
 
+/// What a mission on any robot (simulated or real) is given: the camera and the odometer.
+struct RobotInputs {
+  std::string camera_path;
+  std::string camera_yaml;                    ///< the camera file's text
+  optics::TwoMirrorCamera camera;             ///< as built
+  optics::TwoMirrorCamera perception_camera;  ///< the design, or the calibration's
+  calib::OdometerCalibration odometer;
+};
+
+/// The camera (empty path: the shipped one), the odometer data (empty: the thesis's Table 4.1,
+/// fitted as Alg. 4.1) and an optional calibration.yaml (see LoadMissionInputs).
+Expected<RobotInputs> LoadRobotInputs(const std::string& camera_path,
+                                      const std::string& odometer_data,
+                                      const std::string& calibration_path = "");
+
 /// Loads and validates the world, the camera (empty path: the shipped one) and the odometer
 /// data (empty: data/thesis/odometer_table_4_1.csv, fitted as Alg. 4.1). Errors name the file.
 /// A non-empty `calibration_path` (calibration.yaml from `calibrate-camera`) replaces the

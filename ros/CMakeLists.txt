@@ -1,0 +1,41 @@
+# The ROS 1 adapter (issue 13; DESIGN.md: outside the core library, which never includes a ROS
+# header): omniguide_ros (the missions on ROS topics), omniguide_sim_ros (the simulator as a
+# ROS robot), their unit tests and the integration test through a real master. Built when
+# Debian's ROS 1 development packages are found (scripts/install-deps.sh installs them).
+#
+# ROS 1's message headers need C++17 (std::allocator<void>::rebind is gone in C++20), so what
+# includes them is a C++17 library (omniguide_ros_io) behind headers without ROS in them
+# (robot_handle.h, node_io.h); the two mains are C++20 and use the missions.
+
+add_library(omniguide_ros_io STATIC conversions.cc ros_robot.cc node_io.cc)
+set_target_properties(omniguide_ros_io PROPERTIES CXX_STANDARD 17)
+target_include_directories(omniguide_ros_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(omniguide_ros_io PUBLIC omniguide PRIVATE PkgConfig::OMNIGUIDE_ROS_DEPS)
+
+foreach(node omniguide_ros omniguide_sim_ros)
+  if(node STREQUAL "omniguide_ros")
+    add_executable(${node} node_main.cc)
+  else()
+    add_executable(${node} sim_main.cc)
+  endif()
+  target_include_directories(${node} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${node} PRIVATE omniguide_ros_io nlohmann_json::nlohmann_json fmt::fmt)
+endforeach()
+
+if(OMNIGUIDE_BUILD_TESTS)
+  add_executable(omniguide_ros_tests conversions_test.cc)
+  set_target_properties(omniguide_ros_tests PROPERTIES CXX_STANDARD 17)
+  target_link_libraries(omniguide_ros_tests PRIVATE omniguide_ros_io PkgConfig::OMNIGUIDE_ROS_DEPS
+                        GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(omniguide_ros_tests DISCOVERY_TIMEOUT 60)
+  # Teach and guide straight_short through a ROS master on the loopback interface. Release
+  # builds only: under the sanitizers the ROS libraries are not instrumented, and the unit
+  # tests above cover the adapter's conversions there.
+  if(NOT OMNIGUIDE_SANITIZE)
+    add_test(NAME ros_integration
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/integration.sh
+                     $<TARGET_FILE:omniguide_ros> $<TARGET_FILE:omniguide_sim_ros>
+                     ${PROJECT_SOURCE_DIR})
+    set_tests_properties(ros_integration PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+  endif()
+endif()

@@ -1,0 +1,71 @@
+// The robot interfaces (DESIGN.md "robot") on ROS 1 topics (issue 13), behind a header with
+// no ROS in it: ROS 1's message headers need C++17 (they use std::allocator<void>::rebind,
+// gone in C++20), the missions are C++20, so only ros/*_io.cc, ros_robot.cc and conversions.cc
+// include ROS and are built as C++17; the mains see these interfaces.
+//
+// Frames from a sensor_msgs/Image topic, odometry from nav_msgs/Odometry, the sonar ring from
+// RosAria's PointCloud, velocity out on geometry_msgs/Twist. Each reading keeps its message's
+// stamp, so the missions' safety supervisor judges staleness by when things were measured,
+// not received. Time is ROS time (sim time under /use_sim_time), as seconds since the robot
+// was made. Callbacks run on the node's spinner threads; every method is safe to call from
+// the mission's thread meanwhile.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "omniguide/robot/interfaces.h"
+
+namespace omniguide::ros_adapter {
+
+struct RosRobotOptions {
+  /// RosAria's names; a camera driver's usual image topic.
+  std::string image_topic = "/camera/image_raw";
+  std::string odometry_topic = "/RosAria/pose";
+  std::string sonar_topic = "/RosAria/sonar";
+  std::string cmd_vel_topic = "/RosAria/cmd_vel";
+  /// std_msgs/Float64: the relative exposure the camera should use (Alg. 5.1); a frame
+  /// stamped exposure_settle (s) after a request is taken to have it.
+  std::string exposure_topic = "/camera/exposure";
+  double exposure_settle = 0.1;
+  std::pair<double, double> exposure_range{0.05, 8.0};
+  double sonar_max_range = 5.0;  ///< m: ARIA's no-echo reading
+  /// s: Capture waits this long for a frame newer than the last one, then fails.
+  double frame_wait = 0.5;
+  robot::DriveLimits limits;
+  bool IsValid(std::string* error) const;
+};
+
+/// What arrived and what was refused, for the node's state topic.
+struct InputHealth {
+  int frames = 0, odometry = 0, sonar = 0;
+  int refused = 0;
+  std::string last_refusal;  ///< "sonar: point 3 is not finite", …
+};
+
+class RosRobotHandle : public robot::OmniCamera,
+                       public robot::DriveBase,
+                       public robot::SonarRing,
+                       public robot::Clock {
+ public:
+  /// The missions' advance(dt): lets dt of ROS time pass. At the end of a cycle (dt summed
+  /// since the cycle began reaching cycle_period) it waits, from half a cycle early, for a
+  /// frame newer than the last one captured (the cycle locks onto the camera, so no frame is
+  /// left waiting), or for frame_wait past the cycle's end.
+  virtual void Advance(double seconds, double cycle_period) = 0;
+  /// Blocks until a frame and an odometry message have arrived, or `timeout` s (wall).
+  virtual Status WaitForData(double timeout) const = 0;
+  /// s of wall time since the last Command (the stall watchdog's input).
+  virtual double SinceLastCommand() const = 0;
+  /// Publishes a zero twist (the stall watchdog's stop), without counting as a command.
+  virtual void PublishStop() = 0;
+  virtual InputHealth health() const = 0;
+  /// s of ROS time from the stamp of the frame the last Capture returned until now (NaN
+  /// before the first).
+  virtual double SinceLastFrameStamp() const = 0;
+};
+
+/// Subscribes and advertises on the options' topics. ros::init must have run (NodeIo).
+std::unique_ptr<RosRobotHandle> MakeRosRobot(const RosRobotOptions& options);
+
+}  // namespace omniguide::ros_adapter

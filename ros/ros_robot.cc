@@ -1,0 +1,255 @@
+#include "ros_robot.h"
+
+#include <std_msgs/Float64.h>
+
+#include <cmath>
+#include <thread>
+
+#include "conversions.h"
+
+namespace omniguide::ros_adapter {
+
+bool RosRobotOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  for (const std::string* topic :
+       {&image_topic, &odometry_topic, &sonar_topic, &cmd_vel_topic, &exposure_topic}) {
+    if (topic->empty()) return fail("topic names must not be empty");
+  }
+  if (!(exposure_settle >= 0.0 && exposure_settle < 5.0)) {
+    return fail("exposure_settle must be in [0, 5) s");
+  }
+  if (!(exposure_range.first > 0.0 && exposure_range.second > exposure_range.first)) {
+    return fail("exposure range must be 0 < min < max");
+  }
+  if (!(sonar_max_range > 0.0)) return fail("sonar_max_range must be > 0 m");
+  if (!(frame_wait > 0.0 && frame_wait <= 10.0)) return fail("frame_wait must be in (0, 10] s");
+  return limits.IsValid(error);
+}
+
+RosRobot::RosRobot(ros::NodeHandle& node, const RosRobotOptions& options)
+    : options_(options), start_(ros::Time::now()) {
+  // Only the newest frame matters (a late one is stale): queue 1. Odometry and sonar: a few,
+  // so a burst is not lost before the spinner runs.
+  image_sub_ = node.subscribe(options_.image_topic, 1, &RosRobot::OnImage, this,
+                              ros::TransportHints().tcpNoDelay());
+  odometry_sub_ = node.subscribe(options_.odometry_topic, 10, &RosRobot::OnOdometry, this,
+                                 ros::TransportHints().tcpNoDelay());
+  sonar_sub_ = node.subscribe(options_.sonar_topic, 10, &RosRobot::OnSonar, this,
+                              ros::TransportHints().tcpNoDelay());
+  cmd_vel_pub_ = node.advertise<geometry_msgs::Twist>(options_.cmd_vel_topic, 1);
+  exposure_pub_ = node.advertise<std_msgs::Float64>(options_.exposure_topic, 1, /*latch=*/true);
+  last_command_wall_ = std::chrono::steady_clock::now();
+  cycle_start_ = start_;
+}
+
+robot::Time RosRobot::Now() const { return SessionTime(ros::Time::now()); }
+
+void RosRobot::OnImage(const sensor_msgs::ImageConstPtr& message) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    latest_image_ = message;
+    ++health_.frames;
+  }
+  arrived_.notify_all();
+}
+
+void RosRobot::OnOdometry(const nav_msgs::OdometryConstPtr& message) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!message->header.stamp.isZero() && message->header.stamp < last_odometry_stamp_) {
+    ++health_.refused;
+    health_.last_refusal = "odometry: stamp earlier than the previous message's";
+    return;
+  }
+  Expected<robot::Odometry> odometry =
+      OdometryFromMessage(*message, SessionTime(message->header.stamp), odometry_);
+  if (!odometry) {
+    ++health_.refused;
+    health_.last_refusal = "odometry: " + odometry.error().message;
+    return;
+  }
+  last_odometry_stamp_ = message->header.stamp;
+  odometry_ = *odometry;
+  ++health_.odometry;
+  arrived_.notify_all();
+}
+
+void RosRobot::OnSonar(const sensor_msgs::PointCloudConstPtr& message) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (message->header.stamp < last_sonar_stamp_) {
+    ++health_.refused;
+    health_.last_refusal = "sonar: stamp earlier than the previous message's";
+    return;
+  }
+  const SonarConversion converted =
+      SonarFromCloud(*message, SessionTime(message->header.stamp), options_.sonar_max_range);
+  if (converted.rejected > 0) {
+    health_.refused += converted.rejected;
+    health_.last_refusal = "sonar: " + converted.first_rejection;
+  }
+  // A transducer keeps its last good reading (and stamp) until it reports again: a garbage
+  // reading leaves it to go stale, which the missions' supervisor stops for.
+  for (int k = 0; k < robot::kSonarCount; ++k) {
+    if (!converted.present[k]) continue;
+    scan_.ranges[k] = converted.scan.ranges[k];
+    scan_.stamps[k] = converted.scan.stamps[k];
+  }
+  last_sonar_stamp_ = message->header.stamp;
+  ++health_.sonar;
+}
+
+Expected<robot::OmniFrame> RosRobot::Capture() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const ros::Time deadline = ros::Time::now() + ros::Duration(options_.frame_wait);
+  const auto fresh = [&] {
+    return latest_image_ && latest_image_->header.stamp > returned_stamp_ &&
+           latest_image_->header.stamp >= exposure_ready_;
+  };
+  while (!fresh()) {
+    if (!ros::ok()) return Error::Runtime("camera: ROS is shutting down");
+    if (ros::Time::now() >= deadline) {
+      return Error::Runtime(
+          latest_image_ ? "camera: no new frame on " + options_.image_topic + " for " +
+                              std::to_string(options_.frame_wait) + " s (last stamped " +
+                              std::to_string(SessionTime(latest_image_->header.stamp)) + " s)"
+                        : "camera: no frame on " + options_.image_topic + " yet");
+    }
+    arrived_.wait_for(lock, std::chrono::milliseconds(2));
+  }
+  const sensor_msgs::ImageConstPtr image = latest_image_;
+  returned_stamp_ = image->header.stamp;
+  const double exposure = exposure_;
+  lock.unlock();
+  Expected<cv::Mat> bgr = FrameFromImage(*image);
+  if (!bgr) {
+    std::lock_guard<std::mutex> relock(mutex_);
+    ++health_.refused;
+    health_.last_refusal = "camera: " + bgr.error().message;
+    return Error::Runtime("camera: " + bgr.error().message);
+  }
+  return robot::OmniFrame{SessionTime(image->header.stamp), std::move(*bgr), exposure};
+}
+
+double RosRobot::exposure() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return exposure_;
+}
+
+Status RosRobot::SetExposure(double exposure) {
+  const auto [lo, hi] = options_.exposure_range;
+  if (!(exposure >= lo && exposure <= hi)) {
+    return Error::InvalidInput("exposure " + std::to_string(exposure) + " outside [" +
+                               std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  std_msgs::Float64 request;
+  request.data = exposure;
+  exposure_pub_.publish(request);
+  std::lock_guard<std::mutex> lock(mutex_);
+  exposure_ = exposure;
+  exposure_ready_ = ros::Time::now() + ros::Duration(options_.exposure_settle);
+  return Status::Ok();
+}
+
+Status RosRobot::Command(const robot::VelocityCommand& command) {
+  if (!std::isfinite(command.linear) || !std::isfinite(command.angular)) {
+    return Error::InvalidInput("velocity command must be finite");
+  }
+  robot::VelocityCommand clamped = command;
+  clamped.linear =
+      std::clamp(command.linear, -options_.limits.max_linear, options_.limits.max_linear);
+  clamped.angular =
+      std::clamp(command.angular, -options_.limits.max_angular, options_.limits.max_angular);
+  cmd_vel_pub_.publish(TwistFromCommand(clamped));
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_command_ = clamped;
+  last_command_wall_ = std::chrono::steady_clock::now();
+  return Status::Ok();
+}
+
+robot::Odometry RosRobot::ReadOdometry() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (odometry_) return *odometry_;
+  // Nothing yet: not finite, so the missions treat it as unusable.
+  robot::Odometry none;
+  none.stamp = -1e9;
+  none.pose = Pose2{std::nan(""), std::nan(""), std::nan("")};
+  none.distance = std::nan("");
+  return none;
+}
+
+robot::SonarScan RosRobot::Read() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return scan_;
+}
+
+void RosRobot::Advance(double seconds, double cycle_period) {
+  elapsed_ += seconds;
+  const ros::Time target = cycle_start_ + ros::Duration(elapsed_);
+  if (elapsed_ < cycle_period - 1e-9) {
+    // A sub-step (the collision monitor's): plain waiting; the cycle's start stays.
+    ros::Time::sleepUntil(std::max(target, ros::Time::now()));
+    return;
+  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  // The cycle starts with the first frame stamped from half a cycle early on: it is what
+  // the cycle is for, and taking it as it arrives keeps the latency to the processing (a
+  // frame that waited for a fixed-rate cycle would be up to a cycle old).
+  const ros::Time earliest = target - ros::Duration(0.5 * cycle_period);
+  const ros::Time latest = target + ros::Duration(options_.frame_wait);
+  while (ros::ok()) {
+    const ros::Time now = ros::Time::now();
+    const bool new_frame = latest_image_ && latest_image_->header.stamp > returned_stamp_ &&
+                           latest_image_->header.stamp >= earliest;
+    if (new_frame || now >= latest) break;
+    arrived_.wait_for(lock, std::chrono::milliseconds(1));
+  }
+  cycle_start_ = ros::Time::now();
+  elapsed_ = 0.0;
+}
+
+Status RosRobot::WaitForData(double timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  while (!(latest_image_ && odometry_)) {
+    if (!ros::ok()) return Error::Runtime("ROS is shutting down");
+    if (std::chrono::steady_clock::now() >= deadline) {
+      std::string missing;
+      if (!latest_image_) missing += " frames on " + options_.image_topic;
+      if (!odometry_)
+        missing +=
+            std::string(missing.empty() ? "" : ",") + " odometry on " + options_.odometry_topic;
+      return Error::Runtime("no" + missing + " within " + std::to_string(timeout) +
+                            " s: is the robot (or omniguide_sim_ros) running?");
+    }
+    arrived_.wait_for(lock, std::chrono::milliseconds(10));
+  }
+  return Status::Ok();
+}
+
+double RosRobot::SinceLastCommand() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_command_wall_)
+      .count();
+}
+
+void RosRobot::PublishStop() { cmd_vel_pub_.publish(geometry_msgs::Twist()); }
+
+InputHealth RosRobot::health() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return health_;
+}
+
+double RosRobot::SinceLastFrameStamp() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (returned_stamp_.isZero()) return std::nan("");
+  return (ros::Time::now() - returned_stamp_).toSec();
+}
+
+std::unique_ptr<RosRobotHandle> MakeRosRobot(const RosRobotOptions& options) {
+  ros::NodeHandle node;
+  return std::make_unique<RosRobot>(node, options);
+}
+
+}  // namespace omniguide::ros_adapter

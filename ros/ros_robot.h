@@ -1,0 +1,71 @@
+// The ROS side of RosRobotHandle (robot_handle.h): C++17, ROS headers.
+#pragma once
+
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud.h>
+
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "robot_handle.h"
+
+namespace omniguide::ros_adapter {
+
+class RosRobot : public RosRobotHandle {
+ public:
+  RosRobot(ros::NodeHandle& node, const RosRobotOptions& options);
+
+  // robot::Clock: ROS time since construction.
+  robot::Time Now() const override;
+  // robot::OmniCamera
+  Expected<robot::OmniFrame> Capture() override;
+  double exposure() const override;
+  Status SetExposure(double exposure) override;
+  std::pair<double, double> exposure_range() const override { return options_.exposure_range; }
+  // robot::DriveBase
+  Status Command(const robot::VelocityCommand& command) override;
+  robot::Odometry ReadOdometry() const override;
+  const robot::DriveLimits& limits() const override { return options_.limits; }
+  // robot::SonarRing
+  robot::SonarScan Read() override;
+
+  void Advance(double seconds, double cycle_period) override;
+  Status WaitForData(double timeout) const override;
+  double SinceLastCommand() const override;
+  void PublishStop() override;
+  InputHealth health() const override;
+  double SinceLastFrameStamp() const override;
+
+ private:
+  void OnImage(const sensor_msgs::ImageConstPtr& message);
+  void OnOdometry(const nav_msgs::OdometryConstPtr& message);
+  void OnSonar(const sensor_msgs::PointCloudConstPtr& message);
+  double SessionTime(const ros::Time& stamp) const { return (stamp - start_).toSec(); }
+
+  RosRobotOptions options_;
+  ros::Time start_;
+  ros::Subscriber image_sub_, odometry_sub_, sonar_sub_;
+  ros::Publisher cmd_vel_pub_, exposure_pub_;
+
+  mutable std::mutex mutex_;
+  mutable std::condition_variable arrived_;
+  sensor_msgs::ImageConstPtr latest_image_;
+  ros::Time returned_stamp_;  ///< of the last frame Capture returned
+  std::optional<robot::Odometry> odometry_;
+  ros::Time last_odometry_stamp_;
+  robot::SonarScan scan_;
+  ros::Time last_sonar_stamp_;
+  double exposure_ = 1.0;
+  ros::Time exposure_ready_;  ///< frames stamped before this may not have exposure_ yet
+  robot::VelocityCommand last_command_;
+  std::chrono::steady_clock::time_point last_command_wall_;
+  ros::Time cycle_start_;
+  double elapsed_ = 0.0;  ///< s of advance since cycle_start_
+  InputHealth health_;
+};
+
+}  // namespace omniguide::ros_adapter

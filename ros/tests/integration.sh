@@ -1,0 +1,143 @@
+#!/usr/bin/env bash
+# Issue 13's integration test: a ROS master on the loopback interface (on a free port), the
+# simulator as a ROS robot (omniguide_sim_ros) and the missions on ROS topics (omniguide_ros):
+# teach straight_short, then guide it back, in sim time. Fails if a process crashes, the
+# master is not reachable, or a run misses the acceptance figures; cleans up every process it
+# started.
+#
+#   ros/tests/integration.sh OMNIGUIDE_ROS OMNIGUIDE_SIM_ROS SOURCE_DIR [OUT_DIR]
+#
+# OUT_DIR (default: a temporary directory, removed afterwards) keeps the map, the summaries,
+# the truth files and the logs. Environment: WORLD (default config/worlds/straight_short.yaml),
+# SEED (default 1; the guide run uses SEED + 100, as `omniguide guide` does).
+set -euo pipefail
+
+if [[ $# -lt 3 ]]; then
+  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
+  exit 2
+fi
+node="$1"
+sim="$2"
+src="$3"
+keep="${4:-}"
+world="${WORLD:-$src/config/worlds/straight_short.yaml}"
+seed="${SEED:-1}"
+python=/usr/bin/python3
+for tool in rosmaster rosparam "$python"; do
+  command -v "$tool" >/dev/null || { echo "integration: $tool not found" >&2; exit 1; }
+done
+
+if [[ -n "$keep" ]]; then
+  work="$keep"
+  mkdir -p "$work"
+else
+  work="$(mktemp -d)"
+fi
+pids=()
+cleanup() {
+  local status=$?
+  for pid in "${pids[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
+  sleep 1
+  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  if [[ $status -ne 0 ]]; then
+    echo "integration: FAILED; logs:" >&2
+    for f in "$work"/*.log; do echo "---- $f" >&2; tail -n 25 "$f" >&2; done
+  fi
+  [[ -z "$keep" ]] && rm -rf "$work"
+  exit $status
+}
+trap cleanup EXIT
+
+port="$("$python" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+export ROS_MASTER_URI="http://127.0.0.1:$port" ROS_IP=127.0.0.1 ROS_HOSTNAME=127.0.0.1
+export ROS_HOME="$work/ros_home" ROS_LOG_DIR="$work/ros_log"
+rosmaster --core -p "$port" >"$work/master.log" 2>&1 &
+pids+=($!)
+for _ in $(seq 100); do
+  rosparam list >/dev/null 2>&1 && break
+  sleep 0.1
+done
+rosparam list >/dev/null 2>&1 || { echo "integration: master on port $port not reachable" >&2; exit 1; }
+rosparam set /use_sim_time true
+echo "integration: master on 127.0.0.1:$port, sim time" >&2
+
+# One phase: the simulator in the background, the node in the foreground until it ends.
+run_phase() {
+  local phase="$1" phase_seed="$2"
+  shift 2
+  "$sim" __name:=sim _world:="$world" _phase:="$phase" _seed:="$phase_seed" \
+    _truth:="$work/${phase}_truth.json" "${sim_args[@]}" >"$work/sim_$phase.log" 2>&1 &
+  local sim_pid=$!
+  pids+=("$sim_pid")
+  local start=$SECONDS
+  local node_status=0
+  "$node" __name:=omniguide _mode:="$phase" _map:="$work/map.json" \
+    _summary:="$work/${phase}.json" _camera:="$src/config/thesis_camera.yaml" "$@" \
+    >"$work/node_$phase.log" 2>&1 || node_status=$?
+  if ! kill -0 "$sim_pid" 2>/dev/null; then
+    echo "integration: omniguide_sim_ros ($phase) died" >&2
+    exit 1
+  fi
+  kill -INT "$sim_pid"
+  local sim_status=0
+  wait "$sim_pid" || sim_status=$?
+  if [[ $sim_status -ne 0 ]]; then
+    echo "integration: omniguide_sim_ros ($phase) exited $sim_status" >&2
+    exit 1
+  fi
+  if [[ $node_status -ne 0 ]]; then
+    echo "integration: omniguide_ros ($phase) exited $node_status" >&2
+    exit 1
+  fi
+  echo "integration: $phase done in $((SECONDS - start)) s wall" >&2
+}
+
+sim_args=()
+run_phase teach "$seed"
+sim_args=(_reference:="$work/teach_truth.json")
+run_phase guide "$((seed + 100))"
+
+# The acceptance figures, from the nodes' summaries and the simulator's truth.
+"$python" - "$work" <<'EOF'
+import json, sys
+work = sys.argv[1]
+load = lambda name: json.load(open(f"{work}/{name}.json"))
+teach, guide = load("teach"), load("guide")
+teach_truth, guide_truth = load("teach_truth"), load("guide_truth")
+figures = {
+    "teach completed": teach["completed"],
+    "teach nodes (planned)": f'{teach["nodes"]} ({teach["planned_nodes"]})',
+    "teach distance m": round(teach["distance_m"], 2),
+    "teach lateral p95 m": round(teach_truth.get("lateral_p95_m", float("nan")), 4),
+    "teach curb contacts": teach_truth["curb_contacts"],
+    "guide completed": guide["completed"],
+    "guide arrival error m": round(guide_truth["arrival_error_m"], 3),
+    "guide lateral rms m": round(guide_truth.get("lateral_rms_m", float("nan")), 4),
+    "guide lateral p95 m": round(guide_truth.get("lateral_p95_m", float("nan")), 4),
+    "guide curb contacts": guide_truth["curb_contacts"],
+    "min curb clearance m": round(min(teach_truth["min_curb_clearance_m"],
+                                      guide_truth["min_curb_clearance_m"]), 3),
+    "left sidewalk": teach_truth["left_sidewalk"] or guide_truth["left_sidewalk"],
+    "watchdog stops (teach, guide)": (teach_truth["watchdog_stops"], guide_truth["watchdog_stops"]),
+    "latency ms p50 / p95 (guide, sim time)":
+        (round(guide.get("latency_ms_p50", -1), 1), round(guide.get("latency_ms_p95", -1), 1)),
+    "inputs refused (teach, guide)": (teach["health"]["refused"], guide["health"]["refused"]),
+}
+for k, v in figures.items():
+    print(f"  {k}: {v}")
+failures = []
+if not teach["completed"]: failures.append("teach did not complete: " + teach["reason"])
+if not guide["completed"]: failures.append("guide did not arrive: " + guide["reason"])
+if teach_truth["curb_contacts"] or guide_truth["curb_contacts"]: failures.append("curb contact")
+if teach_truth["left_sidewalk"] or guide_truth["left_sidewalk"]: failures.append("left the sidewalk")
+# The CLI's acceptance on straight_short: arrival within 0.3 m, lateral error on curb stretches
+# within 5 cm (p95) in the guide phase and 2 cm in the teach phase.
+if guide_truth["arrival_error_m"] > 0.3: failures.append("arrival error above 0.3 m")
+if guide_truth.get("lateral_p95_m", 1.0) > 0.05: failures.append("guide lateral p95 above 5 cm")
+if teach_truth.get("lateral_p95_m", 1.0) > 0.02: failures.append("teach lateral p95 above 2 cm")
+if failures:
+    print("integration: " + "; ".join(failures), file=sys.stderr)
+    sys.exit(1)
+print("integration: passed")
+EOF
