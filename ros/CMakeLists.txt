@@ -7,10 +7,29 @@
 # includes them is a C++17 library (omniguide_ros_io) behind headers without ROS in them
 # (robot_handle.h, node_io.h); the two mains are C++20 and use the missions.
 
-add_library(omniguide_ros_io STATIC conversions.cc ros_robot.cc node_io.cc)
+# rosbag_storage's pkg-config file needs a pluginlib.pc that Debian 12 does not ship, and its
+# bag.h includes pluginlib, whose Debian package is ROS 2's (headers one level down, needing
+# class_loader, rcpputils, rcutils and ament_index_cpp): found here by hand.
+find_library(OMNIGUIDE_ROSBAG_STORAGE rosbag_storage REQUIRED)
+find_library(OMNIGUIDE_ROSLZ4 roslz4 REQUIRED)
+set(OMNIGUIDE_ROSBAG_INCLUDES /usr/include/pluginlib /usr/include/class_loader
+    /usr/include/rcpputils /usr/include/rcutils /usr/include/ament_index_cpp)
+add_library(omniguide_ros_io STATIC conversions.cc ros_robot.cc node_io.cc bag_io.cc)
 set_target_properties(omniguide_ros_io PROPERTIES CXX_STANDARD 17)
 target_include_directories(omniguide_ros_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(omniguide_ros_io PUBLIC omniguide PRIVATE PkgConfig::OMNIGUIDE_ROS_DEPS)
+target_include_directories(omniguide_ros_io SYSTEM PRIVATE ${OMNIGUIDE_ROSBAG_INCLUDES})
+target_link_libraries(omniguide_ros_io PUBLIC omniguide
+                      PRIVATE PkgConfig::OMNIGUIDE_ROS_DEPS nlohmann_json::nlohmann_json
+                              ${OMNIGUIDE_ROSBAG_STORAGE} ${OMNIGUIDE_ROSLZ4})
+
+# `omniguide replay` (C++20: it runs the missions), linked into the CLI.
+add_library(omniguide_ros_replay STATIC replay.cc)
+target_include_directories(omniguide_ros_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(omniguide_ros_replay PRIVATE omniguide_ros_io nlohmann_json::nlohmann_json
+                      fmt::fmt)
+target_link_libraries(omniguide_cli PRIVATE omniguide_ros_replay)
+target_compile_definitions(omniguide_cli PRIVATE OMNIGUIDE_WITH_ROS=1)
 
 foreach(node omniguide_ros omniguide_sim_ros)
   if(node STREQUAL "omniguide_ros")
@@ -35,7 +54,7 @@ if(OMNIGUIDE_BUILD_TESTS)
     add_test(NAME ros_integration
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/integration.sh
                      $<TARGET_FILE:omniguide_ros> $<TARGET_FILE:omniguide_sim_ros>
-                     ${PROJECT_SOURCE_DIR})
+                     $<TARGET_FILE:omniguide_cli> ${PROJECT_SOURCE_DIR})
     set_tests_properties(ros_integration PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
   endif()
 endif()

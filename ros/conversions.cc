@@ -96,9 +96,11 @@ SonarConversion SonarFromCloud(const sensor_msgs::PointCloud& cloud, double stam
         continue;
       }
     }
+    const Eigen::Vector2d axis(std::cos(ring[which].heading), std::sin(ring[which].heading));
     const double range = (point - ring[which].position_base).norm();
-    if (!(range > 0.0)) {
-      reject("point " + std::to_string(i) + " has no range");
+    if (!(range > 0.0) || (point - ring[which].position_base).dot(axis) <= 0.0) {
+      reject("point " + std::to_string(i) + " is not in front of transducer " +
+             std::to_string(which) + " (a negative or zero range)");
       continue;
     }
     double reading_stamp = stamp;

@@ -101,8 +101,15 @@ TEST(RosConversionsTest, GarbageSonarPointsAreDroppedWithTheReason) {
   cloud.points[2].x = std::nanf("");
   cloud.channels[0].values[5] = 17.0f;  // no such transducer
   cloud.channels[1].values[6] = 0.5f;   // stamped in the future
+  // A negative range: the point behind transducer 8 (rear, facing back).
+  const auto& mount = robot::PioneerSonarRing()[8];
+  cloud.points[8].x = static_cast<float>(mount.position_base.x() + 0.5 * std::cos(mount.heading));
+  cloud.points[8].y = static_cast<float>(mount.position_base.y() + 0.5 * std::sin(mount.heading));
+  cloud.points[8].x -= static_cast<float>(1.0 * std::cos(mount.heading));
+  cloud.points[8].y -= static_cast<float>(1.0 * std::sin(mount.heading));
   const SonarConversion c = SonarFromCloud(cloud, 10.0, 5.0);
-  EXPECT_EQ(c.rejected, 3);
+  EXPECT_EQ(c.rejected, 4);
+  EXPECT_FALSE(c.present[8]);
   EXPECT_NE(c.first_rejection.find("point 2 is not finite"), std::string::npos);
   EXPECT_FALSE(c.present[2]);
   EXPECT_FALSE(c.present[6]);

@@ -16,8 +16,10 @@
 
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <thread>
 
 #include "app/mission_setup.h"
+#include "mission_options.h"
 #include "node_io.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/mission/guide.h"
@@ -133,17 +135,44 @@ int Run(int argc, char** argv) {
       robot.Advance(dt, cycle_period);
     };
   };
+  // The run's parameters first on ~inputs, so a bag of it replays alone (omniguide replay).
+  const std::string calibration_path = io.Param("calibration", std::string());
+  const auto log_start = [&](json parameters) {
+    json start = {{"c", "start"},
+                  {"mode", mode},
+                  {"camera_yaml", inputs->camera_yaml},
+                  {"image_topic", robot_options.image_topic},
+                  {"parameters", parameters}};
+    if (!calibration_path.empty()) {
+      Expected<std::string> text = ReadFile(calibration_path);
+      if (text) start["calibration_yaml"] = *text;
+    }
+    robot.LogInput(start.dump());
+  };
+  if (io.Param("wait_for_recorder", false)) {
+    if (!robot.WaitForInputSubscriber(io.Param("recorder_timeout", 30.0))) {
+      io.Error("~wait_for_recorder: nothing subscribed to ~inputs");
+      return 1;
+    }
+    // Its subscription to the camera topic is made in the same pass; give the connections a
+    // moment, so the first frame the mission takes is in the bag.
+    std::this_thread::sleep_for(std::chrono::duration<double>(io.Param("recorder_settle", 1.0)));
+    io.Info("a recorder is on ~inputs");
+  }
   json summary;
   summary["mode"] = mode;
   bool completed = false;
   try {
     if (mode == "teach") {
-      mission::TeachOptions options;
-      options.follower.curb_on_right = curb_on_right;
-      options.perception.guide_line.curb_on_right = curb_on_right;
-      const double start_curb_distance = io.Param("start_curb_distance", 1.0);
-      options.follower.set_distance = start_curb_distance;
-      options.max_time = io.Param("max_time", options.max_time);
+      TeachParameters parameters;
+      parameters.start_curb_distance = io.Param("start_curb_distance", 1.0);
+      parameters.curb_on_right = curb_on_right;
+      parameters.max_time = io.Param("max_time", parameters.max_time);
+      const mission::TeachOptions options = TeachOptionsFor(parameters);
+      const double start_curb_distance = parameters.start_curb_distance;
+      log_start({{"start_curb_distance", parameters.start_curb_distance},
+                 {"curb_on_right", parameters.curb_on_right},
+                 {"max_time", parameters.max_time}});
       mission::TeachMission mission(robot, robot, robot, inputs->perception_camera,
                                     inputs->odometer.model, options);
       const auto observe = [&](const mission::CycleRecord& r) {
@@ -198,11 +227,15 @@ int Run(int argc, char** argv) {
         taught.push_back(Pose2{n.position.x(), n.position.y(), n.heading});
       }
       outputs.TaughtPath(taught);
-      mission::GuideOptions options;
-      options.follower.set_distance = map->set_distance;
-      options.sidewalk_width = io.Param("sidewalk_width", options.sidewalk_width);
-      options.max_time = io.Param("max_time", options.max_time);
-      options.safety.max_sonar_age = 1.0;
+      GuideParameters parameters;
+      parameters.sidewalk_width = io.Param("sidewalk_width", parameters.sidewalk_width);
+      parameters.max_time = io.Param("max_time", parameters.max_time);
+      parameters.max_odometry_age = io.Param("max_odometry_age", parameters.max_odometry_age);
+      const mission::GuideOptions options = GuideOptionsFor(parameters, *map);
+      log_start({{"sidewalk_width", parameters.sidewalk_width},
+                 {"max_time", parameters.max_time},
+                 {"max_odometry_age", parameters.max_odometry_age},
+                 {"map", map_path}});
       mission::GuideMission mission(robot, robot, robot, robot, inputs->perception_camera,
                                     inputs->odometer.model, *map, options);
       const auto observe = [&](const mission::GuideCycle& r) {

@@ -33,6 +33,11 @@ struct RosRobotOptions {
   /// s: Capture waits this long for a frame newer than the last one, then fails.
   double frame_wait = 0.5;
   robot::DriveLimits limits;
+  /// std_msgs/String on the node's private namespace (~inputs): every answer the missions got
+  /// from the robot, call by call, as one JSON object each (the frame's stamp, not its pixels,
+  /// which are on image_topic). A bag of it and of image_topic is what `omniguide replay`
+  /// re-runs bit for bit. Empty: not published.
+  std::string inputs_topic = "inputs";
   bool IsValid(std::string* error) const;
 };
 
@@ -63,6 +68,11 @@ class RosRobotHandle : public robot::OmniCamera,
   /// s of ROS time from the stamp of the frame the last Capture returned until now (NaN
   /// before the first).
   virtual double SinceLastFrameStamp() const = 0;
+  /// Publishes a JSON object on the inputs topic, in order with the calls' own (the run's
+  /// parameters at its start, for the replay).
+  virtual void LogInput(const std::string& json) = 0;
+  /// Waits until something subscribes to the inputs topic (a recorder), or `timeout` s (wall).
+  virtual bool WaitForInputSubscriber(double timeout) const = 0;
 };
 
 /// Subscribes and advertises on the options' topics. ros::init must have run (NodeIo).

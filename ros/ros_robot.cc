@@ -1,6 +1,9 @@
 #include "ros_robot.h"
 
 #include <std_msgs/Float64.h>
+#include <std_msgs/String.h>
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <thread>
@@ -41,11 +44,36 @@ RosRobot::RosRobot(ros::NodeHandle& node, const RosRobotOptions& options)
                               ros::TransportHints().tcpNoDelay());
   cmd_vel_pub_ = node.advertise<geometry_msgs::Twist>(options_.cmd_vel_topic, 1);
   exposure_pub_ = node.advertise<std_msgs::Float64>(options_.exposure_topic, 1, /*latch=*/true);
+  if (!options_.inputs_topic.empty()) {
+    ros::NodeHandle local("~");
+    // Deep: a recorder must not lose one (the replay follows the calls one by one).
+    inputs_pub_ = local.advertise<std_msgs::String>(options_.inputs_topic, 1000);
+  }
   last_command_wall_ = std::chrono::steady_clock::now();
   cycle_start_ = start_;
 }
 
-robot::Time RosRobot::Now() const { return SessionTime(ros::Time::now()); }
+void RosRobot::LogInput(const std::string& json) {
+  if (!inputs_pub_) return;
+  std_msgs::String m;
+  m.data = json;
+  inputs_pub_.publish(m);
+}
+
+bool RosRobot::WaitForInputSubscriber(double timeout) const {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  while (inputs_pub_ && inputs_pub_.getNumSubscribers() == 0) {
+    if (!ros::ok() || std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+robot::Time RosRobot::Now() const {
+  const robot::Time t = SessionTime(ros::Time::now());
+  const_cast<RosRobot*>(this)->LogInput(nlohmann::json{{"c", "now"}, {"t", t}}.dump());
+  return t;
+}
 
 void RosRobot::OnImage(const sensor_msgs::ImageConstPtr& message) {
   {
@@ -78,25 +106,32 @@ void RosRobot::OnOdometry(const nav_msgs::OdometryConstPtr& message) {
 
 void RosRobot::OnSonar(const sensor_msgs::PointCloudConstPtr& message) {
   std::lock_guard<std::mutex> lock(mutex_);
+  // Garbage (a reading that is not finite or not positive, a stamp out of order) makes the
+  // whole ring untrustworthy until a clean message comes: every reading is made older than
+  // any sonar age the missions accept, so the supervisor stops the robot in this cycle
+  // ("sonar is silent", the refusal in the node's state), and the next clean message
+  // restores it.
+  const auto distrust = [&](const std::string& why, int count) {
+    health_.refused += count;
+    health_.last_refusal = "sonar: " + why;
+    for (int k = 0; k < robot::kSonarCount; ++k) scan_.stamps[k] = -1e9;
+  };
   if (message->header.stamp < last_sonar_stamp_) {
-    ++health_.refused;
-    health_.last_refusal = "sonar: stamp earlier than the previous message's";
+    distrust("stamp earlier than the previous message's", 1);
     return;
   }
   const SonarConversion converted =
       SonarFromCloud(*message, SessionTime(message->header.stamp), options_.sonar_max_range);
+  last_sonar_stamp_ = message->header.stamp;
   if (converted.rejected > 0) {
-    health_.refused += converted.rejected;
-    health_.last_refusal = "sonar: " + converted.first_rejection;
+    distrust(converted.first_rejection, converted.rejected);
+    return;
   }
-  // A transducer keeps its last good reading (and stamp) until it reports again: a garbage
-  // reading leaves it to go stale, which the missions' supervisor stops for.
   for (int k = 0; k < robot::kSonarCount; ++k) {
     if (!converted.present[k]) continue;
     scan_.ranges[k] = converted.scan.ranges[k];
     scan_.stamps[k] = converted.scan.stamps[k];
   }
-  last_sonar_stamp_ = message->header.stamp;
   ++health_.sonar;
 }
 
@@ -110,11 +145,12 @@ Expected<robot::OmniFrame> RosRobot::Capture() {
   while (!fresh()) {
     if (!ros::ok()) return Error::Runtime("camera: ROS is shutting down");
     if (ros::Time::now() >= deadline) {
-      return Error::Runtime(
+      return CaptureFailed(
           latest_image_ ? "camera: no new frame on " + options_.image_topic + " for " +
                               std::to_string(options_.frame_wait) + " s (last stamped " +
                               std::to_string(SessionTime(latest_image_->header.stamp)) + " s)"
-                        : "camera: no frame on " + options_.image_topic + " yet");
+                        : "camera: no frame on " + options_.image_topic + " yet",
+          lock);
     }
     arrived_.wait_for(lock, std::chrono::milliseconds(2));
   }
@@ -124,17 +160,36 @@ Expected<robot::OmniFrame> RosRobot::Capture() {
   lock.unlock();
   Expected<cv::Mat> bgr = FrameFromImage(*image);
   if (!bgr) {
-    std::lock_guard<std::mutex> relock(mutex_);
+    std::unique_lock<std::mutex> relock(mutex_);
     ++health_.refused;
     health_.last_refusal = "camera: " + bgr.error().message;
-    return Error::Runtime("camera: " + bgr.error().message);
+    return CaptureFailed("camera: " + bgr.error().message, relock);
   }
-  return robot::OmniFrame{SessionTime(image->header.stamp), std::move(*bgr), exposure};
+  const robot::Time stamp = SessionTime(image->header.stamp);
+  LogInput(nlohmann::json{{"c", "capture"},
+                          {"ok", true},
+                          {"sec", image->header.stamp.sec},
+                          {"nsec", image->header.stamp.nsec},
+                          {"stamp", stamp},
+                          {"exposure", exposure}}
+               .dump());
+  return robot::OmniFrame{stamp, std::move(*bgr), exposure};
+}
+
+Error RosRobot::CaptureFailed(const std::string& why, std::unique_lock<std::mutex>& lock) {
+  lock.unlock();
+  LogInput(nlohmann::json{{"c", "capture"}, {"ok", false}, {"error", why}}.dump());
+  return Error::Runtime(why);
 }
 
 double RosRobot::exposure() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return exposure_;
+  double e;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    e = exposure_;
+  }
+  const_cast<RosRobot*>(this)->LogInput(nlohmann::json{{"c", "exposure"}, {"v", e}}.dump());
+  return e;
 }
 
 Status RosRobot::SetExposure(double exposure) {
@@ -143,6 +198,7 @@ Status RosRobot::SetExposure(double exposure) {
     return Error::InvalidInput("exposure " + std::to_string(exposure) + " outside [" +
                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
+  LogInput(nlohmann::json{{"c", "set_exposure"}, {"v", exposure}}.dump());
   std_msgs::Float64 request;
   request.data = exposure;
   exposure_pub_.publish(request);
@@ -169,19 +225,46 @@ Status RosRobot::Command(const robot::VelocityCommand& command) {
 }
 
 robot::Odometry RosRobot::ReadOdometry() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (odometry_) return *odometry_;
-  // Nothing yet: not finite, so the missions treat it as unusable.
-  robot::Odometry none;
-  none.stamp = -1e9;
-  none.pose = Pose2{std::nan(""), std::nan(""), std::nan("")};
-  none.distance = std::nan("");
-  return none;
+  robot::Odometry o;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (odometry_) {
+      o = *odometry_;
+    } else {
+      // Nothing yet: not finite, so the missions treat it as unusable.
+      o.stamp = -1e9;
+      o.pose = Pose2{std::nan(""), std::nan(""), std::nan("")};
+      o.distance = std::nan("");
+    }
+  }
+  const auto number = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  const_cast<RosRobot*>(this)->LogInput(nlohmann::json{
+      {"c", "odometry"},
+      {"stamp", o.stamp},
+      {"x", number(o.pose.x)},
+      {"y", number(o.pose.y)},
+      {"yaw", number(o.pose.yaw)},
+      {"distance", number(o.distance)},
+      {"v", o.velocity.linear},
+      {"w", o.velocity.angular}}.dump());
+  return o;
 }
 
 robot::SonarScan RosRobot::Read() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return scan_;
+  robot::SonarScan scan;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    scan = scan_;
+  }
+  nlohmann::json ranges = nlohmann::json::array(), stamps = nlohmann::json::array();
+  for (int k = 0; k < robot::kSonarCount; ++k) {
+    ranges.push_back(scan.ranges[k] ? nlohmann::json(*scan.ranges[k]) : nlohmann::json(nullptr));
+    stamps.push_back(scan.stamps[k]);
+  }
+  LogInput(nlohmann::json{{"c", "sonar"}, {"ranges", ranges}, {"stamps", stamps}}.dump());
+  return scan;
 }
 
 void RosRobot::Advance(double seconds, double cycle_period) {

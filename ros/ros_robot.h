@@ -39,17 +39,21 @@ class RosRobot : public RosRobotHandle {
   void PublishStop() override;
   InputHealth health() const override;
   double SinceLastFrameStamp() const override;
+  void LogInput(const std::string& json) override;
+  bool WaitForInputSubscriber(double timeout) const override;
 
  private:
   void OnImage(const sensor_msgs::ImageConstPtr& message);
   void OnOdometry(const nav_msgs::OdometryConstPtr& message);
   void OnSonar(const sensor_msgs::PointCloudConstPtr& message);
   double SessionTime(const ros::Time& stamp) const { return (stamp - start_).toSec(); }
+  /// Logs the failed capture (unlocking `lock` first) and returns its error.
+  Error CaptureFailed(const std::string& why, std::unique_lock<std::mutex>& lock);
 
   RosRobotOptions options_;
   ros::Time start_;
   ros::Subscriber image_sub_, odometry_sub_, sonar_sub_;
-  ros::Publisher cmd_vel_pub_, exposure_pub_;
+  ros::Publisher cmd_vel_pub_, exposure_pub_, inputs_pub_;
 
   mutable std::mutex mutex_;
   mutable std::condition_variable arrived_;

@@ -13,6 +13,8 @@ packages=(
   libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   libvisualization-msgs-dev libstd-msgs-dev libros-rosgraph-msgs-dev librosbag-storage-dev
   python3-rosmaster python3-rosparam python3-rostopic python3-rosbag
+  # rosbag's bag.h includes pluginlib, which Debian 12 packages from ROS 2 (ros/CMakeLists.txt).
+  pluginlib-dev libclass-loader-dev librcpputils-dev libament-index-cpp-dev
 )
 
 missing=()

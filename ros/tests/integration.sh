@@ -5,25 +5,32 @@
 # master is not reachable, or a run misses the acceptance figures; cleans up every process it
 # started.
 #
-#   ros/tests/integration.sh OMNIGUIDE_ROS OMNIGUIDE_SIM_ROS SOURCE_DIR [OUT_DIR]
+#   ros/tests/integration.sh OMNIGUIDE_ROS OMNIGUIDE_SIM_ROS OMNIGUIDE SOURCE_DIR [OUT_DIR]
+#
+# The teach run is recorded with `rosbag record` (the camera topic and the node's ~inputs) and
+# replayed with `omniguide replay`; the replayed map's nodes must equal the live map's.
 #
 # OUT_DIR (default: a temporary directory, removed afterwards) keeps the map, the summaries,
 # the truth files and the logs. Environment: WORLD (default config/worlds/straight_short.yaml),
-# SEED (default 1; the guide run uses SEED + 100, as `omniguide guide` does).
+# SEED (default 1; the guide run uses SEED + 100, as `omniguide guide` does), CLOCK (sim, the
+# default: sim time from /clock; wall: no /clock, every message stamped with the wall clock
+# as it is sent, which is how ros/tests/latency.sh measures frame-to-command latency).
 set -euo pipefail
 
-if [[ $# -lt 3 ]]; then
-  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
+if [[ $# -lt 4 ]]; then
+  sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 node="$1"
 sim="$2"
-src="$3"
-keep="${4:-}"
+cli="$3"
+src="$4"
+keep="${5:-}"
 world="${WORLD:-$src/config/worlds/straight_short.yaml}"
 seed="${SEED:-1}"
+clock="${CLOCK:-sim}"
 python=/usr/bin/python3
-for tool in rosmaster rosparam "$python"; do
+for tool in rosmaster rosparam /usr/lib/rosbag/record "$python"; do
   command -v "$tool" >/dev/null || { echo "integration: $tool not found" >&2; exit 1; }
 done
 
@@ -59,22 +66,47 @@ for _ in $(seq 100); do
   sleep 0.1
 done
 rosparam list >/dev/null 2>&1 || { echo "integration: master on port $port not reachable" >&2; exit 1; }
-rosparam set /use_sim_time true
-echo "integration: master on 127.0.0.1:$port, sim time" >&2
+if [[ "$clock" == wall ]]; then
+  rosparam set /use_sim_time false
+  clock_args=(_wall_stamps:=true)
+else
+  rosparam set /use_sim_time true
+  clock_args=()
+fi
+echo "integration: master on 127.0.0.1:$port, $clock time" >&2
 
 # One phase: the simulator in the background, the node in the foreground until it ends.
 run_phase() {
   local phase="$1" phase_seed="$2"
   shift 2
   "$sim" __name:=sim _world:="$world" _phase:="$phase" _seed:="$phase_seed" \
-    _truth:="$work/${phase}_truth.json" "${sim_args[@]}" >"$work/sim_$phase.log" 2>&1 &
+    _truth:="$work/${phase}_truth.json" "${clock_args[@]}" "${sim_args[@]}" \
+    >"$work/sim_$phase.log" 2>&1 &
   local sim_pid=$!
   pids+=("$sim_pid")
   local start=$SECONDS
+  local recorder_pid=""
+  # (Command-line private parameters stay on the master: each phase sets its own.)
+  local node_args=(_wait_for_recorder:=false)
+  if [[ "$phase" == teach && "${RECORD:-1}" == 1 ]]; then
+    # rosbag record, by the recorder it runs: Debian's `rosbag` wrapper (Python 3.11) dies in
+    # its own SIGINT handler, though the recorder under it closes the bag. A big buffer: 5.8 MB
+    # frames at 5 Hz must not be dropped.
+    /usr/lib/rosbag/record --buffsize=2048 -O "$work/teach.bag" /camera/image_raw \
+      /omniguide/inputs >"$work/rosbag_record.log" 2>&1 &
+    recorder_pid=$!
+    pids+=("$recorder_pid")
+    node_args=(_wait_for_recorder:=true)
+  fi
   local node_status=0
   "$node" __name:=omniguide _mode:="$phase" _map:="$work/map.json" \
-    _summary:="$work/${phase}.json" _camera:="$src/config/thesis_camera.yaml" "$@" \
-    >"$work/node_$phase.log" 2>&1 || node_status=$?
+    _summary:="$work/${phase}.json" _camera:="$src/config/thesis_camera.yaml" \
+    "${node_args[@]}" "$@" >"$work/node_$phase.log" 2>&1 || node_status=$?
+  if [[ -n "$recorder_pid" ]]; then
+    kill -INT "$recorder_pid"
+    wait "$recorder_pid" || true
+    [[ -f "$work/teach.bag" ]] || { echo "integration: rosbag record wrote no teach.bag" >&2; exit 1; }
+  fi
   if ! kill -0 "$sim_pid" 2>/dev/null; then
     echo "integration: omniguide_sim_ros ($phase) died" >&2
     exit 1
@@ -95,6 +127,17 @@ run_phase() {
 
 sim_args=()
 run_phase teach "$seed"
+if [[ "${RECORD:-1}" == 1 ]]; then
+  # The recorded teach run, replayed offline: the same nodes, bit for bit.
+  replay_start=$SECONDS
+  "$cli" replay --bag "$work/teach.bag" --out "$work/replayed.json" --json \
+    >"$work/replay.json" 2>"$work/replay.log" || {
+    echo "integration: omniguide replay failed" >&2
+    exit 1
+  }
+  echo "integration: replayed teach.bag ($(du -m "$work/teach.bag" | cut -f1) MB) in" \
+    "$((SECONDS - replay_start)) s" >&2
+fi
 sim_args=(_reference:="$work/teach_truth.json")
 run_phase guide "$((seed + 100))"
 
@@ -120,13 +163,25 @@ figures = {
                                       guide_truth["min_curb_clearance_m"]), 3),
     "left sidewalk": teach_truth["left_sidewalk"] or guide_truth["left_sidewalk"],
     "watchdog stops (teach, guide)": (teach_truth["watchdog_stops"], guide_truth["watchdog_stops"]),
-    "latency ms p50 / p95 (guide, sim time)":
-        (round(guide.get("latency_ms_p50", -1), 1), round(guide.get("latency_ms_p95", -1), 1)),
+    "latency ms p50 / p95, teach": (round(teach.get("latency_ms_p50", -1), 1),
+                                     round(teach.get("latency_ms_p95", -1), 1)),
+    "latency ms p50 / p95, guide": (round(guide.get("latency_ms_p50", -1), 1),
+                                     round(guide.get("latency_ms_p95", -1), 1)),
     "inputs refused (teach, guide)": (teach["health"]["refused"], guide["health"]["refused"]),
 }
 for k, v in figures.items():
     print(f"  {k}: {v}")
 failures = []
+import os
+if os.path.exists(f"{work}/replayed.json"):
+    live, replayed = load("map"), load("replayed")
+    same = live["nodes"] == replayed["nodes"] and live["planned"] == replayed["planned"]
+    worst = max((abs(a[k] - b[k]) for a, b in zip(live["nodes"], replayed["nodes"])
+                 for k in ("x", "y")), default=0.0)
+    print(f"  replay: {len(replayed['nodes'])} nodes, identical to the live map: {same}"
+          f" (largest difference {worst:.3g} m)")
+    if not same or len(live["nodes"]) != len(replayed["nodes"]):
+        failures.append("the replayed map differs from the live map")
 if not teach["completed"]: failures.append("teach did not complete: " + teach["reason"])
 if not guide["completed"]: failures.append("guide did not arrive: " + guide["reason"])
 if teach_truth["curb_contacts"] or guide_truth["curb_contacts"]: failures.append("curb contact")

@@ -12,6 +12,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "app/cli_hooks.h"
 #include "app/demo.h"
 #include "app/guide.h"
 #include "app/learn.h"
@@ -34,6 +35,16 @@
 #include "app/verbs.h"
 
 namespace omniguide::app {
+
+namespace {
+ReplayHandler& ReplayHandlerSlot() {
+  static ReplayHandler handler;
+  return handler;
+}
+}  // namespace
+
+void SetReplayHandler(ReplayHandler handler) { ReplayHandlerSlot() = std::move(handler); }
+const ReplayHandler& GetReplayHandler() { return ReplayHandlerSlot(); }
 
 using support::DefaultCameraPath;
 
@@ -359,6 +370,25 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
                       "node_error_max_m, node_error_max_model_only_m, "
                       "node_error_max_uncorrected_m, wall_s, sim_s)");
 
+  ReplayRequest replay_args;
+  CLI::App* replay_cmd = app.add_subcommand(
+      "replay",
+      "Re-run a teach run recorded through ROS (rosbag of the node's ~inputs and the camera "
+      "topic) offline: perception on the recorded frames, the same mission, the same map.json "
+      "(docs/robot.md). Needs the ROS 1 adapter (built when ROS is installed)");
+  replay_cmd->add_option("--bag", replay_args.bag, "the recorded run.bag")->required();
+  replay_cmd->add_option("--out", replay_args.out, "map.json to write")->required();
+  replay_cmd->add_option("--figures", replay_args.figures,
+                         "directory for map_recorded.png and map_planned.png");
+  replay_cmd
+      ->add_option("--odometer-data", replay_args.odometer_data,
+                   "odometer deviations CSV the node used (default: the shipped table)")
+      ->check(CLI::ExistingFile);
+  replay_cmd->add_option("--inputs-topic", replay_args.inputs_topic,
+                         "the node's inputs topic in the bag (default: /omniguide/inputs)");
+  replay_cmd->add_flag("--json", replay_args.json,
+                       "print the summary as JSON (nodes, planned_nodes, frames_used, ...)");
+
   GuideArgs guide_args;
   CLI::App* guide_cmd = app.add_subcommand(
       "guide",
@@ -471,6 +501,14 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       guide_args.start_offset = *offset;
     }
     return RunGuide(guide_args, out, err);
+  }
+  if (replay_cmd->parsed()) {
+    if (!GetReplayHandler()) {
+      return Fail(io, Error::InvalidInput(
+                          "replay needs the ROS 1 adapter, and this omniguide was built without "
+                          "it: install ROS (scripts/install-deps.sh) and build again"));
+    }
+    return GetReplayHandler()(replay_args, out, err);
   }
   if (demo_cmd->parsed()) {
     if (demo_seed->count() > 0) demo_args.seed = seed_value;

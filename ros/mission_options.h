@@ -1,0 +1,44 @@
+// The mission options omniguide_ros runs with, in one place: the live node and `omniguide
+// replay` (which must run the very same mission on a recorded run) both build them here.
+#pragma once
+
+#include "omniguide/mission/guide.h"
+#include "omniguide/mission/teach.h"
+#include "omniguide/nav/path_map.h"
+
+namespace omniguide::ros_adapter {
+
+struct TeachParameters {
+  double start_curb_distance = 1.0;  ///< m: where the robot stands from the curb at the start
+  bool curb_on_right = true;
+  double max_time = 900.0;  ///< s
+};
+
+inline mission::TeachOptions TeachOptionsFor(const TeachParameters& p) {
+  mission::TeachOptions options;
+  options.follower.curb_on_right = p.curb_on_right;
+  options.perception.guide_line.curb_on_right = p.curb_on_right;
+  options.follower.set_distance = p.start_curb_distance;
+  options.max_time = p.max_time;
+  return options;
+}
+
+struct GuideParameters {
+  double sidewalk_width = 3.0;  ///< m: the map does not learn it
+  double max_time = 900.0;      ///< s
+  /// s: odometry older than this stops the robot. RosAria publishes its pose at 10 Hz: three
+  /// missed messages (the simulator's supervisor default is 0.5 s).
+  double max_odometry_age = 0.3;
+};
+
+inline mission::GuideOptions GuideOptionsFor(const GuideParameters& p, const nav::PathMap& map) {
+  mission::GuideOptions options;
+  options.follower.set_distance = map.set_distance;
+  options.sidewalk_width = p.sidewalk_width;
+  options.max_time = p.max_time;
+  options.safety.max_sonar_age = 1.0;
+  options.safety.max_odometry_age = p.max_odometry_age;
+  return options;
+}
+
+}  // namespace omniguide::ros_adapter
