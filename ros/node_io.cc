@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <atomic>
 #include <csignal>
+#include <limits>
 #include <mutex>
 
 #include "conversions.h"
@@ -298,6 +299,31 @@ void SimOutputs::Sonar(const robot::SonarScan& scan, double t, double max_range)
   sensor_msgs::PointCloud cloud = CloudFromSonar(scan, t, max_range);
   cloud.header.stamp = impl_->Stamp(t);
   cloud.header.frame_id = "base_link";
+  impl_->sonar.publish(cloud);
+}
+
+void SimOutputs::SonarGarbage(const robot::SonarScan& scan, double t, double max_range, int kind) {
+  sensor_msgs::PointCloud cloud = CloudFromSonar(scan, t, max_range);
+  cloud.header.stamp = impl_->Stamp(t);
+  cloud.header.frame_id = "base_link";
+  switch (kind % 3) {
+    case 0:
+      cloud.points[4].x = std::numeric_limits<float>::quiet_NaN();
+      break;
+    case 1: {
+      // Transducer 11 (rear) reading -0.5 m: its point half a metre in front of the robot's
+      // rear, behind the transducer.
+      const auto& mount = robot::PioneerSonarRing()[11];
+      cloud.points[11].x =
+          static_cast<float>(mount.position_base.x() - 0.5 * std::cos(mount.heading));
+      cloud.points[11].y =
+          static_cast<float>(mount.position_base.y() - 0.5 * std::sin(mount.heading));
+      break;
+    }
+    default:
+      cloud.header.stamp = impl_->Stamp(t - 1.0);
+      break;
+  }
   impl_->sonar.publish(cloud);
 }
 

@@ -94,6 +94,9 @@ class SimOutputs {
   void Image(const cv::Mat& bgr, double t, int sequence);
   void Odometry(const Pose2& pose, const robot::VelocityCommand& velocity, double t);
   void Sonar(const robot::SonarScan& scan, double t, double max_range);
+  /// The scan with garbage in it, by `kind` % 3: a NaN point, a point behind its transducer
+  /// (a negative range), a stamp a second earlier than the last message's.
+  void SonarGarbage(const robot::SonarScan& scan, double t, double max_range, int kind);
   void Truth(const Pose2& pose, const std::optional<Eigen::Vector2d>& person, double t);
   /// The newest cmd_vel and its arrival (sim time, as passed to Clock), if any came.
   struct Twist {

@@ -76,6 +76,7 @@ int Run(int argc, char** argv) {
   robot_options.cmd_vel_topic = io.Param("cmd_vel_topic", robot_options.cmd_vel_topic);
   robot_options.exposure_topic = io.Param("exposure_topic", robot_options.exposure_topic);
   robot_options.frame_wait = io.Param("frame_wait", robot_options.frame_wait);
+  robot_options.late_frame = io.Param("late_frame", robot_options.late_frame);
   std::string reason;
   if (!robot_options.IsValid(&reason)) {
     io.Error(reason);

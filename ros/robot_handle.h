@@ -30,7 +30,11 @@ struct RosRobotOptions {
   double exposure_settle = 0.1;
   std::pair<double, double> exposure_range{0.05, 8.0};
   double sonar_max_range = 5.0;  ///< m: ARIA's no-echo reading
-  /// s: Capture waits this long for a frame newer than the last one, then fails.
+  /// s: a cycle waits this long past its end for its frame (half a 5 Hz frame period), and
+  /// its Capture then fails at once if none came: the cycle's supervisor stops the robot for
+  /// the missing frame in that very cycle.
+  double late_frame = 0.1;
+  /// s: after an exposure change Capture waits this long for a frame that has it.
   double frame_wait = 0.5;
   robot::DriveLimits limits;
   /// std_msgs/String on the node's private namespace (~inputs): every answer the missions got
@@ -56,7 +60,7 @@ class RosRobotHandle : public robot::OmniCamera,
   /// The missions' advance(dt): lets dt of ROS time pass. At the end of a cycle (dt summed
   /// since the cycle began reaching cycle_period) it waits, from half a cycle early, for a
   /// frame newer than the last one captured (the cycle locks onto the camera, so no frame is
-  /// left waiting), or for frame_wait past the cycle's end.
+  /// left waiting), or for late_frame past the cycle's end.
   virtual void Advance(double seconds, double cycle_period) = 0;
   /// Blocks until a frame and an odometry message have arrived, or `timeout` s (wall).
   virtual Status WaitForData(double timeout) const = 0;

@@ -29,6 +29,9 @@ bool RosRobotOptions::IsValid(std::string* error) const {
   }
   if (!(sonar_max_range > 0.0)) return fail("sonar_max_range must be > 0 m");
   if (!(frame_wait > 0.0 && frame_wait <= 10.0)) return fail("frame_wait must be in (0, 10] s");
+  if (!(late_frame >= 0.0 && late_frame <= frame_wait)) {
+    return fail("late_frame must be in [0, frame_wait] s");
+  }
   return limits.IsValid(error);
 }
 
@@ -51,6 +54,7 @@ RosRobot::RosRobot(ros::NodeHandle& node, const RosRobotOptions& options)
   }
   last_command_wall_ = std::chrono::steady_clock::now();
   cycle_start_ = start_;
+  exposure_history_.emplace_back(ros::Time(0, 1), exposure_);
 }
 
 void RosRobot::LogInput(const std::string& json) {
@@ -137,17 +141,24 @@ void RosRobot::OnSonar(const sensor_msgs::PointCloudConstPtr& message) {
 
 Expected<robot::OmniFrame> RosRobot::Capture() {
   std::unique_lock<std::mutex> lock(mutex_);
-  const ros::Time deadline = ros::Time::now() + ros::Duration(options_.frame_wait);
+  // Right after a cycle's end the cycle has already waited for its frame (Advance): a frame
+  // still missing is missing, and the newest frame is taken with the exposure it was taken
+  // at (exposure_history_). Otherwise (the calibration's grabs after setting an exposure)
+  // the frame must have the exposure just set, a frame period or two away.
+  const bool in_cycle = cycle_waited_;
+  cycle_waited_ = false;
+  const double wait = in_cycle ? 0.0 : options_.frame_wait;
+  const ros::Time deadline = ros::Time::now() + ros::Duration(wait);
   const auto fresh = [&] {
     return latest_image_ && latest_image_->header.stamp > returned_stamp_ &&
-           latest_image_->header.stamp >= exposure_ready_;
+           (in_cycle || latest_image_->header.stamp >= exposure_ready_);
   };
   while (!fresh()) {
     if (!ros::ok()) return Error::Runtime("camera: ROS is shutting down");
     if (ros::Time::now() >= deadline) {
       return CaptureFailed(
           latest_image_ ? "camera: no new frame on " + options_.image_topic + " for " +
-                              std::to_string(options_.frame_wait) + " s (last stamped " +
+                              std::to_string(wait) + " s (last stamped " +
                               std::to_string(SessionTime(latest_image_->header.stamp)) + " s)"
                         : "camera: no frame on " + options_.image_topic + " yet",
           lock);
@@ -156,7 +167,11 @@ Expected<robot::OmniFrame> RosRobot::Capture() {
   }
   const sensor_msgs::ImageConstPtr image = latest_image_;
   returned_stamp_ = image->header.stamp;
-  const double exposure = exposure_;
+  // The exposure the frame was taken at: the last one set that was ready by its stamp.
+  double exposure = exposure_history_.front().second;
+  for (const auto& [ready, value] : exposure_history_) {
+    if (ready <= image->header.stamp) exposure = value;
+  }
   lock.unlock();
   Expected<cv::Mat> bgr = FrameFromImage(*image);
   if (!bgr) {
@@ -205,6 +220,11 @@ Status RosRobot::SetExposure(double exposure) {
   std::lock_guard<std::mutex> lock(mutex_);
   exposure_ = exposure;
   exposure_ready_ = ros::Time::now() + ros::Duration(options_.exposure_settle);
+  exposure_history_.emplace_back(exposure_ready_, exposure);
+  // Only what a frame still to come could have been taken with.
+  while (exposure_history_.size() > 2 && exposure_history_[1].first <= returned_stamp_) {
+    exposure_history_.pop_front();
+  }
   return Status::Ok();
 }
 
@@ -280,7 +300,7 @@ void RosRobot::Advance(double seconds, double cycle_period) {
   // the cycle is for, and taking it as it arrives keeps the latency to the processing (a
   // frame that waited for a fixed-rate cycle would be up to a cycle old).
   const ros::Time earliest = target - ros::Duration(0.5 * cycle_period);
-  const ros::Time latest = target + ros::Duration(options_.frame_wait);
+  const ros::Time latest = target + ros::Duration(options_.late_frame);
   while (ros::ok()) {
     const ros::Time now = ros::Time::now();
     const bool new_frame = latest_image_ && latest_image_->header.stamp > returned_stamp_ &&
@@ -290,6 +310,7 @@ void RosRobot::Advance(double seconds, double cycle_period) {
   }
   cycle_start_ = ros::Time::now();
   elapsed_ = 0.0;
+  cycle_waited_ = true;
 }
 
 Status RosRobot::WaitForData(double timeout) const {

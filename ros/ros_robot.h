@@ -7,6 +7,7 @@
 #include <sensor_msgs/PointCloud.h>
 
 #include <condition_variable>
+#include <deque>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -65,10 +66,13 @@ class RosRobot : public RosRobotHandle {
   ros::Time last_sonar_stamp_;
   double exposure_ = 1.0;
   ros::Time exposure_ready_;  ///< frames stamped before this may not have exposure_ yet
+  /// (ready from, exposure) of each exposure set, oldest first.
+  std::deque<std::pair<ros::Time, double>> exposure_history_;
   robot::VelocityCommand last_command_;
   std::chrono::steady_clock::time_point last_command_wall_;
   ros::Time cycle_start_;
-  double elapsed_ = 0.0;  ///< s of advance since cycle_start_
+  double elapsed_ = 0.0;       ///< s of advance since cycle_start_
+  bool cycle_waited_ = false;  ///< Advance ended a cycle and nothing was captured since
   InputHealth health_;
 };
 

@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "app/mission_setup.h"
@@ -73,6 +74,37 @@ int Run(int argc, char** argv) {
     io.Error("~rate >= 0, ~frame_rate, ~odometry_rate and ~watchdog > 0");
     return 2;
   }
+  // Faults through ROS (issue 13): "START,DURATION" in sim s for each; the camera topic
+  // silent, the odometry topic silent, the sonar topic sending garbage (NaN points, points
+  // behind their transducer, stamps out of order, in turn).
+  struct Fault {
+    std::string kind;
+    double start = 0.0, end = 0.0;
+    std::optional<double> stopped, moving;  // sim s: first zero twist after start, first
+                                            // non-zero one after end
+    bool Active(double t) const { return t >= start && t < end; }
+  };
+  std::vector<Fault> faults;
+  for (const std::string kind : {"camera_stop", "odometry_stop", "sonar_garbage"}) {
+    const std::string spec = io.Param("fault_" + kind, std::string());
+    if (spec.empty()) continue;
+    double start = 0.0, duration = 0.0;
+    char comma = 0;
+    std::istringstream in(spec);
+    if (!(in >> start >> comma >> duration) || comma != ',' || !(start >= 0.0) ||
+        !(duration > 0.0)) {
+      io.Error("~fault_" + kind + " must be START,DURATION (s), not '" + spec + "'");
+      return 2;
+    }
+    faults.push_back({kind, start, start + duration, std::nullopt, std::nullopt});
+  }
+  const auto active = [&](const std::string& kind, double t) {
+    for (const Fault& f : faults) {
+      if (f.kind == kind && f.Active(t)) return true;
+    }
+    return false;
+  };
+  int garbage_sent = 0;
   std::vector<Eigen::Vector2d> reference;
   if (!reference_path.empty()) {
     Expected<std::string> text = ReadFile(reference_path);
@@ -148,22 +180,39 @@ int Run(int argc, char** argv) {
     if (Status s = sim.drive().Command(command); !s) {
       io.Warn("command refused: " + s.error().message);
     }
+    // How the node answered each fault: the first zero twist it sent after the fault began,
+    // and the first moving one after it ended.
+    if (twist.count > 0) {
+      const bool zero = twist.command.linear == 0.0 && twist.command.angular == 0.0;
+      for (Fault& f : faults) {
+        if (!f.stopped && t >= f.start && zero && twist.received >= f.start) f.stopped = t;
+        if (f.stopped && !f.moving && t >= f.end && !zero && twist.received >= f.end) {
+          f.moving = t;
+        }
+      }
+    }
     if (t >= next_frame - 1e-9) {
       next_frame += 1.0 / frame_rate;
-      Expected<robot::OmniFrame> frame = sim.camera().Capture();
-      if (frame) ros_out.Image(frame->image, t, frames++);
+      if (!active("camera_stop", t)) {
+        Expected<robot::OmniFrame> frame = sim.camera().Capture();
+        if (frame) ros_out.Image(frame->image, t, frames++);
+      }
     }
     if (t >= next_odometry - 1e-9) {
       next_odometry += 1.0 / odometry_rate;
       const robot::Odometry o = sim.drive().ReadOdometry();
-      ros_out.Odometry(o.pose, o.velocity, t);
+      if (!active("odometry_stop", t)) ros_out.Odometry(o.pose, o.velocity, t);
       const sim::GuidedPersonModel* person = sim.guided_person();
       ros_out.Truth(sim.true_pose(),
                     person ? std::optional<Eigen::Vector2d>(person->position()) : std::nullopt, t);
     }
     if (t >= next_sonar - 1e-9) {
       next_sonar += 0.04;
-      ros_out.Sonar(sim.sonar().Read(), t, options.sonar.max_range);
+      if (active("sonar_garbage", t)) {
+        ros_out.SonarGarbage(sim.sonar().Read(), t, options.sonar.max_range, garbage_sent++);
+      } else {
+        ros_out.Sonar(sim.sonar().Read(), t, options.sonar.max_range);
+      }
     }
     if (t >= next_truth - 1e-9) {
       next_truth += 0.1;
@@ -201,6 +250,15 @@ int Run(int argc, char** argv) {
                 {"min_curb_clearance_m", route_truth.min_curb_clearance()},
                 {"left_sidewalk", route_truth.left_sidewalk()},
                 {"end", {sim.true_pose().x, sim.true_pose().y}}};
+  truth["faults"] = json::array();
+  for (const Fault& f : faults) {
+    truth["faults"].push_back(
+        {{"kind", f.kind},
+         {"start_s", f.start},
+         {"end_s", f.end},
+         {"stopped_after_s", f.stopped ? json(*f.stopped - f.start) : json(nullptr)},
+         {"moving_again_after_s", f.moving ? json(*f.moving - f.end) : json(nullptr)}});
+  }
   truth["true_path"] = json::array();
   for (const Eigen::Vector2d& p : true_path) truth["true_path"].push_back({p.x(), p.y()});
   if (!lateral.empty()) {

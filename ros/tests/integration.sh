@@ -8,7 +8,10 @@
 #   ros/tests/integration.sh OMNIGUIDE_ROS OMNIGUIDE_SIM_ROS OMNIGUIDE SOURCE_DIR [OUT_DIR]
 #
 # The teach run is recorded with `rosbag record` (the camera topic and the node's ~inputs) and
-# replayed with `omniguide replay`; the replayed map's nodes must equal the live map's.
+# replayed with `omniguide replay`; the replayed map's nodes must equal the live map's. A third
+# run guides again with faults injected through ROS (the camera topic silent for 2 s, odometry
+# for 1 s, the sonar sending garbage for 1 s): each must stop the robot within one cycle of
+# being seen, say why on ~state, and the run must go on and arrive when the data returns.
 #
 # OUT_DIR (default: a temporary directory, removed afterwards) keeps the map, the summaries,
 # the truth files and the logs. Environment: WORLD (default config/worlds/straight_short.yaml),
@@ -75,20 +78,28 @@ else
 fi
 echo "integration: master on 127.0.0.1:$port, $clock time" >&2
 
-# One phase: the simulator in the background, the node in the foreground until it ends.
+# One run: the simulator in the background, the node in the foreground until it ends. LABEL
+# names its files; MODE is teach or guide.
 run_phase() {
-  local phase="$1" phase_seed="$2"
-  shift 2
+  local label="$1" phase="$2" phase_seed="$3"
+  shift 3
   "$sim" __name:=sim _world:="$world" _phase:="$phase" _seed:="$phase_seed" \
-    _truth:="$work/${phase}_truth.json" "${clock_args[@]}" "${sim_args[@]}" \
-    >"$work/sim_$phase.log" 2>&1 &
+    _truth:="$work/${label}_truth.json" "${clock_args[@]}" "${sim_args[@]}" \
+    >"$work/sim_$label.log" 2>&1 &
   local sim_pid=$!
   pids+=("$sim_pid")
   local start=$SECONDS
   local recorder_pid=""
   # (Command-line private parameters stay on the master: each phase sets its own.)
   local node_args=(_wait_for_recorder:=false)
-  if [[ "$phase" == teach && "${RECORD:-1}" == 1 ]]; then
+  if [[ "$label" == faults ]]; then
+    /usr/lib/rosbag/record -O "$work/faults_state.bag" /omniguide/state \
+      >"$work/rosbag_record.log" 2>&1 &
+    recorder_pid=$!
+    pids+=("$recorder_pid")
+    node_args=(_wait_for_recorder:=false)
+    sleep 2  # the recorder subscribed before the run starts
+  elif [[ "$label" == teach && "${RECORD:-1}" == 1 ]]; then
     # rosbag record, by the recorder it runs: Debian's `rosbag` wrapper (Python 3.11) dies in
     # its own SIGINT handler, though the recorder under it closes the bag. A big buffer: 5.8 MB
     # frames at 5 Hz must not be dropped.
@@ -100,33 +111,34 @@ run_phase() {
   fi
   local node_status=0
   "$node" __name:=omniguide _mode:="$phase" _map:="$work/map.json" \
-    _summary:="$work/${phase}.json" _camera:="$src/config/thesis_camera.yaml" \
-    "${node_args[@]}" "$@" >"$work/node_$phase.log" 2>&1 || node_status=$?
+    _summary:="$work/${label}.json" _camera:="$src/config/thesis_camera.yaml" \
+    "${node_args[@]}" "$@" >"$work/node_$label.log" 2>&1 || node_status=$?
   if [[ -n "$recorder_pid" ]]; then
     kill -INT "$recorder_pid"
     wait "$recorder_pid" || true
-    [[ -f "$work/teach.bag" ]] || { echo "integration: rosbag record wrote no teach.bag" >&2; exit 1; }
+    [[ "$label" != teach || -f "$work/teach.bag" ]] ||
+      { echo "integration: rosbag record wrote no teach.bag" >&2; exit 1; }
   fi
   if ! kill -0 "$sim_pid" 2>/dev/null; then
-    echo "integration: omniguide_sim_ros ($phase) died" >&2
+    echo "integration: omniguide_sim_ros ($label) died" >&2
     exit 1
   fi
   kill -INT "$sim_pid"
   local sim_status=0
   wait "$sim_pid" || sim_status=$?
   if [[ $sim_status -ne 0 ]]; then
-    echo "integration: omniguide_sim_ros ($phase) exited $sim_status" >&2
+    echo "integration: omniguide_sim_ros ($label) exited $sim_status" >&2
     exit 1
   fi
   if [[ $node_status -ne 0 ]]; then
-    echo "integration: omniguide_ros ($phase) exited $node_status" >&2
+    echo "integration: omniguide_ros ($label) exited $node_status" >&2
     exit 1
   fi
-  echo "integration: $phase done in $((SECONDS - start)) s wall" >&2
+  echo "integration: $label done in $((SECONDS - start)) s wall" >&2
 }
 
 sim_args=()
-run_phase teach "$seed"
+run_phase teach teach "$seed"
 if [[ "${RECORD:-1}" == 1 ]]; then
   # The recorded teach run, replayed offline: the same nodes, bit for bit.
   replay_start=$SECONDS
@@ -139,7 +151,14 @@ if [[ "${RECORD:-1}" == 1 ]]; then
     "$((SECONDS - replay_start)) s" >&2
 fi
 sim_args=(_reference:="$work/teach_truth.json")
-run_phase guide "$((seed + 100))"
+run_phase guide guide "$((seed + 100))"
+if [[ "${FAULTS:-1}" == 1 ]]; then
+  sim_args=(_reference:="$work/teach_truth.json" _fault_camera_stop:=8,2
+            _fault_odometry_stop:=14,1 _fault_sonar_garbage:=19,1)
+  run_phase faults guide "$((seed + 200))"
+  rostopic echo -b "$work/faults_state.bag" -p /omniguide/state >"$work/faults_state.csv" \
+    2>"$work/rostopic_echo.log" || { echo "integration: cannot read faults_state.bag" >&2; exit 1; }
+fi
 
 # The acceptance figures, from the nodes' summaries and the simulator's truth.
 "$python" - "$work" <<'EOF'
@@ -173,6 +192,40 @@ for k, v in figures.items():
     print(f"  {k}: {v}")
 failures = []
 import os
+if os.path.exists(f"{work}/faults_truth.json"):
+    faults, faults_truth = load("faults"), load("faults_truth")
+    states = open(f"{work}/faults_state.csv").read()
+    # What the supervisor says each fault is, on ~state.
+    reasons = {"camera_stop": "no camera frame", "odometry_stop": "odometry is stale",
+               "sonar_garbage": "sonar is silent"}
+    # s from the fault's start until the node's zero twist: when the fault can first be seen,
+    # plus one 0.2 s cycle. A frame is due 0.2 s after the last one and may be 0.1 s late;
+    # odometry (20 Hz here) stops the robot once older than 0.3 s; garbage sonar (every
+    # 0.04 s) at once.
+    cycle = 0.2
+    limits = {"camera_stop": 0.2 + 0.1 + cycle, "odometry_stop": 0.05 + 0.3 + cycle,
+              "sonar_garbage": 0.04 + cycle}
+    for f in faults_truth["faults"]:
+        stopped, moving = f["stopped_after_s"], f["moving_again_after_s"]
+        said = reasons[f["kind"]] in states
+        print(f"  fault {f['kind']} at {f['start_s']:.0f} s for {f['end_s'] - f['start_s']:.0f} s:"
+              f" zero twist after {stopped if stopped is None else round(stopped, 2)} s"
+              f" (limit {limits[f['kind']]:.2f}), moving again"
+              f" {moving if moving is None else round(moving, 2)} s after it ended,"
+              f" '{reasons[f['kind']]}' on ~state: {said}")
+        if stopped is None or stopped > limits[f["kind"]] + 1e-9:
+            failures.append(f"{f['kind']}: no zero twist within {limits[f['kind']]} s")
+        if moving is None:
+            failures.append(f"{f['kind']}: never moving again")
+        if not said:
+            failures.append(f"{f['kind']}: '{reasons[f['kind']]}' never on ~state")
+    print(f"  faults run: completed {faults['completed']}, arrival error"
+          f" {faults_truth.get('arrival_error_m', float('nan')):.3f} m,"
+          f" refused inputs {faults['health']['refused']}")
+    if not faults["completed"]:
+        failures.append("the faults run did not arrive: " + faults["reason"])
+    if faults_truth["curb_contacts"] or faults_truth["left_sidewalk"]:
+        failures.append("the faults run touched the curb or left the sidewalk")
 if os.path.exists(f"{work}/replayed.json"):
     live, replayed = load("map"), load("replayed")
     same = live["nodes"] == replayed["nodes"] and live["planned"] == replayed["planned"]
