@@ -13,5 +13,5 @@ node="${1:-$root/build/release/ros/omniguide_ros}"
 sim="${2:-$root/build/release/ros/omniguide_sim_ros}"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
-CLOCK=wall RECORD=0 bash "$root/ros/tests/integration.sh" "$node" "$sim" \
+CLOCK=wall RECORD=0 FAULTS=0 bash "$root/ros/tests/integration.sh" "$node" "$sim" \
   "$root/build/release/omniguide" "$root" "$out" | grep -i "latency\|completed"
