@@ -12,7 +12,9 @@ clang-format --dry-run -Werror "${sources[@]}"
 jobs=$(nproc 2>/dev/null || echo 2)
 for preset in release asan; do
   echo "== ${preset}: build"
-  cmake --preset "$preset" -G Ninja >/dev/null
+  # The ROS 1 adapter is required here (install-deps.sh installed it): a ROS that went
+  # missing fails the run instead of leaving its tests out.
+  cmake --preset "$preset" -G Ninja -DOMNIGUIDE_ROS=ON >/dev/null
   cmake --build --preset "$preset" -j "$jobs"
   echo "== ${preset}: test"
   ctest --preset "$preset" -j "$jobs"
