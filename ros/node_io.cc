@@ -108,6 +108,16 @@ bool NodeIo::Param(const std::string& name, bool fallback) const {
   return v;
 }
 
+RobotTopics NodeIo::Topics(const RobotTopics& defaults) const {
+  RobotTopics t;
+  t.image = Param("image_topic", defaults.image);
+  t.odometry = Param("odometry_topic", defaults.odometry);
+  t.sonar = Param("sonar_topic", defaults.sonar);
+  t.cmd_vel = Param("cmd_vel_topic", defaults.cmd_vel);
+  t.exposure = Param("exposure_topic", defaults.exposure);
+  return t;
+}
+
 bool NodeIo::ok() const { return ros::ok() && !g_stop; }
 bool NodeIo::stop_requested() { return g_stop; }
 double NodeIo::now() const { return ros::Time::now().toSec(); }
@@ -242,7 +252,7 @@ struct SimOutputs::Impl {
   }
 };
 
-SimOutputs::SimOutputs(NodeIo& io, const SimTopics& topics, bool wall_stamps)
+SimOutputs::SimOutputs(NodeIo& io, const RobotTopics& topics, bool wall_stamps)
     : impl_(std::make_unique<Impl>()) {
   ros::NodeHandle& node = *io.impl_->node;
   impl_->wall_stamps = wall_stamps;

@@ -10,6 +10,7 @@
 
 #include "omniguide/core/pose.h"
 #include "omniguide/robot/interfaces.h"
+#include "robot_handle.h"
 
 namespace omniguide::ros_adapter {
 
@@ -27,6 +28,8 @@ class NodeIo {
   double Param(const std::string& name, double fallback) const;
   int Param(const std::string& name, int fallback) const;
   bool Param(const std::string& name, bool fallback) const;
+  /// The robot's topic names from the parameters, `defaults` where none is set.
+  RobotTopics Topics(const RobotTopics& defaults = {}) const;
 
   bool ok() const;  ///< ROS is up and no stop was requested
   static bool stop_requested();
@@ -76,18 +79,10 @@ class GuideNodeOutputs {
 
 /// What omniguide_sim_ros publishes and receives (see sim_main.cc): /clock, the camera,
 /// odometry, sonar and ground-truth topics out; cmd_vel and exposure requests in.
-struct SimTopics {
-  std::string image = "/camera/image_raw";
-  std::string odometry = "/RosAria/pose";
-  std::string sonar = "/RosAria/sonar";
-  std::string cmd_vel = "/RosAria/cmd_vel";
-  std::string exposure = "/camera/exposure";
-};
-
 class SimOutputs {
  public:
   /// `wall_stamps`: stamp with the wall clock and publish no /clock.
-  SimOutputs(NodeIo& io, const SimTopics& topics, bool wall_stamps);
+  SimOutputs(NodeIo& io, const RobotTopics& topics, bool wall_stamps);
   ~SimOutputs();
   /// The stamp for sim time t (s): sim time + 1 s (ROS treats 0 as unset), or the wall clock.
   void Clock(double t);

@@ -70,11 +70,7 @@ int Run(int argc, char** argv) {
     return 2;
   }
   RosRobotOptions robot_options;
-  robot_options.image_topic = io.Param("image_topic", robot_options.image_topic);
-  robot_options.odometry_topic = io.Param("odometry_topic", robot_options.odometry_topic);
-  robot_options.sonar_topic = io.Param("sonar_topic", robot_options.sonar_topic);
-  robot_options.cmd_vel_topic = io.Param("cmd_vel_topic", robot_options.cmd_vel_topic);
-  robot_options.exposure_topic = io.Param("exposure_topic", robot_options.exposure_topic);
+  robot_options.topics = io.Topics();
   robot_options.frame_wait = io.Param("frame_wait", robot_options.frame_wait);
   robot_options.late_frame = io.Param("late_frame", robot_options.late_frame);
   std::string reason;
@@ -114,8 +110,8 @@ int Run(int argc, char** argv) {
     io.Error(s.error().message);
     return 1;
   }
-  io.Info("omniguide_ros: " + mode + ", frames on " + robot_options.image_topic + ", odometry on " +
-          robot_options.odometry_topic);
+  io.Info("omniguide_ros: " + mode + ", frames on " + robot_options.topics.image +
+          ", odometry on " + robot_options.topics.odometry);
 
   std::vector<Pose2> guided;
   std::vector<double> latencies_ms;
@@ -142,7 +138,7 @@ int Run(int argc, char** argv) {
     json start = {{"c", "start"},
                   {"mode", mode},
                   {"camera_yaml", inputs->camera_yaml},
-                  {"image_topic", robot_options.image_topic},
+                  {"image_topic", robot_options.topics.image},
                   {"parameters", parameters}};
     if (!calibration_path.empty()) {
       Expected<std::string> text = ReadFile(calibration_path);

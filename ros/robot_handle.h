@@ -18,15 +18,20 @@
 
 namespace omniguide::ros_adapter {
 
+/// The robot's topics, as RosAria and a camera driver name them (both nodes' parameters
+/// ~image_topic, ~odometry_topic, ~sonar_topic, ~cmd_vel_topic, ~exposure_topic).
+struct RobotTopics {
+  std::string image = "/camera/image_raw";
+  std::string odometry = "/RosAria/pose";
+  std::string sonar = "/RosAria/sonar";
+  std::string cmd_vel = "/RosAria/cmd_vel";
+  /// std_msgs/Float64: the relative exposure the camera should use (Alg. 5.1).
+  std::string exposure = "/camera/exposure";
+};
+
 struct RosRobotOptions {
-  /// RosAria's names; a camera driver's usual image topic.
-  std::string image_topic = "/camera/image_raw";
-  std::string odometry_topic = "/RosAria/pose";
-  std::string sonar_topic = "/RosAria/sonar";
-  std::string cmd_vel_topic = "/RosAria/cmd_vel";
-  /// std_msgs/Float64: the relative exposure the camera should use (Alg. 5.1); a frame
-  /// stamped exposure_settle (s) after a request is taken to have it.
-  std::string exposure_topic = "/camera/exposure";
+  RobotTopics topics;
+  /// s: a frame stamped this long after an exposure request is taken to have it.
   double exposure_settle = 0.1;
   std::pair<double, double> exposure_range{0.05, 8.0};
   double sonar_max_range = 5.0;  ///< m: ARIA's no-echo reading

@@ -18,7 +18,7 @@ bool RosRobotOptions::IsValid(std::string* error) const {
     return false;
   };
   for (const std::string* topic :
-       {&image_topic, &odometry_topic, &sonar_topic, &cmd_vel_topic, &exposure_topic}) {
+       {&topics.image, &topics.odometry, &topics.sonar, &topics.cmd_vel, &topics.exposure}) {
     if (topic->empty()) return fail("topic names must not be empty");
   }
   if (!(exposure_settle >= 0.0 && exposure_settle < 5.0)) {
@@ -39,14 +39,14 @@ RosRobot::RosRobot(ros::NodeHandle& node, const RosRobotOptions& options)
     : options_(options), start_(ros::Time::now()) {
   // Only the newest frame matters (a late one is stale): queue 1. Odometry and sonar: a few,
   // so a burst is not lost before the spinner runs.
-  image_sub_ = node.subscribe(options_.image_topic, 1, &RosRobot::OnImage, this,
+  image_sub_ = node.subscribe(options_.topics.image, 1, &RosRobot::OnImage, this,
                               ros::TransportHints().tcpNoDelay());
-  odometry_sub_ = node.subscribe(options_.odometry_topic, 10, &RosRobot::OnOdometry, this,
+  odometry_sub_ = node.subscribe(options_.topics.odometry, 10, &RosRobot::OnOdometry, this,
                                  ros::TransportHints().tcpNoDelay());
-  sonar_sub_ = node.subscribe(options_.sonar_topic, 10, &RosRobot::OnSonar, this,
+  sonar_sub_ = node.subscribe(options_.topics.sonar, 10, &RosRobot::OnSonar, this,
                               ros::TransportHints().tcpNoDelay());
-  cmd_vel_pub_ = node.advertise<geometry_msgs::Twist>(options_.cmd_vel_topic, 1);
-  exposure_pub_ = node.advertise<std_msgs::Float64>(options_.exposure_topic, 1, /*latch=*/true);
+  cmd_vel_pub_ = node.advertise<geometry_msgs::Twist>(options_.topics.cmd_vel, 1);
+  exposure_pub_ = node.advertise<std_msgs::Float64>(options_.topics.exposure, 1, /*latch=*/true);
   if (!options_.inputs_topic.empty()) {
     ros::NodeHandle local("~");
     // Deep: a recorder must not lose one (the replay follows the calls one by one).
@@ -157,10 +157,10 @@ Expected<robot::OmniFrame> RosRobot::Capture() {
     if (!ros::ok()) return Error::Runtime("camera: ROS is shutting down");
     if (ros::Time::now() >= deadline) {
       return CaptureFailed(
-          latest_image_ ? "camera: no new frame on " + options_.image_topic + " for " +
+          latest_image_ ? "camera: no new frame on " + options_.topics.image + " for " +
                               std::to_string(wait) + " s (last stamped " +
                               std::to_string(SessionTime(latest_image_->header.stamp)) + " s)"
-                        : "camera: no frame on " + options_.image_topic + " yet",
+                        : "camera: no frame on " + options_.topics.image + " yet",
           lock);
     }
     arrived_.wait_for(lock, std::chrono::milliseconds(2));
@@ -320,10 +320,10 @@ Status RosRobot::WaitForData(double timeout) const {
     if (!ros::ok()) return Error::Runtime("ROS is shutting down");
     if (std::chrono::steady_clock::now() >= deadline) {
       std::string missing;
-      if (!latest_image_) missing += " frames on " + options_.image_topic;
+      if (!latest_image_) missing += " frames on " + options_.topics.image;
       if (!odometry_)
         missing +=
-            std::string(missing.empty() ? "" : ",") + " odometry on " + options_.odometry_topic;
+            std::string(missing.empty() ? "" : ",") + " odometry on " + options_.topics.odometry;
       return Error::Runtime("no" + missing + " within " + std::to_string(timeout) +
                             " s: is the robot (or omniguide_sim_ros) running?");
     }

@@ -139,12 +139,7 @@ int Run(int argc, char** argv) {
     return 2;
   }
   sim::Simulator& sim = **created;
-  SimTopics topics;
-  topics.image = io.Param("image_topic", topics.image);
-  topics.odometry = io.Param("odometry_topic", topics.odometry);
-  topics.sonar = io.Param("sonar_topic", topics.sonar);
-  topics.cmd_vel = io.Param("cmd_vel_topic", topics.cmd_vel);
-  topics.exposure = io.Param("exposure_topic", topics.exposure);
+  const RobotTopics topics = io.Topics();
   SimOutputs ros_out(io, topics, wall_stamps);
 
   const auto wall_start = std::chrono::steady_clock::now();
