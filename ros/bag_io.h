@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <map>
 #include <opencv2/core.hpp>
 #include <string>
@@ -14,18 +13,22 @@
 
 namespace omniguide::ros_adapter {
 
-struct BagRun {
-  std::vector<std::string> inputs;  ///< the JSON objects on the inputs topic, in bag order
-  /// The frames on the image topic, by header stamp (sec, nsec): only those `wanted` says.
-  std::map<std::pair<std::uint32_t, std::uint32_t>, cv::Mat> frames;
-  int images_in_bag = 0;
+/// A frame's header stamp (sec, nsec): how the inputs log names the frames it used.
+using FrameStamp = std::pair<std::uint32_t, std::uint32_t>;
+
+/// The std_msgs/String messages on `topic`, in bag order. Fails naming the bag when there are
+/// none or they are of another type.
+Expected<std::vector<std::string>> ReadBagStrings(const std::string& path,
+                                                  const std::string& topic);
+
+struct BagFrames {
+  std::map<FrameStamp, cv::Mat> frames;  ///< the wanted ones, by stamp
+  int images_in_bag = 0;                 ///< all on the topic
 };
 
-/// Reads `inputs_topic` from the bag, then the frames on `image_topic` whose stamps
-/// `wanted(inputs)` returns. Fails naming the bag and what is missing.
-Expected<BagRun> ReadBagRun(
-    const std::string& path, const std::string& inputs_topic, const std::string& image_topic,
-    const std::function<std::vector<std::pair<std::uint32_t, std::uint32_t>>(
-        const std::vector<std::string>&)>& wanted);
+/// The frames on `image_topic` stamped as `wanted` says. Fails naming the bag and the first
+/// wanted stamp it does not hold.
+Expected<BagFrames> ReadBagFrames(const std::string& path, const std::string& image_topic,
+                                  const std::vector<FrameStamp>& wanted);
 
 }  // namespace omniguide::ros_adapter

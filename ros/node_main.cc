@@ -126,6 +126,21 @@ int Run(int argc, char** argv) {
     if (std::isfinite(ms)) latencies_ms.push_back(ms);
     return std::isfinite(ms) ? json(ms) : json(nullptr);
   };
+  // What every cycle of either mission publishes: the path so far, the guide line, and the
+  // state's common fields (the mission adds its own).
+  const auto cycle_state = [&](robot::Time time, const char* cycle_mode, const Pose2& pose,
+                               const nav::GuideObservation& guide,
+                               const robot::VelocityCommand& sent, const std::string& stop) {
+    const json latency = latency_now();
+    guided.push_back(pose);
+    if (guided.size() % 5 == 0) outputs.Path(guided);
+    outputs.GuideLine(guide.found, guide.gamma, guide.distance, curb_on_right);
+    return json{{"time", time},
+                {"mode", cycle_mode},
+                {"command", {{"linear", sent.linear}, {"angular", sent.angular}}},
+                {"stop_reason", stop},
+                {"latency_ms", latency}};
+  };
   const auto advance = [&robot](double cycle_period) {
     return [&robot, cycle_period](double dt) {
       if (NodeIo::stop_requested()) throw std::runtime_error("stop requested");
@@ -173,17 +188,11 @@ int Run(int argc, char** argv) {
       mission::TeachMission mission(robot, robot, robot, inputs->perception_camera,
                                     inputs->odometer.model, options);
       const auto observe = [&](const mission::CycleRecord& r) {
-        const json latency = latency_now();
-        guided.push_back(r.corrected);
-        if (guided.size() % 5 == 0) outputs.Path(guided);
-        outputs.GuideLine(r.guide.found, r.guide.gamma, r.guide.distance, curb_on_right);
-        publish_state({{"time", r.time},
-                       {"mode", mission::ToString(r.mode)},
-                       {"follower", nav::ToString(r.follower)},
-                       {"command", {{"linear", r.sent.linear}, {"angular", r.sent.angular}}},
-                       {"stop_reason", r.stop_reason},
-                       {"latency_ms", latency},
-                       {"guide_found", r.guide.found}});
+        json state = cycle_state(r.time, mission::ToString(r.mode), r.corrected, r.guide, r.sent,
+                                 r.stop_reason);
+        state["follower"] = nav::ToString(r.follower);
+        state["guide_found"] = r.guide.found;
+        publish_state(std::move(state));
       };
       Expected<mission::TeachResult> taught =
           mission.Run(start_curb_distance, advance(options.cycle_period), observe);
@@ -236,20 +245,14 @@ int Run(int argc, char** argv) {
       mission::GuideMission mission(robot, robot, robot, robot, inputs->perception_camera,
                                     inputs->odometer.model, *map, options);
       const auto observe = [&](const mission::GuideCycle& r) {
-        const json latency = latency_now();
-        guided.push_back(r.estimate);
-        if (guided.size() % 5 == 0) outputs.Path(guided);
-        outputs.GuideLine(r.guide.found, r.guide.gamma, r.guide.distance, curb_on_right);
+        json state = cycle_state(r.time, mission::ToString(r.mode), r.estimate, r.guide, r.sent,
+                                 r.stop_reason);
         outputs.Obstacles(Boxes(r.obstacles));
-        publish_state({{"time", r.time},
-                       {"mode", mission::ToString(r.mode)},
-                       {"segment", r.segment},
-                       {"region", nav::ToString(r.sync.region)},
-                       {"gap_m", r.sync.gap ? json(*r.sync.gap) : json(nullptr)},
-                       {"command", {{"linear", r.sent.linear}, {"angular", r.sent.angular}}},
-                       {"stop_reason", r.stop_reason},
-                       {"latency_ms", latency},
-                       {"obstacles", r.obstacles.size()}});
+        state["segment"] = r.segment;
+        state["region"] = nav::ToString(r.sync.region);
+        state["gap_m"] = r.sync.gap ? json(*r.sync.gap) : json(nullptr);
+        state["obstacles"] = r.obstacles.size();
+        publish_state(std::move(state));
       };
       Expected<mission::GuideResult> result = mission.Run(advance(options.cycle_period), observe);
       robot.PublishStop();

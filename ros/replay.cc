@@ -27,7 +27,7 @@ class ReplayRobot : public robot::OmniCamera,
                     public robot::SonarRing,
                     public robot::Clock {
  public:
-  ReplayRobot(std::deque<json> calls, const BagRun& run) : calls_(std::move(calls)), run_(run) {}
+  ReplayRobot(std::deque<json> calls, const BagFrames& run) : calls_(std::move(calls)), run_(run) {}
 
   robot::Time Now() const override {
     const json* c = Next("now");
@@ -125,7 +125,7 @@ class ReplayRobot : public robot::OmniCamera,
   }
 
   mutable std::deque<json> calls_;
-  const BagRun& run_;
+  const BagFrames& run_;
   mutable json current_;
   mutable std::string divergence_;
   mutable double last_now_ = 0.0;
@@ -143,32 +143,14 @@ int RunReplay(const ReplayArgs& args, std::ostream& out, std::ostream& err) {
   if (!std::filesystem::exists(args.bag)) {
     return fail(Error::InvalidInput(args.bag + ": no such bag"));
   }
-  // The start record names the image topic; the frames wanted are those the captures name.
-  std::string image_topic = "/camera/image_raw";
-  const auto wanted = [&](const std::vector<std::string>& inputs) {
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> stamps;
-    for (const std::string& line : inputs) {
-      const json c = json::parse(line, nullptr, /*allow_exceptions=*/false);
-      if (c.is_discarded() || !c.contains("c")) continue;
-      if (c["c"] == "start" && c.contains("image_topic")) image_topic = c["image_topic"];
-      if (c["c"] == "capture" && c.value("ok", false)) {
-        stamps.emplace_back(c["sec"].get<std::uint32_t>(), c["nsec"].get<std::uint32_t>());
-      }
-    }
-    return stamps;
-  };
-  // Two passes over the bag: the inputs first (they name the image topic), then the frames.
-  Expected<BagRun> first = ReadBagRun(args.bag, args.inputs_topic, image_topic, wanted);
-  if (!first) return fail(first.error());
-  Expected<BagRun> run = first;
-  if (image_topic != "/camera/image_raw") {
-    run = ReadBagRun(args.bag, args.inputs_topic, image_topic, wanted);
-    if (!run) return fail(run.error());
-  }
+  // The inputs first, each parsed once: the last run's start record (it names the image
+  // topic) and its calls; then only the frames its captures name.
+  Expected<std::vector<std::string>> inputs_log = ReadBagStrings(args.bag, args.inputs_topic);
+  if (!inputs_log) return fail(inputs_log.error());
   std::deque<json> calls;
   json start;
-  for (const std::string& line : run->inputs) {
-    json c = json::parse(line, nullptr, false);
+  for (const std::string& line : *inputs_log) {
+    json c = json::parse(line, nullptr, /*allow_exceptions=*/false);
     if (c.is_discarded() || !c.contains("c")) {
       return fail(Error::InvalidInput(args.bag + ": " + args.inputs_topic +
                                       ": not a JSON call record: " + line.substr(0, 80)));
@@ -184,6 +166,15 @@ int RunReplay(const ReplayArgs& args, std::ostream& out, std::ostream& err) {
     return fail(Error::InvalidInput(args.bag + ": no start record on " + args.inputs_topic +
                                     " (recorded after the node started?)"));
   }
+  std::vector<FrameStamp> wanted;
+  for (const json& c : calls) {
+    if (c["c"] == "capture" && c.value("ok", false)) {
+      wanted.emplace_back(c["sec"].get<std::uint32_t>(), c["nsec"].get<std::uint32_t>());
+    }
+  }
+  Expected<BagFrames> run =
+      ReadBagFrames(args.bag, start.value("image_topic", std::string("/camera/image_raw")), wanted);
+  if (!run) return fail(run.error());
   // The camera the run used, from its record.
   const std::filesystem::path scratch =
       std::filesystem::temp_directory_path() /

@@ -239,7 +239,6 @@ Status RosRobot::Command(const robot::VelocityCommand& command) {
       std::clamp(command.angular, -options_.limits.max_angular, options_.limits.max_angular);
   cmd_vel_pub_.publish(TwistFromCommand(clamped));
   std::lock_guard<std::mutex> lock(mutex_);
-  last_command_ = clamped;
   last_command_wall_ = std::chrono::steady_clock::now();
   return Status::Ok();
 }

@@ -68,7 +68,6 @@ class RosRobot : public RosRobotHandle {
   ros::Time exposure_ready_;  ///< frames stamped before this may not have exposure_ yet
   /// (ready from, exposure) of each exposure set, oldest first.
   std::deque<std::pair<ros::Time, double>> exposure_history_;
-  robot::VelocityCommand last_command_;
   std::chrono::steady_clock::time_point last_command_wall_;
   ros::Time cycle_start_;
   double elapsed_ = 0.0;       ///< s of advance since cycle_start_

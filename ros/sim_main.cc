@@ -30,19 +30,6 @@ namespace {
 
 using nlohmann::json;
 
-// Distance from p to a polyline (m); 1e9 for fewer than two points.
-double DistanceToPath(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& p) {
-  double best = 1e9;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const Eigen::Vector2d ab = path[i + 1] - path[i];
-    const double t = ab.squaredNorm() > 0.0
-                         ? std::clamp((p - path[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
-                         : 0.0;
-    best = std::min(best, (path[i] + t * ab - p).norm());
-  }
-  return best;
-}
-
 int Run(int argc, char** argv) {
   NodeIo io(argc, argv, "omniguide_sim", 1);
   const std::string world_path = io.Param("world", std::string());
@@ -146,6 +133,7 @@ int Run(int argc, char** argv) {
   app::RouteTruth route_truth(sim.scene(), inputs->world);
   std::vector<Eigen::Vector2d> true_path{sim.true_pose().translation()};
   std::vector<double> lateral;  // on straight curb stretches, moving
+  std::size_t hint = 0;         // the reference's segment nearest the robot
   const double set_distance = inputs->world.route.start_curb_distance;
   double next_frame = 0.0, next_odometry = 0.0, next_sonar = 0.0, next_truth = 0.0;
   bool watchdog_stopped = false;
@@ -222,7 +210,7 @@ int Run(int argc, char** argv) {
         lateral.push_back(
             reference.empty()
                 ? std::abs(route_truth.CurbDistance(pose.translation()) - set_distance)
-                : DistanceToPath(reference, pose.translation()));
+                : app::DistanceToPath(reference, pose.translation(), hint));
       }
     }
     sim.Step();

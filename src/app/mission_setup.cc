@@ -64,6 +64,29 @@ Expected<MissionInputs> LoadMissionInputs(const std::string& world_path,
                        std::move(robot.odometer)};
 }
 
+double DistanceToPath(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& p,
+                      std::size_t& hint) {
+  // Search near the last match first (the run moves along the path), then widen.
+  double best = 1e18;
+  std::size_t best_i = hint;
+  const std::size_t window = 400;
+  const std::size_t lo = hint > window ? hint - window : 0;
+  const std::size_t hi = std::min(path.size() - 1, hint + window);
+  for (std::size_t i = lo; i < hi; ++i) {
+    const Eigen::Vector2d a = path[i], b = path[i + 1];
+    const Eigen::Vector2d ab = b - a;
+    const double t =
+        ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    const double d = (a + t * ab - p).norm();
+    if (d < best) {
+      best = d;
+      best_i = i;
+    }
+  }
+  hint = best_i;
+  return best;
+}
+
 int FailMission(std::ostream& err, const Error& error) {
   err << "omniguide: error: " << error.message << "\n";
   return error.code == ErrorCode::kInvalidInput ? 2 : 1;

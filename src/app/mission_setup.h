@@ -60,6 +60,12 @@ int FailMission(std::ostream& err, const Error& error);
 /// Creates `directory` (and parents) if it is not empty (EnsureDirectory otherwise).
 Status MakeDirectory(const std::string& directory);
 
+/// Distance from p to the polyline `path` (m; at least two points). `hint` is the segment the
+/// last call matched: the search runs 400 segments either side of it (a run moves along the
+/// path), and leaves the new match there.
+double DistanceToPath(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& p,
+                      std::size_t& hint);
+
 /// Percentile q in [0, 1] (nearest rank); 0 for no samples.
 double Percentile(std::vector<double> values, double q);
 

@@ -300,15 +300,15 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
           curb_on_right, set, options_.sidewalk_width);
       Expected<vision::ObstacleDetectionResult> detected =
           detector->Detect(frame->image, paving, strip);
-      if (detected && odometry_ok) {
-        // Same frame as the overhead detector: the odometer model's estimate.
-        if (Status s = obstacle_memory->Update(estimate, record.time, &*detected); !s) {
-          log("obstacle memory: " + s.error().message);
-        }
-      }
       if (!detected) {
         log("obstacle detection: " + detected.error().message);
       } else {
+        // Same frame as the overhead detector: the odometer model's estimate.
+        if (odometry_ok) {
+          if (Status s = obstacle_memory->Update(estimate, record.time, &*detected); !s) {
+            log("obstacle memory: " + s.error().message);
+          }
+        }
         record.obstacles_checked = true;
         record.obstacles = std::move(detected->obstacles);
         // The blocking ones within reach, on the sidewalk or overhead.

@@ -418,9 +418,7 @@ Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
       obstacle.measurement.nearest_distance = feet_x[at];
       obstacle.measurement.nearest_distance_sigma = std::sqrt(bottom[0].covariance(0, 0));
     }
-    const ObstacleMeasurement& m = obstacle.measurement;
-    obstacle.blocking =
-        !m.flat && m.y_right <= o.corridor_half_width && m.y_left >= -o.corridor_half_width;
+    obstacle.blocking = BlocksCorridor(obstacle.measurement, o.corridor_half_width);
     obstacle.scans = std::move(group);
     result.obstacles.push_back(std::move(obstacle));
   }
@@ -486,8 +484,7 @@ Status ObstacleMemory::Update(const Pose2& T_odom_base, double time,
       kept.push_back(foot);
       foot.seen = -1.0;  // taken: one obstacle hides it
     }
-    const ObstacleMeasurement& m = obstacle.measurement;
-    obstacle.blocking = m.y_right <= corridor_half_width_ && m.y_left >= -corridor_half_width_;
+    obstacle.blocking = BlocksCorridor(obstacle.measurement, corridor_half_width_);
     for (const OutlineScan& scan : scans) {
       kept.push_back({T_odom_base * Eigen::Vector2d(scan.bottom->position.head<2>()), time});
     }

@@ -121,6 +121,12 @@ struct SidewalkStrip {
 SidewalkStrip StripFromGuideLine(bool found, double gamma, double distance, bool curb_on_right,
                                  double curb_distance, double width);
 
+/// Whether a measured obstacle blocks the corridor ±half_width m about the robot's axis that
+/// the robot and its person sweep: not flat, and its extent overlapping the corridor.
+inline bool BlocksCorridor(const ObstacleMeasurement& m, double half_width) {
+  return !m.flat && m.y_right <= half_width && m.y_left >= -half_width;
+}
+
 /// One scan's outline in both mirrors.
 struct OutlineScan {
   double azimuth = 0.0;  ///< CCS (rad)
@@ -191,7 +197,6 @@ class ObstacleMemory {
   /// the remembered feet it hides (and marks it blocking if that makes it overlap the
   /// corridor), then remembers its feet and those. Fails on a non-finite pose or time.
   Status Update(const Pose2& T_odom_base, double time, ObstacleDetectionResult* result);
-  void Clear() { feet_.clear(); }
   std::size_t size() const { return feet_.size(); }
 
  private:
