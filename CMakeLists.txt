@@ -105,6 +105,72 @@ if(OMNIGUIDE_BUILD_TESTS)
     # The script leaves out its slowest rendering runs there (the unit tests cover that code).
     set_tests_properties(cli_end_to_end PROPERTIES ENVIRONMENT "OMNIGUIDE_SANITIZED=1")
   endif()
+  # The demo's report.html in headless Chromium (tests/report/page_test.sh). Optimised builds
+  # only: under the sanitizers a demo run takes minutes, and html_report_test.cc covers the
+  # page's code there.
+  if(NOT OMNIGUIDE_SANITIZE)
+    add_test(NAME report_page
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/report/page_test.sh
+                     $<TARGET_FILE:omniguide_cli> ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/report_page)
+    set_tests_properties(report_page PROPERTIES TIMEOUT 600)
+  endif()
+endif()
+
+# ---- fuzz harnesses (fuzz/, issue 14) -----------------------------------------------------
+# One libFuzzer harness per reader. Built with Clang under the sanitizers (the asan preset), they
+# are libFuzzer executables and the suite fuzzes each for OMNIGUIDE_FUZZ_SECONDS from its seeds;
+# elsewhere they link fuzz/replay_main.cc and the suite replays the seeds and regression inputs
+# once, so an input that once crashed fails every build. Only the readers carry the coverage
+# instrumentation libFuzzer steers by: the rest of the library runs at full sanitizer speed in
+# the unit tests that share it.
+set(OMNIGUIDE_FUZZ_SECONDS 15 CACHE STRING "Seconds the test suite fuzzes each harness")
+set(OMNIGUIDE_LIBFUZZER OFF)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND OMNIGUIDE_SANITIZE)
+  set(OMNIGUIDE_LIBFUZZER ON)
+  set(OMNIGUIDE_READER_SOURCES src/core/strict_yaml.cc src/core/text_io.cc src/sim/world_io.cc
+      src/optics/camera_io.cc src/calib/calibration_io.cc src/nav/path_map.cc
+      src/calib/odometer_model.cc)
+  set_source_files_properties(${OMNIGUIDE_READER_SOURCES} PROPERTIES COMPILE_OPTIONS
+                              -fsanitize=fuzzer-no-link)
+endif()
+if(OMNIGUIDE_BUILD_TESTS)
+  add_library(omniguide_fuzz_support STATIC fuzz/fuzz_support.cc)
+  target_include_directories(omniguide_fuzz_support PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(omniguide_fuzz_support PUBLIC omniguide)
+  target_compile_definitions(omniguide_fuzz_support PRIVATE
+                             OMNIGUIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(NOT OMNIGUIDE_LIBFUZZER)
+    add_library(omniguide_fuzz_replay STATIC fuzz/replay_main.cc)
+    target_include_directories(omniguide_fuzz_replay PRIVATE ${PROJECT_SOURCE_DIR})
+  endif()
+  # omniguide_add_fuzzer(NAME SOURCE SEED_DIR...): the harness fuzz_NAME and its test.
+  function(omniguide_add_fuzzer name source)
+    add_executable(fuzz_${name} ${source})
+    target_link_libraries(fuzz_${name} PRIVATE omniguide_fuzz_support)
+    if(OMNIGUIDE_LIBFUZZER)
+      target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+      target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    else()
+      target_link_libraries(fuzz_${name} PRIVATE omniguide_fuzz_replay)
+    endif()
+    set(seeds)
+    foreach(dir ${ARGN})
+      list(APPEND seeds ${PROJECT_SOURCE_DIR}/${dir})
+    endforeach()
+    add_test(NAME fuzz_${name}
+             COMMAND bash ${PROJECT_SOURCE_DIR}/fuzz/run.sh $<TARGET_FILE:fuzz_${name}>
+                     $<BOOL:${OMNIGUIDE_LIBFUZZER}> ${OMNIGUIDE_FUZZ_SECONDS}
+                     ${CMAKE_CURRENT_BINARY_DIR}/fuzz/${name} ${seeds}
+                     ${PROJECT_SOURCE_DIR}/fuzz/regressions/${name})
+    set_tests_properties(fuzz_${name} PROPERTIES TIMEOUT 600)
+  endfunction()
+  omniguide_add_fuzzer(world fuzz/world_fuzzer.cc config/worlds)
+  omniguide_add_fuzzer(camera fuzz/camera_fuzzer.cc config)
+  omniguide_add_fuzzer(calibration fuzz/calibration_fuzzer.cc fuzz/seeds/calibration)
+  omniguide_add_fuzzer(map fuzz/map_fuzzer.cc fuzz/seeds/map)
+  omniguide_add_fuzzer(odometer fuzz/odometer_fuzzer.cc data/thesis)
+  omniguide_add_fuzzer(image fuzz/image_fuzzer.cc fuzz/seeds/image)
 endif()
 
 # ---- the ROS 1 adapter (ros/) ------------------------------------------------------------

@@ -15,6 +15,10 @@ find_library(OMNIGUIDE_ROSLZ4 roslz4 REQUIRED)
 set(OMNIGUIDE_ROSBAG_INCLUDES /usr/include/pluginlib /usr/include/class_loader
     /usr/include/rcpputils /usr/include/rcutils /usr/include/ament_index_cpp)
 add_library(omniguide_ros_io STATIC conversions.cc ros_robot.cc node_io.cc bag_io.cc)
+if(OMNIGUIDE_LIBFUZZER)
+  # The message decoding is a reader too (fuzz_ros_messages below).
+  set_source_files_properties(conversions.cc PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
 set_target_properties(omniguide_ros_io PROPERTIES CXX_STANDARD 17)
 target_include_directories(omniguide_ros_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(omniguide_ros_io SYSTEM PRIVATE ${OMNIGUIDE_ROSBAG_INCLUDES})
@@ -47,6 +51,10 @@ if(OMNIGUIDE_BUILD_TESTS)
   target_link_libraries(omniguide_ros_tests PRIVATE omniguide_ros_io PkgConfig::OMNIGUIDE_ROS_DEPS
                         GTest::gtest GTest::gtest_main)
   gtest_discover_tests(omniguide_ros_tests DISCOVERY_TIMEOUT 60)
+  # The node's message decoding, fuzzed (no seeds: the harness builds messages from any bytes).
+  omniguide_add_fuzzer(ros_messages messages_fuzzer.cc)
+  set_target_properties(fuzz_ros_messages PROPERTIES CXX_STANDARD 17)
+  target_link_libraries(fuzz_ros_messages PRIVATE omniguide_ros_io PkgConfig::OMNIGUIDE_ROS_DEPS)
   # Teach and guide straight_short through a ROS master on the loopback interface. Release
   # builds only: under the sanitizers the ROS libraries are not instrumented, and the unit
   # tests above cover the adapter's conversions there.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 namespace omniguide::ros_adapter {
@@ -153,8 +154,12 @@ Expected<cv::Mat> FrameFromImage(const sensor_msgs::Image& image) {
     return Error::InvalidInput("image encoding '" + image.encoding +
                                "' (bgr8, rgb8 or mono8 expected)");
   }
-  if (image.width == 0 || image.height == 0 || image.step < image.width * channels ||
-      image.data.size() < static_cast<std::size_t>(image.step) * image.height) {
+  // In 64 bits: width × channels wraps in 32 (width 1431655766 × 3 is 2), which let a 2-byte
+  // message through as a frame 1.4 billion pixels wide. cv::Mat sizes are ints.
+  const std::uint64_t row_bytes = std::uint64_t{image.width} * static_cast<std::uint64_t>(channels);
+  constexpr std::uint64_t kMaxSide = std::numeric_limits<int>::max();
+  if (image.width == 0 || image.height == 0 || image.width > kMaxSide || image.height > kMaxSide ||
+      image.step < row_bytes || image.data.size() < std::uint64_t{image.step} * image.height) {
     return Error::InvalidInput("image of " + std::to_string(image.width) + "x" +
                                std::to_string(image.height) + " with step " +
                                std::to_string(image.step) + " holds " +

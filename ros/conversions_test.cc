@@ -144,6 +144,15 @@ TEST(RosConversionsTest, ImagesRoundTripAndBadOnesAreRefused) {
   sensor_msgs::Image short_data = image;
   short_data.data.resize(10);
   EXPECT_FALSE(FrameFromImage(short_data));
+  // width × 3 wraps to 2 in 32 bits: a 2-byte message once passed as a frame 1.4 billion
+  // pixels wide (fuzz/regressions/ros_messages/width_times_channels_wraps.bin).
+  sensor_msgs::Image wraps;
+  wraps.encoding = "bgr8";
+  wraps.width = 1431655766;
+  wraps.height = 1;
+  wraps.step = 2;
+  wraps.data = {1, 2};
+  EXPECT_FALSE(FrameFromImage(wraps));
 }
 
 TEST(RosConversionsTest, AnEmergencyStopIsAZeroTwist) {

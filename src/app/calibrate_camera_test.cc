@@ -298,6 +298,9 @@ TEST(CalibrationIoTest, RoundTripsAndRefusesBrokenFiles) {
     return text;
   };
   EXPECT_TRUE(refused(replace("version: 1", "version: 2"), "version"));
+  // Found by fuzz_calibration (fuzz/regressions/calibration): a key that is a list threw.
+  EXPECT_TRUE(
+      refused(replace("version: 1", "version: 1\n[a, b]: 1"), "a key must be a plain name"));
   EXPECT_TRUE(refused(replace("method: model", "method: guess"), "method"));
   EXPECT_TRUE(refused(good + "colour: red\n", "unknown key"));
   EXPECT_TRUE(refused(replace("tilt_deg: 0.5", "tilt_deg: 9"), "model.mirror2.tilt_deg"));

@@ -1,12 +1,60 @@
 #include "app/demo.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <tuple>
+#include <vector>
 
 #include "app/guide.h"
 #include "app/learn.h"
 #include "app/mission_setup.h"
+#include "omniguide/core/text_io.h"
+#include "omniguide/nav/path_map.h"
+#include "omniguide/report/html_report.h"
 
 namespace omniguide::app {
+namespace {
+
+/// The PNGs of a figure directory, sorted by name (none if it is missing).
+std::vector<std::filesystem::path> Figures(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> figures;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".png") {
+      figures.push_back(entry.path());
+    }
+  }
+  std::sort(figures.begin(), figures.end());
+  return figures;
+}
+
+/// report.html from what the two phases wrote into `dir` (a phase that wrote no summary is
+/// left out).
+Status WriteDemoReport(const DemoArgs& args, const std::filesystem::path& dir) {
+  report::ReportInputs inputs;
+  inputs.command = "omniguide demo --world " + args.world_path + " --out " + args.out +
+                   (args.seed ? " --seed " + std::to_string(*args.seed) : "");
+  inputs.world_path = args.world_path;
+  OMNIGUIDE_ASSIGN_OR_RETURN(inputs.world_yaml, ReadFile(args.world_path));
+  OMNIGUIDE_ASSIGN_OR_RETURN(const nav::PathMap map, nav::LoadMap(dir / "map.json"));
+  inputs.camera_path = "config/thesis_camera.yaml (shipped)";
+  inputs.camera_yaml = map.camera_yaml;
+  for (const auto& [title, summary, figures] :
+       {std::tuple{"Teach: learning the route (thesis Ch. 5)", "teach_summary.json", "teach"},
+        std::tuple{"Guide: leading a person along it (thesis Ch. 6)", "guide_summary.json",
+                   "guide"}}) {
+    if (!std::filesystem::exists(dir / summary)) continue;
+    report::ReportPhase phase;
+    phase.title = title;
+    OMNIGUIDE_ASSIGN_OR_RETURN(phase.summary_json, ReadFile(dir / summary));
+    phase.figures = Figures(dir / figures);
+    inputs.phases.push_back(std::move(phase));
+  }
+  OMNIGUIDE_ASSIGN_OR_RETURN(const std::string html, report::RenderHtmlReport(inputs));
+  return WriteFileAtomically(dir / "report.html", html);
+}
+
+}  // namespace
 
 int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
   if (args.out.empty()) {
@@ -40,7 +88,12 @@ int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
   guide.json = args.json;
   err << "demo: 2/2 guiding a person along the map just taught (another noise seed)\n";
   const int code = RunGuide(guide, out, err);
-  err << "demo: map, summaries and figures in " << args.out << "\n";
+  // The report also when the guide run stopped: why it stopped is what the reader needs.
+  if (Status s = WriteDemoReport(args, dir); !s) {
+    err << "omniguide: error: " << s.error().message << "\n";
+    return code != 0 ? code : 1;
+  }
+  err << "demo: map, summaries, figures and report.html in " << args.out << "\n";
   return code;
 }
 

@@ -556,7 +556,8 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
       {"pedestrians", per_pedestrian},
       {"wall_s", wall},
       {"sim_s", result.sim_time},
-      {"cycles", result.cycles}};
+      {"cycles", result.cycles},
+      {"log", result.log}};
   if (!args.summary_out.empty()) {
     if (Status s = WriteFileAtomically(args.summary_out, summary.dump(2) + "\n"); !s) {
       return FailMission(err, s.error());

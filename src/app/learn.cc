@@ -265,7 +265,8 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
                         {"wall_s", wall},
                         {"sim_s", result.sim_time},
                         {"cycles", result.cycles},
-                        {"map", args.out}};
+                        {"map", args.out},
+                        {"log", result.log}};
   if (!args.summary_out.empty()) {
     if (Status s = WriteFileAtomically(args.summary_out, summary.dump(2) + "\n"); !s) {
       return FailMission(err, s.error());

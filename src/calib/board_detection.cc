@@ -145,7 +145,10 @@ std::vector<BoardSighting> ProjectBoardsExactly(const optics::TwoMirrorCamera& c
       std::vector<std::optional<Eigen::Vector2d>>& pixels = s.pixel[MirrorIndex(id)];
       for (const Eigen::Vector3d& corner : corners) {
         // The noise is drawn whether or not the corner is seen (as DetectLandmarksExactly).
-        const Eigen::Vector2d e(noise(rng), noise(rng));
+        // v's draw first, then u's: the order GCC gave the two constructor arguments (C++
+        // leaves it unspecified; Clang went left to right), kept so seeded runs are unchanged.
+        const double noise_v = noise(rng);
+        const Eigen::Vector2d e(noise(rng), noise_v);
         const std::optional<Eigen::Vector2d> q =
             camera.Project(T_cam_board[b] * corner, id, optics::ProjectionMethod::kExactReflection);
         pixels.push_back(q ? std::optional<Eigen::Vector2d>(*q + pixel_sigma * e) : std::nullopt);

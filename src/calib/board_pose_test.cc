@@ -21,12 +21,15 @@ std::vector<Eigen::Vector3d> Board(int rows = 6, int cols = 9, double square = 0
 Eigen::Isometry3d RandomPose(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   // Anywhere around the camera, 0.4–1.5 m away, facing it roughly: an omni camera's views.
-  const Eigen::Vector3d centre =
-      Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized() * (0.95 + 0.55 * u(rng));
+  // One draw per statement, in the order the tests were tuned in (testing::Draw3).
+  const double range = 0.95 + 0.55 * u(rng);
+  const Eigen::Vector3d centre = testing::Draw3(u, rng).normalized() * range;
   const Eigen::Matrix3d facing =
       Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), centre).toRotationMatrix();
+  const Eigen::Vector2d tilt_axis = testing::Draw2(u, rng);
+  const double tilt_angle = 0.5 * u(rng);
   const Eigen::Matrix3d tilt =
-      Eigen::AngleAxisd(0.5 * u(rng), Eigen::Vector3d(u(rng), u(rng), 0.0).normalized())
+      Eigen::AngleAxisd(tilt_angle, Eigen::Vector3d(tilt_axis.x(), tilt_axis.y(), 0.0).normalized())
           .toRotationMatrix();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = facing * tilt;
@@ -80,7 +83,7 @@ TEST(BoardPoseTest, NoisyCornersThroughARealCameraGiveAStartingPose) {
       // Seen only inside the sample camera's 1280×960 image.
       if (!px || px->x() < 0.0 || px->y() < 0.0 || px->x() >= 1280.0 || px->y() >= 960.0) break;
       const std::optional<Eigen::Vector3d> ray =
-          UnprojectMei(camera, *px + Eigen::Vector2d(noise(rng), noise(rng)));
+          UnprojectMei(camera, *px + testing::Draw2(noise, rng));
       if (!ray) break;
       rays.push_back(*ray);
     }

@@ -64,7 +64,10 @@ std::vector<LandmarkDetection> DetectLandmarksExactly(const optics::TwoMirrorCam
     for (const optics::MirrorId id : {optics::MirrorId::kMirror1, optics::MirrorId::kMirror2}) {
       // Draw the noise whether or not the mirror sees the point, so one landmark's visibility
       // does not shift every later landmark's noise.
-      const Eigen::Vector2d e(noise(rng), noise(rng));
+      // v's draw first, then u's: the order GCC gave the two constructor arguments (C++
+      // leaves it unspecified; Clang went left to right), kept so seeded runs are unchanged.
+      const double noise_v = noise(rng);
+      const Eigen::Vector2d e(noise(rng), noise_v);
       const std::optional<Eigen::Vector2d> q =
           camera.Project(p, id, optics::ProjectionMethod::kExactReflection);
       if (q) detection.pixel[MirrorIndex(id)] = *q + pixel_sigma * e;

@@ -27,19 +27,24 @@ CheckerboardViews SimulatedViews(const MeiIntrinsics& camera, int count, double 
     for (int j = 0; j < 9; ++j) board.emplace_back(0.05 * j, 0.05 * i, 0.0);
   }
   while (static_cast<int>(views.object_points.size()) < count) {
-    const Eigen::Vector3d centre =
-        Eigen::Vector3d(u(rng), u(rng), 0.3 + 0.7 * std::abs(u(rng))).normalized() *
-        (0.5 + 0.3 * u(rng));
+    // One draw per statement, in the order the test was tuned in (testing::Draw3).
+    const double range = 0.5 + 0.3 * u(rng);
+    Eigen::Vector3d direction = testing::Draw3(u, rng);
+    direction.z() = 0.3 + 0.7 * std::abs(direction.z());
+    const Eigen::Vector3d centre = direction.normalized() * range;
+    const Eigen::Vector2d tilt_axis = testing::Draw2(u, rng);
+    const double tilt_angle = 0.6 * u(rng);
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() =
         Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), centre).toRotationMatrix() *
-        Eigen::AngleAxisd(0.6 * u(rng), Eigen::Vector3d(u(rng), u(rng), 0).normalized()).matrix();
+        Eigen::AngleAxisd(tilt_angle, Eigen::Vector3d(tilt_axis.x(), tilt_axis.y(), 0).normalized())
+            .matrix();
     T.translation() = centre - T.linear() * Eigen::Vector3d(0.2, 0.125, 0.0);
     std::vector<Eigen::Vector2d> image;
     for (const Eigen::Vector3d& p : board) {
       const std::optional<Eigen::Vector2d> px = ProjectMei(camera, T, p);
       if (!px || px->x() < 0 || px->y() < 0 || px->x() >= 1280 || px->y() >= 960) break;
-      image.push_back(*px + Eigen::Vector2d(noise(rng), noise(rng)));
+      image.push_back(*px + testing::Draw2(noise, rng));
     }
     if (image.size() != board.size()) continue;
     views.object_points.push_back(board);

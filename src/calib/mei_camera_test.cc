@@ -1,4 +1,5 @@
 #include "omniguide/calib/mei_camera.h"
+#include "testing/test_support.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -38,10 +39,13 @@ TEST(MeiCameraTest, AgreesWithOpenCvOmnidirProjectPoints) {
   for (int trial = 0; trial < 20; ++trial) {
     const MeiIntrinsics c = RandomIntrinsics(rng);
     // A board pose in front of and around the camera (omni cameras see beside them too).
-    const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    // One draw per statement, in the order the test was tuned in (testing::Draw3).
+    const Eigen::Vector3d axis = testing::Draw3(u, rng).normalized();
+    const double angle = 0.6 * u(rng);
+    const Eigen::Vector3d offset = testing::Draw3(u, rng);
     const Eigen::Isometry3d T_camera_object =
-        Eigen::Translation3d(0.8 * u(rng), 0.8 * u(rng), 0.3 + 0.5 * (u(rng) + 1.0)) *
-        Eigen::AngleAxisd(0.6 * u(rng), axis);
+        Eigen::Translation3d(0.8 * offset.x(), 0.8 * offset.y(), 0.3 + 0.5 * (offset.z() + 1.0)) *
+        Eigen::AngleAxisd(angle, axis);
     std::vector<cv::Vec3d> object;
     std::vector<Eigen::Vector3d> points;
     for (int i = 0; i < 6; ++i) {

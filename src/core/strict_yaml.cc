@@ -48,7 +48,14 @@ Status Object::CheckKeys(std::initializer_list<std::string_view> known) const {
 Status Object::CheckKeys(const std::vector<std::string_view>& known) const {
   if (!node_.IsMap()) return Fail("", "expected a mapping of keys to values");
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    // A key written as a list or a mapping (`[a, b]: 1`, `? {a: 1}`) names nothing: refused
+    // here, since converting it to text throws (found by fuzz_world and fuzz_calibration).
+    if (!entry.first.IsScalar()) {
+      return Error::InvalidInput(source_ + ": " + KeyPath("") + LineOf(entry.first) +
+                                 (path_.empty() ? "" : ": ") +
+                                 "a key must be a plain name, not a list or a mapping");
+    }
+    const std::string key = entry.first.Scalar();
     bool found = false;
     for (std::string_view candidate : known) found = found || candidate == key;
     if (!found) {

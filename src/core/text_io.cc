@@ -1,12 +1,17 @@
 #include "omniguide/core/text_io.h"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -115,21 +120,71 @@ Expected<CsvTable> ReadNumericCsv(std::istream& in, std::string_view source,
   return table;
 }
 
+namespace {
+
+/// The temporary name a writer uses beside `path`: hidden, and unique per process and call, so
+/// two writers (or two threads) never share one. A writer killed mid-write leaves it behind;
+/// RemoveStaleTemporaries clears it on the next save of the same file.
+std::filesystem::path TemporaryFor(const std::filesystem::path& directory,
+                                   const std::filesystem::path& path) {
+  static std::atomic<unsigned> counter{0};
+  return directory / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                      std::to_string(counter.fetch_add(1)));
+}
+
+/// Removes temporaries of `path` left by writers that no longer run (killed mid-write): their
+/// pid (the first number after ".tmp-") is gone. A live writer's temporary is left alone.
+void RemoveStaleTemporaries(const std::filesystem::path& directory,
+                            const std::filesystem::path& path) {
+  const std::string prefix = "." + path.filename().string() + ".tmp-";
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string_view rest = std::string_view(name).substr(prefix.size());
+    long pid = 0;
+    const auto [end, status] = std::from_chars(rest.data(), rest.data() + rest.size(), pid);
+    if (status != std::errc() || end == rest.data() || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code ignored;
+    std::filesystem::remove(entry.path(), ignored);
+  }
+}
+
+/// write(2) until done, retrying on EINTR and short writes.
+bool WriteAll(int fd, std::string_view contents) {
+  while (!contents.empty()) {
+    const ssize_t written = ::write(fd, contents.data(), contents.size());
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    contents.remove_prefix(static_cast<std::size_t>(written));
+  }
+  return true;
+}
+
+}  // namespace
+
 Status WriteFileAtomically(const std::filesystem::path& path, std::string_view contents) {
   const std::filesystem::path directory =
       path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::filesystem::path temporary =
-      directory / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return Error::Io(path.string() + ": cannot create '" + temporary.string() + "'");
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      return Error::Io(path.string() + ": write failed");
-    }
+  const std::filesystem::path temporary = TemporaryFor(directory, path);
+  // 0666 before the umask, as std::ofstream would create it.
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    return Error::Io(path.string() + ": cannot create '" + temporary.string() +
+                     "': " + std::strerror(errno));
+  }
+  // The data reaches the disk before the rename makes it the file: after a power cut the
+  // name holds the old contents or the new, never a new name over blocks not yet written.
+  const bool written = WriteAll(fd, contents) && ::fsync(fd) == 0;
+  const int write_errno = errno;
+  if (::close(fd) != 0 || !written) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    return Error::Io(path.string() +
+                     ": write failed: " + std::strerror(written ? errno : write_errno));
   }
   std::error_code error;
   std::filesystem::rename(temporary, path, error);
@@ -138,6 +193,14 @@ Status WriteFileAtomically(const std::filesystem::path& path, std::string_view c
     std::filesystem::remove(temporary, ignored);
     return Error::Io(path.string() + ": cannot rename temporary file: " + error.message());
   }
+  // The rename itself is durable once the directory is: fsync it too.
+  const int directory_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (directory_fd >= 0) {
+    const bool synced = ::fsync(directory_fd) == 0;
+    ::close(directory_fd);
+    if (!synced) return Error::Io(directory.string() + ": fsync failed: " + std::strerror(errno));
+  }
+  RemoveStaleTemporaries(directory, path);
   return Status::Ok();
 }
 

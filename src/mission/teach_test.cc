@@ -1,8 +1,10 @@
 #include "omniguide/mission/teach.h"
 
 #include <gtest/gtest.h>
-
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <algorithm>
 #include <cmath>
@@ -210,12 +212,26 @@ TEST(TeachMissionTest, InterruptedMapWriteKeepsThePreviousFile) {
   const std::filesystem::path path = dir / "map.json";
   ASSERT_TRUE(nav::SaveMap(map, path));
   const std::string before = *ReadFile(path);
-  // The disk fills up mid-write: the temporary file is /dev/full.
-  const std::filesystem::path temporary = dir / (".map.json.tmp-" + std::to_string(::getpid()));
-  std::filesystem::create_symlink("/dev/full", temporary);
+  // The disk fills up mid-write: a file-size limit below the map's size makes write(2) fail
+  // part way (EFBIG, as a full disk gives ENOSPC), in this process only and undone after.
+  rlimit limit{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &limit), 0);
+  const rlimit saved = limit;
+  limit.rlim_cur = 64;
+  const auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
   map.nodes[1].travelled = 2.0;
-  EXPECT_FALSE(nav::SaveMap(map, path));
+  const Status saved_map = nav::SaveMap(map, path);
+  ::setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, previous_handler);
+  ASSERT_FALSE(saved_map);
+  EXPECT_NE(saved_map.error().message.find("write failed"), std::string::npos)
+      << saved_map.error().message;
   EXPECT_EQ(*ReadFile(path), before);
+  // Nothing is left beside it.
+  int entries = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) entries += entry.exists();
+  EXPECT_EQ(entries, 1);
   std::filesystem::remove_all(dir);
 }
 

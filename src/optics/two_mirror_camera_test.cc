@@ -197,8 +197,10 @@ TEST(TwoMirrorCameraTest, FirstOrderUncertaintyMatchesMonteCarlo) {
   Eigen::Matrix3d empirical = Eigen::Matrix3d::Zero();
   const int trials = 20000;
   for (int i = 0; i < trials; ++i) {
-    const std::optional<StereoPoint> s = camera.Triangulate(
-        q1 + Eigen::Vector2d(noise(rng), noise(rng)), q2 + Eigen::Vector2d(noise(rng), noise(rng)));
+    // One draw per statement, in the order the test was tuned in (testing::Draw2).
+    const Eigen::Vector2d e2 = testing::Draw2(noise, rng);
+    const Eigen::Vector2d e1 = testing::Draw2(noise, rng);
+    const std::optional<StereoPoint> s = camera.Triangulate(q1 + e1, q2 + e2);
     ASSERT_TRUE(s.has_value());
     const Eigen::Vector3d e = s->point - p;
     empirical += e * e.transpose() / trials;

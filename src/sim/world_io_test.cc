@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "omniguide/core/text_io.h"
 #include "omniguide/sim/world.h"
 #include "testing/test_support.h"
 
@@ -118,6 +119,17 @@ route: {centerline: [[-2, 0.5], [20, 0.5]], width: 6.0, start_curb_distance: 1.0
 )",
                 {"route.width", "2.5-4"});
   ExpectRefused("version: 1\nroute: [\n", {"YAML syntax error"});
+}
+
+// Found by fuzz_world (fuzz/regressions/world): a key that is a list or a mapping threw out
+// of the reader instead of being refused, at the top and inside a block.
+TEST(WorldIoTest, RefusesKeysThatAreNotNames) {
+  ExpectRefused(std::string(kMinimal) + "[1, 2]: 3\n", {"line 6", "a key must be a plain name"});
+  ExpectRefused(std::string(kMinimal) + "curb: {? {a: 1} : 2}\n",
+                {"curb", "a key must be a plain name"});
+  const std::string regression =
+      *ReadFile(testing::SourcePath("fuzz/regressions/world/non_scalar_key_52716b24.yaml"));
+  ExpectRefused(regression, {"a key must be a plain name"});
 }
 
 }  // namespace

@@ -20,6 +20,22 @@ std::string SourceDir();
 inline std::string SourcePath(const std::string& relative) { return SourceDir() + "/" + relative; }
 
 /// The thesis camera (Table 3.1 read as ERRATA 4) on the 1600×1200 sensor, default mount.
+/// A vector of independent draws, the last component first. Eigen::Vector2d(d(rng), d(rng))
+/// leaves the order to the compiler (GCC went right to left, Clang left to right), so the
+/// same seed gave different tests; this is GCC's order, which the seeded tests were tuned in.
+template <typename Distribution, typename Generator>
+Eigen::Vector2d Draw2(Distribution& d, Generator& rng) {
+  Eigen::Vector2d v;
+  for (int i = 1; i >= 0; --i) v[i] = d(rng);
+  return v;
+}
+template <typename Distribution, typename Generator>
+Eigen::Vector3d Draw3(Distribution& d, Generator& rng) {
+  Eigen::Vector3d v;
+  for (int i = 2; i >= 0; --i) v[i] = d(rng);
+  return v;
+}
+
 inline optics::TwoMirrorCamera ThesisCamera() {
   return *optics::TwoMirrorCamera::Create(optics::TwoMirrorCameraConfig{});
 }

@@ -61,10 +61,7 @@ class DriveModel {
   double run_distance_ = 0.0;             // true path length of the run (m)
   double run_drift_heading_ = 0.0;        // the body's drift turn in this run (rad)
   double committed_drift_heading_ = 0.0;  // … and in the runs before (rad)
-  double run_signed_ = 0.0;               // signed, along the run's start heading (m)
-  double run_random_lateral_ = 0.0;       // sideways motion from the random heading error (m)
   double heading_error_ = 0.0;  // random heading error accumulated (rad), truth − odometry
-  double run_heading_error_start_ = 0.0;
 };
 
 }  // namespace omniguide::sim
