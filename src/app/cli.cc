@@ -16,6 +16,7 @@
 #include "app/demo.h"
 #include "app/guide.h"
 #include "app/learn.h"
+#include "app/soak.h"
 #include "app/support.h"
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/text_io.h"
@@ -425,6 +426,13 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   guide_cmd->add_option("--max-time", guide_args.max_time, "give up after this many s simulated")
       ->capture_default_str();
   guide_cmd->add_option("--threads", guide_args.threads, "render threads")->capture_default_str();
+  int guide_laps = 1;
+  guide_cmd
+      ->add_option("--laps", guide_laps,
+                   "soak: guide this many laps back to back in one process (a fresh simulator "
+                   "and the next seed each) and report resident memory and time per cycle per "
+                   "lap; figures, trace and summary are the last lap's")
+      ->capture_default_str();
   guide_cmd->add_flag("--json", guide_args.json,
                       "print the summary as JSON (completed, reason, distance_m, "
                       "arrival_error_m, lateral_error_rms_m, lateral_error_p95_m, "
@@ -500,6 +508,10 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
       if (!offset) return Fail(io, offset.error());
       guide_args.start_offset = *offset;
     }
+    if (guide_laps < 1 || guide_laps > 1000) {
+      return Fail(io, Error::InvalidInput("--laps must be 1-1000"));
+    }
+    if (guide_laps > 1) return RunGuideLaps(guide_args, guide_laps, out, err);
     return RunGuide(guide_args, out, err);
   }
   if (replay_cmd->parsed()) {

@@ -343,7 +343,9 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
       if (sigma > 0.0f) {
         value += sigma * gaussian[(hash >> (kGaussianBits * c)) & ((1u << kGaussianBits) - 1)];
       }
-      pixel[c] = static_cast<uchar>(std::clamp(value + 0.5f, 0.0f, 255.0f));
+      // fmax/fmin, not std::clamp: a NaN radiance (a world beyond what its reader checks)
+      // becomes black instead of an undefined float-to-byte conversion.
+      pixel[c] = static_cast<uchar>(std::fmin(std::fmax(value + 0.5f, 0.0f), 255.0f));
     }
   }
 }

@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "core/strict_yaml.h"
@@ -52,6 +54,23 @@ Expected<double> ReadNonNegativeOr(const Object& object, std::string_view key, d
   if (*value < 0.0) return object.Fail(key, "must be >= 0");
   return *value;
 }
+
+// Like ReadNonNegativeOr, with an upper bound too (a value beyond it has no meaning, and a
+// huge one overflowed the renderer's radiance into NaN: found by fuzz_world).
+Expected<double> ReadRangeOr(const Object& object, std::string_view key, double fallback,
+                             double high, const std::string& why) {
+  double value = 0.0;
+  OMNIGUIDE_ASSIGN_OR_RETURN(value, ReadNonNegativeOr(object, key, fallback));
+  if (value > high) {
+    return object.Fail(key, fmt::format("must be in [0, {:g}] ({})", high, why));
+  }
+  return value;
+}
+
+/// Relative radiances (sun, ambient light, cloud gain, glare): the shipped worlds use 0.3-0.8;
+/// ten times a full pixel is already white at any exposure the controller sets.
+constexpr double kMaxRelativeRadiance = 10.0;
+const char* const kRadianceWhy = "relative radiance; the shipped worlds use 0.3-0.8";
 
 // A list of [a, b] pairs, e.g. time intervals or (t, v) samples.
 Expected<std::vector<std::pair<double, double>>> ReadPairs(const Object& object,
@@ -303,10 +322,12 @@ Status ReadLighting(const Object& root, World& world) {
       return sun->Fail("elevation_deg", "must be in [0, 90]");
     light.sun_azimuth = DegToRad(azimuth);
     light.sun_elevation = DegToRad(elevation);
-    OMNIGUIDE_ASSIGN_OR_RETURN(light.sun_intensity,
-                               ReadNonNegativeOr(*sun, "intensity", light.sun_intensity));
+    OMNIGUIDE_ASSIGN_OR_RETURN(
+        light.sun_intensity,
+        ReadRangeOr(*sun, "intensity", light.sun_intensity, kMaxRelativeRadiance, kRadianceWhy));
   }
-  OMNIGUIDE_ASSIGN_OR_RETURN(light.ambient, ReadNonNegativeOr(*lighting, "ambient", light.ambient));
+  OMNIGUIDE_ASSIGN_OR_RETURN(light.ambient, ReadRangeOr(*lighting, "ambient", light.ambient,
+                                                        kMaxRelativeRadiance, kRadianceWhy));
   if (lighting->Has("sky")) {
     OMNIGUIDE_ASSIGN_OR_RETURN(light.sky, ReadColour(*lighting, "sky"));
   }
@@ -319,7 +340,8 @@ Status ReadLighting(const Object& root, World& world) {
       OMNIGUIDE_ASSIGN_OR_RETURN(event.start, cloud.Number("start"));
       OMNIGUIDE_ASSIGN_OR_RETURN(event.end, cloud.Number("end"));
       if (event.end <= event.start) return cloud.Fail("end", "must be after start");
-      OMNIGUIDE_ASSIGN_OR_RETURN(event.gain, ReadNonNegativeOr(cloud, "gain", event.gain));
+      OMNIGUIDE_ASSIGN_OR_RETURN(
+          event.gain, ReadRangeOr(cloud, "gain", event.gain, kMaxRelativeRadiance, kRadianceWhy));
       OMNIGUIDE_ASSIGN_OR_RETURN(event.ramp, ReadNonNegativeOr(cloud, "ramp", event.ramp));
       light.clouds.push_back(event);
     }
@@ -344,7 +366,8 @@ Status ReadLighting(const Object& root, World& world) {
     g.elevation = DegToRad(value);
     OMNIGUIDE_ASSIGN_OR_RETURN(value, ReadPositive(*glare, "radius_deg"));
     g.radius = DegToRad(value);
-    OMNIGUIDE_ASSIGN_OR_RETURN(g.intensity, ReadNonNegativeOr(*glare, "intensity", g.intensity));
+    OMNIGUIDE_ASSIGN_OR_RETURN(g.intensity, ReadRangeOr(*glare, "intensity", g.intensity,
+                                                        kMaxRelativeRadiance, kRadianceWhy));
     OMNIGUIDE_ASSIGN_OR_RETURN(g.start, ReadNonNegativeOr(*glare, "start", g.start));
     OMNIGUIDE_ASSIGN_OR_RETURN(g.end, ReadNonNegativeOr(*glare, "end", g.end));
   }

@@ -132,5 +132,23 @@ TEST(WorldIoTest, RefusesKeysThatAreNotNames) {
   ExpectRefused(regression, {"a key must be a plain name"});
 }
 
+// Found by fuzz_world (fuzz/regressions/world/huge_sun_intensity.yaml): a sun of intensity
+// 2e115 was accepted and the renderer's radiance overflowed to NaN.
+TEST(WorldIoTest, RefusesLightBeyondItsRange) {
+  ExpectRefused(std::string(kMinimal) +
+                    "lighting: {sun: {azimuth_deg: 0, elevation_deg: 40, "
+                    "intensity: 2e115}}\n",
+                {"lighting.sun.intensity", "must be in [0, 10]"});
+  ExpectRefused(std::string(kMinimal) + "lighting: {ambient: 11}\n", {"lighting.ambient"});
+  ExpectRefused(std::string(kMinimal) + "lighting: {clouds: [{start: 1, end: 2, gain: 1e9}]}\n",
+                {"gain", "must be in [0, 10]"});
+  ExpectRefused(std::string(kMinimal) +
+                    "lighting: {glare: {azimuth_deg: 0, elevation_deg: -10, radius_deg: 4, "
+                    "intensity: 50}}\n",
+                {"lighting.glare.intensity"});
+  ExpectRefused(*ReadFile(testing::SourcePath("fuzz/regressions/world/huge_sun_intensity.yaml")),
+                {"lighting.sun.intensity"});
+}
+
 }  // namespace
 }  // namespace omniguide::sim

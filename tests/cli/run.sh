@@ -130,6 +130,13 @@ printf '{"version": 1, "set_distance": 1.0, "nodes": %s, "planned": [%s, %s, %s]
 check "guide nodes out of order" 2 "$cli" guide --world "$ss" --map "$work/order.json"
 expect_in "guide order message" "$work/err" "goes backwards"
 check "guide bad start offset" 2 "$cli" guide --world "$ss" --map "$work/good.json" --start-offset 0.1,x
+# The soak's lap loop (issue 14): two short laps in one process, a table of memory and time
+# per cycle; under the sanitizers LeakSanitizer checks the process at exit.
+check "guide laps" 1 "$cli" guide --world "$ss" --map "$work/good.json" --laps 2 --max-time 0.4 --json
+expect_in "guide laps table" "$work/err" "resident memory"
+expect_in "guide laps json" "$work/out" '"cycle_time_ratio"'
+check "guide bad laps" 2 "$cli" guide --world "$ss" --map "$work/good.json" --laps 0
+expect_in "guide bad laps message" "$work/err" "--laps must be 1-1000"
 if [ -z "${OMNIGUIDE_SANITIZED:-}" ]; then  # guided runs on the map learn wrote above (≈ 8 s)
   check "guide straight_short" 0 "$cli" guide --world "$ss" --map "$work/m.json" --json \
     --figures "$work/gfigs" --trace "$work/gtrace.csv"
