@@ -1,6 +1,7 @@
 #include "app/soak.h"
 
 #include <fmt/format.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -23,6 +24,14 @@ double ResidentMiB() {
          (1024.0 * 1024.0);
 }
 
+/// Heap bytes in use now (MiB: glibc's mallinfo2, small and mmapped blocks): unlike the
+/// resident size, it does not wait on the allocator handing pages back, so a leak shows as
+/// steady growth lap on lap.
+double HeapInUseMiB() {
+  const struct mallinfo2 info = ::mallinfo2();
+  return static_cast<double>(info.uordblks + info.hblkhd) / (1024.0 * 1024.0);
+}
+
 }  // namespace
 
 int RunGuideLaps(const GuideArgs& args, int laps, std::ostream& out, std::ostream& err) {
@@ -41,7 +50,7 @@ int RunGuideLaps(const GuideArgs& args, int laps, std::ostream& out, std::ostrea
   Json rows = Json::array();
   int worst = 0;
   err << fmt::format("soak: {} guide laps of {} in one process\n", laps, args.world_path);
-  err << "  lap  seed  arrived  cycles  ms/cycle  resident MiB\n";
+  err << "  lap  seed  arrived  cycles  ms/cycle  resident MiB  heap in use MiB\n";
   for (int lap = 1; lap <= laps; ++lap) {
     GuideArgs one = args;
     one.seed = first_seed + static_cast<std::uint64_t>(lap - 1);
@@ -61,28 +70,32 @@ int RunGuideLaps(const GuideArgs& args, int laps, std::ostream& out, std::ostrea
     }
     const double cycles = summary.value("cycles", 0.0);
     const double ms_per_cycle = cycles > 0 ? 1000.0 * summary.value("wall_s", 0.0) / cycles : 0;
-    const double resident = ResidentMiB();
+    const double resident = ResidentMiB(), heap = HeapInUseMiB();
     rows.push_back({{"lap", lap},
                     {"seed", *one.seed},
                     {"completed", summary.value("completed", false)},
                     {"reason", summary.value("reason", std::string())},
                     {"cycles", cycles},
                     {"ms_per_cycle", ms_per_cycle},
-                    {"resident_mib", resident}});
-    err << fmt::format("  {:3d}  {:4d}  {:7s}  {:6.0f}  {:8.1f}  {:12.1f}\n", lap, *one.seed,
-                       summary.value("completed", false) ? "yes" : "no", cycles, ms_per_cycle,
-                       resident);
+                    {"resident_mib", resident},
+                    {"heap_in_use_mib", heap}});
+    err << fmt::format("  {:3d}  {:4d}  {:7s}  {:6.0f}  {:8.1f}  {:12.1f}  {:15.2f}\n", lap,
+                       *one.seed, summary.value("completed", false) ? "yes" : "no", cycles,
+                       ms_per_cycle, resident, heap);
   }
   // Growth: the last lap against the second (the first lap also fills the process's one-time
   // allocations: OpenCV's buffers, the camera's tables, the allocator's arenas).
   const Json& base = rows.at(1);
   const Json& end = rows.back();
   const double rss_growth = end["resident_mib"].get<double>() - base["resident_mib"].get<double>();
+  const double heap_growth =
+      end["heap_in_use_mib"].get<double>() - base["heap_in_use_mib"].get<double>();
   const double time_ratio =
       end["ms_per_cycle"].get<double>() / std::max(1e-9, base["ms_per_cycle"].get<double>());
   err << fmt::format(
-      "soak: resident memory {:+.1f} MiB from lap 2 to lap {}; time per cycle x{:.3f}\n",
-      rss_growth, laps, time_ratio);
+      "soak: from lap 2 to lap {}: heap in use {:+.2f} MiB, resident memory {:+.1f} MiB, time "
+      "per cycle x{:.3f}\n",
+      laps, heap_growth, rss_growth, time_ratio);
   if (args.json) {
     out << Json{{"version", 1}, {"world", args.world_path},     {"map", args.map_path},
                 {"laps", rows}, {"rss_growth_mib", rss_growth}, {"cycle_time_ratio", time_ratio}}

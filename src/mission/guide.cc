@@ -54,6 +54,10 @@ bool GuideOptions::IsValid(std::string* error) const {
       !overhead.IsValid(error) || !avoidance.IsValid(error)) {
     return false;
   }
+  if (start_frame_attempts < 1) {
+    if (error) *error = "guide: start_frame_attempts must be >= 1";
+    return false;
+  }
   if (!(cycle_period > 0.0 && cycle_period <= 1.0 && max_time > 0.0 && arrival_deceleration > 0.0 &&
         arrival_creep_speed > 0.0 && corner_zone >= 0.0 && turn_clearance >= 0.0 &&
         straight_threshold > 0.0 && merge_gap >= 0.0 && return_lookahead > 0.0 &&
@@ -100,10 +104,10 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   const bool curb_on_right = start.curb_side == nav::CurbSide::kRight;
 
   // Calibration at the start, as in teach (§5.3.2–5.3.3): the robot stands beside the curb.
-  Expected<robot::OmniFrame> first = camera_.Capture();
+  Expected<robot::OmniFrame> first = CaptureWithRetries(camera_, options_.start_frame_attempts);
   if (!first) return Error::Runtime("no camera frame at the start: " + first.error().message);
   const std::function<Expected<cv::Mat>(double)> grab =
-      ExposureGrabber(camera_, options_.calibrate_exposure);
+      ExposureGrabber(camera_, options_.calibrate_exposure, options_.start_frame_attempts);
   vision::PerceptionOptions perception_options = options_.perception;
   perception_options.guide_line.curb_on_right = curb_on_right;
   // The robot is put down by hand near the taught start: where the curb is not at the taught
@@ -111,7 +115,7 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   // uncertainty's 3 σ). A calibration counts when it then finds the guide line in the frame
   // it was made on (a band trained off the curb finds none).
   const auto sees_the_curb = [&](const vision::TeachPerception& p) {
-    Expected<robot::OmniFrame> now = camera_.Capture();
+    Expected<robot::OmniFrame> now = CaptureWithRetries(camera_, options_.start_frame_attempts);
     return now && p.Perceive(now->image, now->exposure).guide_line.found;
   };
   Expected<vision::TeachPerception> calibrated = Error::Runtime("not calibrated");
@@ -204,6 +208,7 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   Pose2 estimate = reckoner.Correct(odometry);
   GuideMode mode = tracker.kind() == nav::SegmentKind::kCurb ? GuideMode::kCurb : GuideMode::kBlind;
   std::optional<robot::Time> last_frame_stamp;
+  RepeatedFrameDetector repeated_frames;
   std::string last_stop;
   bool lost_logged = false, waiting_logged = false;
   const double t0 = clock_.Now();
@@ -216,6 +221,9 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
     odometry = drive_.ReadOdometry();
     record.odometry = odometry;
     Expected<robot::OmniFrame> frame = camera_.Capture();
+    if (frame && repeated_frames.Repeated(frame->image)) {
+      frame = Error::Runtime("the frame repeats the previous one byte for byte: camera frozen");
+    }
     std::optional<vision::PerceptionResult> seen;
     if (frame) {
       last_frame_stamp = frame->stamp;

@@ -213,6 +213,7 @@ TEST(GuideMissionTest, FaultsStopTheRobotWithTheirReasonAndTheRunGoesOn) {
   faults.frames_lost = {{6.0, 7.0}};
   faults.odometry_nan = {{10.0, 11.0}};
   faults.sonar_silent = {{14.0, 16.0}};
+  faults.frames_frozen = {{3.0, 4.0}};  // the driver repeats its last image (issue 14)
   const GuideRun run = Guide(faults);
   ASSERT_TRUE(run.result.completed) << run.result.reason;
   const auto stopped_for = [&](const std::string& what) {
@@ -229,6 +230,7 @@ TEST(GuideMissionTest, FaultsStopTheRobotWithTheirReasonAndTheRunGoesOn) {
   };
   EXPECT_TRUE(logged("safety stop: sonar is silent"));
   EXPECT_TRUE(logged("going on"));
+  EXPECT_TRUE(logged("camera frozen"));
 }
 
 TEST(GuideMissionTest, AStartOffTheTaughtPoseIsPulledBackWithinThreeMetres) {

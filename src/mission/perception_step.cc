@@ -1,14 +1,28 @@
 #include "omniguide/mission/perception_step.h"
 
 #include <cmath>
+#include <cstring>
+
+#include "omniguide/core/hash.h"
 
 namespace omniguide::mission {
 
-std::function<Expected<cv::Mat>(double)> ExposureGrabber(robot::OmniCamera& camera, bool enabled) {
+Expected<robot::OmniFrame> CaptureWithRetries(robot::OmniCamera& camera, int attempts) {
+  Expected<robot::OmniFrame> frame = camera.Capture();
+  for (int k = 1; k < attempts && !frame; ++k) frame = camera.Capture();
+  if (!frame && attempts > 1) {
+    return Error::Runtime(frame.error().message + " (" + std::to_string(attempts) +
+                          " captures tried)");
+  }
+  return frame;
+}
+
+std::function<Expected<cv::Mat>(double)> ExposureGrabber(robot::OmniCamera& camera, bool enabled,
+                                                         int attempts) {
   if (!enabled) return {};
-  return [&camera](double exposure) -> Expected<cv::Mat> {
+  return [&camera, attempts](double exposure) -> Expected<cv::Mat> {
     if (Status s = camera.SetExposure(exposure); !s) return s.error();
-    Expected<robot::OmniFrame> f = camera.Capture();
+    Expected<robot::OmniFrame> f = CaptureWithRetries(camera, attempts);
     if (!f) return f.error();
     return f->image;
   };
@@ -21,6 +35,25 @@ vision::PerceptionResult PerceiveFrame(const vision::TeachPerception& perception
     (void)camera.SetExposure(seen.next_exposure);
   }
   return seen;
+}
+
+bool RepeatedFrameDetector::Repeated(const cv::Mat& image) {
+  std::uint64_t hash = HashMix(static_cast<std::uint64_t>(image.rows) << 32 |
+                               static_cast<std::uint64_t>(image.cols * image.channels()));
+  const std::size_t row_bytes = image.cols * image.elemSize();
+  for (int r = 0; r < image.rows; ++r) {
+    const uchar* row = image.ptr(r);
+    std::size_t i = 0;
+    for (; i + 8 <= row_bytes; i += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, row + i, 8);
+      hash = HashMix(hash ^ word);
+    }
+    for (; i < row_bytes; ++i) hash = HashMix(hash ^ row[i]);
+  }
+  const bool repeated = last_hash_ && *last_hash_ == hash;
+  last_hash_ = hash;
+  return repeated;
 }
 
 nav::GuideObservation ToObservation(const vision::GuideLineResult& line) {

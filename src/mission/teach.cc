@@ -69,6 +69,10 @@ bool TeachOptions::IsValid(std::string* error) const {
     if (error && error->empty()) *error = "hand command options out of range";
     return false;
   }
+  if (start_frame_attempts < 1) {
+    if (error) *error = "teach: start_frame_attempts must be >= 1";
+    return false;
+  }
   if (!(cycle_period > 0.0 && cycle_period <= 1.0 && node_spacing > 0.0 && max_time > 0.0 &&
         straight_threshold > 0.0 && corner_heading_change > 0.0)) {
     if (error) *error = "teach: cycle period in (0, 1] s, node spacing, max time > 0";
@@ -98,10 +102,10 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
   };
 
   // Calibration at the start (§5.3.2–5.3.3): colours, base intensity, Alg. 5.1.
-  Expected<robot::OmniFrame> first = camera_.Capture();
+  Expected<robot::OmniFrame> first = CaptureWithRetries(camera_, options_.start_frame_attempts);
   if (!first) return Error::Runtime("no camera frame at the start: " + first.error().message);
   const std::function<Expected<cv::Mat>(double)> grab =
-      ExposureGrabber(camera_, options_.calibrate_exposure);
+      ExposureGrabber(camera_, options_.calibrate_exposure, options_.start_frame_attempts);
   Expected<vision::TeachPerception> calibrated = vision::TeachPerception::Calibrate(
       first->image, camera_model_, start_curb_distance, options_.perception, grab);
   if (!calibrated) return calibrated.error();
@@ -133,6 +137,7 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
   recorder.Add(nav::NodeType::kStart, corrected, odometry.distance, start_curb_distance);
   TeachMode mode = TeachMode::kGuideLine;
   std::optional<robot::Time> last_frame_stamp;
+  RepeatedFrameDetector repeated_frames;
   bool lost_logged = false;
   // A corner also shows as the heading having turned by corner_heading_change since the last
   // turning point while following the curb (a rounded corner never shows the curb square
@@ -147,6 +152,9 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
     record.odometry = odometry;
     // 1–4: frame, exposure, hand, guide line.
     Expected<robot::OmniFrame> frame = camera_.Capture();
+    if (frame && repeated_frames.Repeated(frame->image)) {
+      frame = Error::Runtime("the frame repeats the previous one byte for byte: camera frozen");
+    }
     std::optional<vision::PerceptionResult> seen;
     if (frame) {
       last_frame_stamp = frame->stamp;

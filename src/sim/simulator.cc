@@ -1,5 +1,6 @@
 #include "omniguide/sim/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -10,7 +11,11 @@ namespace {
 
 // One independent stream per sensor, derived from the world seed.
 constexpr std::uint64_t kCameraStream = 0xCA3E8Aull, kSonarStream = 0x50A4ull,
-                        kDriveStream = 0xD817Eull;
+                        kDriveStream = 0xD817Eull, kFaultStream = 0xFA017ull;
+
+/// A uniform draw in [0, 1) from a hash: faults draw statelessly, so injecting one never
+/// shifts the noise of the sensors.
+double Unit(std::uint64_t hash) { return static_cast<double>(hash >> 11) * 0x1.0p-53; }
 
 }  // namespace
 
@@ -50,8 +55,18 @@ class Simulator::Camera : public robot::OmniCamera {
  public:
   explicit Camera(Simulator& sim) : sim_(sim) {}
   Expected<robot::OmniFrame> Capture() override {
-    if (Faults::Active(sim_.world_.faults.frames_lost, sim_.time_)) {
+    const Faults& faults = sim_.world_.faults;
+    if (Faults::Active(faults.frames_lost, sim_.time_)) {
       return Error::Runtime("camera timed out (world fault frames_lost)");
+    }
+    ++sim_.captures_;
+    if (faults.frame_drop_rate > 0.0 &&
+        Unit(HashMix(sim_.seed_ ^ kFaultStream ^ HashMix(sim_.captures_))) <
+            faults.frame_drop_rate) {
+      return Error::Runtime("camera timed out (world fault frame_drop_rate)");
+    }
+    if (Faults::Active(faults.frames_frozen, sim_.time_) && !sim_.last_image_.empty()) {
+      return robot::OmniFrame{sim_.time_, sim_.last_image_.clone(), sim_.exposure_};
     }
     RenderOptions options = sim_.options_.render;
     options.exposure = sim_.exposure_;
@@ -60,7 +75,8 @@ class Simulator::Camera : public robot::OmniCamera {
     frame.noise_key = HashMix(sim_.seed_ ^ kCameraStream ^ HashMix(++sim_.frame_count_));
     frame.dynamic =
         sim_.DynamicAt(sim_.true_pose(), sim_.time_, sim_.drive_model_.distance(), /*live=*/true);
-    return robot::OmniFrame{sim_.time_, sim_.renderer_.Render(frame, options), sim_.exposure_};
+    sim_.last_image_ = sim_.renderer_.Render(frame, options);
+    return robot::OmniFrame{sim_.time_, sim_.last_image_.clone(), sim_.exposure_};
   }
   double exposure() const override { return sim_.exposure_; }
   Status SetExposure(double exposure) override {
@@ -69,7 +85,8 @@ class Simulator::Camera : public robot::OmniCamera {
       return Error::InvalidInput("exposure " + std::to_string(exposure) + " outside [" +
                                  std::to_string(lo) + ", " + std::to_string(hi) + "]");
     }
-    sim_.exposure_ = exposure;
+    // A stuck iris: the driver accepts the value and nothing changes.
+    if (!Faults::Active(sim_.world_.faults.exposure_stuck, sim_.time_)) sim_.exposure_ = exposure;
     return Status::Ok();
   }
   std::pair<double, double> exposure_range() const override { return sim_.options_.exposure_range; }
@@ -89,8 +106,8 @@ class Simulator::Drive : public robot::DriveBase {
     return Status::Ok();
   }
   robot::Odometry ReadOdometry() const override {
-    robot::Odometry odometry{sim_.time_, sim_.drive_model_.odometry_pose(),
-                             sim_.drive_model_.distance(), sim_.drive_model_.velocity()};
+    robot::Odometry odometry{sim_.time_, sim_.ReportedOdometryPose(), sim_.ReportedDistance(),
+                             sim_.drive_model_.velocity()};
     if (Faults::Active(sim_.world_.faults.odometry_nan, sim_.time_)) {
       odometry.pose.x = odometry.pose.y = std::numeric_limits<double>::quiet_NaN();
     }
@@ -239,15 +256,57 @@ void Simulator::Step() {
           *hand_reached_at_[i - 1] + world_.hands[i - 1].duration + *hand.after_previous;
     }
   }
+  // Wheel slips that happen in this step start from the odometry as reported now.
+  const Faults& faults = world_.faults;
+  if (jump_started_at_.size() != faults.odometry_jumps.size()) {
+    jump_started_at_.assign(faults.odometry_jumps.size(), std::nullopt);
+  }
+  for (std::size_t k = 0; k < faults.odometry_jumps.size(); ++k) {
+    if (!jump_started_at_[k] && time_ >= faults.odometry_jumps[k].time) {
+      jump_started_at_[k] = ReportedOdometryPose();
+    }
+  }
   // Fire the transducers whose slot falls in (t0, time_] (none while the sonar is silent).
-  const bool sonar_silent = Faults::Active(world_.faults.sonar_silent, time_);
+  const bool sonar_silent = Faults::Active(faults.sonar_silent, time_);
   for (int i = 0; i < robot::kSonarCount && !sonar_silent; ++i) {
     const std::optional<double> fired = sonar_model_.LastFiring(i, time_);
     if (!fired || *fired <= t0 - 1e-12) continue;
     latest_scan_.stamps[i] = *fired;
     latest_scan_.ranges[i] =
         sonar_model_.Fire(i, *fired, DynamicAt(true_pose(), *fired, drive_model_.distance(), true));
+    if (std::find(faults.sonar_dead.begin(), faults.sonar_dead.end(), i) !=
+        faults.sonar_dead.end()) {
+      latest_scan_.ranges[i] = std::nullopt;  // a dead transducer: never an echo
+    } else if (faults.sonar_spike_rate > 0.0) {
+      const std::uint64_t key = HashMix(
+          seed_ ^ kFaultStream ^ HashMix(static_cast<std::uint64_t>(std::llround(*fired * 1e6))) ^
+          static_cast<std::uint64_t>(i));
+      if (Unit(key) < faults.sonar_spike_rate) {
+        const auto [near, far] = faults.sonar_spike_range;
+        latest_scan_.ranges[i] = near + (far - near) * Unit(HashMix(key));  // a phantom echo
+      }
+    }
   }
+}
+
+Pose2 Simulator::ReportedOdometryPose() const {
+  // Each slip J at pose P_j moves everything after it by P_j J P_j⁻¹ (world frame of the
+  // odometer): the odometer's reading jumps by J in the robot's frame, then carries on.
+  Pose2 pose = drive_model_.odometry_pose();
+  for (std::size_t k = 0; k < jump_started_at_.size(); ++k) {
+    if (!jump_started_at_[k]) continue;
+    const Pose2& at = *jump_started_at_[k];
+    pose = at * world_.faults.odometry_jumps[k].jump * at.inverse() * pose;
+  }
+  return pose;
+}
+
+double Simulator::ReportedDistance() const {
+  double distance = drive_model_.distance();
+  for (std::size_t k = 0; k < jump_started_at_.size(); ++k) {
+    if (jump_started_at_[k]) distance += world_.faults.odometry_jumps[k].jump.translation().norm();
+  }
+  return distance;
 }
 
 cv::Mat Simulator::RenderAt(const Pose2& pose, double time, const RenderOptions& options) const {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "omniguide/core/text_io.h"
+#include "omniguide/core/units.h"
 #include "omniguide/optics/camera_io.h"
 #include "testing/test_support.h"
 
@@ -188,6 +190,136 @@ TEST(SimulatorTest, APedestrianAppearsByDistanceIsSeenByTheFrontSonarsAndWalksAw
   std::unique_ptr<Simulator> teach = *Simulator::Create(world, camera);
   const DynamicState taught = teach->DynamicAt({0.0, 0.0, 0.0}, 1.0, 1.0);
   EXPECT_TRUE(taught.pedestrians.empty());
+}
+
+// Issue 14's faults, each doing what world.yaml says, from the same seed the same way. The
+// camera is the shipped one on a 16x smaller sensor: the faults act on whole frames.
+std::unique_ptr<Simulator> FaultySimulator(const std::string& faults_yaml) {
+  std::string text = *ReadFile(testing::SourcePath("config/worlds/straight_short.yaml"));
+  text += "\nfaults:\n" + faults_yaml;
+  Expected<World> world = ParseWorldYaml(text, "faults.yaml");
+  EXPECT_TRUE(world) << world.error().message;
+  optics::TwoMirrorCameraConfig config =
+      optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"))->config();
+  config.width /= 16;
+  config.height /= 16;
+  config.focal_length_px /= 16;
+  config.principal_point = (config.principal_point.array() + 0.5) / 16 - 0.5;
+  return *Simulator::Create(*world, *optics::TwoMirrorCamera::Create(config), {}, 5);
+}
+
+void StepTo(Simulator& sim, double time) {
+  while (sim.clock().Now() < time - 1e-9) sim.Step();
+}
+
+TEST(SimulatorFaultsTest, FramesDropAtTheirRateAndFreezeWhereTold) {
+  std::unique_ptr<Simulator> sim = FaultySimulator("  frame_drop_rate: 0.3\n");
+  int lost = 0;
+  std::vector<bool> pattern;
+  for (int k = 0; k < 200; ++k) {
+    const Expected<robot::OmniFrame> f = sim->camera().Capture();
+    pattern.push_back(f.has_value());
+    lost += !f;
+    if (!f) {
+      EXPECT_NE(f.error().message.find("frame_drop_rate"), std::string::npos);
+    }
+  }
+  EXPECT_NEAR(lost / 200.0, 0.3, 0.08);
+  // The same seed drops the same frames.
+  std::unique_ptr<Simulator> again = FaultySimulator("  frame_drop_rate: 0.3\n");
+  for (int k = 0; k < 200; ++k) EXPECT_EQ(again->camera().Capture().has_value(), pattern[k]) << k;
+  // Frozen: the image sent before, again, with the time of now.
+  std::unique_ptr<Simulator> frozen = FaultySimulator("  frames_frozen: [[1.0, 1.5]]\n");
+  StepTo(*frozen, 0.9);
+  const cv::Mat before = frozen->camera().Capture()->image;
+  StepTo(*frozen, 1.2);
+  const robot::OmniFrame during = *frozen->camera().Capture();
+  EXPECT_EQ(cv::norm(during.image, before, cv::NORM_INF), 0.0);
+  EXPECT_NEAR(during.stamp, 1.2, 1e-9);
+  StepTo(*frozen, 1.6);
+  EXPECT_GT(cv::norm(frozen->camera().Capture()->image, before, cv::NORM_INF), 0.0);
+}
+
+TEST(SimulatorFaultsTest, AStuckExposureAcceptsChangesAndKeepsItsValue) {
+  std::unique_ptr<Simulator> sim = FaultySimulator("  exposure_stuck: [[0.5, 2.0]]\n");
+  ASSERT_TRUE(sim->camera().SetExposure(1.5).ok());
+  EXPECT_DOUBLE_EQ(sim->camera().exposure(), 1.5);
+  StepTo(*sim, 1.0);
+  EXPECT_TRUE(sim->camera().SetExposure(0.5).ok());
+  EXPECT_DOUBLE_EQ(sim->camera().exposure(), 1.5);
+  StepTo(*sim, 2.0);
+  EXPECT_TRUE(sim->camera().SetExposure(0.5).ok());
+  EXPECT_DOUBLE_EQ(sim->camera().exposure(), 0.5);
+}
+
+TEST(SimulatorFaultsTest, DeadTransducersAreSilentAndSpikesAreNearPhantoms) {
+  std::unique_ptr<Simulator> sim = FaultySimulator(
+      "  sonar_dead: [3, 12]\n  sonar_spike_rate: 0.2\n  sonar_spike_range: [0.2, 0.4]\n");
+  int readings = 0, phantoms = 0;
+  for (int k = 0; k < 300; ++k) {
+    sim->Step();
+    const robot::SonarScan scan = sim->sonar().Read();
+    EXPECT_FALSE(scan.ranges[3].has_value());
+    EXPECT_FALSE(scan.ranges[12].has_value());
+    for (int i = 0; i < robot::kSonarCount; ++i) {
+      if (i == 3 || i == 12 || !scan.ranges[i]) continue;
+      ++readings;
+      // Nothing in straight_short stands within 0.4 m of the start: those are phantoms.
+      phantoms += *scan.ranges[i] >= 0.2 && *scan.ranges[i] <= 0.4;
+    }
+  }
+  EXPECT_GT(phantoms, 0);
+  EXPECT_LT(phantoms, readings);
+}
+
+TEST(SimulatorFaultsTest, AWheelSlipJumpsTheOdometryInTheRobotsFrame) {
+  std::unique_ptr<Simulator> slipping =
+      FaultySimulator("  odometry_jumps: [{time: 1.0, dx: 0.3, dyaw_deg: 5}]\n");
+  std::unique_ptr<Simulator> clean = FaultySimulator("  frames_lost: []\n");
+  for (Simulator* sim : {slipping.get(), clean.get()}) {
+    ASSERT_TRUE(sim->drive().Command({0.4, 0.0}).ok());
+    StepTo(*sim, 0.95);
+  }
+  EXPECT_NEAR(slipping->drive().ReadOdometry().pose.x, clean->drive().ReadOdometry().pose.x, 1e-12);
+  StepTo(*slipping, 2.0);
+  StepTo(*clean, 2.0);
+  const robot::Odometry a = slipping->drive().ReadOdometry(), b = clean->drive().ReadOdometry();
+  // Heading straight along x, the 0.3 m forward slip adds to x, the 5 deg to the yaw.
+  EXPECT_NEAR(a.pose.yaw - b.pose.yaw, DegToRad(5.0), 1e-9);
+  EXPECT_GT(a.pose.x - b.pose.x, 0.29);
+  EXPECT_NEAR(a.distance - b.distance, 0.3, 1e-9);
+  // The truth does not slip.
+  EXPECT_NEAR(slipping->true_pose().x, clean->true_pose().x, 1e-12);
+}
+
+TEST(SimulatorFaultsTest, TheFaultsBlockIsValidated) {
+  const auto refused = [](const std::string& faults, const std::string& what) {
+    std::string text = *ReadFile(testing::SourcePath("config/worlds/straight_short.yaml"));
+    const Expected<World> w = ParseWorldYaml(text + "\nfaults:\n" + faults, "f.yaml");
+    if (w) return ::testing::AssertionFailure() << "accepted " << faults;
+    if (w.error().message.find(what) == std::string::npos)
+      return ::testing::AssertionFailure() << w.error().message;
+    return ::testing::AssertionSuccess();
+  };
+  EXPECT_TRUE(refused("  frame_drop_rate: 1.0\n", "faults.frame_drop_rate"));
+  EXPECT_TRUE(refused("  sonar_spike_rate: -0.1\n", "faults.sonar_spike_rate"));
+  EXPECT_TRUE(refused("  sonar_spike_range: [0.5, 0.2]\n", "faults.sonar_spike_range"));
+  EXPECT_TRUE(refused("  sonar_dead: [16]\n", "transducer 16"));
+  EXPECT_TRUE(refused("  sonar_dead: [1.5]\n", "faults.sonar_dead"));
+  EXPECT_TRUE(refused("  frames_frozen: [[2, 1]]\n", "faults.frames_frozen"));
+  EXPECT_TRUE(refused("  odometry_jumps: [{time: 1, dx: 5}]\n", "a slip, not a teleport"));
+  EXPECT_TRUE(refused("  odometry_jumps: [{time: 1, dz: 5}]\n", "unknown key"));
+  EXPECT_TRUE(refused("  lighting_jumps: [{start: 3, end: 2, gain: 2}]\n", "must be after"));
+  EXPECT_TRUE(refused("  lighting_jumps: [{start: 1, end: 2, gain: 20}]\n", "[0, 10]"));
+  EXPECT_TRUE(refused("  gremlins: 3\n", "unknown key"));
+  // A lighting jump is a cloud with no ramp.
+  std::string text = *ReadFile(testing::SourcePath("config/worlds/straight_short.yaml"));
+  const Expected<World> w = ParseWorldYaml(
+      text + "\nfaults:\n  lighting_jumps: [{start: 4, end: 9, gain: 2.5}]\n", "f.yaml");
+  ASSERT_TRUE(w) << w.error().message;
+  ASSERT_FALSE(w->lighting.clouds.empty());
+  EXPECT_EQ(w->lighting.clouds.back().ramp, 0.0);
+  EXPECT_EQ(w->lighting.clouds.back().gain, 2.5);
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "core/strict_yaml.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/core/units.h"
+#include "omniguide/robot/interfaces.h"
 #include "omniguide/sim/world.h"
 
 namespace omniguide::sim {
@@ -565,6 +567,96 @@ Status ReadNoise(const Object& root, World& world) {
 
 // The start pose must be where the thesis's GCS puts it (§5.2): on the first segment's
 // offset line at the following distance from the curb, heading +x.
+// faults: (issue 14). Every key optional; see sim::Faults.
+Status ReadFaults(const Object& root, World& world) {
+  Expected<Object> faults = root.Child("faults");
+  if (!faults) return faults.error();
+  if (Status s = faults->CheckKeys({"frames_lost", "odometry_nan", "sonar_silent", "frames_frozen",
+                                    "exposure_stuck", "frame_drop_rate", "sonar_spike_rate",
+                                    "sonar_spike_range", "sonar_dead", "odometry_jumps",
+                                    "lighting_jumps"});
+      !s) {
+    return s;
+  }
+  Faults& f = world.faults;
+  for (const auto& [key, list] :
+       {std::pair{"frames_lost", &f.frames_lost}, std::pair{"odometry_nan", &f.odometry_nan},
+        std::pair{"sonar_silent", &f.sonar_silent}, std::pair{"frames_frozen", &f.frames_frozen},
+        std::pair{"exposure_stuck", &f.exposure_stuck}}) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(*list, ReadPairs(*faults, key));
+    for (const auto& [t0, t1] : *list) {
+      if (!(t0 >= 0.0 && t1 > t0)) {
+        return faults->Fail(key, "each interval must be [start, end] s with 0 <= start < end");
+      }
+    }
+  }
+  for (const auto& [key, rate] : {std::pair{"frame_drop_rate", &f.frame_drop_rate},
+                                  std::pair{"sonar_spike_rate", &f.sonar_spike_rate}}) {
+    OMNIGUIDE_ASSIGN_OR_RETURN(*rate, ReadNonNegativeOr(*faults, key, 0.0));
+    if (*rate >= 1.0) return faults->Fail(key, "must be in [0, 1) (a probability)");
+  }
+  if (faults->Has("sonar_spike_range")) {
+    std::vector<double> range;
+    OMNIGUIDE_ASSIGN_OR_RETURN(range, faults->Numbers("sonar_spike_range", 2));
+    if (!(range[0] > 0.0 && range[1] > range[0] && range[1] <= 5.0)) {
+      return faults->Fail("sonar_spike_range", "must be [near, far] m with 0 < near < far <= 5");
+    }
+    f.sonar_spike_range = {range[0], range[1]};
+  }
+  if (faults->Has("sonar_dead")) {
+    std::vector<double> dead;
+    OMNIGUIDE_ASSIGN_OR_RETURN(dead, faults->NumberList("sonar_dead"));
+    for (const double d : dead) {
+      if (!(d >= 0.0 && d < robot::kSonarCount && d == std::floor(d))) {
+        return faults->Fail("sonar_dead", fmt::format("transducer {:g} is not one of 0-{}", d,
+                                                      robot::kSonarCount - 1));
+      }
+      f.sonar_dead.push_back(static_cast<int>(d));
+    }
+  }
+  if (faults->Has("odometry_jumps")) {
+    std::vector<Object> jumps;
+    OMNIGUIDE_ASSIGN_OR_RETURN(jumps, faults->Children("odometry_jumps"));
+    for (const Object& object : jumps) {
+      if (Status s = object.CheckKeys({"time", "dx", "dy", "dyaw_deg"}); !s) return s;
+      OdometryJump jump;
+      OMNIGUIDE_ASSIGN_OR_RETURN(jump.time, ReadNonNegativeOr(object, "time", 0.0));
+      std::optional<double> value;
+      for (const auto& [key, target, limit] :
+           {std::tuple{"dx", &jump.jump.x, 2.0}, std::tuple{"dy", &jump.jump.y, 2.0},
+            std::tuple{"dyaw_deg", &jump.jump.yaw, 90.0}}) {
+        OMNIGUIDE_ASSIGN_OR_RETURN(value, object.OptionalNumber(key));
+        if (value && std::abs(*value) > limit) {
+          return object.Fail(key,
+                             fmt::format("must be within +-{:g} (a slip, not a teleport)", limit));
+        }
+        *target = value.value_or(0.0);
+      }
+      jump.jump.yaw = DegToRad(jump.jump.yaw);
+      f.odometry_jumps.push_back(jump);
+    }
+  }
+  if (faults->Has("lighting_jumps")) {
+    std::vector<Object> jumps;
+    OMNIGUIDE_ASSIGN_OR_RETURN(jumps, faults->Children("lighting_jumps"));
+    for (const Object& object : jumps) {
+      if (Status s = object.CheckKeys({"start", "end", "gain"}); !s) return s;
+      CloudEvent step;
+      step.ramp = 0.0;
+      OMNIGUIDE_ASSIGN_OR_RETURN(step.start, object.Number("start"));
+      OMNIGUIDE_ASSIGN_OR_RETURN(step.end, object.Number("end"));
+      if (!(step.start >= 0.0 && step.end > step.start)) {
+        return object.Fail("end", "must be after start (s, start >= 0)");
+      }
+      OMNIGUIDE_ASSIGN_OR_RETURN(
+          step.gain, ReadRangeOr(object, "gain", step.gain, kMaxRelativeRadiance, kRadianceWhy));
+      f.lighting_jumps.push_back(step);
+      world.lighting.clouds.push_back(step);
+    }
+  }
+  return Status::Ok();
+}
+
 Status CheckStartPose(const Object& root, const World& world) {
   const Eigen::Vector2d a = world.route.centerline[0], b = world.route.centerline[1];
   const Eigen::Vector2d direction = (b - a).normalized();
@@ -669,21 +761,7 @@ Expected<World> ReadWorld(const Object& root) {
     world.drift.coefficients_cm = *drift;
   }
   if (root.Has("faults")) {
-    Expected<Object> faults = root.Child("faults");
-    if (!faults) return faults.error();
-    if (Status s = faults->CheckKeys({"frames_lost", "odometry_nan", "sonar_silent"}); !s) {
-      return s.error();
-    }
-    for (const auto& [key, list] : {std::pair{"frames_lost", &world.faults.frames_lost},
-                                    std::pair{"odometry_nan", &world.faults.odometry_nan},
-                                    std::pair{"sonar_silent", &world.faults.sonar_silent}}) {
-      OMNIGUIDE_ASSIGN_OR_RETURN(*list, ReadPairs(*faults, key));
-      for (const auto& [t0, t1] : *list) {
-        if (!(t0 >= 0.0 && t1 > t0)) {
-          return faults->Fail(key, "each interval must be [start, end] s with 0 <= start < end");
-        }
-      }
-    }
+    if (Status s = ReadFaults(root, world); !s) return s.error();
   }
   if (Status s = CheckStartPose(root, world); !s) return s.error();
   return world;

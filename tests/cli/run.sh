@@ -133,7 +133,7 @@ check "guide bad start offset" 2 "$cli" guide --world "$ss" --map "$work/good.js
 # The soak's lap loop (issue 14): two short laps in one process, a table of memory and time
 # per cycle; under the sanitizers LeakSanitizer checks the process at exit.
 check "guide laps" 1 "$cli" guide --world "$ss" --map "$work/good.json" --laps 2 --max-time 0.4 --json
-expect_in "guide laps table" "$work/err" "resident memory"
+expect_in "guide laps table" "$work/err" "heap in use"
 expect_in "guide laps json" "$work/out" '"cycle_time_ratio"'
 check "guide bad laps" 2 "$cli" guide --world "$ss" --map "$work/good.json" --laps 0
 expect_in "guide bad laps message" "$work/err" "--laps must be 1-1000"

@@ -91,6 +91,10 @@ struct GuideOptions {
   /// robot there (the next stretch's curb ahead).
   double held_turn_reach = 0.3;
   bool calibrate_exposure = true;
+  /// Captures tried for each frame the start needs (the calibration's, Alg. 5.1's exposure
+  /// grabs) before the mission gives up: a camera that loses a frame now and then must not
+  /// fail the start (issue 14's fault campaign found a 20 % frame loss did, one run in two).
+  int start_frame_attempts = 10;
   bool IsValid(std::string* error) const;
 };
 

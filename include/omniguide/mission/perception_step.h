@@ -3,8 +3,10 @@
 // line as nav sees it.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <opencv2/core.hpp>
+#include <optional>
 
 #include "omniguide/core/expected.h"
 #include "omniguide/nav/teach_control.h"
@@ -13,12 +15,32 @@
 
 namespace omniguide::mission {
 
-/// A frame at a given exposure, for TeachPerception::Calibrate; empty when `enabled` is false.
-std::function<Expected<cv::Mat>(double)> ExposureGrabber(robot::OmniCamera& camera, bool enabled);
+/// A frame, trying up to `attempts` captures (≥ 1); the last error when none came.
+Expected<robot::OmniFrame> CaptureWithRetries(robot::OmniCamera& camera, int attempts);
+
+/// A frame at a given exposure, for TeachPerception::Calibrate (up to `attempts` captures
+/// each); empty when `enabled` is false.
+std::function<Expected<cv::Mat>(double)> ExposureGrabber(robot::OmniCamera& camera, bool enabled,
+                                                         int attempts = 1);
 
 /// Perceives `frame` and sets the camera's exposure for the next one (Eq. 5.7).
 vision::PerceptionResult PerceiveFrame(const vision::TeachPerception& perception,
                                        robot::OmniCamera& camera, const robot::OmniFrame& frame);
+
+/// A camera whose driver froze sends the same image again, byte for byte; a real sensor's noise
+/// never repeats a frame (issue 14's fault campaign). The missions treat a repeated frame as no
+/// frame, so a frozen camera stops the robot as a lost one does instead of steering it by an
+/// old picture. (A simulated world without sensor noise, standing still, repeats frames too:
+/// the robot then waits until something in view changes.)
+class RepeatedFrameDetector {
+ public:
+  /// Whether `image` has the same bytes as the previous image given (hashed: ≈ 1 ms a
+  /// 1600 × 1200 frame).
+  bool Repeated(const cv::Mat& image);
+
+ private:
+  std::optional<std::uint64_t> last_hash_;
+};
 
 /// The guide line (γ, d, curb ahead) in nav's terms.
 nav::GuideObservation ToObservation(const vision::GuideLineResult& line);

@@ -97,6 +97,14 @@ class Simulator {
   // When each obstacle and pedestrian appeared (AppearanceTime, kept from its first time).
   std::vector<std::optional<double>> obstacle_appeared_at_, pedestrian_appeared_at_;
   void UpdateAppearances();
+  // Faults (world.faults): frames captured (the frame-drop draw), the last image sent (what a
+  // frozen camera repeats), and per odometry jump the odometry pose it began at.
+  std::uint64_t captures_ = 0;
+  cv::Mat last_image_;
+  std::vector<std::optional<Pose2>> jump_started_at_;
+  /// The odometry as reported, with the wheel slips that have happened (Faults::odometry_jumps).
+  Pose2 ReportedOdometryPose() const;
+  double ReportedDistance() const;
 };
 
 /// The lateral offset of the robot's start line from the centreline (left positive).

@@ -191,11 +191,31 @@ struct Noise {
   double odometry_heading = 0.0075;
 };
 
-/// Sensor faults to inject, each a list of [start, end] s intervals (fault tests and demos).
+/// A wheel slip: from `time` on, the odometer reads as if the robot had also moved by
+/// (dx, dy, dyaw) in its own frame at that moment (forward, left, counter-clockwise).
+struct OdometryJump {
+  double time = 0.0;  ///< s
+  Pose2 jump;         ///< m, m, rad
+};
+
+/// Sensor faults to inject (fault campaign, tests and demos; issue 14). Intervals are
+/// [start, end) s; rates are per frame or per sonar reading, drawn from the world's seed.
 struct Faults {
   std::vector<std::pair<double, double>> frames_lost;   ///< the camera returns no frame
-  std::vector<std::pair<double, double>> odometry_nan;  ///< odometry reads NaN
+  std::vector<std::pair<double, double>> odometry_nan;  ///< odometry reads NaN (a burst)
   std::vector<std::pair<double, double>> sonar_silent;  ///< no transducer fires
+  double frame_drop_rate = 0.0;  ///< [0, 1): probability any one frame is lost
+  /// The camera sends its previous image again (a frozen driver), with a new stamp.
+  std::vector<std::pair<double, double>> frames_frozen;
+  /// The camera accepts exposure changes but keeps the exposure it has (a stuck iris).
+  std::vector<std::pair<double, double>> exposure_stuck;
+  double sonar_spike_rate = 0.0;  ///< [0, 1): probability a reading is a phantom near echo
+  std::pair<double, double> sonar_spike_range{0.15, 0.6};  ///< m, where phantoms lie
+  std::vector<int> sonar_dead;                             ///< transducers that never echo
+  std::vector<OdometryJump> odometry_jumps;                ///< wheel slips
+  /// Steps of the sunlight (a cloud edge, a building's shadow, a tunnel): each a cloud with no
+  /// ramp, added to lighting.clouds when the world is read.
+  std::vector<CloudEvent> lighting_jumps;
   static bool Active(const std::vector<std::pair<double, double>>& intervals, double time) {
     for (const auto& [t0, t1] : intervals) {
       if (time >= t0 && time < t1) return true;
