@@ -298,6 +298,11 @@ TEST(CalibrationIoTest, RoundTripsAndRefusesBrokenFiles) {
     return text;
   };
   EXPECT_TRUE(refused(replace("version: 1", "version: 2"), "version"));
+  // Found by fuzz_calibration (fuzz/regressions/calibration/huge_f_r_coefficient.yaml): an
+  // f_r coefficient of 1.2e13 overflowed the elevation table's size.
+  EXPECT_TRUE(refused(
+      *ReadFile(testing::SourcePath("fuzz/regressions/calibration/huge_f_r_coefficient.yaml")),
+      "f_r gives radii of"));
   // Found by fuzz_calibration (fuzz/regressions/calibration): a key that is a list threw.
   EXPECT_TRUE(
       refused(replace("version: 1", "version: 1\n[a, b]: 1"), "a key must be a plain name"));

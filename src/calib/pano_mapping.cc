@@ -143,6 +143,15 @@ Status BuildElevationTable(MirrorPanoMapping& mapping, const std::string& mirror
   }
   mapping.radius_min = mapping.f_r(mapping.elevation_min);
   mapping.radius_max = mapping.f_r(mapping.elevation_max);
+  // The radii are pixels of an image: a table past any sensor's size is a broken f_r, and its
+  // entry count overflowed an int (fuzz_calibration: a coefficient of 1.2e13).
+  constexpr double kMaxImageRadiusPx = 20000.0;
+  if (!(mapping.radius_min >= 0.0 && mapping.radius_max <= kMaxImageRadiusPx)) {
+    return Error::InvalidInput(
+        mirror_name + ": f_r gives radii of " + std::to_string(mapping.radius_min) + " to " +
+        std::to_string(mapping.radius_max) + " px over the elevation range (must lie in [0, " +
+        std::to_string(static_cast<int>(kMaxImageRadiusPx)) + "] px)");
+  }
   // ERRATA 10: one inversion of the monotonic f_r per table radius, instead of comparing
   // every pixel with N sampled radii (Alg. 4.2 Step 4, O(W·H·N)).
   const int entries = static_cast<int>(std::floor((mapping.radius_max - mapping.radius_min) /
