@@ -21,10 +21,6 @@ using Json = nlohmann::json;
 /// In the order the tables show them: the verdict, then what a reader checks first.
 const std::vector<std::pair<std::string, std::string>>& Meanings() {
   static const std::vector<std::pair<std::string, std::string>> meanings = {
-      {"version", "summary file format version"},
-      {"world", "the world file the simulator ran"},
-      {"map", "the taught map (map.json) written (teach) or followed (guide)"},
-      {"seed", "the simulator's noise seed; the guide run uses the teach seed + 100"},
       {"completed",
        "whether the phase reached its end (teach: the finish hand command; guide: "
        "the taught end node)"},
@@ -96,6 +92,11 @@ const std::vector<std::pair<std::string, std::string>>& Meanings() {
        "the taught path (m)"},
       {"pedestrians",
        "per pedestrian of the world: where it starts (m) and the closest approaches (m)"},
+      // Where the run came from, last.
+      {"version", "summary file format version"},
+      {"world", "the world file the simulator ran"},
+      {"map", "the taught map (map.json) written (teach) or followed (guide)"},
+      {"seed", "the simulator's noise seed; the guide run uses the teach seed + 100"},
   };
   return meanings;
 }
