@@ -15,12 +15,8 @@ std::unique_ptr<sim::Simulator> WithFaults(const std::string& faults) {
   const std::string text =
       *ReadFile(testing::SourcePath("config/worlds/straight_short.yaml")) + "\nfaults:\n" + faults;
   const sim::World world = *sim::ParseWorldYaml(text, "faults.yaml");
-  optics::TwoMirrorCameraConfig config =
-      optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"))->config();
-  config.width /= 16;
-  config.height /= 16;
-  config.focal_length_px /= 16;
-  config.principal_point = (config.principal_point.array() + 0.5) / 16 - 0.5;
+  const optics::TwoMirrorCameraConfig config = testing::ScaledDown(
+      optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"))->config(), 16);
   return *sim::Simulator::Create(world, *optics::TwoMirrorCamera::Create(config), {}, 3);
 }
 

@@ -199,12 +199,8 @@ std::unique_ptr<Simulator> FaultySimulator(const std::string& faults_yaml) {
   text += "\nfaults:\n" + faults_yaml;
   Expected<World> world = ParseWorldYaml(text, "faults.yaml");
   EXPECT_TRUE(world) << world.error().message;
-  optics::TwoMirrorCameraConfig config =
-      optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"))->config();
-  config.width /= 16;
-  config.height /= 16;
-  config.focal_length_px /= 16;
-  config.principal_point = (config.principal_point.array() + 0.5) / 16 - 0.5;
+  const optics::TwoMirrorCameraConfig config = testing::ScaledDown(
+      optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"))->config(), 16);
   return *Simulator::Create(*world, *optics::TwoMirrorCamera::Create(config), {}, 5);
 }
 

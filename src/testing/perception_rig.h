@@ -146,14 +146,7 @@ class PerceptionRig {
     optics::TwoMirrorCameraConfig config =
         optics::LoadCameraYaml(SourcePath("config/thesis_camera.yaml"))->config();
     config.as_built = as_built;
-    if (scale_down > 1) {
-      config.width /= scale_down;
-      config.height /= scale_down;
-      config.focal_length_px /= scale_down;
-      // Pixel centres: (u + 0.5) / s − 0.5.
-      config.principal_point = (config.principal_point.array() + 0.5) / scale_down - 0.5;
-      config.as_built.principal_point_offset /= scale_down;
-    }
+    if (scale_down > 1) config = ScaledDown(config, scale_down);
     return *optics::TwoMirrorCamera::Create(config);
   }
 

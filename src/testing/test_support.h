@@ -36,6 +36,18 @@ Eigen::Vector3d Draw3(Distribution& d, Generator& rng) {
   return v;
 }
 
+/// The camera on a sensor `scale_down` times smaller each way: the same optics, cheaper frames.
+inline optics::TwoMirrorCameraConfig ScaledDown(optics::TwoMirrorCameraConfig config,
+                                                int scale_down) {
+  config.width /= scale_down;
+  config.height /= scale_down;
+  config.focal_length_px /= scale_down;
+  // Pixel centres: (u + 0.5) / s − 0.5.
+  config.principal_point = (config.principal_point.array() + 0.5) / scale_down - 0.5;
+  config.as_built.principal_point_offset /= scale_down;
+  return config;
+}
+
 inline optics::TwoMirrorCamera ThesisCamera() {
   return *optics::TwoMirrorCamera::Create(optics::TwoMirrorCameraConfig{});
 }
