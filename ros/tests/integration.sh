@@ -201,10 +201,14 @@ if os.path.exists(f"{work}/faults_truth.json"):
     # s from the fault's start until the node's zero twist: when the fault can first be seen,
     # plus one 0.2 s cycle. A frame is due 0.2 s after the last one and may be 0.1 s late;
     # odometry (20 Hz here) stops the robot once older than 0.3 s; garbage sonar (every
-    # 0.04 s) at once.
+    # 0.04 s) at once, in the cycle whose gate comes after it. The fault starts on a frame's
+    # time, so whether that cycle's gate (a perception, ≈ 30 ms, after its frame) sees the
+    # first garbage message is a race: 0.08-0.10 s when it does, 0.28-0.33 s when the next
+    # cycle does (issue 14: the old 0.24 s limit failed that way one run in two). That cycle
+    # runs when its frame comes, which may be 0.1 s late, as for camera_stop.
     cycle = 0.2
     limits = {"camera_stop": 0.2 + 0.1 + cycle, "odometry_stop": 0.05 + 0.3 + cycle,
-              "sonar_garbage": 0.04 + cycle}
+              "sonar_garbage": 0.04 + 0.1 + cycle}
     for f in faults_truth["faults"]:
         stopped, moving = f["stopped_after_s"], f["moving_again_after_s"]
         said = reasons[f["kind"]] in states

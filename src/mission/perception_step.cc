@@ -40,8 +40,11 @@ vision::PerceptionResult PerceiveFrame(const vision::TeachPerception& perception
 bool RepeatedFrameDetector::Repeated(const cv::Mat& image) {
   std::uint64_t hash = HashMix(static_cast<std::uint64_t>(image.rows) << 32 |
                                static_cast<std::uint64_t>(image.cols * image.channels()));
+  // Every 8th row: a fresh frame's sensor noise changes every row, a frozen one none, and the
+  // hash costs 0.35 ms instead of 2.8 ms a 1600 × 1200 frame.
+  constexpr int kRowStride = 8;
   const std::size_t row_bytes = image.cols * image.elemSize();
-  for (int r = 0; r < image.rows; ++r) {
+  for (int r = 0; r < image.rows; r += kRowStride) {
     const uchar* row = image.ptr(r);
     std::size_t i = 0;
     for (; i + 8 <= row_bytes; i += 8) {

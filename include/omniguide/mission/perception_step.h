@@ -34,8 +34,8 @@ vision::PerceptionResult PerceiveFrame(const vision::TeachPerception& perception
 /// the robot then waits until something in view changes.)
 class RepeatedFrameDetector {
  public:
-  /// Whether `image` has the same bytes as the previous image given (hashed: ≈ 1 ms a
-  /// 1600 × 1200 frame).
+  /// Whether `image` has the same bytes as the previous image given, on every 8th row
+  /// (hashed: ≈ 0.35 ms a 1600 × 1200 frame).
   bool Repeated(const cv::Mat& image);
 
  private:
