@@ -115,6 +115,10 @@ def verdict(case):
             if "safety stop: " in line:
                 reason = line.split("safety stop: ", 1)[1].strip()
                 stops[reason] = stops.get(reason, 0) + 1
+        # The collision monitor's stops (front sonars) say which transducer saw what.
+        monitor = sum("obstacle stop: sonar" in line for line in s.get("log", []))
+        if monitor:
+            stops[f"collision monitor (front sonar echo)"] = monitor
         why = ", ".join(f"{r} x{n}" if n > 1 else r for r, n in stops.items())
         ended.append((f"{phase} completed" if s.get("completed")
                       else f"{phase} stopped: {s.get('reason') or 'no reason'}") +
