@@ -358,7 +358,7 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
                         "map_uncorrected.png, map_planned.png, map_errors.png");
   learn_cmd->add_option("--trace", learn_args.trace,
                         "CSV of every cycle: mode, odometry, model-only and corrected poses, "
-                        "ground truth, guide line");
+                        "ground truth, guide line, the hand seen");
   bool no_curb_anchor = false;
   learn_cmd->add_flag("--no-curb-anchor", no_curb_anchor,
                       "record the nodes from the odometer model alone (no guide-line anchoring)");

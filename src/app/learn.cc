@@ -19,6 +19,7 @@
 #include "omniguide/report/error_figure.h"
 #include "omniguide/report/map_figure.h"
 #include "omniguide/sim/simulator.h"
+#include "omniguide/vision/hand_detector.h"
 
 namespace omniguide::app {
 namespace {
@@ -74,7 +75,7 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   std::string trace =
       "time_s,mode,follower,odometry_x,odometry_y,odometry_yaw,model_x,model_y,model_yaw,"
       "corrected_x,corrected_y,corrected_yaw,anchored,true_x,true_y,true_yaw,guide_found,"
-      "guide_gamma,guide_distance,curb_ahead,route_s,route_lateral\n";
+      "guide_gamma,guide_distance,curb_ahead,route_s,route_lateral,hand\n";
   double next_progress = 0.0;
   // m along the route to the nearest corner or end: "straight stretch" statistics keep this
   // far from them.
@@ -87,12 +88,12 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
     if (!args.trace.empty()) {
       trace += fmt::format(
           "{:.2f},{},{},{:.5f},{:.5f},{:.6f},{:.5f},{:.5f},{:.6f},{:.5f},{:.5f},{:.6f},{},{:.5f},"
-          "{:.5f},{:.6f},{},{:.6f},{:.5f},{},{:.3f},{:.4f}\n",
+          "{:.5f},{:.6f},{},{:.6f},{:.5f},{},{:.3f},{:.4f},{}\n",
           r.time, ToString(r.mode), ToString(r.follower), r.odometry.pose.x, r.odometry.pose.y,
           r.odometry.pose.yaw, r.model_only.x, r.model_only.y, r.model_only.yaw, r.corrected.x,
           r.corrected.y, r.corrected.yaw, r.anchored ? 1 : 0, pose.x, pose.y, pose.yaw,
           r.guide.found ? 1 : 0, r.guide.gamma, r.guide.distance, r.guide.ahead ? 1 : 0, at.s,
-          at.lateral);
+          at.lateral, vision::ToString(r.hand));
     }
     route_truth.ObserveBody(pose);
     // Driven blind on the teacher's hand: how far the truth moved sideways from where the

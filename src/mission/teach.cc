@@ -164,6 +164,7 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
       record.command = decoder.Update(seen->hand.sighting);
     } else {
       log("no frame: " + frame.error().message);
+      decoder.MissedFrame();
     }
     const bool odometry_ok = std::isfinite(odometry.pose.x) && std::isfinite(odometry.pose.y) &&
                              std::isfinite(odometry.pose.yaw) && std::isfinite(odometry.distance);

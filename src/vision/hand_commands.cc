@@ -56,20 +56,29 @@ CommandEvent HandCommandDecoder::Decode(HandSighting sighting) {
   return event;
 }
 
+void HandCommandDecoder::MissedFrame() {
+  if (candidate_ != HandSighting::kNone) ++missed_frames_;
+}
+
 std::optional<CommandEvent> HandCommandDecoder::Update(HandSighting sighting) {
   if (sighting == HandSighting::kNone) {
     candidate_ = HandSighting::kNone;
-    candidate_frames_ = 0;
+    candidate_frames_ = missed_frames_ = bridged_frames_ = 0;
     if (++empty_frames_ >= options_.frames_to_release) armed_ = true;
     return std::nullopt;
   }
   empty_frames_ = 0;
   if (sighting != candidate_) {
     candidate_ = sighting;
-    candidate_frames_ = 0;
+    candidate_frames_ = bridged_frames_ = 0;
+  } else {
+    bridged_frames_ += missed_frames_;  // lost between two sightings of the same hand
   }
+  missed_frames_ = 0;
   ++candidate_frames_;
-  if (!armed_ || candidate_frames_ < options_.frames_to_accept) return std::nullopt;
+  // One sighting alone never makes a command, however many lost frames follow it.
+  const int held = candidate_frames_ >= 2 ? candidate_frames_ + bridged_frames_ : 1;
+  if (!armed_ || held < options_.frames_to_accept) return std::nullopt;
   armed_ = false;  // one command per placement of the hand
   return Decode(sighting);
 }

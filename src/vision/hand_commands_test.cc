@@ -62,5 +62,37 @@ TEST(HandCommandsTest, DebouncesFlickerAndBriefTouches) {
   EXPECT_EQ(commands, 1);
 }
 
+TEST(HandCommandsTest, LostFramesBetweenSightingsOfOneHandCountTowardTheHold) {
+  // A 1 s hold at 5 Hz with 3 of its 5 frames lost (obstacles.yaml, 20 % frame loss, seed 1):
+  // seen, lost, lost, seen, lost. The hand was there on both sides of the gap: a command.
+  HandCommandDecoder decoder;
+  EXPECT_FALSE(decoder.Update(HandSighting::kLeftRight).has_value());
+  decoder.MissedFrame();
+  decoder.MissedFrame();
+  const std::optional<CommandEvent> finish = decoder.Update(HandSighting::kLeftRight);
+  ASSERT_TRUE(finish.has_value());
+  EXPECT_EQ(finish->command, GuidanceCommand::kFinishLearning);
+
+  // One sighting and then nothing but lost frames is not a command (one frame can be a
+  // false skin blob) ...
+  HandCommandDecoder alone;
+  EXPECT_FALSE(alone.Update(HandSighting::kUp).has_value());
+  for (int i = 0; i < 10; ++i) alone.MissedFrame();
+  EXPECT_EQ(alone.up_count(), 0);
+  // ... nor are two sightings of different hands around a gap, nor a gap closed by no hand.
+  EXPECT_FALSE(alone.Update(HandSighting::kLeft).has_value());
+  alone.MissedFrame();
+  alone.MissedFrame();
+  EXPECT_FALSE(alone.Update(HandSighting::kRight).has_value());
+  alone.MissedFrame();
+  EXPECT_FALSE(alone.Update(HandSighting::kNone).has_value());
+  EXPECT_FALSE(alone.Update(HandSighting::kRight).has_value());
+  EXPECT_FALSE(alone.Update(HandSighting::kRight).has_value());
+  EXPECT_TRUE(alone.Update(HandSighting::kRight).has_value());  // three frames in a row
+  // Lost frames release nothing: the hand still on the enclosure gives no second command.
+  for (int i = 0; i < 5; ++i) alone.MissedFrame();
+  EXPECT_FALSE(alone.Update(HandSighting::kRight).has_value());
+}
+
 }  // namespace
 }  // namespace omniguide::vision

@@ -35,7 +35,11 @@ struct CommandEvent {
 };
 
 struct HandCommandOptions {
-  int frames_to_accept = 3;   ///< consecutive frames of one sighting before it is a command
+  /// Consecutive frames of one sighting before it is a command. Frames the camera lost count
+  /// toward it when a sighting stands on each side of them (the hand was there before and
+  /// after: a 1 s hold at 5 Hz with 20 % of frames lost was seen only twice in 6 % of holds,
+  /// and the teacher's LEFT + RIGHT went unread) — but one sighting alone is never a command.
+  int frames_to_accept = 3;
   int frames_to_release = 2;  ///< frames without a hand before the next command can start
   bool IsValid() const { return frames_to_accept >= 1 && frames_to_release >= 1; }
 };
@@ -46,6 +50,9 @@ class HandCommandDecoder {
 
   /// Feeds one frame's sighting; returns the command it completes, if any.
   std::optional<CommandEvent> Update(HandSighting sighting);
+  /// A frame the camera lost: neither a hand nor no hand. It bridges two sightings of one
+  /// hand (see frames_to_accept) and releases nothing.
+  void MissedFrame();
   int up_count() const { return up_count_; }
 
  private:
@@ -53,7 +60,9 @@ class HandCommandDecoder {
 
   HandCommandOptions options_;
   HandSighting candidate_ = HandSighting::kNone;
-  int candidate_frames_ = 0;
+  int candidate_frames_ = 0;  // frames that saw the candidate
+  int missed_frames_ = 0;     // frames lost since the candidate was last seen
+  int bridged_frames_ = 0;    // lost frames between sightings of the candidate
   int empty_frames_ = 0;
   bool armed_ = true;  // false after a command until the hand has been away long enough
   int up_count_ = 0;
