@@ -210,7 +210,7 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
   std::optional<robot::Time> last_frame_stamp;
   RepeatedFrameDetector repeated_frames;
   std::string last_stop;
-  bool lost_logged = false, waiting_logged = false;
+  bool lost_logged = false, waiting_logged = false, making_room_logged = false;
   const double t0 = clock_.Now();
   double last_time = t0;
   while (clock_.Now() - t0 < options_.max_time) {
@@ -258,6 +258,14 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
       lost_logged = false;
       waiting_logged = false;
     }
+    // (While the sidewalk is blocked the route holds the robot: no room is made then.)
+    const bool making_room = record.sync.making_room && mode != GuideMode::kBlocked;
+    if (making_room && !making_room_logged) {
+      log(fmt::format(
+          "person standing {:.2f} m behind for {:.1f} s: moving off slowly to make room",
+          record.sync.gap.value_or(0.0), options_.sync.make_room_after));
+    }
+    making_room_logged = making_room;
     if (!lost_logged) {
       if (record.sync.waiting && record.sync.region == nav::GapRegion::kTooFar && !waiting_logged) {
         log(fmt::format("person too far ({:.2f} m): stopped, waiting",

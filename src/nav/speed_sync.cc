@@ -82,7 +82,8 @@ bool SpeedSyncOptions::IsValid(std::string* error) const {
     return fail("speed sync: gap target inside the middle, gains >= 0, slow fraction in (0, 1)");
   }
   if (!(max_acceleration > 0.0 && max_deceleration > 0.0 && max_jerk > 0.0 && view_timeout > 0.0 &&
-        lost_timeout >= view_timeout && resume_after >= 0.0 && start_grace >= 0.0)) {
+        lost_timeout >= view_timeout && resume_after >= 0.0 && start_grace >= 0.0 &&
+        make_room_after >= 0.0)) {
     return fail("speed sync: acceleration, jerk and timeouts > 0, lost timeout >= view timeout");
   }
   return true;
@@ -337,6 +338,21 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   const bool close =
       region == GapRegion::kNear || (state_.gap && *state_.gap < options_.gap_target);
   if ((state_.person_standing && !close) || !state_.in_view) target = 0.0;
+  // Someone standing close behind, whom the middle's pull would make room for: after
+  // make_room_after the robot moves off at the slowest guiding speed instead of standing
+  // (a person who stopped because the robot did would otherwise wait on it for ever). A
+  // person who walks on with it is then followed as usual; one who stands gets the target
+  // gap, and the pull ends there.
+  const bool crowded = state_.command == SyncCommand::kDefaultSpeed && state_.person_standing &&
+                       state_.in_view && pull < 0.0;
+  if (!crowded) {
+    crowded_since_.reset();
+  } else if (!crowded_since_) {
+    crowded_since_ = now;
+  }
+  state_.making_room = crowded && now - *crowded_since_ >= options_.make_room_after &&
+                       target > 0.0 && target < options_.min_speed;
+  if (state_.making_room) target = options_.min_speed;
   if (target < options_.min_speed) target = 0.0;
   // Just after starting off the person is still getting going (or stepping in behind after a
   // turn): the default speed, unless they are too far or lost; the filter learns their pace.

@@ -390,6 +390,47 @@ TEST(SpeedSyncTest, TheCommandIsAStandOrAtLeastTheSlowestGuidingSpeed) {
   }
 }
 
+TEST(SpeedSyncTest, APersonStandingCloseBehindAStandingRobotGetsRoom) {
+  // The robot stood for someone it estimates standing 0.5 m behind (short of the 0.7 m target
+  // gap): the pull alone asks for 0.1 m/s, a stand. After make_room_after the robot moves off
+  // at the slowest guiding speed, and stands again once the gap is the target.
+  const SpeedSyncOptions options;
+  SpeedSync sync(options);
+  robot::Time now = 0.0;
+  SpeedSyncState s = Hold(sync, 0.7, 6.0, now, 0.8);  // walking together
+  ASSERT_FALSE(s.waiting);
+  s = Hold(sync, 0.5, 3.0, now, 0.0);  // both stand, the person 0.5 m behind
+  ASSERT_TRUE(s.person_standing);
+  ASSERT_EQ(s.command, SyncCommand::kDefaultSpeed);
+  double room_at = -1.0;
+  for (int k = 0; k < 20 && room_at < 0.0; ++k) {
+    now += kDt;
+    s = sync.Update(PersonAt(0.5, now), now, kDt, 0.0);
+    if (s.making_room) room_at = now;
+  }
+  ASSERT_GT(room_at, 0.0) << "the robot never made room";
+  EXPECT_DOUBLE_EQ(s.target_speed, options.min_speed);
+  // The gap grows to the target: the robot stands again.
+  double gap = 0.5;
+  for (int k = 0; k < 40; ++k) {
+    now += kDt;
+    gap += options.min_speed * kDt;
+    s = sync.Update(PersonAt(gap, now), now, kDt, options.min_speed);
+    if (gap > options.gap_target + 0.1) break;
+  }
+  EXPECT_FALSE(s.making_room);
+  EXPECT_EQ(s.target_speed, 0.0);
+
+  // Standing beyond the target gap (a pause the person chose): no room to make, the robot
+  // stands.
+  SpeedSync far_sync(options);
+  now = 0.0;
+  Hold(far_sync, 0.7, 6.0, now, 0.8);
+  s = Hold(far_sync, 0.9, 6.0, now, 0.0);
+  EXPECT_FALSE(s.making_room);
+  EXPECT_EQ(s.target_speed, 0.0);
+}
+
 TEST(SpeedSyncTest, LeavingARegionConfirmsEvenIfTheNewOneFlickers) {
   // Far, then the gap reads near and middle by turns (a walker catching up, legs swinging
   // about the near bound): it has left "far", and the region changes once the confirmation
@@ -469,6 +510,10 @@ TEST(SpeedSyncTest, BadOptionsAreNamed) {
   o.resume_walking_speed = o.standing_below;  // standing would count as walking up
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("resume walking"), std::string::npos);
+  o = {};
+  o.make_room_after = -1.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("timeouts"), std::string::npos);
 }
 
 }  // namespace

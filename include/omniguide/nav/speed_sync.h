@@ -98,6 +98,13 @@ struct SpeedSyncOptions {
   double view_timeout = 0.6, lost_timeout = 1.0, resume_after = 0.4;
   /// s after starting off in which a person not yet walking does not stop the robot again.
   double start_grace = 2.0;
+  /// s a person estimated standing short of the target gap (the middle's pull asks for room)
+  /// may stay there before the robot moves off at min_speed to make that room. The pull alone
+  /// stays below min_speed, and a person who stopped because the robot did stands at their
+  /// comfort gap: without this both waited for ever (the fault campaign's obstacles run with
+  /// rear transducer 12 dead, where the sonars saw only the rear foot, 0.4 m behind the front
+  /// one). Someone who really stands still loses only the room up to the target gap.
+  double make_room_after = 1.0;
   bool IsValid(std::string* error) const;
 };
 
@@ -116,6 +123,7 @@ struct SpeedSyncState {
   double speed = 0.0;            ///< m/s, the limited command
   double acceleration = 0.0;     ///< m/s², of the limited command
   bool region_changed = false;   ///< this update changed the region
+  bool making_room = false;      ///< moving off at min_speed from a person standing close
 };
 
 class SpeedSync {
@@ -162,6 +170,8 @@ class SpeedSync {
   std::optional<robot::Time> away_since_;
   bool in_middle_ = false;
   std::optional<robot::Time> started_off_at_;
+  // Since when a standing person has stood short of the target gap (none: they do not).
+  std::optional<robot::Time> crowded_since_;
   SpeedSyncState state_;
 };
 
