@@ -136,7 +136,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND OMNIGUIDE_SANITIZE)
 endif()
 if(OMNIGUIDE_BUILD_TESTS)
   add_library(omniguide_fuzz_support STATIC fuzz/fuzz_support.cc)
-  target_include_directories(omniguide_fuzz_support PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(omniguide_fuzz_support PUBLIC ${PROJECT_SOURCE_DIR}
+                             PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(omniguide_fuzz_support PUBLIC omniguide)
   target_compile_definitions(omniguide_fuzz_support PRIVATE
                              OMNIGUIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "omniguide/optics/camera_io.h"
+#include "testing/test_support.h"
 
 namespace omniguide::fuzz {
 
@@ -19,13 +20,7 @@ const optics::TwoMirrorCamera& ShippedCamera(int scale_down) {
     std::fprintf(stderr, "fuzz: %s\n", shipped.error().message.c_str());
     std::abort();
   }
-  optics::TwoMirrorCameraConfig config = shipped->config();
-  config.width /= scale_down;
-  config.height /= scale_down;
-  config.focal_length_px /= scale_down;
-  // Pixel centres: (u + 0.5) / s − 0.5.
-  config.principal_point = (config.principal_point.array() + 0.5) / scale_down - 0.5;
-  config.as_built.principal_point_offset /= scale_down;
+  const optics::TwoMirrorCameraConfig config = testing::ScaledDown(shipped->config(), scale_down);
   return cameras.emplace(scale_down, *optics::TwoMirrorCamera::Create(config)).first->second;
 }
 

@@ -75,8 +75,11 @@ class Simulator::Camera : public robot::OmniCamera {
     frame.noise_key = HashMix(sim_.seed_ ^ kCameraStream ^ HashMix(++sim_.frame_count_));
     frame.dynamic =
         sim_.DynamicAt(sim_.true_pose(), sim_.time_, sim_.drive_model_.distance(), /*live=*/true);
-    sim_.last_image_ = sim_.renderer_.Render(frame, options);
-    return robot::OmniFrame{sim_.time_, sim_.last_image_.clone(), sim_.exposure_};
+    cv::Mat image = sim_.renderer_.Render(frame, options);
+    // Only a world with frozen frames needs the image again (a copy: the caller owns its
+    // frame); the others hand the one rendering over (a 1600x1200 copy is ≈ 1 ms a frame).
+    if (!faults.frames_frozen.empty()) sim_.last_image_ = image.clone();
+    return robot::OmniFrame{sim_.time_, std::move(image), sim_.exposure_};
   }
   double exposure() const override { return sim_.exposure_; }
   Status SetExposure(double exposure) override {
