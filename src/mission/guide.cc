@@ -296,6 +296,9 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
     // around (Alg. 6.5).
     std::optional<nav::AvoidancePlan> fresh;
     vision::ObstacleMeasurement fresh_measure;
+    // m ahead of the axle: the nearest blocking obstacle this frame, however far (the approach
+    // speed below).
+    std::optional<double> blocking_ahead;
     bool fresh_overhead = false;
     // Not near a turning node: the strip is drawn straight along the heading, and there the
     // sidewalk bends (the corner's curb and its far side would be obstacles).
@@ -330,13 +333,16 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
         // The blocking ones within reach, on the sidewalk or overhead.
         std::vector<std::pair<vision::ObstacleMeasurement, bool>> candidates;  // (m, overhead)
         const auto consider = [&](const vision::ObstacleMeasurement& m, bool is_overhead) {
-          if (m.nearest_distance > options_.avoid_distance) return;
           // Past a turning node at the segment's end the strip is not the sidewalk any more:
           // the corner's curb crosses it the node's guide distance beyond the node (campus
           // corners read as obstacles 1.5-1.7 m ahead), so half that is the limit.
           if (tracker.TurnAtEnd() && m.nearest_distance > tracker.Remaining(estimate) + 0.5 * set) {
             return;
           }
+          if (!blocking_ahead || m.nearest_distance < *blocking_ahead) {
+            blocking_ahead = m.nearest_distance;
+          }
+          if (m.nearest_distance > options_.avoid_distance) return;
           candidates.emplace_back(m, is_overhead);
         };
         for (const vision::DetectedObstacle& d : record.obstacles) {
@@ -632,6 +638,19 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
         const double remaining = std::max(0.0, tracker.Remaining(estimate));
         const double cap = std::max(options_.arrival_creep_speed,
                                     std::sqrt(2.0 * options_.arrival_deceleration * remaining));
+        if (wanted.linear > cap) {
+          wanted.linear = cap;
+          sync.HoldSpeed(cap);
+        }
+      }
+      // A blocking obstacle ahead: the robot comes in at a speed it can stop from before the
+      // stereo's ground band begins (obstacles.near), so that, if it must wait, it still sees
+      // what it waits for. Stopping inside the band's near end, the camera saw the sidewalk
+      // clear and drove on into the collision monitor: a robot doing 1.14 m/s behind a
+      // person the sonars misjudged (rear transducer 12 dead) stopped 0.9 m from a barrier.
+      if ((mode == GuideMode::kCurb || mode == GuideMode::kBlind) && blocking_ahead) {
+        const double room = std::max(0.0, *blocking_ahead - options_.obstacles.near);
+        const double cap = std::sqrt(2.0 * options_.arrival_deceleration * room);
         if (wanted.linear > cap) {
           wanted.linear = cap;
           sync.HoldSpeed(cap);

@@ -79,6 +79,8 @@ struct GuideOptions {
   double steer_full_speed = 0.2;
   /// Coming to a turning node or the end: the speed it can stop from at this deceleration
   /// (m/s², gentler than the drive's 0.6), never below the creep speed (m/s) so it gets there.
+  /// Coming to a blocking obstacle: the speed it can stop from, at this deceleration, before
+  /// the obstacle is nearer than the stereo's ground band (obstacles.near).
   double arrival_deceleration = 0.4, arrival_creep_speed = 0.08;
   /// m either side of a turning node where the taught segment steers instead of the curb (the
   /// lateral window reaches ≈ 1.5 m along the curb and sees it bend there).
