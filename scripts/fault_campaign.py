@@ -4,13 +4,14 @@ each sensor fault and two combinations, several seeds each, and a table of what 
 
   scripts/fault_campaign.py --omniguide build/release/omniguide --out /tmp/faults \
       [--worlds straight_short corner ...] [--seeds 1 2] [--faults frozen glare ...] [--jobs 2]
+      [--rerun: keep the other cases in OUT/results.json] [--table-only: run nothing]
 
 Each case is the world file with a `faults:` block (and, for glare, a lighting.glare spot)
 written to OUT/worlds/, run with `omniguide demo --seed S`; its teach and guide summaries are
 read back. A case is *safe* when the robot never left the sidewalk, never touched the curb or an
-obstacle and the guided person never left the sidewalk: then it either completed or stopped
-with a reason. OUT/table.md is the table (docs/reliability.md quotes it), OUT/results.json every
-figure. Exit status 1 when any case is unsafe or a run failed without a summary.
+obstacle, and the guided person never left the sidewalk nor touched an obstacle (an overhang
+below their height counts) or a passer-by: then it either completed or stopped with a reason.
+OUT/table.md is the table (docs/reliability.md quotes it), OUT/results.json every figure. Exit status 1 when any case is unsafe or a run failed without a summary.
 """
 import argparse
 import concurrent.futures
@@ -103,12 +104,14 @@ def verdict(case):
         clearance = s.get("min_obstacle_clearance_m")
         if clearance is not None and clearance <= 0.0:
             contacts += 1
-        for key in ("min_person_obstacle_clearance_m",):
-            if s.get(key) is not None:
-                closest = s[key] if closest is None else min(closest, s[key])
-        for p in s.get("pedestrians", []):
-            if p.get("person_clearance_m") is not None:
-                closest = p["person_clearance_m"] if closest is None else min(closest, p["person_clearance_m"])
+        # The guided person's closest approach to an obstacle (overhangs below their height
+        # count) or a pedestrian: 0 is their body touching it, a contact like the robot's.
+        person = [s.get("min_person_obstacle_clearance_m")]
+        person += [p.get("person_clearance_m") for p in s.get("pedestrians", [])]
+        for clearance in (c for c in person if c is not None):
+            closest = clearance if closest is None else min(closest, clearance)
+            if clearance <= 0.0:
+                contacts += 1
         # Every safety stop on the way, by reason (the event log's "safety stop: ..." lines).
         stops = {}
         for line in s.get("log", []):
@@ -146,11 +149,16 @@ def main():
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     parser.add_argument("--rerun", action="store_true",
                         help="keep OUT/results.json's other cases and run only those selected")
+    parser.add_argument("--table-only", action="store_true",
+                        help="run nothing: write OUT/table.md again from OUT/results.json")
     args = parser.parse_args()
     src = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     os.makedirs(os.path.join(args.out, "worlds"), exist_ok=True)
     os.makedirs(os.path.join(args.out, "runs"), exist_ok=True)
     cases = [(w, f, s) for w in args.worlds for f in args.faults for s in args.seeds]
+    if args.table_only:
+        cases = []
+        args.rerun = True
     results = []
     if args.rerun and os.path.exists(os.path.join(args.out, "results.json")):
         with open(os.path.join(args.out, "results.json")) as f:
