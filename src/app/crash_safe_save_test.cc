@@ -84,9 +84,12 @@ int Temporaries(const fs::path& dir) {
 }
 
 /// Runs `kind.write` alternately with versions 0 and 1 in a child, kills it after a random
-/// delay in [0, 2 × one write's duration], checks; `kills` times. Returns how many kills
-/// caught the child mid-write (a temporary was left behind).
-int KillWhileWriting(const SaveKind& kind, const fs::path& dir, int kills, std::mt19937& rng) {
+/// delay in [0, 2 × one write's duration], checks; `kills` times, and on (up to 5 × kills in
+/// all) until a tenth of them caught the child mid-write: how much of a save is spent before
+/// its temporary exists (serialising a map) varies with the machine's load. Returns how many
+/// kills caught the child mid-write (a temporary was left behind); *done is how many in all.
+int KillWhileWriting(const SaveKind& kind, const fs::path& dir, int kills, std::mt19937& rng,
+                     int* done) {
   // Both versions once, in this process: the file exists before the first kill, and the time
   // of one write sets the range of the kill moments.
   const auto start = std::chrono::steady_clock::now();
@@ -97,15 +100,34 @@ int KillWhileWriting(const SaveKind& kind, const fs::path& dir, int kills, std::
       2.0;
   std::uniform_real_distribution<double> delay_us(0.0, 2.0 * write_us);
   int mid_write = 0;
-  for (int k = 0; k < kills; ++k) {
+  *done = 0;
+  for (int k = 0; k < kills || (mid_write < kills / 10 && k < 5 * kills); ++k) {
+    *done = k + 1;
+    // The delay counts from when the child starts writing: forking a sanitizer build under
+    // load can take longer than a write, and kills before the first write prove nothing.
+    int ready[2];
+    if (::pipe(ready) != 0) {
+      ADD_FAILURE() << "pipe failed";
+      return mid_write;
+    }
     const pid_t child = ::fork();
     if (child == 0) {
+      ::close(ready[0]);
+      const char go = 1;
+      if (::write(ready[1], &go, 1) != 1) ::_exit(4);
       for (int version = 1;; version ^= 1) {
         if (!kind.write(version).ok()) ::_exit(3);
       }
     }
+    ::close(ready[1]);
     EXPECT_GT(child, 0) << "fork failed";
-    if (child <= 0) return mid_write;
+    if (child <= 0) {
+      ::close(ready[0]);
+      return mid_write;
+    }
+    char go = 0;
+    EXPECT_EQ(::read(ready[0], &go, 1), 1) << kind.name << ": the writer never started";
+    ::close(ready[0]);
     std::this_thread::sleep_for(std::chrono::duration<double, std::micro>(delay_us(rng)));
     ::kill(child, SIGKILL);
     int status = 0;
@@ -137,11 +159,13 @@ class CrashSafeSaveTest : public ::testing::Test {
   void Run(const SaveKind& kind) {
     std::mt19937 rng(14);
     const int kills = KillCount();
-    const int mid_write = KillWhileWriting(kind, dir_, kills, rng);
+    int done = 0;
+    const int mid_write = KillWhileWriting(kind, dir_, kills, rng, &done);
     if (!HasFailure()) {
       std::printf("%s: %d kills, %d of them mid-write, 0 torn or empty files\n", kind.name.c_str(),
-                  kills, mid_write);
+                  done, mid_write);
     }
+    EXPECT_GE(done, kills) << kind.name;
     // The kills must land in writes, or this proves nothing.
     EXPECT_GE(mid_write, kills / 10) << kind.name;
   }
