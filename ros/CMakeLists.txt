@@ -51,6 +51,11 @@ if(OMNIGUIDE_BUILD_TESTS)
   target_link_libraries(omniguide_ros_tests PRIVATE omniguide_ros_io PkgConfig::OMNIGUIDE_ROS_DEPS
                         GTest::gtest GTest::gtest_main)
   gtest_discover_tests(omniguide_ros_tests DISCOVERY_TIMEOUT 60)
+  # NodeIo through a master of its own (rosmaster on a free loopback port, started by main).
+  add_executable(omniguide_ros_node_io_tests node_io_test.cc)
+  set_target_properties(omniguide_ros_node_io_tests PROPERTIES CXX_STANDARD 17)
+  target_link_libraries(omniguide_ros_node_io_tests PRIVATE omniguide_ros_io GTest::gtest)
+  gtest_discover_tests(omniguide_ros_node_io_tests DISCOVERY_TIMEOUT 60)
   # The node's message decoding, fuzzed (no seeds: the harness builds messages from any bytes).
   omniguide_add_fuzzer(ros_messages messages_fuzzer.cc)
   set_target_properties(fuzz_ros_messages PROPERTIES CXX_STANDARD 17)

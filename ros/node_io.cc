@@ -67,8 +67,32 @@ nav_msgs::Odometry OdometryMessage(const Pose2& pose, const robot::VelocityComma
 struct NodeIo::Impl {
   std::unique_ptr<ros::NodeHandle> node, local;
   std::unique_ptr<ros::AsyncSpinner> spinner;
-  std::vector<ros::SteadyTimer> timers;
 };
+
+// What a ticker's timer callback and the ticker share: the callback runs `tick` under
+// `mutex` and not at all once `stopped`, so the ticker's destructor (which sets it under
+// the same mutex) waits for a tick in progress and none follows. The callback holds its own
+// reference: the timer may outlive the ticker until roscpp lets go of it.
+struct TickerState {
+  std::mutex mutex;
+  bool stopped = false;
+  std::function<void()> tick;
+};
+
+struct NodeIo::Ticker::Impl {
+  std::shared_ptr<TickerState> state;
+  ros::SteadyTimer timer;
+};
+
+NodeIo::Ticker::Ticker(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+NodeIo::Ticker::Ticker(Ticker&&) noexcept = default;
+NodeIo::Ticker::~Ticker() {
+  if (!impl_) return;  // moved from
+  impl_->timer.stop();
+  std::lock_guard<std::mutex> lock(impl_->state->mutex);
+  impl_->state->stopped = true;
+  impl_->state->tick = nullptr;  // what it captured may be destroyed next
+}
 
 NodeIo::NodeIo(int argc, char** argv, const std::string& name, int threads)
     : impl_(std::make_unique<Impl>()) {
@@ -82,7 +106,6 @@ NodeIo::NodeIo(int argc, char** argv, const std::string& name, int threads)
 }
 
 NodeIo::~NodeIo() {
-  for (ros::SteadyTimer& t : impl_->timers) t.stop();
   impl_->spinner->stop();
   ros::shutdown();
 }
@@ -126,9 +149,17 @@ void NodeIo::Info(const std::string& line) const { ROS_INFO("%s", line.c_str());
 void NodeIo::Warn(const std::string& line) const { ROS_WARN("%s", line.c_str()); }
 void NodeIo::Error(const std::string& line) const { ROS_ERROR("%s", line.c_str()); }
 
-void NodeIo::EveryWall(double period, std::function<void()> tick) {
-  impl_->timers.push_back(impl_->node->createSteadyTimer(
-      ros::WallDuration(period), [tick](const ros::SteadyTimerEvent&) { tick(); }));
+NodeIo::Ticker NodeIo::EveryWall(double period, std::function<void()> tick) {
+  auto state = std::make_shared<TickerState>();
+  state->tick = std::move(tick);
+  auto impl = std::make_unique<Ticker::Impl>();
+  impl->state = state;
+  impl->timer = impl_->node->createSteadyTimer(ros::WallDuration(period),
+                                               [state](const ros::SteadyTimerEvent&) {
+                                                 std::lock_guard<std::mutex> lock(state->mutex);
+                                                 if (!state->stopped) state->tick();
+                                               });
+  return Ticker(std::move(impl));
 }
 
 // ---- omniguide_ros ------------------------------------------------------------------------

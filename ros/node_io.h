@@ -41,8 +41,23 @@ class NodeIo {
   void Warn(const std::string& line) const;
   void Error(const std::string& line) const;
 
-  /// Calls `tick` every `period` s of wall time on the spinner (the stall watchdog).
-  void EveryWall(double period, std::function<void()> tick);
+  /// Calls `tick` every `period` s of wall time on the spinner (the stall watchdog) until
+  /// the returned ticker is destroyed. Hold it in the scope of whatever `tick` refers to,
+  /// declared after those objects: its destructor waits for a tick in progress and no tick
+  /// runs after it, so `tick` never sees them destroyed (the spinner outlives them all).
+  class Ticker {
+   public:
+    Ticker(Ticker&&) noexcept;
+    Ticker& operator=(Ticker&&) = delete;
+    ~Ticker();
+
+   private:
+    friend class NodeIo;
+    struct Impl;
+    explicit Ticker(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+  };
+  [[nodiscard]] Ticker EveryWall(double period, std::function<void()> tick);
 
  private:
   struct Impl;

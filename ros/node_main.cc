@@ -92,9 +92,12 @@ int Run(int argc, char** argv) {
   outputs.Mount(inputs->perception_camera.T_base_cam());
 
   // The stall watchdog: the mission's own cycle stalling (a long computation, a hang) must
-  // stop the robot; the robot's 600 ms watchdog is only the last resort.
+  // stop the robot; the robot's 600 ms watchdog is only the last resort. The ticker is
+  // declared after what the tick uses, so it stops first when Run returns (before it did
+  // not: the tick ran on the spinner, which ~NodeIo stops last, against a destroyed robot;
+  // ros_integration's faults run died of it once, "corrupted double-linked list").
   std::atomic<bool> stalled{false};
-  io.EveryWall(0.1, [&] {
+  const NodeIo::Ticker stall_watchdog = io.EveryWall(0.1, [&] {
     if (robot.SinceLastCommand() > stall_timeout) {
       robot.PublishStop();
       if (!stalled.exchange(true)) {

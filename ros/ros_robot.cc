@@ -57,6 +57,13 @@ RosRobot::RosRobot(ros::NodeHandle& node, const RosRobotOptions& options)
   exposure_history_.emplace_back(ros::Time(0, 1), exposure_);
 }
 
+RosRobot::~RosRobot() {
+  // ros::Subscriber::shutdown waits for a callback in progress and none runs after it.
+  image_sub_.shutdown();
+  odometry_sub_.shutdown();
+  sonar_sub_.shutdown();
+}
+
 void RosRobot::LogInput(const std::string& json) {
   if (!inputs_pub_) return;
   std_msgs::String m;

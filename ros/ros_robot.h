@@ -19,6 +19,9 @@ namespace omniguide::ros_adapter {
 class RosRobot : public RosRobotHandle {
  public:
   RosRobot(ros::NodeHandle& node, const RosRobotOptions& options);
+  /// Unsubscribes first: the callbacks run on the spinner and use the members declared
+  /// after the subscribers, which would otherwise be destroyed while one still runs.
+  ~RosRobot() override;
 
   // robot::Clock: ROS time since construction.
   robot::Time Now() const override;
