@@ -63,9 +63,9 @@ class RosRobotHandle : public robot::OmniCamera,
                        public robot::Clock {
  public:
   /// The missions' advance(dt): lets dt of ROS time pass. At the end of a cycle (dt summed
-  /// since the cycle began reaching cycle_period) it waits, from half a cycle early, for a
-  /// frame newer than the last one captured (the cycle locks onto the camera, so no frame is
-  /// left waiting), or for late_frame past the cycle's end.
+  /// since the cycle began reaching cycle_period) it waits for the next frame, the first
+  /// stamped from half a cycle after the last one captured (the cycle locks onto the camera,
+  /// so no frame is left waiting), or for late_frame past the cycle's end.
   virtual void Advance(double seconds, double cycle_period) = 0;
   /// Blocks until a frame and an odometry message have arrived, or `timeout` s (wall).
   virtual Status WaitForData(double timeout) const = 0;

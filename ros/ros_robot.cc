@@ -302,10 +302,16 @@ void RosRobot::Advance(double seconds, double cycle_period) {
     return;
   }
   std::unique_lock<std::mutex> lock(mutex_);
-  // The cycle starts with the first frame stamped from half a cycle early on: it is what
-  // the cycle is for, and taking it as it arrives keeps the latency to the processing (a
-  // frame that waited for a fixed-rate cycle would be up to a cycle old).
-  const ros::Time earliest = target - ros::Duration(0.5 * cycle_period);
+  // The cycle starts with the next frame, as it arrives: it is what the cycle is for, and
+  // taking it at once keeps the latency to the processing (a frame that waited for a
+  // fixed-rate cycle would be up to a cycle old). The next frame is the first one stamped
+  // from half a cycle after the last one captured: stamps against stamps, so a frame's
+  // delivery delay (a camera's transport, the simulator's rendering) does not count. (Against
+  // the cycle's end, as before, a delay over half a cycle made every frame look early: the
+  // cycle waited out late_frame and took it 0.3 s old, one cycle in five in sim time.)
+  const ros::Time earliest = returned_stamp_.isZero()
+                                 ? ros::Time(0, 0)
+                                 : returned_stamp_ + ros::Duration(0.5 * cycle_period);
   const ros::Time latest = target + ros::Duration(options_.late_frame);
   while (ros::ok()) {
     const ros::Time now = ros::Time::now();
