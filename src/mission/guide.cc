@@ -631,33 +631,35 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
         wanted = {};
         sync.HoldSpeed(std::max(0.0, odometry.velocity.linear));
       }
-      // Where the robot must stand at the segment's end (a turn in place, the end node), it
-      // comes in at a speed it can stop from there: v ≤ √(2·a·remaining).
-      if ((mode == GuideMode::kCurb || mode == GuideMode::kBlind) &&
-          (tracker.TurnAtEnd() || tracker.segment() + 2 >= static_cast<int>(map_.planned.size()))) {
-        const double remaining = std::max(0.0, tracker.Remaining(estimate));
-        const double cap = std::max(options_.arrival_creep_speed,
-                                    std::sqrt(2.0 * options_.arrival_deceleration * remaining));
+      // v ≤ √(2·a·room): the speed it stops from within `room` m at the arrival deceleration;
+      // a cap is also the speed sync's, so its ramp goes on from there.
+      const auto stopping_speed = [&](double room) {
+        return std::sqrt(2.0 * options_.arrival_deceleration * std::max(0.0, room));
+      };
+      const auto cap_speed = [&](double cap) {
         if (wanted.linear > cap) {
           wanted.linear = cap;
           sync.HoldSpeed(cap);
         }
+      };
+      const bool driving = mode == GuideMode::kCurb || mode == GuideMode::kBlind;
+      // Where the robot must stand at the segment's end (a turn in place, the end node), it
+      // comes in at a speed it can stop from there.
+      if (driving &&
+          (tracker.TurnAtEnd() || tracker.segment() + 2 >= static_cast<int>(map_.planned.size()))) {
+        cap_speed(
+            std::max(options_.arrival_creep_speed, stopping_speed(tracker.Remaining(estimate))));
       }
       // A blocking obstacle ahead: the robot comes in at a speed it can stop from before the
       // stereo's ground band begins (obstacles.near), so that, if it must wait, it still sees
       // what it waits for. Stopping inside the band's near end, the camera saw the sidewalk
       // clear and drove on into the collision monitor: a robot doing 1.14 m/s behind a
       // person the sonars misjudged (rear transducer 12 dead) stopped 0.9 m from a barrier.
-      if ((mode == GuideMode::kCurb || mode == GuideMode::kBlind) && blocking_ahead) {
-        const double room = std::max(0.0, *blocking_ahead - options_.obstacles.near);
-        const double cap = std::sqrt(2.0 * options_.arrival_deceleration * room);
-        if (wanted.linear > cap) {
-          wanted.linear = cap;
-          sync.HoldSpeed(cap);
-        }
+      if (driving && blocking_ahead) {
+        cap_speed(stopping_speed(*blocking_ahead - options_.obstacles.near));
       }
       // Steering fades out with speed: a waiting robot does not swing round on the spot.
-      if (mode == GuideMode::kCurb || mode == GuideMode::kBlind) {
+      if (driving) {
         wanted.angular *= std::min(1.0, wanted.linear / options_.steer_full_speed);
       }
     }
