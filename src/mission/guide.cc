@@ -412,12 +412,16 @@ Expected<GuideResult> GuideMission::Run(const std::function<void(double)>& advan
           p.reason.empty() ? "" : " (" + p.reason + ")"));
     };
     if (mode == GuideMode::kBlocked) {
+      // Leaving a blocked wait, the overhead detector forgets its views (not its points): they
+      // show what blocked the sidewalk, and a sign behind it would be matched against them.
       if (fresh && !fresh->blocked) {
+        overhead->ForgetViews();
         start_avoiding(*fresh);
       } else if (!fresh) {
         if (clear_since < 0.0) clear_since = record.time;
         if (record.time - clear_since >= options_.clear_time) {
           log(fmt::format("sidewalk clear after {:.1f} s: going on", record.time - blocked_since));
+          overhead->ForgetViews();
           back_to_route();
           sync.StartOff(record.time);
         }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <opencv2/imgproc.hpp>
 #include <unordered_map>
 
@@ -58,6 +59,9 @@ bool OverheadDetectionOptions::IsValid(std::string* error) const {
   }
   if (!(min_baseline > 0.05 && max_baseline > min_baseline)) {
     return fail("baselines must satisfy 0.05 < min_baseline < max_baseline");
+  }
+  if (!(same_place >= 0.0 && same_place < min_baseline)) {
+    return fail("same_place must be in [0, min_baseline) m");
   }
   if (!(max_turn > 0.0 && max_turn < kPi / 2.0)) return fail("max_turn must be in (0, 90) deg");
   if (!(cluster_gap > 0.0) || min_points < 1 || min_frames < 1) {
@@ -148,6 +152,8 @@ Expected<OverheadDetector> OverheadDetector::Create(const optics::TwoMirrorCamer
   return d;
 }
 
+void OverheadDetector::ForgetViews() { views_.clear(); }
+
 void OverheadDetector::Reset() {
   views_.clear();
   points_.clear();
@@ -209,14 +215,23 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
   // baseline: along an edge's ray ρ, the older elevation moves by tan e₂ · b / (ρ + b)² per m
   // of ρ, 0.07° per m at b = 0.7 m and 8 m, but 0.5° at b = 2 m and 5 m.
   const View* older = nullptr;
-  for (const View& v : views_) {
+  const auto usable = [&](const View& v) {
     const double baseline = (T_odom_base.translation() - v.T_odom_base.translation()).norm();
-    if (baseline >= options_.min_baseline && baseline <= options_.max_baseline &&
-        std::abs(WrapAngle(T_odom_base.yaw - v.T_odom_base.yaw)) <= options_.max_turn) {
-      older = &v;
-      result.baseline = baseline;
-      break;
+    return baseline >= options_.min_baseline && baseline <= options_.max_baseline &&
+           std::abs(WrapAngle(T_odom_base.yaw - v.T_odom_base.yaw)) <= options_.max_turn;
+  };
+  for (auto it = views_.begin(); it != views_.end(); ++it) {
+    if (!usable(*it)) continue;
+    // The newest view taken at that place (the views are oldest first, so those taken
+    // standing there follow it).
+    const Eigen::Vector2d place = it->T_odom_base.translation();
+    older = &*it;
+    for (auto next = std::next(it); next != views_.end(); ++next) {
+      if ((next->T_odom_base.translation() - place).norm() > options_.same_place) break;
+      if (usable(*next)) older = &*next;
     }
+    result.baseline = (T_odom_base.translation() - older->T_odom_base.translation()).norm();
+    break;
   }
   // And a view between the two, nearest halfway: a match must show there too (three views
   // agree), which a wrong match along the older view's curve seldom does.

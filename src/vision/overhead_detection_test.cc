@@ -102,6 +102,55 @@ TEST_F(OverheadDetectionTest, ASignAboveTheRobotIsMeasuredOnTheApproachAndRememb
   }
 }
 
+// The robot stands 7 m short of the sign behind a road-works barrier (as obstacles.yaml's),
+// which hides the sign from Mirror 1, then the barrier goes and it drives on. Matched against
+// the oldest view of where it stood (the barrier's), the sign was not triangulated before the
+// robot was too near to see its underside (issue 14's fault campaign: the person walked into
+// it); the newest view of that place shows it.
+TEST_F(OverheadDetectionTest, ASignHiddenWhileTheRobotWaitedIsMeasuredOnceItDrivesOn) {
+  if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
+  const double face = 9.0, stand = 2.0;
+  const sim::Obstacle sign = Sign(face + 0.05, 0.0, 1.2, 1.6);
+  sim::Obstacle barrier;
+  barrier.position = {stand + 1.6, 0.5};
+  barrier.size = {0.4, 3.0, 1.0};
+  barrier.colour = {0.12f, 0.47f, 0.9f};
+  sim::World blocked = world_, clear = world_;
+  blocked.obstacles = {sign, barrier};
+  clear.obstacles = {sign};
+  const auto blocked_sim = *sim::Simulator::Create(blocked, camera_, {}, 1);
+  const auto clear_sim = *sim::Simulator::Create(clear, camera_, {}, 1);
+  OverheadDetector detector = *OverheadDetector::Create(camera_);
+  double time = 0.0;
+  Expected<OverheadResult> r = Error::Runtime("no frame");
+  const auto frame = [&](sim::Simulator& sim, const Pose2& pose) {
+    r = detector.Update(sim.RenderAt(pose, time, {}), pose, time);
+    time += 0.2;
+    ASSERT_TRUE(r) << r.error().message;
+  };
+  for (int k = 0; k < 10; ++k) frame(*blocked_sim, {stand, 0.0, 0.0});
+  EXPECT_EQ(r->edges, 0) << "the barrier should hide everything Mirror 1 looks at overhead";
+  for (int k = 0; k < 3; ++k) frame(*clear_sim, {stand, 0.0, 0.0});
+  double first_blocking = -1.0;
+  for (double x = stand + 0.18; x <= face - 2.5 + 1e-9; x += 0.18) {
+    frame(*clear_sim, {x, 0.0, 0.0});
+    if (first_blocking < 0.0 && !r->obstacles.empty() && r->obstacles.front().blocking) {
+      first_blocking = face - x;
+    }
+  }
+  std::printf("blocking from %.2f m before its face\n", first_blocking);
+  EXPECT_GT(first_blocking, 2.5) << "the sign was not found blocking on the approach";
+  ASSERT_FALSE(r->obstacles.empty());
+  EXPECT_TRUE(r->obstacles.front().blocking);
+  EXPECT_NEAR(r->obstacles.front().bottom, 1.6, 0.05);
+  // Forgetting the views keeps what was measured.
+  const std::size_t points = detector.points().size();
+  ASSERT_GT(detector.views(), 0);
+  detector.ForgetViews();
+  EXPECT_EQ(detector.views(), 0);
+  EXPECT_EQ(detector.points().size(), points);
+}
+
 // A sign high above the person (2.1 m) is seen and not blocking; nothing overhead on an empty
 // sidewalk (the sky, the planting and the road are no obstacles); a sign beside the
 // corridor is not blocking.

@@ -57,6 +57,11 @@ struct OverheadDetectionOptions {
   /// and the most the robot turned between them (rad).
   double min_baseline = 1.0, max_baseline = 2.5;
   double max_turn = DegToRad(15.0);
+  /// m: views this close to the older view chosen were taken standing at its place; of
+  /// those, the newest is matched. What stood in front of the camera while the robot waited
+  /// there (a road-works barrier, a passer-by) may have gone since, and the oldest view
+  /// would still show it: the sign behind a barrier was never triangulated (issue 14).
+  double same_place = 0.02;
   /// Points within cluster_gap (m, horizontally) of each other are one obstacle, reported
   /// once `min_points` from at least `min_frames` frames agree.
   double cluster_gap = 0.35;
@@ -104,8 +109,13 @@ class OverheadDetector {
   /// Adds a frame taken at odometer pose T_odom_base (time in s) and returns the obstacles
   /// known now. Fails on a frame of the wrong size or type or a non-finite pose.
   Expected<OverheadResult> Update(const cv::Mat& bgr, const Pose2& T_odom_base, double time);
+  /// Forgets the views kept for matching, not the points: they are out of date (the guide
+  /// calls it when a blocked wait ends, its views showing the blocker). Triangulation starts
+  /// again once the robot has moved min_baseline.
+  void ForgetViews();
   /// Forgets everything (a new run).
   void Reset();
+  int views() const { return static_cast<int>(views_.size()); }
 
   const OverheadDetectionOptions& options() const { return options_; }
   const std::vector<OverheadPoint>& points() const { return points_; }
