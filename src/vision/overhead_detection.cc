@@ -220,18 +220,17 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
     return baseline >= options_.min_baseline && baseline <= options_.max_baseline &&
            std::abs(WrapAngle(T_odom_base.yaw - v.T_odom_base.yaw)) <= options_.max_turn;
   };
-  for (auto it = views_.begin(); it != views_.end(); ++it) {
-    if (!usable(*it)) continue;
+  if (const auto oldest = std::find_if(views_.begin(), views_.end(), usable);
+      oldest != views_.end()) {
     // The newest view taken at that place (the views are oldest first, so those taken
     // standing there follow it).
-    const Eigen::Vector2d place = it->T_odom_base.translation();
-    older = &*it;
-    for (auto next = std::next(it); next != views_.end(); ++next) {
+    const Eigen::Vector2d place = oldest->T_odom_base.translation();
+    older = &*oldest;
+    for (auto next = std::next(oldest); next != views_.end(); ++next) {
       if ((next->T_odom_base.translation() - place).norm() > options_.same_place) break;
       if (usable(*next)) older = &*next;
     }
     result.baseline = (T_odom_base.translation() - older->T_odom_base.translation()).norm();
-    break;
   }
   // And a view between the two, nearest halfway: a match must show there too (three views
   // agree), which a wrong match along the older view's curve seldom does.
