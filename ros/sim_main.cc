@@ -229,6 +229,7 @@ int Run(int argc, char** argv) {
                 {"wall_s", wall},
                 {"frames", frames},
                 {"watchdog_stops", watchdog_stops},
+                {"hand_retries", sim.hand_retries()},
                 {"curb_contacts", route_truth.curb_contacts()},
                 {"min_curb_clearance_m", route_truth.min_curb_clearance()},
                 {"left_sidewalk", route_truth.left_sidewalk()},

@@ -75,7 +75,9 @@ guided_person:
     - {at_walked: 82, type: pause, duration: 3}
 
 hands:                          # the teacher's hand poses on the camera enclosure (thesis 5.4)
-  # at_distance: m driven; after: s after the previous pose ended; duration: s held.
+  # at_distance: m driven; after: s after the previous pose ended; duration: s held;
+  # retry_after (left_right only, default 2): s after it ended with the robot still driving
+  # before the teacher touches again (0: never).
   # Before the disguised stretch (arc 52-60 m): UP stops and ends curb following (C = 1),
   # UP again confirms the stop (C = 2), UP a third time goes forward blind (C = 3); DOWN
   # past the stretch resumes curb following. LEFT + RIGHT at the end finishes the lesson.

@@ -367,8 +367,9 @@ int RunCli(const std::vector<std::string>& args, std::istream& in, std::ostream&
   learn_cmd->add_option("--threads", learn_args.threads, "render threads")->capture_default_str();
   learn_cmd->add_flag("--json", learn_args.json,
                       "print the summary as JSON (completed, distance_m, nodes_before_planning, "
-                      "nodes_after_planning, left_sidewalk, curb_contacts, lateral_offset_p95_m, "
-                      "node_error_max_m, node_error_max_model_only_m, "
+                      "nodes_after_planning, left_sidewalk, curb_contacts, hand_retries (the "
+                      "teacher touched again: the end of the lesson went unread), "
+                      "lateral_offset_p95_m, node_error_max_m, node_error_max_model_only_m, "
                       "node_error_max_uncorrected_m, wall_s, sim_s)");
 
   ReplayRequest replay_args;

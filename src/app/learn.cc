@@ -249,6 +249,7 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
                         {"nodes_after_planning", result.map.planned.size()},
                         {"left_sidewalk", route_truth.left_sidewalk()},
                         {"curb_contacts", route_truth.curb_contacts()},
+                        {"hand_retries", sim.hand_retries()},
                         {"min_curb_clearance_m", route_truth.min_curb_clearance()},
                         {"lateral_offset_p95_m", Percentile(truth.lateral_errors, 0.95)},
                         {"lateral_samples", truth.lateral_errors.size()},

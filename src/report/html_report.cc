@@ -32,6 +32,9 @@ const std::vector<std::pair<std::string, std::string>>& Meanings() {
        "whether any part of the robot left the sidewalk (truth); the target is "
        "no"},
       {"curb_contacts", "cycles with the robot's body over the curb edge (truth); target 0"},
+      {"hand_retries",
+       "times the simulated teacher touched LEFT + RIGHT again, the robot still driving 2 s "
+       "after the last touch (the end of the lesson unread); 0 in a lockstep run"},
       {"min_curb_clearance_m", "m, the closest the robot's body came to the curb edge (truth)"},
       {"lateral_offset_p95_m",
        "m, 95th percentile of |distance to the curb − set distance| on curb stretches (teach)"},

@@ -39,6 +39,10 @@ bool SimulatorOptions::IsValid(std::string* error) const {
     if (error) *error = "exposure_range must be 0 < min < max";
     return false;
   }
+  if (!(still_driving_speed > 0.0)) {
+    if (error) *error = "still_driving_speed must be > 0 m/s";
+    return false;
+  }
   return render.IsValid(error) && sonar.IsValid(error) && drive.IsValid(error);
 }
 
@@ -249,7 +253,18 @@ void Simulator::Step() {
   // previous event's end plus its delay.
   for (std::size_t i = 0; i < world_.hands.size(); ++i) {
     const HandEvent& hand = world_.hands[i];
-    if (hand_reached_at_[i]) continue;
+    if (hand_reached_at_[i]) {
+      // The end of the lesson unread: the robot still drives retry_after s after the hand
+      // left. (Other poses have no such sign of being missed: a stop, a turn, going on.)
+      const bool unread = hand.region == HandRegion::kLeftRight && hand.retry_after > 0.0 &&
+                          time_ >= *hand_reached_at_[i] + hand.duration + hand.retry_after &&
+                          std::abs(drive_model_.velocity().linear) > options_.still_driving_speed;
+      if (unread) {
+        hand_reached_at_[i] = time_;
+        ++hand_retries_;
+      }
+      continue;
+    }
     if (hand.start_time) {
       hand_reached_at_[i] = hand.start_time;
     } else if (hand.start_distance && drive_model_.distance() >= *hand.start_distance) {

@@ -93,6 +93,52 @@ TEST(SimulatorTest, DistanceTriggeredHandStaysForItsDuration) {
   EXPECT_NEAR(*last_seen - *first_seen, 1.0, 0.02);
 }
 
+// The times the hand appears (rising edges) while the robot drives at `speed` for `seconds`
+// with one hand event at 0.3 m driven.
+std::vector<double> HandAppearances(HandRegion region, double speed, double seconds, int* retries) {
+  World world = *LoadWorldYaml(testing::SourcePath("config/worlds/straight_short.yaml"));
+  HandEvent hand;
+  hand.start_distance = 0.3;
+  hand.duration = 1.0;
+  hand.region = region;
+  world.hands = {hand};
+  const optics::TwoMirrorCamera camera =
+      *optics::LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"));
+  std::unique_ptr<Simulator> sim = *Simulator::Create(world, camera);
+  EXPECT_TRUE(sim->drive().Command({0.3, 0.0}).ok());
+  std::vector<double> appeared;
+  bool shown = false;
+  while (sim->clock().Now() < seconds) {
+    sim->Step();
+    // Once the hand is there, the robot goes on at `speed` (0: it read the touch and stopped).
+    if (!appeared.empty()) {
+      EXPECT_TRUE(sim->drive().Command({speed, 0.0}).ok());
+    }
+    const DynamicState now =
+        sim->DynamicAt(sim->true_pose(), sim->time(), sim->drive().ReadOdometry().distance, true);
+    if (!now.hand.empty() && !shown) appeared.push_back(sim->time());
+    shown = !now.hand.empty();
+  }
+  *retries = sim->hand_retries();
+  return appeared;
+}
+
+TEST(SimulatorTest, TheTeacherTouchesAgainWhenTheEndOfTheLessonWentUnread) {
+  int retries = 0;
+  // The robot drives on through LEFT + RIGHT: touched again every duration + retry_after s.
+  const std::vector<double> unread = HandAppearances(HandRegion::kLeftRight, 0.3, 10.0, &retries);
+  ASSERT_EQ(unread.size(), 3u);
+  EXPECT_NEAR(unread[1] - unread[0], 1.0 + HandEvent{}.retry_after, 0.02);
+  EXPECT_NEAR(unread[2] - unread[1], 1.0 + HandEvent{}.retry_after, 0.02);
+  EXPECT_EQ(retries, 2);
+  // It stopped: the touch was read, once.
+  EXPECT_EQ(HandAppearances(HandRegion::kLeftRight, 0.0, 10.0, &retries).size(), 1u);
+  EXPECT_EQ(retries, 0);
+  // Other poses have no sign of being missed: once, whatever the robot does.
+  EXPECT_EQ(HandAppearances(HandRegion::kLeft, 0.3, 10.0, &retries).size(), 1u);
+  EXPECT_EQ(retries, 0);
+}
+
 // The nearest hit straight ahead of the robot at `pose` along a ray from `height` (m).
 std::optional<Hit> RayAhead(const Simulator& sim, const DynamicState& dynamic, double height,
                             double pitch = 0.0) {

@@ -500,7 +500,9 @@ Status ReadHands(const Object& root, World& world) {
   std::vector<Object> hands;
   OMNIGUIDE_ASSIGN_OR_RETURN(hands, root.Children("hands"));
   for (const Object& hand : hands) {
-    if (Status s = hand.CheckKeys({"start", "at_distance", "after", "duration", "region"}); !s)
+    if (Status s =
+            hand.CheckKeys({"start", "at_distance", "after", "duration", "region", "retry_after"});
+        !s)
       return s;
     HandEvent event;
     OMNIGUIDE_ASSIGN_OR_RETURN(event.start_time, hand.OptionalNumber("start"));
@@ -518,6 +520,14 @@ Status ReadHands(const Object& root, World& world) {
       return hand.Fail("after", "must be >= 0 s");
     }
     OMNIGUIDE_ASSIGN_OR_RETURN(event.duration, ReadPositive(hand, "duration"));
+    std::optional<double> retry_after;
+    OMNIGUIDE_ASSIGN_OR_RETURN(retry_after, hand.OptionalNumber("retry_after"));
+    if (retry_after) {
+      if (!(*retry_after >= 0.0 && *retry_after < 60.0)) {
+        return hand.Fail("retry_after", "must be in [0, 60) s (0: never touch again)");
+      }
+      event.retry_after = *retry_after;
+    }
     std::string region;
     OMNIGUIDE_ASSIGN_OR_RETURN(region, hand.String("region"));
     if (region == "up") {

@@ -107,6 +107,10 @@ route: {centerline: [[0, 0.5]], width: 3.0, start_curb_distance: 1.0}
   ExpectRefused(std::string(kMinimal) + "curb: {height: tall}\n",
                 {"curb.height", "'tall' is not a number"});
   ExpectRefused(std::string(kMinimal) + "noise: {sonar_dropout: 1.5}\n", {"noise.sonar_dropout"});
+  ExpectRefused(std::string(kMinimal) +
+                    "hands:\n  - {at_distance: 1, region: left_right, duration: 1, "
+                    "retry_after: -1}\n",
+                {"hands[0].retry_after", "[0, 60)"});
   ExpectRefused(std::string(kMinimal) + "hands:\n  - {region: left, duration: 1}\n",
                 {"hands[0]", "exactly one of"});
   // The start pose must be start_curb_distance from the curb.

@@ -27,6 +27,10 @@ struct SimulatorOptions {
   /// Where the robot truly starts (the world's start pose is the origin); its odometer starts
   /// at the origin regardless.
   Pose2 start_pose;
+  /// m/s: the robot counts as still driving (the teacher's end-of-lesson touch went unread,
+  /// HandEvent::retry_after) above this speed. The follower's slowest walk is far above it; a
+  /// stopped robot's creep (the drive's deceleration ramp is over in 0.3 s) is below.
+  double still_driving_speed = 0.05;
   bool IsValid(std::string* error) const;
 };
 
@@ -56,6 +60,9 @@ class Simulator {
   const GuidedPersonModel* guided_person() const { return person_.get(); }
   const Scene& scene() const { return scene_; }
   const optics::TwoMirrorCamera& camera_model() const { return camera_model_; }
+  /// How often the teacher touched again because the end of the lesson went unread
+  /// (HandEvent::retry_after); 0 when every touch was read.
+  int hand_retries() const { return hand_retries_; }
 
   /// The scene's moving parts for the robot at `pose` at `time` (follower, hands). `live`:
   /// the simulation's own present, where distance-triggered hands use their history.
@@ -92,8 +99,10 @@ class Simulator {
   std::unique_ptr<Drive> drive_;
   std::unique_ptr<Sonar> sonar_;
   std::unique_ptr<SimClock> clock_;
-  std::vector<std::optional<double>>
-      hand_reached_at_;  // per hand event: when its distance was reached
+  // Per hand event: when it (last) started: its time, when its distance was reached, or when
+  // the teacher touched again (HandEvent::retry_after).
+  std::vector<std::optional<double>> hand_reached_at_;
+  int hand_retries_ = 0;
   // When each obstacle and pedestrian appeared (AppearanceTime, kept from its first time).
   std::vector<std::optional<double>> obstacle_appeared_at_, pedestrian_appeared_at_;
   void UpdateAppearances();

@@ -178,6 +178,11 @@ struct HandEvent {
   std::optional<double> after_previous;
   double duration = 1.0;  ///< s
   HandRegion region = HandRegion::kUp;
+  /// LEFT and RIGHT, the end of the lesson, only: a teacher whose touch went unread (the robot
+  /// still driving this many s after the hand left) touches again, for `duration`, as often
+  /// as it takes (s; 0: never). A live robot can miss a 1 s hold (frames late under load:
+  /// a ROS run once drove on for 400 s); in a lockstep run the first touch is read.
+  double retry_after = 2.0;
 };
 
 struct Noise {
