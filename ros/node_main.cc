@@ -80,9 +80,12 @@ int Run(int argc, char** argv) {
   }
   const double stall_timeout = io.Param("stall_timeout", 0.5);
   const double data_timeout = io.Param("data_timeout", 30.0);
+  // s of wall time with ROS time standing still (sim time whose /clock stopped: the simulator
+  // died or hung) before the node gives up, once data has come.
+  const double clock_timeout = io.Param("clock_timeout", 5.0);
   const bool curb_on_right = io.Param("curb_side", std::string("right")) != "left";
-  if (!(stall_timeout > 0.0) || !(data_timeout > 0.0)) {
-    io.Error("~stall_timeout and ~data_timeout must be > 0 s");
+  if (!(stall_timeout > 0.0) || !(data_timeout > 0.0) || !(clock_timeout > 0.0)) {
+    io.Error("~stall_timeout, ~data_timeout and ~clock_timeout must be > 0 s");
     return 2;
   }
 
@@ -97,7 +100,24 @@ int Run(int argc, char** argv) {
   // not: the tick ran on the spinner, which ~NodeIo stops last, against a destroyed robot;
   // ros_integration's faults run died of it once, "corrupted double-linked list").
   std::atomic<bool> stalled{false};
+  // The same tick ends every wait when the node gives up: on SIGINT / SIGTERM (a mission
+  // waiting for a frame in sim time would not see the signal) and when ROS time stood still
+  // for clock_timeout s after data came (clock_armed).
+  std::atomic<bool> clock_armed{false}, clock_stopped{false};
+  double last_ros_time = io.now(), last_ros_time_change = io.wall_now();
   const NodeIo::Ticker stall_watchdog = io.EveryWall(0.1, [&] {
+    if (NodeIo::stop_requested()) robot.Interrupt();
+    const double ros_time = io.now(), wall = io.wall_now();
+    if (ros_time != last_ros_time || !clock_armed) {
+      last_ros_time = ros_time;
+      last_ros_time_change = wall;
+    } else if (wall - last_ros_time_change > clock_timeout && !clock_stopped.exchange(true)) {
+      io.Error(
+          fmt::format("ROS time has stood at {:.2f} s for {:.0f} s of wall time: is the "
+                      "/clock publisher (omniguide_sim_ros) still running? Giving up.",
+                      ros_time, clock_timeout));
+      robot.Interrupt();
+    }
     if (robot.SinceLastCommand() > stall_timeout) {
       robot.PublishStop();
       if (!stalled.exchange(true)) {
@@ -113,6 +133,7 @@ int Run(int argc, char** argv) {
     io.Error(s.error().message);
     return 1;
   }
+  clock_armed = true;
   io.Info("omniguide_ros: " + mode + ", frames on " + robot_options.topics.image +
           ", odometry on " + robot_options.topics.odometry);
 
@@ -144,10 +165,17 @@ int Run(int argc, char** argv) {
                 {"stop_reason", stop},
                 {"latency_ms", latency}};
   };
-  const auto advance = [&robot](double cycle_period) {
-    return [&robot, cycle_period](double dt) {
-      if (NodeIo::stop_requested()) throw std::runtime_error("stop requested");
+  const auto advance = [&robot, &clock_stopped](double cycle_period) {
+    return [&robot, &clock_stopped, cycle_period](double dt) {
+      const auto check = [&] {
+        if (clock_stopped) throw std::runtime_error("ROS time stopped (no /clock)");
+        if (NodeIo::stop_requested() || robot.interrupted()) {
+          throw std::runtime_error("stop requested");
+        }
+      };
+      check();
       robot.Advance(dt, cycle_period);
+      check();
     };
   };
   // The run's parameters first on ~inputs, so a bag of it replays alone (omniguide replay).

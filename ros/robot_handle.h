@@ -82,6 +82,11 @@ class RosRobotHandle : public robot::OmniCamera,
   virtual void LogInput(const std::string& json) = 0;
   /// Waits until something subscribes to the inputs topic (a recorder), or `timeout` s (wall).
   virtual bool WaitForInputSubscriber(double timeout) const = 0;
+  /// The node gives up (a signal, ROS time that stopped): a wait in progress (Advance,
+  /// Capture, WaitForData) and every later one returns at once. Safe from any thread. Without
+  /// it a node in sim time whose /clock stopped (the simulator died) waits for ever.
+  virtual void Interrupt() = 0;
+  virtual bool interrupted() const = 0;
 };
 
 /// Subscribes and advertises on the options' topics. ros::init must have run (NodeIo).

@@ -74,7 +74,7 @@ void RosRobot::LogInput(const std::string& json) {
 bool RosRobot::WaitForInputSubscriber(double timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
   while (inputs_pub_ && inputs_pub_.getNumSubscribers() == 0) {
-    if (!ros::ok() || std::chrono::steady_clock::now() >= deadline) return false;
+    if (!Going() || std::chrono::steady_clock::now() >= deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return true;
@@ -161,7 +161,7 @@ Expected<robot::OmniFrame> RosRobot::Capture() {
            (in_cycle || latest_image_->header.stamp >= exposure_ready_);
   };
   while (!fresh()) {
-    if (!ros::ok()) return Error::Runtime("camera: ROS is shutting down");
+    if (!Going()) return Error::Runtime("camera: the node is stopping");
     if (ros::Time::now() >= deadline) {
       return CaptureFailed(
           latest_image_ ? "camera: no new frame on " + options_.topics.image + " for " +
@@ -297,8 +297,10 @@ void RosRobot::Advance(double seconds, double cycle_period) {
   elapsed_ += seconds;
   const ros::Time target = cycle_start_ + ros::Duration(elapsed_);
   if (elapsed_ < cycle_period - 1e-9) {
-    // A sub-step (the collision monitor's): plain waiting; the cycle's start stays.
-    ros::Time::sleepUntil(std::max(target, ros::Time::now()));
+    // A sub-step (the collision monitor's): plain waiting; the cycle's start stays. In small
+    // slices, so an interrupt ends it (ros::Time::sleepUntil waits for a stopped clock).
+    const ros::WallDuration slice(0.001);
+    while (Going() && ros::Time::now() < target) slice.sleep();
     return;
   }
   std::unique_lock<std::mutex> lock(mutex_);
@@ -313,7 +315,7 @@ void RosRobot::Advance(double seconds, double cycle_period) {
                                  ? ros::Time(0, 0)
                                  : returned_stamp_ + ros::Duration(0.5 * cycle_period);
   const ros::Time latest = target + ros::Duration(options_.late_frame);
-  while (ros::ok()) {
+  while (Going()) {
     const ros::Time now = ros::Time::now();
     const bool new_frame = latest_image_ && latest_image_->header.stamp > returned_stamp_ &&
                            latest_image_->header.stamp >= earliest;
@@ -329,7 +331,7 @@ Status RosRobot::WaitForData(double timeout) const {
   std::unique_lock<std::mutex> lock(mutex_);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
   while (!(latest_image_ && odometry_)) {
-    if (!ros::ok()) return Error::Runtime("ROS is shutting down");
+    if (!Going()) return Error::Runtime("the node is stopping");
     if (std::chrono::steady_clock::now() >= deadline) {
       std::string missing;
       if (!latest_image_) missing += " frames on " + options_.topics.image;
@@ -348,6 +350,15 @@ double RosRobot::SinceLastCommand() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_command_wall_)
       .count();
+}
+
+void RosRobot::Interrupt() {
+  {
+    // Under the mutex, so a waiter between its check and its wait cannot miss the wake-up.
+    std::lock_guard<std::mutex> lock(mutex_);
+    interrupted_ = true;
+  }
+  arrived_.notify_all();
 }
 
 void RosRobot::PublishStop() { cmd_vel_pub_.publish(geometry_msgs::Twist()); }

@@ -6,6 +6,7 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -45,8 +46,12 @@ class RosRobot : public RosRobotHandle {
   double SinceLastFrameStamp() const override;
   void LogInput(const std::string& json) override;
   bool WaitForInputSubscriber(double timeout) const override;
+  void Interrupt() override;
+  bool interrupted() const override { return interrupted_; }
 
  private:
+  /// ROS is up and nobody gave up: what every wait loop checks.
+  bool Going() const { return ros::ok() && !interrupted_; }
   void OnImage(const sensor_msgs::ImageConstPtr& message);
   void OnOdometry(const nav_msgs::OdometryConstPtr& message);
   void OnSonar(const sensor_msgs::PointCloudConstPtr& message);
@@ -76,6 +81,7 @@ class RosRobot : public RosRobotHandle {
   double elapsed_ = 0.0;       ///< s of advance since cycle_start_
   bool cycle_waited_ = false;  ///< Advance ended a cycle and nothing was captured since
   InputHealth health_;
+  std::atomic<bool> interrupted_{false};
 };
 
 }  // namespace omniguide::ros_adapter

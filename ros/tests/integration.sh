@@ -12,16 +12,21 @@
 # run guides again with faults injected through ROS (the camera topic silent for 2 s, odometry
 # for 1 s, the sonar sending garbage for 1 s): each must stop the robot within one cycle of
 # being seen, say why on ~state, and the run must go on and arrive when the data returns.
+# Last, the simulator is killed mid-run (sim time): the node must give up within
+# ~clock_timeout s, saying that /clock stopped.
 #
 # OUT_DIR (default: a temporary directory, removed afterwards) keeps the map, the summaries,
 # the truth files and the logs. Environment: WORLD (default config/worlds/straight_short.yaml),
 # SEED (default 1; the guide run uses SEED + 100, as `omniguide guide` does), CLOCK (sim, the
 # default: sim time from /clock; wall: no /clock, every message stamped with the wall clock
-# as it is sent, which is how ros/tests/latency.sh measures frame-to-command latency).
+# as it is sent, which is how ros/tests/latency.sh measures frame-to-command latency),
+# MAX_TIME (default 150: s of sim time a mission may take before it gives up; straight_short
+# takes 45 s to teach and 30 s to guide) and PHASE_TIMEOUT (default 2 × MAX_TIME + 30: s of
+# wall time before a run's node is stopped, so a hang fails with the logs, not ctest's kill).
 set -euo pipefail
 
 if [[ $# -lt 4 ]]; then
-  sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 node="$1"
@@ -32,8 +37,10 @@ keep="${5:-}"
 world="${WORLD:-$src/config/worlds/straight_short.yaml}"
 seed="${SEED:-1}"
 clock="${CLOCK:-sim}"
+max_time="${MAX_TIME:-150}"
+phase_timeout="${PHASE_TIMEOUT:-$((2 * max_time + 30))}"
 python=/usr/bin/python3
-for tool in rosmaster rosparam /usr/lib/rosbag/record "$python"; do
+for tool in rosmaster rosparam /usr/lib/rosbag/record "$python" stdbuf timeout; do
   command -v "$tool" >/dev/null || { echo "integration: $tool not found" >&2; exit 1; }
 done
 
@@ -53,6 +60,14 @@ cleanup() {
   if [[ $status -ne 0 ]]; then
     echo "integration: FAILED; logs:" >&2
     for f in "$work"/*.log; do echo "---- $f" >&2; tail -n 25 "$f" >&2; done
+    # What each mission said (its summary's log), where one was written.
+    for f in "$work"/teach.json "$work"/guide.json "$work"/faults.json; do
+      [[ -f "$f" ]] || continue
+      echo "---- $f: the mission's log" >&2
+      "$python" -c 'import json, sys; s = json.load(open(sys.argv[1]))
+print("completed:", s.get("completed"), "reason:", s.get("reason"), "health:", s.get("health"))
+print("\n".join(s.get("log", [])[-40:]))' "$f" >&2 || true
+    done
   fi
   [[ -z "$keep" ]] && rm -rf "$work"
   exit $status
@@ -83,7 +98,7 @@ echo "integration: master on 127.0.0.1:$port, $clock time" >&2
 run_phase() {
   local label="$1" phase="$2" phase_seed="$3"
   shift 3
-  "$sim" __name:=sim _world:="$world" _phase:="$phase" _seed:="$phase_seed" \
+  stdbuf -oL -eL "$sim" __name:=sim _world:="$world" _phase:="$phase" _seed:="$phase_seed" \
     _truth:="$work/${label}_truth.json" "${clock_args[@]}" "${sim_args[@]}" \
     >"$work/sim_$label.log" 2>&1 &
   local sim_pid=$!
@@ -110,9 +125,17 @@ run_phase() {
     node_args=(_wait_for_recorder:=true)
   fi
   local node_status=0
-  "$node" __name:=omniguide _mode:="$phase" _map:="$work/map.json" \
-    _summary:="$work/${label}.json" _camera:="$src/config/thesis_camera.yaml" \
-    "${node_args[@]}" "$@" >"$work/node_$label.log" 2>&1 || node_status=$?
+  # The node on a wall-clock leash: SIGINT ends a mission ("mission ended: stop requested"),
+  # SIGKILL 15 s later a node that did not listen.
+  timeout -s INT -k 15 "$phase_timeout" stdbuf -oL -eL "$node" __name:=omniguide \
+    _mode:="$phase" _map:="$work/map.json" _summary:="$work/${label}.json" \
+    _camera:="$src/config/thesis_camera.yaml" _max_time:="$max_time" "${node_args[@]}" "$@" \
+    >"$work/node_$label.log" 2>&1 || node_status=$?
+  if [[ $node_status -eq 124 || $node_status -eq 137 ]]; then
+    echo "integration: omniguide_ros ($label) still running after $phase_timeout s wall:" \
+      "stopped" >&2
+    exit 1
+  fi
   if [[ -n "$recorder_pid" ]]; then
     kill -INT "$recorder_pid"
     wait "$recorder_pid" || true
@@ -160,6 +183,43 @@ if [[ "${FAULTS:-1}" == 1 ]]; then
     2>"$work/rostopic_echo.log" || { echo "integration: cannot read faults_state.bag" >&2; exit 1; }
 fi
 
+clock_loss_s=""
+if [[ "${CLOCK_LOSS:-1}" == 1 && "$clock" == sim ]]; then
+  # The simulator dies mid-run (SIGKILL: no goodbye), so sim time stops: the node must say so
+  # and give up within ~clock_timeout s, not wait for ever.
+  clock_timeout=3
+  stdbuf -oL -eL "$sim" __name:=sim _world:="$world" _phase:=guide _seed:="$((seed + 300))" \
+    _truth:="$work/clock_loss_truth.json" >"$work/sim_clock_loss.log" 2>&1 &
+  sim_pid=$!
+  pids+=("$sim_pid")
+  timeout -s KILL 60 stdbuf -oL -eL "$node" __name:=omniguide _mode:=guide \
+    _map:="$work/map.json" _camera:="$src/config/thesis_camera.yaml" \
+    _clock_timeout:="$clock_timeout" >"$work/node_clock_loss.log" 2>&1 &
+  node_pid=$!
+  pids+=("$node_pid")
+  for _ in $(seq 300); do  # until the mission drives (its first moving command)
+    grep -q "a recorder\|omniguide_ros: guide" "$work/node_clock_loss.log" 2>/dev/null && break
+    sleep 0.1
+  done
+  sleep 3
+  kill -KILL "$sim_pid"
+  killed=$(date +%s.%N)
+  wait "$sim_pid" 2>/dev/null || true
+  node_status=0
+  wait "$node_pid" || node_status=$?
+  clock_loss_s=$("$python" -c "import sys, time; print(f'{time.time() - float(sys.argv[1]):.1f}')" \
+    "$killed")
+  grep -q "ROS time has stood" "$work/node_clock_loss.log" ||
+    { echo "integration: the node did not notice that /clock stopped" >&2; exit 1; }
+  [[ $node_status -eq 1 ]] ||
+    { echo "integration: the node exited $node_status after /clock stopped (want 1)" >&2; exit 1; }
+  echo "integration: simulator killed: the node gave up after $clock_loss_s s" \
+    "(clock_timeout $clock_timeout s)" >&2
+  "$python" -c "import sys; sys.exit(0 if float(sys.argv[1]) <= float(sys.argv[2]) + 3 else 1)" \
+    "$clock_loss_s" "$clock_timeout" ||
+    { echo "integration: the node took $clock_loss_s s to give up" >&2; exit 1; }
+fi
+
 # The acceptance figures, from the nodes' summaries and the simulator's truth.
 "$python" - "$work" <<'EOF'
 import json, sys
@@ -182,6 +242,8 @@ figures = {
                                       guide_truth["min_curb_clearance_m"]), 3),
     "left sidewalk": teach_truth["left_sidewalk"] or guide_truth["left_sidewalk"],
     "watchdog stops (teach, guide)": (teach_truth["watchdog_stops"], guide_truth["watchdog_stops"]),
+    # The teacher touched again: the end of the lesson went unread (frames late under load).
+    "teach: end-of-lesson touches repeated": teach_truth.get("hand_retries", 0),
     "latency ms p50 / p95, teach": (round(teach.get("latency_ms_p50", -1), 1),
                                      round(teach.get("latency_ms_p95", -1), 1)),
     "latency ms p50 / p95, guide": (round(guide.get("latency_ms_p50", -1), 1),
