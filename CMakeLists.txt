@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.22)
 project(omniguide VERSION 0.1.0 LANGUAGES CXX)
 
-# One library (omniguide), thin executables, tests beside the sources (x.cc, x_test.cc),
-# benchmarks under bench/. See ../shared/DESIGN.md (architecture) and README.md.
+# One library (omniguide: a static library per module, layered), thin executables, tests
+# beside the sources (x.cc, x_test.cc), benchmarks under bench/. See docs/design.md.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -60,20 +60,56 @@ find_package(fmt REQUIRED)
 find_package(Ceres 2 REQUIRED)
 find_package(Threads REQUIRED)
 
-# ---- the library -------------------------------------------------------------------------
-file(GLOB_RECURSE OMNIGUIDE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cc)
-list(FILTER OMNIGUIDE_SOURCES EXCLUDE REGEX "_test\\.cc$")
-list(FILTER OMNIGUIDE_SOURCES EXCLUDE REGEX "/src/app/main\\.cc$")
-list(FILTER OMNIGUIDE_SOURCES EXCLUDE REGEX "/src/testing/")
-
-add_library(omniguide ${OMNIGUIDE_SOURCES})
-target_include_directories(omniguide PUBLIC ${PROJECT_SOURCE_DIR}/include
-                           PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_definitions(omniguide PUBLIC OMNIGUIDE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(omniguide
-  PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt Threads::Threads
-          Ceres::ceres)
+# ---- the library: one target per module ---------------------------------------------------
+# Each module is a static library that links only the modules below it, in this order (the
+# layering docs/design.md describes):
+#   core → fit → robot → optics → calib, sim, vision → nav → mission → report → app
+# Its compiler sees only its own headers and those of the modules it links: every module gets
+# include roots of its own (symbolic links in the build tree to include/omniguide/<module>, and
+# to src/<module> for its private headers; core's private helpers, src/core, are the whole
+# library's). An include of a higher module from a lower one is then a missing file, not a
+# convention. `omniguide` is all of them, for the executables, tests, benchmarks and fuzzers.
+set(OMNIGUIDE_PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt
+    Threads::Threads Ceres::ceres)
+set(OMNIGUIDE_MODULE_INCLUDE ${PROJECT_BINARY_DIR}/module_include)
+# omniguide_module(NAME [DEPENDS ...]): the target omniguide_NAME from src/NAME/*.cc.
+function(omniguide_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "DEPENDS")
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cc)
+  list(FILTER sources EXCLUDE REGEX "_test\\.cc$")
+  list(FILTER sources EXCLUDE REGEX "/src/app/main\\.cc$")
+  set(public ${OMNIGUIDE_MODULE_INCLUDE}/${name}/public)
+  set(private ${OMNIGUIDE_MODULE_INCLUDE}/${name}/private)
+  file(MAKE_DIRECTORY ${public}/omniguide ${private})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/include/omniguide/${name} ${public}/omniguide/${name}
+       SYMBOLIC)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src/${name} ${private}/${name} SYMBOLIC)
+  if(NOT name STREQUAL "core")
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src/core ${private}/core SYMBOLIC)
+  endif()
+  add_library(omniguide_${name} STATIC ${sources})
+  target_include_directories(omniguide_${name} PUBLIC ${public} PRIVATE ${private})
+  target_compile_definitions(omniguide_${name} PUBLIC OMNIGUIDE_VERSION="${PROJECT_VERSION}")
+  set(deps)
+  foreach(dep ${arg_DEPENDS})
+    list(APPEND deps omniguide_${dep})
+  endforeach()
+  target_link_libraries(omniguide_${name} PUBLIC Eigen3::Eigen ${OpenCV_LIBS} ${deps}
+                        PRIVATE ${OMNIGUIDE_PRIVATE_DEPS})
+endfunction()
+omniguide_module(core)
+omniguide_module(fit DEPENDS core)
+omniguide_module(robot DEPENDS core)
+omniguide_module(optics DEPENDS core fit robot)
+omniguide_module(calib DEPENDS core fit optics)
+omniguide_module(sim DEPENDS core fit optics robot)
+omniguide_module(vision DEPENDS core fit optics)
+omniguide_module(nav DEPENDS core robot)
+omniguide_module(mission DEPENDS core calib nav optics robot vision)
+omniguide_module(report DEPENDS core nav optics vision)
+omniguide_module(app DEPENDS core fit optics robot calib sim vision nav mission report)
+add_library(omniguide INTERFACE)
+target_link_libraries(omniguide INTERFACE omniguide_app)
 
 # ---- the executable ----------------------------------------------------------------------
 add_executable(omniguide_cli src/app/main.cc)
@@ -117,7 +153,7 @@ if(OMNIGUIDE_BUILD_TESTS)
   endif()
 endif()
 
-# ---- fuzz harnesses (fuzz/, issue 14) -----------------------------------------------------
+# ---- fuzz harnesses (fuzz/) ---------------------------------------------------------------
 # One libFuzzer harness per reader. Built with Clang under the sanitizers (the asan preset), they
 # are libFuzzer executables and the suite fuzzes each for OMNIGUIDE_FUZZ_SECONDS from its seeds;
 # elsewhere they link fuzz/replay_main.cc and the suite replays the seeds and regression inputs

@@ -1,4 +1,4 @@
-// The checkerboard calibration's costs (issue 12): finding the boards in one frame (both
+// The checkerboard calibration's costs: finding the boards in one frame (both
 // mirrors' bands unwarped into pinhole views, cv::findChessboardCorners on each, corners refined
 // on the frame), building those views once per camera, and the model fit with the boards' poses.
 // Report ratios against BM_Baseline_OpenCvFinderOnWholeFrame, run in the same process (this

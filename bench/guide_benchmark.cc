@@ -76,7 +76,7 @@ struct Decision {
   double time = 0.0;
   explicit Decision(const Fixture& f)
       : tracker(f.route, nav::RouteTrackerOptions{}),
-        reckoner(f.odometer, 0.02, nav::CurbAnchorOptions{}, true) {
+        reckoner(f.odometer, 0.02, nav::CurbAnchorOptions{}, omniguide::CurbSide::kRight) {
     reckoner.anchor().AnchorTo(tracker.CurbLineOf(0), 0.1, 0.05);
   }
   double Run(const Fixture& f, const nav::GuideObservation& seen) {

@@ -1,4 +1,4 @@
-// Obstacle detection and measurement per cycle (issue 11: ≤ 2 ms single-thread on 1600×1200),
+// Obstacle detection and measurement per cycle (≤ 2 ms single-thread on 1600×1200),
 // against a frame copy in the same process (this machine's speed drifts: report ratios):
 // - BM_ObstacleDetect_Empty: the frontal scans on a sidewalk with nothing on it (each scan
 //   stops at the band's far end);

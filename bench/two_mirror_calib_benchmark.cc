@@ -1,4 +1,4 @@
-// The two-mirror calibration's hot paths (issue 12): one model evaluation of the physical fit
+// The two-mirror calibration's hot paths: one model evaluation of the physical fit
 // (the exact projection of an as-built camera, Fermat's path by Newton) and the pano-mapping
 // table (ERRATA 10: f_r inverted once per radius, against Alg. 4.2 Step 4's nearest of N
 // sampled radii per pixel). Report ratios against BM_Baseline_DesignClosedForm (Eq. 3.3 on the

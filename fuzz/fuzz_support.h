@@ -1,4 +1,4 @@
-// What the libFuzzer harnesses share (issue 14). Each harness feeds the bytes to the same
+// What the libFuzzer harnesses share. Each harness feeds the bytes to the same
 // reader the CLI uses and, when the reader accepts them, to the code that uses what it read:
 // a reader that lets a bad value through is a crash further on, not at the reader.
 #pragma once

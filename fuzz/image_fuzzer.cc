@@ -29,9 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!detector) return 0;
   const vision::GuideLineResult& g = result.guide_line;
   constexpr double kSidewalkWidth = 3.0;
-  const vision::SidewalkStrip strip =
-      vision::StripFromGuideLine(g.found, g.gamma, g.distance, options.guide_line.curb_on_right,
-                                 kCurbDistance, kSidewalkWidth);
+  const vision::SidewalkStrip strip = vision::StripFromGuideLine(
+      g.found, g.gamma, g.distance, options.guide_line.curb_side, kCurbDistance, kSidewalkWidth);
   (void)detector->Detect(frame, vision::PavingColours::Build(perception->colours().sidewalk),
                          strip);
   return 0;

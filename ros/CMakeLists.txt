@@ -1,4 +1,4 @@
-# The ROS 1 adapter (issue 13; DESIGN.md: outside the core library, which never includes a ROS
+# The ROS 1 adapter (docs/design.md: outside the core library, which never includes a ROS
 # header): omniguide_ros (the missions on ROS topics), omniguide_sim_ros (the simulator as a
 # ROS robot), their unit tests and the integration test through a real master. Built when
 # Debian's ROS 1 development packages are found (scripts/install-deps.sh installs them).
@@ -28,8 +28,7 @@ target_link_libraries(omniguide_ros_io PUBLIC omniguide
 
 # `omniguide replay` (C++20: it runs the missions), linked into the CLI.
 add_library(omniguide_ros_replay STATIC replay.cc)
-target_include_directories(omniguide_ros_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                           PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(omniguide_ros_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(omniguide_ros_replay PRIVATE omniguide_ros_io nlohmann_json::nlohmann_json
                       fmt::fmt)
 target_link_libraries(omniguide_cli PRIVATE omniguide_ros_replay)
@@ -41,7 +40,6 @@ foreach(node omniguide_ros omniguide_sim_ros)
   else()
     add_executable(${node} sim_main.cc)
   endif()
-  target_include_directories(${node} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${node} PRIVATE omniguide_ros_io nlohmann_json::nlohmann_json fmt::fmt)
 endforeach()
 

@@ -1,4 +1,4 @@
-// Reading a run's bag back (issue 13's replay), behind a header without ROS in it (see
+// Reading a run's bag back, behind a header without ROS in it (see
 // robot_handle.h for why): the node's ~inputs log, in order, and the frames it names.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Between ROS 1 messages and omniguide's robot types (issue 13). Pure functions: no node, no
+// Between ROS 1 messages and omniguide's robot types. Pure functions: no node, no
 // master, so they are unit-tested on their own (conversions_test.cc).
 //
 // RosAria's conventions (the defaults): `/RosAria/pose` is nav_msgs/Odometry in the odometer's

@@ -1,4 +1,4 @@
-// The ROS node's message decoding (issue 14): the bytes choose one of the three messages the
+// The ROS node's message decoding: the bytes choose one of the three messages the
 // node subscribes to (sensor_msgs/Image, sensor_msgs/PointCloud, nav_msgs/Odometry), fill
 // every field conversions.cc reads (sizes that disagree with the data, NaN and infinite
 // values, any encoding), and hand it to the conversion the node's callback calls. C++17, as

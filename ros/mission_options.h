@@ -3,6 +3,7 @@
 #pragma once
 
 #include "omniguide/mission/guide.h"
+#include "omniguide/mission/guide_setup.h"
 #include "omniguide/mission/teach.h"
 #include "omniguide/nav/path_map.h"
 
@@ -10,14 +11,14 @@ namespace omniguide::ros_adapter {
 
 struct TeachParameters {
   double start_curb_distance = 1.0;  ///< m: where the robot stands from the curb at the start
-  bool curb_on_right = true;
+  CurbSide curb_side = CurbSide::kRight;
   double max_time = 900.0;  ///< s
 };
 
 inline mission::TeachOptions TeachOptionsFor(const TeachParameters& p) {
   mission::TeachOptions options;
-  options.follower.curb_on_right = p.curb_on_right;
-  options.perception.guide_line.curb_on_right = p.curb_on_right;
+  options.follower.curb_side = p.curb_side;
+  options.perception.guide_line.curb_side = p.curb_side;
   options.follower.set_distance = p.start_curb_distance;
   options.max_time = p.max_time;
   return options;
@@ -32,11 +33,8 @@ struct GuideParameters {
 };
 
 inline mission::GuideOptions GuideOptionsFor(const GuideParameters& p, const nav::PathMap& map) {
-  mission::GuideOptions options;
-  options.follower.set_distance = map.set_distance;
-  options.sidewalk_width = p.sidewalk_width;
-  options.max_time = p.max_time;
-  options.safety.max_sonar_age = 1.0;
+  mission::GuideOptions options = mission::GuideOptionsForMap(map, p.sidewalk_width);
+  options.timing.max_time = p.max_time;
   options.safety.max_odometry_age = p.max_odometry_age;
   return options;
 }

@@ -186,7 +186,7 @@ void GuideNodeOutputs::State(const std::string& json) {
   impl_->state.publish(m);
 }
 
-void GuideNodeOutputs::GuideLine(bool found, double gamma, double distance, bool curb_on_right) {
+void GuideNodeOutputs::GuideLine(bool found, double gamma, double distance, CurbSide curb_side) {
   visualization_msgs::Marker m;
   m.header.frame_id = "base_link";
   m.header.stamp = ros::Time::now();
@@ -201,7 +201,7 @@ void GuideNodeOutputs::GuideLine(bool found, double gamma, double distance, bool
   m.pose.orientation.w = 1.0;
   if (found) {
     // The curb's edge: direction γ from the heading, d from the axle on the curb's side.
-    const double side = curb_on_right ? -1.0 : 1.0;
+    const double side = -SideSign(curb_side);
     const double ax = std::cos(gamma), ay = std::sin(gamma);
     const double fx = -side * distance * ay, fy = side * distance * ax;
     for (const double s : {-1.0, 3.0}) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "omniguide/core/curb_side.h"
 #include "omniguide/core/pose.h"
 #include "omniguide/robot/interfaces.h"
 #include "robot_handle.h"
@@ -81,7 +82,7 @@ class GuideNodeOutputs {
   ~GuideNodeOutputs();
   void State(const std::string& json);
   /// The guide line as found this cycle (Eq. 5.11–5.12), base frame; not found: deleted.
-  void GuideLine(bool found, double gamma, double distance, bool curb_on_right);
+  void GuideLine(bool found, double gamma, double distance, CurbSide curb_side);
   void Obstacles(const std::vector<ObstacleBox>& boxes);
   void TaughtPath(const std::vector<Pose2>& poses);
   void Path(const std::vector<Pose2>& poses);

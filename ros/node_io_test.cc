@@ -1,7 +1,7 @@
 // NodeIo's wall-clock ticker (the stall watchdog's), through a real ROS master this test
 // starts on a free loopback port: ticks come on the spinner until the ticker is destroyed,
 // its destruction waits for a tick in progress, and none runs after it. omniguide_ros once
-// died at exit of a tick that ran after the objects it used were destroyed (issue 14).
+// died at exit of a tick that ran after the objects it used were destroyed.
 #include "node_io.h"
 
 #include <arpa/inet.h>

@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "app/cli_hooks.h"
-#include "app/mission_setup.h"
-#include "app/support.h"
 #include "bag_io.h"
 #include "mission_options.h"
+#include "omniguide/app/cli_hooks.h"
+#include "omniguide/app/mission_setup.h"
+#include "omniguide/app/support.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/report/map_figure.h"
 
@@ -135,25 +135,15 @@ class ReplayRobot : public robot::OmniCamera,
   std::pair<double, double> range_{0.0, 1e9};  // the live camera checked its own
 };
 
-}  // namespace
-
-int RunReplay(const ReplayArgs& args, std::ostream& out, std::ostream& err) {
-  const auto fail = [&](const Error& e) { return app::FailMission(err, e); };
-  if (args.bag.empty()) return fail(Error::InvalidInput("--bag run.bag is required"));
-  if (!std::filesystem::exists(args.bag)) {
-    return fail(Error::InvalidInput(args.bag + ": no such bag"));
-  }
-  // The inputs first, each parsed once: the last run's start record (it names the image
-  // topic) and its calls; then only the frames its captures name.
-  Expected<std::vector<std::string>> inputs_log = ReadBagStrings(args.bag, args.inputs_topic);
-  if (!inputs_log) return fail(inputs_log.error());
-  std::deque<json> calls;
-  json start;
-  for (const std::string& line : *inputs_log) {
+// The last run's start record and its calls from the bag's inputs topic.
+Status ReadRun(const ReplayArgs& args, json& start, std::deque<json>& calls) {
+  OMNIGUIDE_ASSIGN_OR_RETURN(const std::vector<std::string> inputs_log,
+                             ReadBagStrings(args.bag, args.inputs_topic));
+  for (const std::string& line : inputs_log) {
     json c = json::parse(line, nullptr, /*allow_exceptions=*/false);
     if (c.is_discarded() || !c.contains("c")) {
-      return fail(Error::InvalidInput(args.bag + ": " + args.inputs_topic +
-                                      ": not a JSON call record: " + line.substr(0, 80)));
+      return Error::InvalidInput(args.bag + ": " + args.inputs_topic +
+                                 ": not a JSON call record: " + line.substr(0, 80));
     }
     if (c["c"] == "start") {
       start = c;
@@ -163,19 +153,14 @@ int RunReplay(const ReplayArgs& args, std::ostream& out, std::ostream& err) {
     if (!start.is_null()) calls.push_back(std::move(c));
   }
   if (start.is_null()) {
-    return fail(Error::InvalidInput(args.bag + ": no start record on " + args.inputs_topic +
-                                    " (recorded after the node started?)"));
+    return Error::InvalidInput(args.bag + ": no start record on " + args.inputs_topic +
+                               " (recorded after the node started?)");
   }
-  std::vector<FrameStamp> wanted;
-  for (const json& c : calls) {
-    if (c["c"] == "capture" && c.value("ok", false)) {
-      wanted.emplace_back(c["sec"].get<std::uint32_t>(), c["nsec"].get<std::uint32_t>());
-    }
-  }
-  Expected<BagFrames> run =
-      ReadBagFrames(args.bag, start.value("image_topic", std::string("/camera/image_raw")), wanted);
-  if (!run) return fail(run.error());
-  // The camera the run used, from its record.
+  return Status::Ok();
+}
+
+// The camera (and calibration) the run used, from its start record, through a scratch folder.
+Expected<app::RobotInputs> RunInputs(const json& start, const std::string& odometer_data) {
   const std::filesystem::path scratch =
       std::filesystem::temp_directory_path() /
       fmt::format("omniguide_replay_{}", static_cast<long>(::getpid()));
@@ -188,7 +173,7 @@ int RunReplay(const ReplayArgs& args, std::ostream& out, std::ostream& err) {
   std::string calibration_file;
   if (Status s = WriteFileAtomically(camera_file, start.value("camera_yaml", std::string())); !s) {
     cleanup();
-    return fail(s.error());
+    return s.error();
   }
   if (start.contains("calibration_yaml")) {
     calibration_file = (scratch / "calibration.yaml").string();
@@ -196,12 +181,38 @@ int RunReplay(const ReplayArgs& args, std::ostream& out, std::ostream& err) {
             WriteFileAtomically(calibration_file, start["calibration_yaml"].get<std::string>());
         !s) {
       cleanup();
-      return fail(s.error());
+      return s.error();
     }
   }
   Expected<app::RobotInputs> inputs =
-      app::LoadRobotInputs(camera_file, args.odometer_data, calibration_file);
+      app::LoadRobotInputs(camera_file, odometer_data, calibration_file);
   cleanup();
+  return inputs;
+}
+
+}  // namespace
+
+int RunReplay(const ReplayArgs& args, std::ostream& out, std::ostream& err) {
+  const auto fail = [&](const Error& e) { return app::FailMission(err, e); };
+  if (args.bag.empty()) return fail(Error::InvalidInput("--bag run.bag is required"));
+  if (!std::filesystem::exists(args.bag)) {
+    return fail(Error::InvalidInput(args.bag + ": no such bag"));
+  }
+  // The inputs first, each parsed once: the last run's start record (it names the image
+  // topic) and its calls; then only the frames its captures name.
+  std::deque<json> calls;
+  json start;
+  if (Status s = ReadRun(args, start, calls); !s) return fail(s.error());
+  std::vector<FrameStamp> wanted;
+  for (const json& c : calls) {
+    if (c["c"] == "capture" && c.value("ok", false)) {
+      wanted.emplace_back(c["sec"].get<std::uint32_t>(), c["nsec"].get<std::uint32_t>());
+    }
+  }
+  Expected<BagFrames> run =
+      ReadBagFrames(args.bag, start.value("image_topic", std::string("/camera/image_raw")), wanted);
+  if (!run) return fail(run.error());
+  Expected<app::RobotInputs> inputs = RunInputs(start, args.odometer_data);
   if (!inputs) return fail(inputs.error());
 
   ReplayRobot robot(std::move(calls), *run);
@@ -213,7 +224,8 @@ int RunReplay(const ReplayArgs& args, std::ostream& out, std::ostream& err) {
     if (args.out.empty()) return fail(Error::InvalidInput("--out map.json is required"));
     TeachParameters parameters;
     parameters.start_curb_distance = p.at("start_curb_distance").get<double>();
-    parameters.curb_on_right = p.at("curb_on_right").get<bool>();
+    // Bags record the side as the teach parameter "curb_on_right".
+    parameters.curb_side = p.at("curb_on_right").get<bool>() ? CurbSide::kRight : CurbSide::kLeft;
     parameters.max_time = p.at("max_time").get<double>();
     mission::TeachMission mission(robot, robot, robot, inputs->perception_camera,
                                   inputs->odometer.model, TeachOptionsFor(parameters));

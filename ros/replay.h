@@ -1,5 +1,5 @@
 // `omniguide replay --bag run.bag`: a teach (or guide) run through ROS re-run offline from its
-// bag (issue 13). The bag holds the node's ~inputs (every answer the mission got from the
+// bag. The bag holds the node's ~inputs (every answer the mission got from the
 // robot, call by call, and the run's parameters) and the camera's frames; the replay gives
 // the same mission those answers again, perception running on the recorded frames, and
 // writes the map (and figures) the live run made. The mission is deterministic in its

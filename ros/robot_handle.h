@@ -1,4 +1,4 @@
-// The robot interfaces (DESIGN.md "robot") on ROS 1 topics (issue 13), behind a header with
+// The robot interfaces (docs/design.md "robot") on ROS 1 topics, behind a header with
 // no ROS in it: ROS 1's message headers need C++17 (they use std::allocator<void>::rebind,
 // gone in C++20), the missions are C++20, so only ros/*_io.cc, ros_robot.cc and conversions.cc
 // include ROS and are built as C++17; the mains see these interfaces.

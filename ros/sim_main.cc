@@ -1,4 +1,4 @@
-// omniguide_sim_ros: the built-in simulator as a ROS robot (issue 13). It publishes what a
+// omniguide_sim_ros: the built-in simulator as a ROS robot. It publishes what a
 // Pioneer 3-DX with RosAria and a camera driver publishes, from a world file, in sim time:
 //   /clock                 rosgraph_msgs/Clock, every simulator step (0.01 s)
 //   ~image_topic           sensor_msgs/Image bgr8 at ~frame_rate (default /camera/image_raw)
@@ -20,8 +20,8 @@
 #include <sstream>
 #include <thread>
 
-#include "app/mission_setup.h"
 #include "node_io.h"
+#include "omniguide/app/mission_setup.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/sim/simulator.h"
 
@@ -30,48 +30,31 @@ namespace {
 
 using nlohmann::json;
 
-int Run(int argc, char** argv) {
-  NodeIo io(argc, argv, "omniguide_sim", 1);
-  const std::string world_path = io.Param("world", std::string());
-  if (world_path.empty()) {
-    io.Error("~world is required (a world.yaml, e.g. config/worlds/straight_short.yaml)");
-    return 2;
-  }
-  Expected<app::MissionInputs> inputs =
-      app::LoadMissionInputs(world_path, io.Param("camera", std::string()), "");
-  if (!inputs) {
-    io.Error(inputs.error().message);
-    return 2;
-  }
-  const std::string phase = io.Param("phase", std::string("teach"));
-  if (phase != "teach" && phase != "guide") {
-    io.Error("~phase must be teach or guide, not '" + phase + "'");
-    return 2;
-  }
-  const double rate = io.Param("rate", 1.0);  // × real time; 0: as fast as it can
-  const double frame_rate = io.Param("frame_rate", 5.0);
-  const double odometry_rate = io.Param("odometry_rate", 20.0);
-  const double watchdog = io.Param("watchdog", 0.6);  // s, RosAria's
-  const double max_time = io.Param("max_time", 900.0);
+// Faults through ROS: "START,DURATION" in sim s for each; the camera topic silent, the
+// odometry topic silent, the sonar topic sending garbage (NaN points, points behind their
+// transducer, stamps out of order, in turn).
+struct Fault {
+  std::string kind;
+  double start = 0.0, end = 0.0;
+  std::optional<double> stopped, moving;  // sim s: first zero twist after start, first
+                                          // non-zero one after end
+  bool Active(double t) const { return t >= start && t < end; }
+};
+
+// The node's parameters, read and checked (a bad one is exit 2).
+struct SimParameters {
+  std::string world_path, phase, truth_path;
+  double rate = 1.0;  // × real time; 0: as fast as it can
+  double frame_rate = 5.0, odometry_rate = 20.0;
+  double watchdog = 0.6;  // s, RosAria's
+  double max_time = 900.0;
   // Wall-clock stamps and no /clock: for measuring latency in wall time.
-  const bool wall_stamps = io.Param("wall_stamps", false);
-  const std::string truth_path = io.Param("truth", std::string());
-  const std::string reference_path = io.Param("reference", std::string());
-  if (!(rate >= 0.0) || !(frame_rate > 0.0) || !(odometry_rate > 0.0) || !(watchdog > 0.0)) {
-    io.Error("~rate >= 0, ~frame_rate, ~odometry_rate and ~watchdog > 0");
-    return 2;
-  }
-  // Faults through ROS (issue 13): "START,DURATION" in sim s for each; the camera topic
-  // silent, the odometry topic silent, the sonar topic sending garbage (NaN points, points
-  // behind their transducer, stamps out of order, in turn).
-  struct Fault {
-    std::string kind;
-    double start = 0.0, end = 0.0;
-    std::optional<double> stopped, moving;  // sim s: first zero twist after start, first
-                                            // non-zero one after end
-    bool Active(double t) const { return t >= start && t < end; }
-  };
+  bool wall_stamps = false;
   std::vector<Fault> faults;
+  std::vector<Eigen::Vector2d> reference;  // a truth file's true_path, the lateral reference
+};
+
+Status ReadFaults(NodeIo& io, std::vector<Fault>& faults) {
   for (const std::string kind : {"camera_stop", "odometry_stop", "sonar_garbage"}) {
     const std::string spec = io.Param("fault_" + kind, std::string());
     if (spec.empty()) continue;
@@ -80,40 +63,261 @@ int Run(int argc, char** argv) {
     std::istringstream in(spec);
     if (!(in >> start >> comma >> duration) || comma != ',' || !(start >= 0.0) ||
         !(duration > 0.0)) {
-      io.Error("~fault_" + kind + " must be START,DURATION (s), not '" + spec + "'");
-      return 2;
+      return Error::InvalidInput("~fault_" + kind + " must be START,DURATION (s), not '" + spec +
+                                 "'");
     }
     faults.push_back({kind, start, start + duration, std::nullopt, std::nullopt});
   }
-  const auto active = [&](const std::string& kind, double t) {
-    for (const Fault& f : faults) {
+  return Status::Ok();
+}
+
+Status ReadReference(const std::string& reference_path, std::vector<Eigen::Vector2d>& reference) {
+  if (reference_path.empty()) return Status::Ok();
+  OMNIGUIDE_ASSIGN_OR_RETURN(const std::string text, ReadFile(reference_path));
+  try {
+    const json file = json::parse(text);
+    for (const json& p : file.at("true_path")) {
+      reference.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+    }
+    if (reference.size() < 2) throw std::runtime_error("fewer than two true_path points");
+  } catch (const std::exception& e) {
+    return Error::InvalidInput(reference_path + ": not a truth file of omniguide_sim_ros (" +
+                               e.what() + ")");
+  }
+  return Status::Ok();
+}
+
+Expected<SimParameters> ReadSimParameters(NodeIo& io) {
+  SimParameters p;
+  p.world_path = io.Param("world", std::string());
+  if (p.world_path.empty()) {
+    return Error::InvalidInput(
+        "~world is required (a world.yaml, e.g. config/worlds/straight_short.yaml)");
+  }
+  p.phase = io.Param("phase", std::string("teach"));
+  if (p.phase != "teach" && p.phase != "guide") {
+    return Error::InvalidInput("~phase must be teach or guide, not '" + p.phase + "'");
+  }
+  p.rate = io.Param("rate", p.rate);
+  p.frame_rate = io.Param("frame_rate", p.frame_rate);
+  p.odometry_rate = io.Param("odometry_rate", p.odometry_rate);
+  p.watchdog = io.Param("watchdog", p.watchdog);
+  p.max_time = io.Param("max_time", p.max_time);
+  p.wall_stamps = io.Param("wall_stamps", false);
+  p.truth_path = io.Param("truth", std::string());
+  if (!(p.rate >= 0.0) || !(p.frame_rate > 0.0) || !(p.odometry_rate > 0.0) ||
+      !(p.watchdog > 0.0)) {
+    return Error::InvalidInput("~rate >= 0, ~frame_rate, ~odometry_rate and ~watchdog > 0");
+  }
+  if (Status s = ReadFaults(io, p.faults); !s) return s.error();
+  if (Status s = ReadReference(io.Param("reference", std::string()), p.reference); !s) {
+    return s.error();
+  }
+  return p;
+}
+
+// The simulator as a ROS robot: each step publishes what is due (clock, frames, odometry,
+// sonar), drives by the newest cmd_vel under RosAria's watchdog, and keeps the truth.
+class SimRobotNode {
+ public:
+  SimRobotNode(NodeIo& io, SimParameters& p, const app::MissionInputs& inputs, sim::Simulator& sim,
+               const sim::SimulatorOptions& options)
+      : io_(io),
+        p_(p),
+        inputs_(inputs),
+        sim_(sim),
+        options_(options),
+        topics_(io.Topics()),
+        out_(io, topics_, p.wall_stamps),
+        route_truth_(sim.scene(), inputs.world),
+        true_path_{sim.true_pose().translation()} {}
+
+  int Run() {
+    const auto wall_start = std::chrono::steady_clock::now();
+    io_.Info(fmt::format("omniguide_sim_ros: {} ({} phase) at {:.1f}x real time, frames on {}",
+                         p_.world_path, p_.phase, p_.rate, topics_.image));
+    while (io_.ok() && sim_.time() < p_.max_time) {
+      const double t = sim_.time();
+      out_.Clock(t);
+      if (const std::optional<double> exposure = out_.TakeExposure()) {
+        if (Status s = sim_.camera().SetExposure(*exposure); !s) {
+          io_.Warn("exposure refused: " + s.error().message);
+        }
+      }
+      Drive(t);
+      Publish(t);
+      if (t >= next_truth_ - 1e-9) {
+        next_truth_ += 0.1;
+        ObserveTruth();
+      }
+      sim_.Step();
+      if (p_.rate > 0.0) {
+        std::this_thread::sleep_until(
+            wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(sim_.time() / p_.rate)));
+      }
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    if (Status s = WriteTruth(wall); !s) {
+      io_.Error(s.error().message);
+      return 1;
+    }
+    io_.Info(fmt::format("omniguide_sim_ros: stopped at t = {:.1f} s after {} frames", sim_.time(),
+                         frames_));
+    return 0;
+  }
+
+ private:
+  bool Active(const std::string& kind, double t) const {
+    for (const Fault& f : p_.faults) {
       if (f.kind == kind && f.Active(t)) return true;
     }
     return false;
-  };
-  int garbage_sent = 0;
-  std::vector<Eigen::Vector2d> reference;
-  if (!reference_path.empty()) {
-    Expected<std::string> text = ReadFile(reference_path);
-    if (!text) {
-      io.Error(text.error().message);
-      return 2;
+  }
+
+  // RosAria's watchdog: no command for 600 ms stops the robot. Records how the node answered
+  // each fault: the first zero twist it sent after the fault began, and the first moving one
+  // after it ended.
+  void Drive(double t) {
+    const SimOutputs::Twist twist = out_.LatestTwist();
+    robot::VelocityCommand command;
+    if (t - twist.received <= p_.watchdog) {
+      command = twist.command;
+      watchdog_stopped_ = false;
+    } else if (!watchdog_stopped_ && twist.count > 0) {
+      watchdog_stopped_ = true;
+      ++watchdog_stops_;
+      io_.Warn(fmt::format("no cmd_vel for {:.1f} s at t = {:.2f} s: stopped (watchdog)",
+                           p_.watchdog, t));
     }
-    try {
-      const json file = json::parse(*text);
-      for (const json& p : file.at("true_path")) {
-        reference.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+    if (Status s = sim_.drive().Command(command); !s) {
+      io_.Warn("command refused: " + s.error().message);
+    }
+    if (twist.count == 0) return;
+    const bool zero = twist.command.linear == 0.0 && twist.command.angular == 0.0;
+    for (Fault& f : p_.faults) {
+      if (!f.stopped && t >= f.start && zero && twist.received >= f.start) f.stopped = t;
+      if (f.stopped && !f.moving && t >= f.end && !zero && twist.received >= f.end) {
+        f.moving = t;
       }
-      if (reference.size() < 2) throw std::runtime_error("fewer than two true_path points");
-    } catch (const std::exception& e) {
-      io.Error(reference_path + ": not a truth file of omniguide_sim_ros (" + e.what() + ")");
-      return 2;
     }
   }
 
+  // What is due at t: a frame, odometry (and the truth topic), a sonar round.
+  void Publish(double t) {
+    if (t >= next_frame_ - 1e-9) {
+      next_frame_ += 1.0 / p_.frame_rate;
+      if (!Active("camera_stop", t)) {
+        Expected<robot::OmniFrame> frame = sim_.camera().Capture();
+        if (frame) out_.Image(frame->image, t, frames_++);
+      }
+    }
+    if (t >= next_odometry_ - 1e-9) {
+      next_odometry_ += 1.0 / p_.odometry_rate;
+      const robot::Odometry o = sim_.drive().ReadOdometry();
+      if (!Active("odometry_stop", t)) out_.Odometry(o.pose, o.velocity, t);
+      const sim::GuidedPersonModel* person = sim_.guided_person();
+      out_.Truth(sim_.true_pose(),
+                 person ? std::optional<Eigen::Vector2d>(person->position()) : std::nullopt, t);
+    }
+    if (t >= next_sonar_ - 1e-9) {
+      next_sonar_ += 0.04;
+      if (Active("sonar_garbage", t)) {
+        out_.SonarGarbage(sim_.sonar().Read(), t, options_.sonar.max_range, garbage_sent_++);
+      } else {
+        out_.Sonar(sim_.sonar().Read(), t, options_.sonar.max_range);
+      }
+    }
+  }
+
+  // Every 0.1 s: the body against the curb, the true path, the lateral error on straight
+  // curb stretches while moving (against the reference path, or the set curb distance).
+  void ObserveTruth() {
+    const Pose2& pose = sim_.true_pose();
+    route_truth_.ObserveBody(pose);
+    if ((pose.translation() - true_path_.back()).norm() >= 0.1) {
+      true_path_.push_back(pose.translation());
+    }
+    const sim::RouteLocation at = sim_.scene().route().Locate(pose.translation());
+    const bool moving = std::abs(sim_.drive().ReadOdometry().velocity.linear) > 0.1;
+    if (moving && route_truth_.StraightCurbAt(at.s)) {
+      const double set_distance = inputs_.world.route.start_curb_distance;
+      lateral_.push_back(
+          p_.reference.empty()
+              ? std::abs(route_truth_.CurbDistance(pose.translation()) - set_distance)
+              : app::DistanceToPath(p_.reference, pose.translation(), hint_));
+    }
+  }
+
+  Status WriteTruth(double wall) {
+    if (p_.truth_path.empty()) return Status::Ok();
+    json truth = {{"world", p_.world_path},
+                  {"phase", p_.phase},
+                  {"sim_s", sim_.time()},
+                  {"wall_s", wall},
+                  {"frames", frames_},
+                  {"watchdog_stops", watchdog_stops_},
+                  {"hand_retries", sim_.hand_retries()},
+                  {"curb_contacts", route_truth_.curb_contacts()},
+                  {"min_curb_clearance_m", route_truth_.min_curb_clearance()},
+                  {"left_sidewalk", route_truth_.left_sidewalk()},
+                  {"end", {sim_.true_pose().x, sim_.true_pose().y}}};
+    truth["faults"] = json::array();
+    for (const Fault& f : p_.faults) {
+      truth["faults"].push_back(
+          {{"kind", f.kind},
+           {"start_s", f.start},
+           {"end_s", f.end},
+           {"stopped_after_s", f.stopped ? json(*f.stopped - f.start) : json(nullptr)},
+           {"moving_again_after_s", f.moving ? json(*f.moving - f.end) : json(nullptr)}});
+    }
+    truth["true_path"] = json::array();
+    for (const Eigen::Vector2d& p : true_path_) truth["true_path"].push_back({p.x(), p.y()});
+    if (!lateral_.empty()) {
+      double sum = 0.0;
+      for (double v : lateral_) sum += v * v;
+      truth["lateral_rms_m"] = std::sqrt(sum / lateral_.size());
+      truth["lateral_p95_m"] = Percentile(lateral_, 0.95, PercentileRule::kNearestRank, 0.0);
+    }
+    if (!p_.reference.empty()) {
+      truth["arrival_error_m"] = (sim_.true_pose().translation() - p_.reference.back()).norm();
+    }
+    return WriteFileAtomically(p_.truth_path, truth.dump(1) + "\n");
+  }
+
+  NodeIo& io_;
+  SimParameters& p_;
+  const app::MissionInputs& inputs_;
+  sim::Simulator& sim_;
+  const sim::SimulatorOptions& options_;
+  const RobotTopics topics_;
+  SimOutputs out_;
+  app::RouteTruth route_truth_;
+  std::vector<Eigen::Vector2d> true_path_;
+  std::vector<double> lateral_;  // on straight curb stretches, moving
+  std::size_t hint_ = 0;         // the reference's segment nearest the robot
+  double next_frame_ = 0.0, next_odometry_ = 0.0, next_sonar_ = 0.0, next_truth_ = 0.0;
+  bool watchdog_stopped_ = false;
+  int frames_ = 0, watchdog_stops_ = 0, garbage_sent_ = 0;
+};
+
+int Run(int argc, char** argv) {
+  NodeIo io(argc, argv, "omniguide_sim", 1);
+  Expected<SimParameters> parameters = ReadSimParameters(io);
+  if (!parameters) {
+    io.Error(parameters.error().message);
+    return 2;
+  }
+  Expected<app::MissionInputs> inputs =
+      app::LoadMissionInputs(parameters->world_path, io.Param("camera", std::string()), "");
+  if (!inputs) {
+    io.Error(inputs.error().message);
+    return 2;
+  }
   sim::SimulatorOptions options;
   options.render.threads = io.Param("threads", 2);
-  if (phase == "guide") {
+  if (parameters->phase == "guide") {
     options.guided_person = true;
     options.sonar.front_polling = robot::GuideFrontPolling();
   }
@@ -125,144 +329,8 @@ int Run(int argc, char** argv) {
     io.Error(created.error().message);
     return 2;
   }
-  sim::Simulator& sim = **created;
-  const RobotTopics topics = io.Topics();
-  SimOutputs ros_out(io, topics, wall_stamps);
-
-  const auto wall_start = std::chrono::steady_clock::now();
-  app::RouteTruth route_truth(sim.scene(), inputs->world);
-  std::vector<Eigen::Vector2d> true_path{sim.true_pose().translation()};
-  std::vector<double> lateral;  // on straight curb stretches, moving
-  std::size_t hint = 0;         // the reference's segment nearest the robot
-  const double set_distance = inputs->world.route.start_curb_distance;
-  double next_frame = 0.0, next_odometry = 0.0, next_sonar = 0.0, next_truth = 0.0;
-  bool watchdog_stopped = false;
-  int frames = 0, watchdog_stops = 0;
-  io.Info(fmt::format("omniguide_sim_ros: {} ({} phase) at {:.1f}x real time, frames on {}",
-                      world_path, phase, rate, topics.image));
-  while (io.ok() && sim.time() < max_time) {
-    const double t = sim.time();
-    ros_out.Clock(t);
-    if (const std::optional<double> exposure = ros_out.TakeExposure()) {
-      if (Status s = sim.camera().SetExposure(*exposure); !s) {
-        io.Warn("exposure refused: " + s.error().message);
-      }
-    }
-    // RosAria's watchdog: no command for 600 ms stops the robot.
-    const SimOutputs::Twist twist = ros_out.LatestTwist();
-    robot::VelocityCommand command;
-    if (t - twist.received <= watchdog) {
-      command = twist.command;
-      watchdog_stopped = false;
-    } else if (!watchdog_stopped && twist.count > 0) {
-      watchdog_stopped = true;
-      ++watchdog_stops;
-      io.Warn(
-          fmt::format("no cmd_vel for {:.1f} s at t = {:.2f} s: stopped (watchdog)", watchdog, t));
-    }
-    if (Status s = sim.drive().Command(command); !s) {
-      io.Warn("command refused: " + s.error().message);
-    }
-    // How the node answered each fault: the first zero twist it sent after the fault began,
-    // and the first moving one after it ended.
-    if (twist.count > 0) {
-      const bool zero = twist.command.linear == 0.0 && twist.command.angular == 0.0;
-      for (Fault& f : faults) {
-        if (!f.stopped && t >= f.start && zero && twist.received >= f.start) f.stopped = t;
-        if (f.stopped && !f.moving && t >= f.end && !zero && twist.received >= f.end) {
-          f.moving = t;
-        }
-      }
-    }
-    if (t >= next_frame - 1e-9) {
-      next_frame += 1.0 / frame_rate;
-      if (!active("camera_stop", t)) {
-        Expected<robot::OmniFrame> frame = sim.camera().Capture();
-        if (frame) ros_out.Image(frame->image, t, frames++);
-      }
-    }
-    if (t >= next_odometry - 1e-9) {
-      next_odometry += 1.0 / odometry_rate;
-      const robot::Odometry o = sim.drive().ReadOdometry();
-      if (!active("odometry_stop", t)) ros_out.Odometry(o.pose, o.velocity, t);
-      const sim::GuidedPersonModel* person = sim.guided_person();
-      ros_out.Truth(sim.true_pose(),
-                    person ? std::optional<Eigen::Vector2d>(person->position()) : std::nullopt, t);
-    }
-    if (t >= next_sonar - 1e-9) {
-      next_sonar += 0.04;
-      if (active("sonar_garbage", t)) {
-        ros_out.SonarGarbage(sim.sonar().Read(), t, options.sonar.max_range, garbage_sent++);
-      } else {
-        ros_out.Sonar(sim.sonar().Read(), t, options.sonar.max_range);
-      }
-    }
-    if (t >= next_truth - 1e-9) {
-      next_truth += 0.1;
-      const Pose2& pose = sim.true_pose();
-      route_truth.ObserveBody(pose);
-      if ((pose.translation() - true_path.back()).norm() >= 0.1) {
-        true_path.push_back(pose.translation());
-      }
-      const sim::RouteLocation at = sim.scene().route().Locate(pose.translation());
-      const bool moving = std::abs(sim.drive().ReadOdometry().velocity.linear) > 0.1;
-      if (moving && route_truth.StraightCurbAt(at.s)) {
-        lateral.push_back(
-            reference.empty()
-                ? std::abs(route_truth.CurbDistance(pose.translation()) - set_distance)
-                : app::DistanceToPath(reference, pose.translation(), hint));
-      }
-    }
-    sim.Step();
-    if (rate > 0.0) {
-      std::this_thread::sleep_until(wall_start +
-                                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                        std::chrono::duration<double>(sim.time() / rate)));
-    }
-  }
-
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  json truth = {{"world", world_path},
-                {"phase", phase},
-                {"sim_s", sim.time()},
-                {"wall_s", wall},
-                {"frames", frames},
-                {"watchdog_stops", watchdog_stops},
-                {"hand_retries", sim.hand_retries()},
-                {"curb_contacts", route_truth.curb_contacts()},
-                {"min_curb_clearance_m", route_truth.min_curb_clearance()},
-                {"left_sidewalk", route_truth.left_sidewalk()},
-                {"end", {sim.true_pose().x, sim.true_pose().y}}};
-  truth["faults"] = json::array();
-  for (const Fault& f : faults) {
-    truth["faults"].push_back(
-        {{"kind", f.kind},
-         {"start_s", f.start},
-         {"end_s", f.end},
-         {"stopped_after_s", f.stopped ? json(*f.stopped - f.start) : json(nullptr)},
-         {"moving_again_after_s", f.moving ? json(*f.moving - f.end) : json(nullptr)}});
-  }
-  truth["true_path"] = json::array();
-  for (const Eigen::Vector2d& p : true_path) truth["true_path"].push_back({p.x(), p.y()});
-  if (!lateral.empty()) {
-    double sum = 0.0;
-    for (double v : lateral) sum += v * v;
-    truth["lateral_rms_m"] = std::sqrt(sum / lateral.size());
-    truth["lateral_p95_m"] = app::Percentile(lateral, 0.95);
-  }
-  if (!reference.empty()) {
-    truth["arrival_error_m"] = (sim.true_pose().translation() - reference.back()).norm();
-  }
-  if (!truth_path.empty()) {
-    if (Status s = WriteFileAtomically(truth_path, truth.dump(1) + "\n"); !s) {
-      io.Error(s.error().message);
-      return 1;
-    }
-  }
-  io.Info(fmt::format("omniguide_sim_ros: stopped at t = {:.1f} s after {} frames", sim.time(),
-                      frames));
-  return 0;
+  SimRobotNode node(io, *parameters, *inputs, **created, options);
+  return node.Run();
 }
 
 }  // namespace

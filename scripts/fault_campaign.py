@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The fault campaign (issue 14): teach + guide (`omniguide demo`) on the shipped worlds under
+"""The fault campaign: teach + guide (`omniguide demo`) on the shipped worlds under
 each sensor fault and two combinations, several seeds each, and a table of what happened.
 
   scripts/fault_campaign.py --omniguide build/release/omniguide --out /tmp/faults \

@@ -8,11 +8,11 @@ packages=(
   libeigen3-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev nlohmann-json3-dev
   libcli11-dev libfmt-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev ccache
   libceres-dev
-  # The sanitizer build and the fuzz harnesses (issue 14): Clang with libFuzzer's runtime.
+  # The sanitizer build and the fuzz harnesses: Clang with libFuzzer's runtime.
   clang-14 libclang-rt-14-dev
   # The demo report's page test opens report.html in headless Chromium.
   chromium
-  # The ROS 1 adapter (ros/, issue 13): roscpp and the message packages, the master and the
+  # The ROS 1 adapter (ros/): roscpp and the message packages, the master and the
   # command-line tools the integration test uses, rosbag for recording and replay.
   libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   libvisualization-msgs-dev libstd-msgs-dev libros-rosgraph-msgs-dev librosbag-storage-dev

@@ -1,4 +1,4 @@
-<!-- A real Pioneer 3-DX (issue 13; docs/robot.md says how to bring it up and what to check
+<!-- A real Pioneer 3-DX (docs/robot.md says how to bring it up and what to check
      first): RosAria for the base and its sonar ring, a camera driver publishing the
      omni-camera's frames on /camera/image_raw, and omniguide_ros on their topics.
 

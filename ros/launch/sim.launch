@@ -1,4 +1,4 @@
-<!-- The simulator pair (issue 13): omniguide_sim_ros as the robot, omniguide_ros running a
+<!-- The simulator pair: omniguide_sim_ros as the robot, omniguide_ros running a
      mission on its topics, in sim time. From the clone, after building (docs/robot.md):
 
        export ROS_PACKAGE_PATH=$PWD:$ROS_PACKAGE_PATH

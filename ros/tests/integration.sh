@@ -266,7 +266,7 @@ if os.path.exists(f"{work}/faults_truth.json"):
     # 0.04 s) at once, in the cycle whose gate comes after it. The fault starts on a frame's
     # time, so whether that cycle's gate (a perception, ≈ 30 ms, after its frame) sees the
     # first garbage message is a race: 0.08-0.10 s when it does, 0.28-0.33 s when the next
-    # cycle does (issue 14: the old 0.24 s limit failed that way one run in two). That cycle
+    # cycle does (a 0.24 s limit fails that way one run in two). That cycle
     # runs when its frame comes, which may be 0.1 s late, as for camera_stop.
     cycle = 0.2
     limits = {"camera_stop": 0.2 + 0.1 + cycle, "odometry_stop": 0.05 + 0.3 + cycle,

@@ -1,4 +1,4 @@
-// `omniguide calibrate-camera` and calibration.yaml end to end (issue 12, item 7).
+// `omniguide calibrate-camera` and calibration.yaml end to end.
 #include <gtest/gtest.h>
 
 #include <filesystem>

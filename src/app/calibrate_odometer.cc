@@ -13,7 +13,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "app/support.h"
+#include "omniguide/app/support.h"
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/core/units.h"
@@ -70,6 +70,30 @@ int RunCalibrateOdometer(const std::string& data_path, int degree, bool json, co
   io.out << fmt::format("  RMS residual {:.3f} {}, max |residual| {:.3f} {}\n", fitted.rms_residual,
                         samples->deviation_unit, fitted.max_abs_residual, samples->deviation_unit);
   return kExitOk;
+}
+
+void AddCalibrateOdometerVerb(CLI::App& app, const Streams& io, Verbs& verbs) {
+  struct Flags {
+    std::string data_path;
+    int degree = 2;
+    bool json = false;
+  };
+  auto args = std::make_shared<Flags>();
+  CLI::App* cmd =
+      app.add_subcommand("calibrate-odometer",
+                         "Fit the odometer drift model (Algorithm 4.1) to a CSV with header "
+                         "move_distance_<unit>,deviation_<unit>[,...]");
+  cmd->add_option("--data", args->data_path,
+                  "CSV of measured deviations, e.g. "
+                  "data/thesis/odometer_table_4_1.csv")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--degree", args->degree, "polynomial degree")->capture_default_str();
+  cmd->add_flag("--json", args->json, "print a JSON object");
+
+  verbs.push_back({cmd, [args, io] {
+                     return RunCalibrateOdometer(args->data_path, args->degree, args->json, io);
+                   }});
 }
 
 }  // namespace omniguide::app

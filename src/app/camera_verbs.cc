@@ -13,7 +13,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "app/support.h"
+#include "omniguide/app/support.h"
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/core/units.h"
@@ -165,6 +165,78 @@ int RunCoverage(const std::string& camera_path, const optics::CoverageOptions& o
       map->both_area_m2, 2 * options.half_extent, 2 * options.half_extent,
       map->median_range_sigma_m, options.pixel_sigma);
   return kExitOk;
+}
+
+void AddProjectVerb(CLI::App& app, const Streams& io, Verbs& verbs) {
+  struct Flags {
+    std::string camera_path;
+    std::string method = "closed-form";
+  };
+  auto args = std::make_shared<Flags>();
+  CLI::App* cmd =
+      app.add_subcommand("project",
+                         "Project CCS points (stdin CSV X,Y,Z in m) to pixels through both mirrors "
+                         "(stdout CSV u1,v1,u2,v2; nan where a mirror does not see the point)");
+  cmd->add_option("--camera", args->camera_path, "camera.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--method", args->method, "closed-form (Eq. 3.3) or exact (ray traced)")
+      ->check(CLI::IsMember({"closed-form", "exact"}))
+      ->capture_default_str();
+
+  verbs.push_back({cmd, [args, io] { return RunProject(args->camera_path, args->method, io); }});
+}
+
+void AddTriangulateVerb(CLI::App& app, const Streams& io, Verbs& verbs) {
+  struct Flags {
+    std::string camera_path;
+    double pixel_sigma = 0.0;
+  };
+  auto args = std::make_shared<Flags>();
+  CLI::App* cmd =
+      app.add_subcommand("triangulate",
+                         "Triangulate points from pixel pairs (stdin CSV u1,v1,u2,v2) to CCS "
+                         "coordinates (stdout CSV X,Y,Z in m)");
+  cmd->add_option("--camera", args->camera_path, "camera.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  CLI::Option* sigma =
+      cmd->add_option("--pixel-sigma", args->pixel_sigma,
+                      "pixel noise (px); adds a column 'sigma', the first-order RMS 3-D error (m)");
+
+  verbs.push_back({cmd, [args, sigma, io] {
+                     return RunTriangulate(args->camera_path, args->pixel_sigma, sigma->count() > 0,
+                                           io);
+                   }});
+}
+
+void AddCoverageVerb(CLI::App& app, const Streams& io, Verbs& verbs) {
+  struct Flags {
+    std::string camera_path;
+    optics::CoverageOptions options;
+    bool json = false;
+    std::string out;
+  };
+  auto args = std::make_shared<Flags>();
+  CLI::App* cmd = app.add_subcommand(
+      "coverage",
+      "Map the ground around the robot seen by both mirrors, one, or none, with the "
+      "stereo range uncertainty, for the camera's mount");
+  cmd->add_option("--camera", args->camera_path, "camera.yaml (its mount is used)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--json", args->json, "print a JSON object");
+  cmd->add_option("--out", args->out, "write the map as a PNG picture");
+  cmd->add_option("--extent", args->options.half_extent, "half side of the map (m)")
+      ->capture_default_str();
+  cmd->add_option("--cell", args->options.cell_size, "map cell size (m)")->capture_default_str();
+  cmd->add_option("--pixel-sigma", args->options.pixel_sigma, "pixel noise (px)")
+      ->capture_default_str();
+
+  verbs.push_back({cmd, [args, io] {
+                     return RunCoverage(args->camera_path, args->options, args->json, args->out,
+                                        io);
+                   }});
 }
 
 }  // namespace omniguide::app

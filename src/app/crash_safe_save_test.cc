@@ -15,8 +15,8 @@
 #include <thread>
 #include <vector>
 
-#include "app/support.h"
 #include "gtest/gtest.h"
+#include "omniguide/app/support.h"
 #include "omniguide/calib/calibration_io.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/nav/path_map.h"

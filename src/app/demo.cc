@@ -7,7 +7,8 @@
 
 #include "app/guide.h"
 #include "app/learn.h"
-#include "app/mission_setup.h"
+#include "app/verbs.h"
+#include "omniguide/app/mission_setup.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/nav/path_map.h"
 #include "omniguide/report/html_report.h"
@@ -95,6 +96,30 @@ int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
   }
   err << "demo: map, summaries, figures and report.html in " << args.out << "\n";
   return code;
+}
+
+void AddDemoVerb(CLI::App& app, const Streams& io, Verbs& verbs) {
+  struct Flags {
+    DemoArgs demo;
+    std::uint64_t seed = 0;
+  };
+  auto args = std::make_shared<Flags>();
+  CLI::App* cmd = app.add_subcommand(
+      "demo",
+      "Teach a route, plan it, then guide a person along it (another noise seed); the map, "
+      "both summaries and all figures go into --out");
+  cmd->add_option("--world", args->demo.world_path, "world.yaml")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->demo.out, "directory to write into")->required();
+  CLI::Option* seed =
+      cmd->add_option("--seed", args->seed, "the teach run's noise seed (guide: +100)");
+  cmd->add_option("--threads", args->demo.threads, "render threads")->capture_default_str();
+  cmd->add_flag("--json", args->demo.json, "print both summaries as JSON");
+  verbs.push_back({cmd, [args, seed, io] {
+                     if (seed->count() > 0) args->demo.seed = args->seed;
+                     return RunDemo(args->demo, io.out, io.err);
+                   }});
 }
 
 }  // namespace omniguide::app

@@ -1,11 +1,11 @@
-#include "app/mission_setup.h"
+#include "omniguide/app/mission_setup.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
-#include "app/support.h"
 #include "app/verbs.h"
+#include "omniguide/app/support.h"
 #include "omniguide/calib/calibration_io.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/optics/camera_io.h"
@@ -96,20 +96,11 @@ Status MakeDirectory(const std::string& directory) {
   return directory.empty() ? Status::Ok() : EnsureDirectory(directory);
 }
 
-double Percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double rank = std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size()));
-  return values[static_cast<std::size_t>(std::max(1.0, rank)) - 1];
-}
-
 RouteTruth::RouteTruth(const sim::Scene& scene, const sim::World& world)
-    : scene_(scene),
-      width_(world.route.width),
-      side_(world.curb.side == sim::CurbSide::kRight ? 1.0 : -1.0) {}
+    : scene_(scene), width_(world.route.width), side_(SideSign(world.curb.side)) {}
 
 void RouteTruth::ObserveBody(const Pose2& pose) {
-  // The body's corners (Pioneer 3-DX, reference/pioneer3dx.md) in the world frame: the
+  // The body's corners (Pioneer 3-DX, docs/reference/pioneer3dx.md) in the world frame: the
   // smallest lateral distance of a corner to the curb edge is the clearance.
   const sim::OrientedBox box = sim::Scene::RobotBody(pose);
   bool touching = false;

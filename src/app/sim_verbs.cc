@@ -13,7 +13,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "app/support.h"
+#include "omniguide/app/support.h"
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/core/units.h"
@@ -77,6 +77,56 @@ int RunSonar(const SimArgs& args, const Streams& io) {
                           scan.stamps[i]);
   }
   return kExitOk;
+}
+
+CLI::Option* AddSimFlags(CLI::App* verb, SimArgs& sim_args, std::uint64_t& seed_value) {
+  verb->add_option("--world", sim_args.world_path,
+                   "world.yaml (e.g. config/worlds/campus_loop.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  verb->add_option("--camera", sim_args.camera_path,
+                   "camera.yaml (default: the shipped config/thesis_camera.yaml)")
+      ->check(CLI::ExistingFile);
+  verb->add_option("--pose", sim_args.pose,
+                   "robot base pose in the world frame: X,Y,YAW (m, m, deg)")
+      ->capture_default_str();
+  verb->add_option("--time", sim_args.time, "simulated time (s): lighting, follower, hands")
+      ->capture_default_str();
+  return verb->add_option("--seed", seed_value, "noise seed (default: the world's)");
+}
+
+void AddRenderVerb(CLI::App& app, const Streams& io, Verbs& verbs) {
+  struct Flags {
+    SimArgs sim;
+    std::uint64_t seed = 0;
+  };
+  auto args = std::make_shared<Flags>();
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render the omni-camera image the simulated robot sees at a pose (PNG)");
+  CLI::Option* seed = AddSimFlags(cmd, args->sim, args->seed);
+  cmd->add_option("--exposure", args->sim.exposure, "relative exposure")->capture_default_str();
+  cmd->add_option("--threads", args->sim.threads, "render threads")->capture_default_str();
+  cmd->add_option("--out", args->sim.out, "output image (.png or .jpg)")->required();
+  verbs.push_back({cmd, [args, seed, io] {
+                     if (seed->count() > 0) args->sim.seed = args->seed;
+                     return RunRender(args->sim, io);
+                   }});
+}
+
+void AddSonarVerb(CLI::App& app, const Streams& io, Verbs& verbs) {
+  struct Flags {
+    SimArgs sim;
+    std::uint64_t seed = 0;
+  };
+  auto args = std::make_shared<Flags>();
+  CLI::App* cmd =
+      app.add_subcommand("sonar", "Read the simulated sonar ring (16 ranges) at a pose");
+  CLI::Option* seed = AddSimFlags(cmd, args->sim, args->seed);
+  cmd->add_flag("--json", args->sim.json, "print JSON: ranges (m, null = no echo), stamps (s)");
+  verbs.push_back({cmd, [args, seed, io] {
+                     if (seed->count() > 0) args->sim.seed = args->seed;
+                     return RunSonar(args->sim, io);
+                   }});
 }
 
 }  // namespace omniguide::app

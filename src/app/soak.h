@@ -1,4 +1,4 @@
-// `omniguide guide --laps N` (issue 14's soak): the guide run N times back to back in one
+// `omniguide guide --laps N`: the guide run N times back to back in one
 // process, each lap a fresh simulator on the same map with its own noise seed, and per lap
 // the heap in use, the resident memory and the wall time per cycle, so growth (a leak, a
 // cache that never stops filling, slower cycles) shows between the first laps and the last.

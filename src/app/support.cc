@@ -1,4 +1,4 @@
-#include "app/support.h"
+#include "omniguide/app/support.h"
 
 #include <cctype>
 #include <filesystem>

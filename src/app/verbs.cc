@@ -1,7 +1,7 @@
 // Helpers the verbs share (verbs.h).
 #include "app/verbs.h"
 
-#include "app/mission_setup.h"
+#include "omniguide/app/mission_setup.h"
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -15,7 +15,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "app/support.h"
+#include "omniguide/app/support.h"
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/text_io.h"
 #include "omniguide/core/units.h"
@@ -62,8 +62,6 @@ Status EnsureDirectory(const std::string& directory) {
   if (error) return Error::Io(directory + ": cannot create directory: " + error.message());
   return Status::Ok();
 }
-
-Json FiniteOrNull(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
 
 Expected<Pose2> ParsePose(const std::string& text, const std::string& flag) {
   const std::vector<std::string> fields = SplitCsvLine(text);

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <functional>
 #include <istream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "app/summary.h"
 #include "omniguide/core/expected.h"
 #include "omniguide/core/pose.h"
 #include "omniguide/optics/coverage.h"
@@ -20,8 +22,6 @@
 #include "omniguide/sim/simulator.h"
 
 namespace omniguide::app {
-
-using Json = nlohmann::ordered_json;
 
 constexpr int kExitOk = 0;
 constexpr int kExitRuntime = 1;
@@ -37,12 +37,34 @@ struct Streams {
 int Fail(const Streams& io, const Error& error);
 /// Full precision for numbers that travel through pipes (project | triangulate round trips).
 std::string Exact(double value);
-Json FiniteOrNull(double value);
 /// "WIDTHxHEIGHT" in pixels, both positive.
 Expected<cv::Size> ParseImageSize(const std::string& text);
 Status EnsureDirectory(const std::string& directory);
 /// "X,Y,YAW" (m, m, degrees) as a pose; errors name `flag`.
 Expected<Pose2> ParsePose(const std::string& text, const std::string& flag = "--pose");
+
+/// One verb of the CLI: its subcommand, with its flags, and what runs it once it is parsed.
+struct Verb {
+  CLI::App* command = nullptr;
+  std::function<int()> run;
+};
+using Verbs = std::vector<Verb>;
+
+// Each verb registers its subcommand and flags beside its code (RunCli adds them in the order
+// --help lists them).
+void AddDesignVerb(CLI::App& app, const Streams& io, Verbs& verbs);       // design.cc
+void AddProjectVerb(CLI::App& app, const Streams& io, Verbs& verbs);      // camera_verbs.cc
+void AddTriangulateVerb(CLI::App& app, const Streams& io, Verbs& verbs);  // camera_verbs.cc
+void AddCalibrateOdometerVerb(CLI::App& app, const Streams& io, Verbs& verbs);
+void AddCalibrateCameraVerb(CLI::App& app, const Streams& io, Verbs& verbs);
+void AddCoverageVerb(CLI::App& app, const Streams& io, Verbs& verbs);  // camera_verbs.cc
+void AddRenderVerb(CLI::App& app, const Streams& io, Verbs& verbs);    // sim_verbs.cc
+void AddSonarVerb(CLI::App& app, const Streams& io, Verbs& verbs);     // sim_verbs.cc
+void AddPerceiveVerb(CLI::App& app, const Streams& io, Verbs& verbs);  // perceive.cc
+void AddLearnVerb(CLI::App& app, const Streams& io, Verbs& verbs);     // learn.cc
+void AddReplayVerb(CLI::App& app, const Streams& io, Verbs& verbs);    // cli.cc
+void AddGuideVerb(CLI::App& app, const Streams& io, Verbs& verbs);     // guide.cc
+void AddDemoVerb(CLI::App& app, const Streams& io, Verbs& verbs);      // demo.cc
 
 // design.cc
 struct DesignArgs {
@@ -104,6 +126,9 @@ Expected<std::unique_ptr<sim::Simulator>> LoadSimulator(const SimArgs& args,
                                                         const sim::SimulatorOptions& options);
 int RunRender(const SimArgs& args, const Streams& io);
 int RunSonar(const SimArgs& args, const Streams& io);
+/// The flags render, sonar and perceive share (--world, --camera, --pose, --time); returns the
+/// --seed option, read into `seed_value`.
+CLI::Option* AddSimFlags(CLI::App* verb, SimArgs& sim_args, std::uint64_t& seed_value);
 
 // perceive.cc
 struct PerceiveArgs {

@@ -1,5 +1,5 @@
 // The alignment checks of §4.3 (Purposes 1–2) on rendered frames of aligned and misaligned
-// cameras (issue 12, item 3): a misalignment of 0.5° or 1 mm must show, the design must not.
+// cameras: a misalignment of 0.5° or 1 mm must show, the design must not.
 #include "omniguide/calib/alignment_check.h"
 
 #include <gtest/gtest.h>

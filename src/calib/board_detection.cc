@@ -257,62 +257,60 @@ cv::Mat BoardDetector::Unwarp(const cv::Mat& frame, int view) const {
   return out;
 }
 
-Expected<std::vector<BoardSighting>> BoardDetector::Detect(const cv::Mat& frame,
-                                                           int frame_number) const {
-  const int width = design_.config().width, height = design_.config().height;
-  if (frame.empty() || frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3) ||
-      frame.cols != width || frame.rows != height) {
-    return Error::InvalidInput("a checkerboard frame must be 8-bit grey or BGR " +
-                               std::to_string(width) + "x" + std::to_string(height) + ", got " +
-                               std::to_string(frame.cols) + "x" + std::to_string(frame.rows));
-  }
-  cv::Mat grey = frame;
-  if (frame.channels() == 3) cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
-  const cv::Size pattern(layout_.inner_x(), layout_.inner_y());
-  const std::vector<Eigen::Vector3d> corners = layout_.InnerCorners();
-  const int n = layout_.corner_count();
-  const auto index = [&](int col, int row) { return row * layout_.inner_x() + col; };
+namespace {
 
-  std::array<std::vector<Found>, 2> found;
-  for (int k = 0; k < view_count(); ++k) {
-    const View& view = views_[k];
-    cv::Mat image = Unwarp(grey, k);
-    for (int attempt = 0; attempt < options_.max_boards_per_view; ++attempt) {
-      std::vector<cv::Point2f> view_corners;
-      if (!cv::findChessboardCorners(image, pattern, view_corners,
-                                     cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE |
-                                         cv::CALIB_CB_FAST_CHECK)) {
-        break;
-      }
-      Found f;
-      Eigen::Vector2d mean_view = Eigen::Vector2d::Zero();
-      for (const cv::Point2f& c : view_corners) {
-        f.pixel.push_back(FramePixelOfViewPixel(design_, view, {c.x, c.y}));
-        mean_view += Eigen::Vector2d(c.x, c.y) / n;
-      }
-      f.off_centre = std::atan((mean_view - view.centre).norm() / view.focal_px);
-      found[MirrorIndex(view.mirror)].push_back(std::move(f));
-      // Paint the board out (its inner corners' quad grown by the outer squares and margin)
-      // and look again: a view can hold more than one board.
-      const auto at = [&](int col, int row) {
-        const cv::Point2f& c = view_corners[index(col, row)];
-        return Eigen::Vector2d(c.x, c.y);
-      };
-      const int cx = layout_.inner_x() - 1, cy = layout_.inner_y() - 1;
-      std::vector<cv::Point> quad;
-      for (const auto& [col, row] : {std::pair{0, 0}, {cx, 0}, {cx, cy}, {0, cy}}) {
-        const Eigen::Vector2d along_x = (at(cx - col, row) - at(col, row)) / cx;
-        const Eigen::Vector2d along_y = (at(col, cy - row) - at(col, row)) / cy;
-        const Eigen::Vector2d outer = at(col, row) - kPaintOutSquares * (along_x + along_y);
-        quad.emplace_back(static_cast<int>(std::lround(outer.x())),
-                          static_cast<int>(std::lround(outer.y())));
-      }
-      cv::fillConvexPoly(image, quad, cv::Scalar(kFinderGreyLevel));
+using Boards = std::array<std::vector<Found>, 2>;  // per mirror
+
+// What Detect's steps share.
+struct BoardFrame {
+  const optics::TwoMirrorCamera& design;
+  const BoardLayout& layout;
+  const BoardDetectionOptions& options;
+  int index(int col, int row) const { return row * layout.inner_x() + col; }
+};
+
+// The finder on one unwarped view, as often as it finds a board there: each board found is
+// painted out (its inner corners' quad grown by the outer squares and margin) and the view
+// searched again, since a view can hold more than one board.
+void FindInView(const BoardFrame& b, const BoardDetector::View& view, cv::Mat image,
+                Boards& found) {
+  const cv::Size pattern(b.layout.inner_x(), b.layout.inner_y());
+  const int n = b.layout.corner_count();
+  for (int attempt = 0; attempt < b.options.max_boards_per_view; ++attempt) {
+    std::vector<cv::Point2f> view_corners;
+    if (!cv::findChessboardCorners(image, pattern, view_corners,
+                                   cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE |
+                                       cv::CALIB_CB_FAST_CHECK)) {
+      break;
     }
+    Found f;
+    Eigen::Vector2d mean_view = Eigen::Vector2d::Zero();
+    for (const cv::Point2f& c : view_corners) {
+      f.pixel.push_back(FramePixelOfViewPixel(b.design, view, {c.x, c.y}));
+      mean_view += Eigen::Vector2d(c.x, c.y) / n;
+    }
+    f.off_centre = std::atan((mean_view - view.centre).norm() / view.focal_px);
+    found[MirrorIndex(view.mirror)].push_back(std::move(f));
+    const auto at = [&](int col, int row) {
+      const cv::Point2f& c = view_corners[b.index(col, row)];
+      return Eigen::Vector2d(c.x, c.y);
+    };
+    const int cx = b.layout.inner_x() - 1, cy = b.layout.inner_y() - 1;
+    std::vector<cv::Point> quad;
+    for (const auto& [col, row] : {std::pair{0, 0}, {cx, 0}, {cx, cy}, {0, cy}}) {
+      const Eigen::Vector2d along_x = (at(cx - col, row) - at(col, row)) / cx;
+      const Eigen::Vector2d along_y = (at(col, cy - row) - at(col, row)) / cy;
+      const Eigen::Vector2d outer = at(col, row) - kPaintOutSquares * (along_x + along_y);
+      quad.emplace_back(static_cast<int>(std::lround(outer.x())),
+                        static_cast<int>(std::lround(outer.y())));
+    }
+    cv::fillConvexPoly(image, quad, cv::Scalar(kFinderGreyLevel));
   }
+}
 
-  // One board seen in two neighbouring views is one board: keep the view it is nearer the
-  // middle of (the least stretched).
+// One board seen in two neighbouring views is one board: keep the view it is nearer the
+// middle of (the least stretched).
+void DropDuplicates(Boards& found) {
   for (auto& list : found) {
     std::sort(list.begin(), list.end(),
               [](const Found& a, const Found& b) { return a.off_centre < b.off_centre; });
@@ -332,28 +330,32 @@ Expected<std::vector<BoardSighting>> BoardDetector::Detect(const cv::Mat& frame,
     }
     list = std::move(kept);
   }
+}
 
-  // Sub-pixel corners on the frame itself, each with a window a share of its local square.
-  const double rim1 = design_.rim_image_radius_px(MirrorId::kMirror1);
-  const double rim2 = design_.rim_image_radius_px(MirrorId::kMirror2);
+// Sub-pixel corners on the frame itself, each with a window a share of its local square,
+// kept where the window stays inside its mirror's ring and the frame.
+void RefineCorners(const BoardFrame& b, const cv::Mat& grey, Boards& found) {
+  const int width = b.design.config().width, height = b.design.config().height;
+  const double rim1 = b.design.rim_image_radius_px(MirrorId::kMirror1);
+  const double rim2 = b.design.rim_image_radius_px(MirrorId::kMirror2);
   for (int m = 0; m < 2; ++m) {
     for (Found& f : found[m]) {
-      std::vector<std::optional<Eigen::Vector2d>> refined(n);
-      for (int row = 0; row < layout_.inner_y(); ++row) {
-        for (int col = 0; col < layout_.inner_x(); ++col) {
-          const std::optional<Eigen::Vector2d>& p = f.pixel[index(col, row)];
+      std::vector<std::optional<Eigen::Vector2d>> refined(b.layout.corner_count());
+      for (int row = 0; row < b.layout.inner_y(); ++row) {
+        for (int col = 0; col < b.layout.inner_x(); ++col) {
+          const std::optional<Eigen::Vector2d>& p = f.pixel[b.index(col, row)];
           if (!p) continue;
           double side = std::numeric_limits<double>::infinity();
           for (const auto& [dc, dr] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
             const int c = col + dc, r = row + dr;
-            if (c < 0 || r < 0 || c >= layout_.inner_x() || r >= layout_.inner_y()) continue;
-            if (const auto& q = f.pixel[index(c, r)]) side = std::min(side, (*q - *p).norm());
+            if (c < 0 || r < 0 || c >= b.layout.inner_x() || r >= b.layout.inner_y()) continue;
+            if (const auto& q = f.pixel[b.index(c, r)]) side = std::min(side, (*q - *p).norm());
           }
           if (!std::isfinite(side)) continue;
           const int half =
-              std::max(2, static_cast<int>(std::lround(options_.subpixel_window_share * side)));
-          const double radius = (*p - design_.principal_point()).norm();
-          const double reach = half + options_.rim_margin_px;
+              std::max(2, static_cast<int>(std::lround(b.options.subpixel_window_share * side)));
+          const double radius = (*p - b.design.principal_point()).norm();
+          const double reach = half + b.options.rim_margin_px;
           const bool inside =
               m == 0 ? radius > rim2 + reach && radius < rim1 - reach : radius < rim2 - reach;
           if (!inside || p->x() < reach || p->y() < reach || p->x() > width - 1 - reach ||
@@ -366,21 +368,26 @@ Expected<std::vector<BoardSighting>> BoardDetector::Detect(const cv::Mat& frame,
               grey, point, cv::Size(half, half), cv::Size(-1, -1),
               cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.001));
           const Eigen::Vector2d q(point[0].x, point[0].y);
-          if (q.allFinite() && (q - *p).norm() <= half) refined[index(col, row)] = q;
+          if (q.allFinite() && (q - *p).norm() <= half) refined[b.index(col, row)] = q;
         }
       }
       f.pixel = std::move(refined);
     }
   }
+}
 
-  // Pair each Mirror 2 board with the Mirror 1 board at its place, numbered the same way.
-  const double board_extent = layout_.square * std::hypot(layout_.squares_x, layout_.squares_y);
+// Each Mirror 2 board paired with the Mirror 1 board at its place, numbered the same way.
+std::vector<BoardSighting> PairMirrors(const BoardFrame& b, const Boards& found, int frame_number) {
+  const std::vector<Eigen::Vector3d> corners = b.layout.InnerCorners();
+  const int n = b.layout.corner_count();
+  const double board_extent = b.layout.square * std::hypot(b.layout.squares_x, b.layout.squares_y);
   // Board centres: the same point whichever way a view numbered the corners.
-  const Eigen::Vector3d centre(0.5 * layout_.squares_x * layout_.square,
-                               0.5 * layout_.squares_y * layout_.square, 0.0);
+  const Eigen::Vector3d centre(0.5 * b.layout.squares_x * b.layout.square,
+                               0.5 * b.layout.squares_y * b.layout.square, 0.0);
   std::vector<std::optional<Eigen::Isometry3d>> pose1;
-  for (const Found& f : found[0])
-    pose1.push_back(BoardPoseFromDesign(design_, MirrorId::kMirror1, corners, f.pixel));
+  for (const Found& f : found[0]) {
+    pose1.push_back(BoardPoseFromDesign(b.design, MirrorId::kMirror1, corners, f.pixel));
+  }
   std::vector<BoardSighting> sightings;
   for (const Found& f : found[0]) {
     BoardSighting s;
@@ -392,10 +399,10 @@ Expected<std::vector<BoardSighting>> BoardDetector::Detect(const cv::Mat& frame,
   std::vector<bool> paired(found[0].size(), false);
   for (const Found& f : found[1]) {
     const std::optional<Eigen::Isometry3d> as_found =
-        BoardPoseFromDesign(design_, MirrorId::kMirror2, corners, f.pixel);
+        BoardPoseFromDesign(b.design, MirrorId::kMirror2, corners, f.pixel);
     const std::vector<std::optional<Eigen::Vector2d>> turned = Reversed(f.pixel);
     const std::optional<Eigen::Isometry3d> as_turned =
-        BoardPoseFromDesign(design_, MirrorId::kMirror2, corners, turned);
+        BoardPoseFromDesign(b.design, MirrorId::kMirror2, corners, turned);
     int best = -1;
     double best_distance = 0.5 * board_extent;
     for (std::size_t j = 0; j < found[0].size(); ++j) {
@@ -420,6 +427,27 @@ Expected<std::vector<BoardSighting>> BoardDetector::Detect(const cv::Mat& frame,
     sightings[best].pixel[1] = turn ? turned : f.pixel;
   }
   return sightings;
+}
+
+}  // namespace
+
+Expected<std::vector<BoardSighting>> BoardDetector::Detect(const cv::Mat& frame,
+                                                           int frame_number) const {
+  const int width = design_.config().width, height = design_.config().height;
+  if (frame.empty() || frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3) ||
+      frame.cols != width || frame.rows != height) {
+    return Error::InvalidInput("a checkerboard frame must be 8-bit grey or BGR " +
+                               std::to_string(width) + "x" + std::to_string(height) + ", got " +
+                               std::to_string(frame.cols) + "x" + std::to_string(frame.rows));
+  }
+  cv::Mat grey = frame;
+  if (frame.channels() == 3) cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+  const BoardFrame b{design_, layout_, options_};
+  Boards found;
+  for (int k = 0; k < view_count(); ++k) FindInView(b, views_[k], Unwarp(grey, k), found);
+  DropDuplicates(found);
+  RefineCorners(b, grey, found);
+  return PairMirrors(b, found, frame_number);
 }
 
 }  // namespace omniguide::calib

@@ -1,4 +1,4 @@
-// Checkerboard calibration of the two-mirror camera (issue 12, items 2 and 5): the corners
+// Checkerboard calibration of the two-mirror camera: the corners
 // found per mirror on rendered frames, and the physical model fitted with the boards' poses.
 #include "omniguide/calib/board_detection.h"
 

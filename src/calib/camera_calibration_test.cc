@@ -1,4 +1,4 @@
-// Camera calibration from landmarks (issue 12): the rig, the pano-mapping (Alg. 4.2 as
+// Camera calibration from landmarks: the rig, the pano-mapping (Alg. 4.2 as
 // corrected) and the physical two-mirror model, on the design and on the as-built camera.
 #include <gtest/gtest.h>
 
@@ -18,7 +18,7 @@ using optics::MirrorId;
 using testing::AsBuiltThesisCamera;
 using testing::ThesisCamera;
 
-constexpr double kSigmaPx = 0.5;  // issue 12's landmark noise
+constexpr double kSigmaPx = 0.5;  // the landmark noise the acceptance assumes
 constexpr int kTrials = 20;       // independent detections per error figure
 
 std::string Cm(double metres) { return std::to_string(100.0 * metres) + " cm"; }
@@ -209,7 +209,7 @@ TEST(TwoMirrorFitTest, DesignCameraOnTheTable44Grid) {
 }
 
 TEST(TwoMirrorFitTest, AOneSidedGridOfANearDesignCameraFitsFewerParameters) {
-  // The CLI's default case (Table 4.4, σ = 0.5 px, calibration seed 1, issue 12's first
+  // The CLI's default case (Table 4.4, σ = 0.5 px, calibration seed 1, the first
   // acceptance case): all 13 parameters fit the 52 detections' noise and locate the grid at
   // 2.27 cm against a 1.88 cm floor; the BIC keeps the intrinsics and the axial offsets, 1.93.
   const optics::TwoMirrorCamera camera = ThesisCamera();

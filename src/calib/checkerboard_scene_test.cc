@@ -1,4 +1,4 @@
-// Checkerboards in the simulator's calibration scene (issue 12, item 2): where OpenCV's corner
+// Checkerboards in the simulator's calibration scene: where OpenCV's corner
 // finders work on the two-mirror image and where they do not.
 #include <gtest/gtest.h>
 

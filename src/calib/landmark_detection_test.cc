@@ -1,4 +1,4 @@
-// Landmark centres found in rendered frames of the calibration rig (issue 12, item 2), and the
+// Landmark centres found in rendered frames of the calibration rig, and the
 // calibrations run on them instead of on projected pixels.
 #include "omniguide/calib/landmark_detection.h"
 

@@ -156,21 +156,13 @@ bool MeiCalibrationOptions::IsValid(std::string* error) const {
   return true;
 }
 
-Expected<MeiCalibrationSummary> CalibrateMei(const CheckerboardViews& views,
-                                             const MeiCalibrationOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  std::string reason;
-  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
-  if (views.object_points.size() < kMinViews ||
-      views.object_points.size() != views.image_points.size()) {
-    return Error::InvalidInput(fmt::format("mei calibration: {} views, at least {} needed",
-                                           views.object_points.size(), kMinViews));
-  }
+namespace {
 
-  // The first guess: the focal length whose parabolic camera gives the views the best poses
-  // (the median view RMS, so a few hopeless views do not decide).
+// The first guess: the focal length whose parabolic camera gives the views the best poses
+// (the median view RMS, so a few hopeless views do not decide). `best_score`: that median.
+std::optional<FirstGuess> BestGuess(const CheckerboardViews& views,
+                                    const MeiCalibrationOptions& options, double& best_score) {
   std::optional<FirstGuess> best;
-  double best_score = std::numeric_limits<double>::infinity();
   const double width = views.image_size.width;
   for (int k = 0; k < options.focal_candidates; ++k) {
     const double f = width * options.focal_min_fraction *
@@ -185,6 +177,57 @@ Expected<MeiCalibrationSummary> CalibrateMei(const CheckerboardViews& views,
       best = std::move(g);
     }
   }
+  return best;
+}
+
+// The used views and their poses, reported in input order.
+void InInputOrder(const std::vector<std::array<double, 6>>& poses, MeiCalibrationSummary& summary) {
+  std::vector<std::size_t> order(summary.used_views.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return summary.used_views[a] < summary.used_views[b];
+  });
+  std::vector<int> used_in_order;
+  for (const std::size_t k : order) {
+    summary.T_camera_board.push_back(FromPoseArray(poses[k]));
+    used_in_order.push_back(summary.used_views[k]);
+  }
+  summary.used_views = used_in_order;
+}
+
+// The intrinsics' covariance (unit-variance residuals), scaled by the residuals' variance.
+void IntrinsicsSigma(ceres::Problem& problem, double* intrinsics, std::size_t corners,
+                     std::size_t views, double final_cost, MeiCalibrationSummary& summary) {
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance covariance(covariance_options);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{intrinsics, intrinsics}};
+  summary.sigma.fill(std::numeric_limits<double>::quiet_NaN());
+  if (!covariance.Compute(blocks, &problem)) return;
+  double c[kMeiParameterCount * kMeiParameterCount];
+  covariance.GetCovarianceBlock(intrinsics, intrinsics, c);
+  const double dof = 2.0 * corners - static_cast<double>(kMeiParameterCount) - 6.0 * views;
+  const double variance = dof > 0.0 ? 2.0 * final_cost / dof : 0.0;
+  for (int k = 0; k < kMeiParameterCount; ++k) {
+    summary.sigma[k] = std::sqrt(std::max(0.0, c[k * kMeiParameterCount + k]) * variance);
+  }
+}
+
+}  // namespace
+
+Expected<MeiCalibrationSummary> CalibrateMei(const CheckerboardViews& views,
+                                             const MeiCalibrationOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string reason;
+  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
+  if (views.object_points.size() < kMinViews ||
+      views.object_points.size() != views.image_points.size()) {
+    return Error::InvalidInput(fmt::format("mei calibration: {} views, at least {} needed",
+                                           views.object_points.size(), kMinViews));
+  }
+
+  double best_score = std::numeric_limits<double>::infinity();
+  const std::optional<FirstGuess> best = BestGuess(views, options, best_score);
   MeiCalibrationSummary summary;
   // Ceres holds pointers into `poses`, which grows before the second solve: room for every
   // view up front, so the blocks never move.
@@ -255,37 +298,11 @@ Expected<MeiCalibrationSummary> CalibrateMei(const CheckerboardViews& views,
     ceres::Solve(solver, &problem, &result);
     summary.iterations += static_cast<int>(result.iterations.size());
   }
-  // Report the views in input order.
-  std::vector<std::size_t> order(summary.used_views.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return summary.used_views[a] < summary.used_views[b];
-  });
-
   summary.intrinsics = FromArray(intrinsics);
   summary.rms_px = std::sqrt(2.0 * result.final_cost / corners);
   summary.converged = result.termination_type == ceres::CONVERGENCE;
-  std::vector<int> used_in_order;
-  for (const std::size_t k : order) {
-    summary.T_camera_board.push_back(FromPoseArray(poses[k]));
-    used_in_order.push_back(summary.used_views[k]);
-  }
-  summary.used_views = used_in_order;
-  // The intrinsics' covariance (unit-variance residuals), scaled by the residuals' variance.
-  ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::DENSE_SVD;
-  ceres::Covariance covariance(covariance_options);
-  const std::vector<std::pair<const double*, const double*>> blocks = {{intrinsics, intrinsics}};
-  summary.sigma.fill(std::numeric_limits<double>::quiet_NaN());
-  if (covariance.Compute(blocks, &problem)) {
-    double c[kMeiParameterCount * kMeiParameterCount];
-    covariance.GetCovarianceBlock(intrinsics, intrinsics, c);
-    const double dof = 2.0 * corners - static_cast<double>(kMeiParameterCount) - 6.0 * poses.size();
-    const double variance = dof > 0.0 ? 2.0 * result.final_cost / dof : 0.0;
-    for (int k = 0; k < kMeiParameterCount; ++k) {
-      summary.sigma[k] = std::sqrt(std::max(0.0, c[k * kMeiParameterCount + k]) * variance);
-    }
-  }
+  InInputOrder(poses, summary);
+  IntrinsicsSigma(problem, intrinsics, corners, poses.size(), result.final_cost, summary);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -1,4 +1,4 @@
-// Each mirror exported as an OpenCV omnidir (Mei) camera (issue 12, item 5).
+// Each mirror exported as an OpenCV omnidir (Mei) camera.
 #include "omniguide/calib/mei_export.h"
 
 #include <gtest/gtest.h>

@@ -229,10 +229,10 @@ Status CheckCount(int index, int count, const TwoMirrorFitOptions& options, cons
                              std::to_string(options.min_landmarks_per_mirror));
 }
 
-// Priors, the solve, outlier rounds, the RMS and the camera's covariance.
-Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig& design_config,
-                             const TwoMirrorFitOptions& options, TwoMirrorFit fit,
-                             std::chrono::steady_clock::time_point start) {
+// The priors on the intrinsics and each mirror's pose (around the design), and the scope's
+// constant parameters.
+void AddPriors(FitProblem& fp, const optics::TwoMirrorCameraConfig& design_config,
+               const TwoMirrorFitOptions& options) {
   ceres::Problem& problem = fp.problem;
   const Vector13 design_vector = ToParameterVector(design_config);
   const Eigen::Vector3d intrinsic_sigma(
@@ -251,14 +251,123 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
   }
   // A narrower scope holds the mirrors' other entries at the design (0).
   if (fp.scope == FitScope::kIntrinsics) {
-    for (int index = 0; index < 2; ++index)
+    for (int index = 0; index < 2; ++index) {
       problem.SetParameterBlockConstant(fp.mirror_block(index));
+    }
   } else if (fp.scope == FitScope::kIntrinsicsAndAxial) {
     for (int index = 0; index < 2; ++index) {
       problem.SetManifold(fp.mirror_block(index),
                           new ceres::SubsetManifold(kMirrorCount, {0, 1, 3, 4}));
     }
   }
+}
+
+// One outlier round: a detection matched to the wrong landmark (or a blob half hidden by a
+// rim) is far off the fitted model; those beyond kOutlierShare × the RMS (and beyond
+// kOutlierFloor σ) are dropped. Returns whether any was.
+bool DropOutliers(FitProblem& fp, const TwoMirrorFitOptions& options, TwoMirrorFit& fit) {
+  constexpr double kOutlierShare = 4.0, kOutlierFloor = 4.0;
+  ceres::Problem& problem = fp.problem;
+  std::array<std::vector<ceres::ResidualBlockId>, 2>& blocks = fp.blocks;
+  bool dropped = false;
+  double sum = 0.0;
+  int count = 0;
+  std::array<std::vector<double>, 2> norms;
+  for (int index = 0; index < 2; ++index) {
+    for (const ceres::ResidualBlockId id : blocks[index]) {
+      double residual[2] = {0.0, 0.0}, cost = 0.0;
+      problem.EvaluateResidualBlock(id, false, &cost, residual, nullptr);
+      const double norm = std::hypot(residual[0], residual[1]);
+      norms[index].push_back(norm);
+      sum += norm * norm;
+      ++count;
+    }
+  }
+  const double limit = std::max(kOutlierShare * std::sqrt(sum / std::max(1, count)), kOutlierFloor);
+  for (int index = 0; index < 2; ++index) {
+    std::vector<ceres::ResidualBlockId> kept;
+    std::vector<int> kept_sources;
+    // What remains, not what there was, is held against the minimum: many outliers at once
+    // must not leave a mirror with fewer points than its parameters need.
+    int remaining = static_cast<int>(blocks[index].size());
+    for (std::size_t k = 0; k < blocks[index].size(); ++k) {
+      if (norms[index][k] > limit && remaining - 1 >= options.min_landmarks_per_mirror) {
+        --remaining;
+        problem.RemoveResidualBlock(blocks[index][k]);
+        ++fit.rejected[index];
+      } else {
+        kept.push_back(blocks[index][k]);
+        if (k < fp.sources[index].size()) kept_sources.push_back(fp.sources[index][k]);
+      }
+    }
+    dropped = dropped || kept.size() != blocks[index].size();
+    blocks[index] = std::move(kept);
+    if (!fp.sources[index].empty()) fp.sources[index] = std::move(kept_sources);
+  }
+  return dropped;
+}
+
+// The camera's 13 parameters' covariance with any board poses left free: the camera's block
+// of the inverse of the whole problem's JᵀJ (priors included), the poses marginalised, scaled
+// by the reduced χ² of the detections (`detection_cost` in units of the assumed σ², over
+// `total` points). Computed here rather than by ceres::Covariance, whose pseudo-inverse drops
+// the weakest directions — with boards' poses among the parameters, exactly the directions a
+// camera parameter trades against a pose, which would make its σ look small.
+Status CameraCovariance(FitProblem& fp, double detection_cost, int total, TwoMirrorFit& fit) {
+  ceres::Problem& problem = fp.problem;
+  std::vector<double*> ordered = {fp.intrinsics(), fp.mirror_block(0), fp.mirror_block(1)};
+  std::vector<double*> all;
+  problem.GetParameterBlocks(&all);
+  for (double* block : all) {
+    if (std::find(ordered.begin(), ordered.end(), block) == ordered.end()) {
+      ordered.push_back(block);
+    }
+  }
+  ceres::Problem::EvaluateOptions jacobian_options;
+  jacobian_options.parameter_blocks = ordered;
+  ceres::CRSMatrix crs;
+  problem.Evaluate(jacobian_options, nullptr, nullptr, nullptr, &crs);
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int row = 0; row < crs.num_rows; ++row) {
+    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) {
+      jacobian(row, crs.cols[k]) = crs.values[k];
+    }
+  }
+  // Scaled to a unit diagonal (the parameters mix px, m and rad) before the rank test and the
+  // inverse, so that the test asks whether a direction is determined, not what its units are.
+  const Eigen::MatrixXd information = jacobian.transpose() * jacobian;
+  const Eigen::VectorXd scale = information.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd scaled = scale.asDiagonal() * information * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+  const Eigen::VectorXd& values = eigen.eigenvalues();
+  constexpr double kMinReciprocalCondition = 1e-12;
+  if (eigen.info() != Eigen::Success ||
+      !(values(0) > kMinReciprocalCondition * values.maxCoeff())) {
+    return Error::InvalidInput(
+        "the views do not determine the camera (singular covariance): use landmarks or boards "
+        "that surround the camera");
+  }
+  const Eigen::MatrixXd inverse = scale.asDiagonal() * eigen.eigenvectors() *
+                                  values.cwiseInverse().asDiagonal() *
+                                  eigen.eigenvectors().transpose() * scale.asDiagonal();
+  fit.covariance = inverse.topLeftCorner<kTwoMirrorParameterCount, kTwoMirrorParameterCount>();
+  // The detections' residuals are in units of the assumed sigma; scale by what they showed
+  // (the reduced χ²), so that the σ follow the detections' real noise.
+  const double dof = 2.0 * total - FreeParameterCount(fp.scope) - fp.nuisance_parameters;
+  const double variance = dof > 0.0 ? 2.0 * detection_cost / dof : 0.0;
+  fit.covariance *= variance;
+  for (int k = 0; k < kTwoMirrorParameterCount; ++k) {
+    fit.sigma(k) = std::sqrt(std::max(0.0, fit.covariance(k, k)));
+  }
+  return Status::Ok();
+}
+
+// Priors, the solve, outlier rounds, the RMS and the camera's covariance.
+Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig& design_config,
+                             const TwoMirrorFitOptions& options, TwoMirrorFit fit,
+                             std::chrono::steady_clock::time_point start) {
+  ceres::Problem& problem = fp.problem;
+  AddPriors(fp, design_config, options);
   ceres::Solver::Options solver;
   solver.linear_solver_type = fp.nuisance_parameters > 0 ? ceres::DENSE_SCHUR : ceres::DENSE_QR;
   solver.max_num_iterations = options.max_iterations;
@@ -274,52 +383,13 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
   };
   fit.iterations = 0;
   solve();
-  // A detection matched to the wrong landmark (or a blob half hidden by a rim) is far off the
-  // fitted model; drop those beyond kOutlierShare × the RMS (and beyond kOutlierFloor σ) and
-  // fit again, twice at most.
-  constexpr double kOutlierShare = 4.0, kOutlierFloor = 4.0;
-  std::array<std::vector<ceres::ResidualBlockId>, 2>& blocks = fp.blocks;
+  // Refit without the outliers, outlier_rounds times at most.
   for (int round = 0; round < options.outlier_rounds && summary.termination_type != ceres::FAILURE;
        ++round) {
-    bool dropped = false;
-    double sum = 0.0;
-    int count = 0;
-    std::array<std::vector<double>, 2> norms;
-    for (int index = 0; index < 2; ++index) {
-      for (const ceres::ResidualBlockId id : blocks[index]) {
-        double residual[2] = {0.0, 0.0}, cost = 0.0;
-        problem.EvaluateResidualBlock(id, false, &cost, residual, nullptr);
-        const double norm = std::hypot(residual[0], residual[1]);
-        norms[index].push_back(norm);
-        sum += norm * norm;
-        ++count;
-      }
-    }
-    const double limit =
-        std::max(kOutlierShare * std::sqrt(sum / std::max(1, count)), kOutlierFloor);
-    for (int index = 0; index < 2; ++index) {
-      std::vector<ceres::ResidualBlockId> kept;
-      std::vector<int> kept_sources;
-      // What remains, not what there was, is held against the minimum: many outliers at once
-      // must not leave a mirror with fewer points than its parameters need.
-      int remaining = static_cast<int>(blocks[index].size());
-      for (std::size_t k = 0; k < blocks[index].size(); ++k) {
-        if (norms[index][k] > limit && remaining - 1 >= options.min_landmarks_per_mirror) {
-          --remaining;
-          problem.RemoveResidualBlock(blocks[index][k]);
-          ++fit.rejected[index];
-        } else {
-          kept.push_back(blocks[index][k]);
-          if (k < fp.sources[index].size()) kept_sources.push_back(fp.sources[index][k]);
-        }
-      }
-      dropped = dropped || kept.size() != blocks[index].size();
-      blocks[index] = std::move(kept);
-      if (!fp.sources[index].empty()) fp.sources[index] = std::move(kept_sources);
-    }
-    if (!dropped) break;
+    if (!DropOutliers(fp, options, fit)) break;
     solve();
   }
+  const std::array<std::vector<ceres::ResidualBlockId>, 2>& blocks = fp.blocks;
   fit.points = {static_cast<int>(blocks[0].size()), static_cast<int>(blocks[1].size())};
   fit.converged = summary.termination_type == ceres::CONVERGENCE;
   if (summary.termination_type == ceres::FAILURE || !fp.parameters.allFinite()) {
@@ -349,55 +419,7 @@ Expected<TwoMirrorFit> Solve(FitProblem& fp, const optics::TwoMirrorCameraConfig
     problem.SetManifold(fp.mirror_block(index), nullptr);
     problem.SetParameterBlockVariable(fp.mirror_block(index));
   }
-  // Covariance of the camera's 13 parameters with any board poses left free: the camera's
-  // block of the inverse of the whole problem's JᵀJ (priors included), the poses marginalised.
-  // Computed here rather than by ceres::Covariance, whose pseudo-inverse drops the weakest
-  // directions — with boards' poses among the parameters, exactly the directions a camera
-  // parameter trades against a pose, which would make its σ look small.
-  std::vector<double*> ordered = {fp.intrinsics(), fp.mirror_block(0), fp.mirror_block(1)};
-  {
-    std::vector<double*> all;
-    problem.GetParameterBlocks(&all);
-    for (double* block : all) {
-      if (std::find(ordered.begin(), ordered.end(), block) == ordered.end())
-        ordered.push_back(block);
-    }
-  }
-  ceres::Problem::EvaluateOptions jacobian_options;
-  jacobian_options.parameter_blocks = ordered;
-  ceres::CRSMatrix crs;
-  problem.Evaluate(jacobian_options, nullptr, nullptr, nullptr, &crs);
-  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-  for (int row = 0; row < crs.num_rows; ++row) {
-    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k)
-      jacobian(row, crs.cols[k]) = crs.values[k];
-  }
-  // Scaled to a unit diagonal (the parameters mix px, m and rad) before the rank test and the
-  // inverse, so that the test asks whether a direction is determined, not what its units are.
-  const Eigen::MatrixXd information = jacobian.transpose() * jacobian;
-  const Eigen::VectorXd scale = information.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd scaled = scale.asDiagonal() * information * scale.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
-  const Eigen::VectorXd& values = eigen.eigenvalues();
-  constexpr double kMinReciprocalCondition = 1e-12;
-  if (eigen.info() != Eigen::Success ||
-      !(values(0) > kMinReciprocalCondition * values.maxCoeff())) {
-    return Error::InvalidInput(
-        "the views do not determine the camera (singular covariance): use landmarks or boards "
-        "that surround the camera");
-  }
-  const Eigen::MatrixXd inverse = scale.asDiagonal() * eigen.eigenvectors() *
-                                  values.cwiseInverse().asDiagonal() *
-                                  eigen.eigenvectors().transpose() * scale.asDiagonal();
-  fit.covariance = inverse.topLeftCorner<kTwoMirrorParameterCount, kTwoMirrorParameterCount>();
-  // The detections' residuals are in units of the assumed sigma; scale by what they showed
-  // (the reduced χ²), so that the σ follow the detections' real noise.
-  const double dof = 2.0 * total - FreeParameterCount(fp.scope) - fp.nuisance_parameters;
-  const double variance = dof > 0.0 ? 2.0 * detection_cost / dof : 0.0;
-  fit.covariance *= variance;
-  for (int k = 0; k < kTwoMirrorParameterCount; ++k) {
-    fit.sigma(k) = std::sqrt(std::max(0.0, fit.covariance(k, k)));
-  }
+  if (Status s = CameraCovariance(fp, detection_cost, total, fit); !s) return s.error();
   fit.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return fit;
 }
@@ -492,23 +514,39 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
   return best;
 }
 
-Expected<TwoMirrorFit> FitTwoMirrorModelToBoards(const std::vector<BoardSighting>& boards,
-                                                 const BoardLayout& layout,
-                                                 const optics::TwoMirrorCamera& camera,
-                                                 const TwoMirrorFitOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  std::string reason;
-  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
-  if (!layout.IsValid(&reason)) return Error::InvalidInput("board: " + reason);
-  const optics::TwoMirrorCamera design = camera.Nominal();
-  const optics::TwoMirrorCameraConfig design_config = DesignConfig(design);
-  const std::vector<Eigen::Vector3d> corners = layout.InnerCorners();
-  FitProblem fp;
-  fp.parameters = ToParameterVector(design_config);
-  TwoMirrorFit fit;
-  // The poses, guessed from the design's rays; the blocks must not move once used.
-  std::vector<std::array<double, 6>> poses;
-  std::vector<const BoardSighting*> used;
+namespace {
+
+// Whether `estimate` images `point` in mirror `id` with `margin` (rad) of elevation either way
+// about the mirror's focus to spare.
+bool ImagesWithMargin(const optics::TwoMirrorCamera& c, optics::MirrorId id,
+                      const Eigen::Vector3d& point, double margin) {
+  const Eigen::Vector3d focus = c.focus(id), q = point - focus;
+  const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(q);
+  if (!(across.norm() > 0.0)) return false;
+  for (const double turn : {0.0, -margin, margin}) {
+    const Eigen::Vector3d moved =
+        focus + Eigen::AngleAxisd(turn, across.normalized()).toRotationMatrix() * q;
+    if (!c.ProjectExact(moved, id)) return false;
+  }
+  return true;
+}
+
+// A board pose from its 6 parameters (rotation vector, translation).
+Eigen::Isometry3d PoseOf(const std::array<double, 6>& p) {
+  const Eigen::Vector3d r(p[0], p[1], p[2]);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (r.norm() > 0.0) T.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p[3], p[4], p[5]);
+  return T;
+}
+
+// The boards to fit and their poses, guessed from the design's rays (the first mirror that
+// sees a board well enough); every sighting must hold the layout's corner count.
+Status GuessBoardPoses(const std::vector<BoardSighting>& boards, const BoardLayout& layout,
+                       const optics::TwoMirrorCamera& design,
+                       const std::vector<Eigen::Vector3d>& corners,
+                       std::vector<std::array<double, 6>>& poses,
+                       std::vector<const BoardSighting*>& used, TwoMirrorFit& fit) {
   poses.reserve(boards.size());
   for (std::size_t index = 0; index < boards.size(); ++index) {
     const BoardSighting& board = boards[index];
@@ -538,69 +576,89 @@ Expected<TwoMirrorFit> FitTwoMirrorModelToBoards(const std::vector<BoardSighting
     return Error::InvalidInput("no checkerboard sighting has 4 corners in a mirror (" +
                                std::to_string(boards.size()) + " sightings)");
   }
+  return Status::Ok();
+}
+
+// What the corner residuals of a board fit are made of.
+struct BoardCorners {
+  const std::vector<const BoardSighting*>& used;
+  const BoardLayout& layout;
+  const std::vector<Eigen::Vector3d>& corners;
+  const optics::TwoMirrorCameraConfig& design_config;
+  const TwoMirrorFitOptions& options;
+};
+
+// Adds the corners `estimate` images with `margin` to `problem`, its poses `stage_poses`
+// (counting those left out per mirror).
+Status AddBoardCorners(const BoardCorners& b, FitProblem& problem,
+                       std::vector<std::array<double, 6>>& stage_poses,
+                       const optics::TwoMirrorCamera& estimate, double margin,
+                       std::array<int, 2>& left_out) {
+  for (std::size_t k = 0; k < b.used.size(); ++k) {
+    const Eigen::Isometry3d T = PoseOf(stage_poses[k]);
+    for (int index = 0; index < 2; ++index) {
+      const optics::MirrorId id =
+          index == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2;
+      for (int i = 0; i < b.layout.corner_count(); ++i) {
+        const std::optional<Eigen::Vector2d>& px = b.used[k]->pixel[index][i];
+        if (!px || !px->allFinite()) continue;
+        if (!ImagesWithMargin(estimate, id, T * b.corners[i], margin)) {
+          ++left_out[index];
+          continue;
+        }
+        auto* cost = new ceres::NumericDiffCostFunction<BoardCornerResidual, ceres::CENTRAL, 2,
+                                                        kIntrinsicCount, kMirrorCount, 6>(
+            new BoardCornerResidual(b.design_config, id, b.corners[i], *px,
+                                    b.options.detection_sigma_px));
+        problem.blocks[index].push_back(
+            problem.problem.AddResidualBlock(cost, nullptr, problem.intrinsics(),
+                                             problem.mirror_block(index), stage_poses[k].data()));
+      }
+    }
+  }
+  problem.nuisance_parameters = 6 * static_cast<int>(b.used.size());
+  for (int index = 0; index < 2; ++index) {
+    if (Status st = CheckCount(index, static_cast<int>(problem.blocks[index].size()), b.options,
+                               "checkerboard corners");
+        !st) {
+      return st;
+    }
+  }
+  return Status{};
+}
+
+}  // namespace
+
+Expected<TwoMirrorFit> FitTwoMirrorModelToBoards(const std::vector<BoardSighting>& boards,
+                                                 const BoardLayout& layout,
+                                                 const optics::TwoMirrorCamera& camera,
+                                                 const TwoMirrorFitOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string reason;
+  if (!options.IsValid(&reason)) return Error::InvalidInput(reason);
+  if (!layout.IsValid(&reason)) return Error::InvalidInput("board: " + reason);
+  const optics::TwoMirrorCamera design = camera.Nominal();
+  const optics::TwoMirrorCameraConfig design_config = DesignConfig(design);
+  const std::vector<Eigen::Vector3d> corners = layout.InnerCorners();
+  FitProblem fp;
+  fp.parameters = ToParameterVector(design_config);
+  TwoMirrorFit fit;
+  // The poses, guessed from the design's rays; the blocks must not move once used.
+  std::vector<std::array<double, 6>> poses;
+  std::vector<const BoardSighting*> used;
+  if (Status s = GuessBoardPoses(boards, layout, design, corners, poses, used, fit); !s) {
+    return s.error();
+  }
   // Two stages. A point imaged near a rim can cross it as the estimate moves (the design's
   // Mirror 2 image is ≈ 20 px from the built one's), and the solver stops at the first point
   // it cannot image. So the first fit takes the corners the first guess images with a wide
   // margin (kGuessMargin of elevation either way about the mirror's focus), the second starts
   // from the first and takes every corner the first's estimate images with a narrow one.
   constexpr double kGuessMargin = 0.06, kRefineMargin = 0.005;  // rad
-  const auto images_with_margin = [](const optics::TwoMirrorCamera& c, optics::MirrorId id,
-                                     const Eigen::Vector3d& point, double margin) {
-    const Eigen::Vector3d focus = c.focus(id), q = point - focus;
-    const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(q);
-    if (!(across.norm() > 0.0)) return false;
-    for (const double turn : {0.0, -margin, margin}) {
-      const Eigen::Vector3d moved =
-          focus + Eigen::AngleAxisd(turn, across.normalized()).toRotationMatrix() * q;
-      if (!c.ProjectExact(moved, id)) return false;
-    }
-    return true;
-  };
-  const auto pose_of = [](const std::array<double, 6>& p) {
-    const Eigen::Vector3d r(p[0], p[1], p[2]);
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    if (r.norm() > 0.0) T.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
-    T.translation() = Eigen::Vector3d(p[3], p[4], p[5]);
-    return T;
-  };
-  // Adds the corners `estimate` images with `margin` to `problem`, its poses `stage_poses`.
-  const auto add_corners = [&](FitProblem& problem, std::vector<std::array<double, 6>>& stage_poses,
-                               const optics::TwoMirrorCamera& estimate, double margin,
-                               std::array<int, 2>& left_out) {
-    for (std::size_t b = 0; b < used.size(); ++b) {
-      const Eigen::Isometry3d T = pose_of(stage_poses[b]);
-      for (int index = 0; index < 2; ++index) {
-        const optics::MirrorId id =
-            index == 0 ? optics::MirrorId::kMirror1 : optics::MirrorId::kMirror2;
-        for (int i = 0; i < layout.corner_count(); ++i) {
-          const std::optional<Eigen::Vector2d>& px = used[b]->pixel[index][i];
-          if (!px || !px->allFinite()) continue;
-          if (!images_with_margin(estimate, id, T * corners[i], margin)) {
-            ++left_out[index];
-            continue;
-          }
-          auto* cost = new ceres::NumericDiffCostFunction<BoardCornerResidual, ceres::CENTRAL, 2,
-                                                          kIntrinsicCount, kMirrorCount, 6>(
-              new BoardCornerResidual(design_config, id, corners[i], *px,
-                                      options.detection_sigma_px));
-          problem.blocks[index].push_back(
-              problem.problem.AddResidualBlock(cost, nullptr, problem.intrinsics(),
-                                               problem.mirror_block(index), stage_poses[b].data()));
-        }
-      }
-    }
-    problem.nuisance_parameters = 6 * static_cast<int>(used.size());
-    for (int index = 0; index < 2; ++index) {
-      if (Status st = CheckCount(index, static_cast<int>(problem.blocks[index].size()), options,
-                                 "checkerboard corners");
-          !st) {
-        return st;
-      }
-    }
-    return Status{};
-  };
+  const BoardCorners board_corners{used, layout, corners, design_config, options};
   std::array<int, 2> guess_left_out{};
-  if (Status st = add_corners(fp, poses, design, kGuessMargin, guess_left_out); !st) {
+  if (Status st = AddBoardCorners(board_corners, fp, poses, design, kGuessMargin, guess_left_out);
+      !st) {
     return st.error();
   }
   OMNIGUIDE_ASSIGN_OR_RETURN(const TwoMirrorFit first,
@@ -611,14 +669,16 @@ Expected<TwoMirrorFit> FitTwoMirrorModelToBoards(const std::vector<BoardSighting
   refine.parameters = first.parameters;
   std::vector<std::array<double, 6>> refined_poses = poses;  // moved by the first solve
   std::array<int, 2> left_out{};
-  if (Status st = add_corners(refine, refined_poses, first_camera, kRefineMargin, left_out); !st) {
+  if (Status st = AddBoardCorners(board_corners, refine, refined_poses, first_camera, kRefineMargin,
+                                  left_out);
+      !st) {
     return st.error();
   }
   OMNIGUIDE_ASSIGN_OR_RETURN(TwoMirrorFit solved,
                              Solve(refine, design_config, options, fit, start));
   solved.iterations += first.iterations;
   for (int index = 0; index < 2; ++index) solved.rejected[index] += left_out[index];
-  for (const std::array<double, 6>& p : refined_poses) solved.T_cam_board.push_back(pose_of(p));
+  for (const std::array<double, 6>& p : refined_poses) solved.T_cam_board.push_back(PoseOf(p));
   return solved;
 }
 

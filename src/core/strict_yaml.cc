@@ -49,7 +49,7 @@ Status Object::CheckKeys(const std::vector<std::string_view>& known) const {
   if (!node_.IsMap()) return Fail("", "expected a mapping of keys to values");
   for (const auto& entry : node_) {
     // A key written as a list or a mapping (`[a, b]: 1`, `? {a: 1}`) names nothing: refused
-    // here, since converting it to text throws (found by fuzz_world and fuzz_calibration).
+    // here, since converting it to text throws.
     if (!entry.first.IsScalar()) {
       return Error::InvalidInput(source_ + ": " + KeyPath("") + LineOf(entry.first) +
                                  (path_.empty() ? "" : ": ") +

@@ -5,12 +5,12 @@
 namespace omniguide::mission {
 
 DeadReckoner::DeadReckoner(const calib::OdometerDriftModel& model, double straight_threshold,
-                           const nav::CurbAnchorOptions& anchor, bool curb_on_right,
+                           const nav::CurbAnchorOptions& anchor, CurbSide curb_side,
                            const Pose2& start)
     : model_(model),
       straight_threshold_(straight_threshold),
       estimate_(start),
-      anchor_(anchor, curb_on_right) {}
+      anchor_(anchor, curb_side) {}
 
 Pose2 DeadReckoner::Correct(const robot::Odometry& odometry) {
   if (!started_) {

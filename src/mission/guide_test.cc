@@ -80,16 +80,42 @@ struct GuideRun {
   double min_obstacle_clearance = 1e9, min_person_obstacle_clearance = 1e9;
   std::vector<Pose2> truth;  ///< the robot every 10 ms
   std::optional<double> clearance_when_stepped_in;
+  std::vector<GuidanceEvent> cycle_events;  ///< every cycle record's events, in order
 };
+
+// The event stream is the one record of what the mission did: the records carry it cycle by
+// cycle, the log is its text and the summary's counts are its kinds.
+void ExpectOneEventStream(const GuideRun& run) {
+  const std::vector<GuidanceEvent>& all = run.result.events;
+  ASSERT_LE(run.cycle_events.size(), all.size());
+  for (std::size_t i = 0; i < run.cycle_events.size(); ++i) {
+    EXPECT_EQ(run.cycle_events[i].kind, all[i].kind) << i;
+    EXPECT_EQ(run.cycle_events[i].text, all[i].text) << i;
+  }
+  for (std::size_t i = 1; i < all.size(); ++i) EXPECT_LE(all[i - 1].time, all[i].time) << i;
+  EXPECT_EQ(run.result.log, LogLines(all));
+  EXPECT_EQ(run.result.safety_stops, CountEvents(all, GuidanceEventKind::kSafetyStop));
+  EXPECT_EQ(run.result.obstacle_stops, CountEvents(all, GuidanceEventKind::kObstacleStop));
+  EXPECT_EQ(run.result.person_lost_events, CountEvents(all, GuidanceEventKind::kPersonLost));
+  EXPECT_EQ(run.result.obstacles_avoided, CountEvents(all, GuidanceEventKind::kObstaclePassed));
+  EXPECT_EQ(run.result.blocked_waits, CountEvents(all, GuidanceEventKind::kBlocked));
+  ASSERT_FALSE(all.empty());
+  EXPECT_EQ(all.front().kind, GuidanceEventKind::kCalibrated);
+  if (run.result.completed) {
+    EXPECT_EQ(all.back().kind, GuidanceEventKind::kArrived);
+    EXPECT_EQ(run.cycle_events.size(), all.size()) << "the arrival reaches the last record";
+  }
+}
 
 // m from the robot's front edge to a vertical cylinder's surface when the cylinder overlaps the
 // footprint's width (the robot heading along its pose), else ∞.
 double FrontClearance(const Pose2& robot, const sim::VerticalCylinder& solid) {
   const Eigen::Vector2d local = robot.inverse() * solid.centre.cast<double>();
-  if (local.x() <= 0.0 || std::abs(local.y()) > robot::kPioneerHalfWidth + solid.radius) {
+  if (local.x() <= 0.0 ||
+      std::abs(local.y()) > robot::kPioneerFootprint.half_width + solid.radius) {
     return 1e9;
   }
-  return local.x() - solid.radius - robot::kPioneerFrontOffset;
+  return local.x() - solid.radius - robot::kPioneerFootprint.front;
 }
 
 // An obstacle that appears only in the guide phase (the route was taught without it).
@@ -132,7 +158,7 @@ GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {},
   std::unique_ptr<sim::Simulator> sim =
       *sim::Simulator::Create(world, rig.camera(), sim_options, seed);
   GuideOptions options;
-  options.max_time = 120.0;
+  options.timing.max_time = 120.0;
   options.safety.max_sonar_age = 1.0;
   GuideMission mission(sim->camera(), sim->drive(), sim->sonar(), sim->clock(), rig.camera(),
                        OdometerModel(), map, options);
@@ -142,6 +168,7 @@ GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {},
     if (r.mode == GuideMode::kCurb) run.lateral.emplace_back(pose.x - start.x, std::abs(pose.y));
     if (!r.stop_reason.empty()) run.stops.push_back(r.stop_reason);
     run.min_gap = std::min(run.min_gap, sim->guided_person()->gap());
+    run.cycle_events.insert(run.cycle_events.end(), r.events.begin(), r.events.end());
   };
   const auto advance = [&](double dt) {
     for (int k = 0; k < static_cast<int>(std::lround(dt / 0.01)); ++k) {
@@ -189,6 +216,7 @@ TEST(GuideMissionTest, GuidesThePersonAlongTheTaughtLineAndStopsAtTheEnd) {
   }
   const GuideRun run = Guide();
   ASSERT_TRUE(run.result.completed) << run.result.reason;
+  ExpectOneEventStream(run);
   double sum = 0.0;
   std::vector<double> errors;
   for (const auto& [x, e] : run.lateral) {
@@ -213,7 +241,7 @@ TEST(GuideMissionTest, FaultsStopTheRobotWithTheirReasonAndTheRunGoesOn) {
   faults.frames_lost = {{6.0, 7.0}};
   faults.odometry_nan = {{10.0, 11.0}};
   faults.sonar_silent = {{14.0, 16.0}};
-  faults.frames_frozen = {{3.0, 4.0}};  // the driver repeats its last image (issue 14)
+  faults.frames_frozen = {{3.0, 4.0}};  // the driver repeats its last image
   const GuideRun run = Guide(faults);
   ASSERT_TRUE(run.result.completed) << run.result.reason;
   const auto stopped_for = [&](const std::string& what) {
@@ -264,14 +292,15 @@ TEST(GuideMissionTest, APedestrianSteppingInAheadIsStoppedForByTheFrontSonars) {
   for (double t = 0.0; leg_face_x == 0.0; t += 0.005) {
     for (const sim::VerticalCylinder& leg :
          sim::PedestrianSolids(pedestrian, sim::Follower{}, sim::PedestrianAt(pedestrian, t))) {
-      if (leg.z_min == 0.0f && std::abs(leg.centre.y()) <= robot::kPioneerHalfWidth + leg.radius) {
+      if (leg.z_min == 0.0f &&
+          std::abs(leg.centre.y()) <= robot::kPioneerFootprint.half_width + leg.radius) {
         step_in_time = t;
         leg_face_x = leg.centre.x() - leg.radius;
       }
     }
   }
   pedestrian.presence.from_distance =
-      leg_face_x - robot::kPioneerFrontOffset - kAhead - kCruise * step_in_time;
+      leg_face_x - robot::kPioneerFootprint.front - kAhead - kCruise * step_in_time;
   pedestrian.presence.duration = 4.0 + kFrom / kSpeed;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const GuideRun run = Guide({}, {}, {pedestrian}, seed);
@@ -302,6 +331,24 @@ TEST(GuideMissionTest, ABoxInMidSidewalkIsSteppedAroundAndTheRouteTakenUpAgain) 
   for (const std::string& line : run.result.log) std::printf("  %s\n", line.c_str());
   ASSERT_TRUE(run.result.completed) << run.result.reason;
   EXPECT_EQ(run.result.obstacles_avoided, 1);
+  ExpectOneEventStream(run);
+  // Seen, passed on one side, then back: in that order, the side named on both events.
+  const std::vector<GuidanceEvent>& events = run.result.events;
+  const auto at = [&](GuidanceEventKind kind) {
+    return std::find_if(events.begin(), events.end(),
+                        [&](const GuidanceEvent& e) { return e.kind == kind; });
+  };
+  const auto seen = at(GuidanceEventKind::kObstacleSeen),
+             avoiding = at(GuidanceEventKind::kAvoiding),
+             passed = at(GuidanceEventKind::kObstaclePassed);
+  ASSERT_NE(passed, events.end());
+  EXPECT_LT(seen, avoiding);
+  EXPECT_LT(avoiding, passed);
+  // Planned around once it came within the avoidance distance, and not on top of it.
+  EXPECT_GT(avoiding->distance, 0.0);
+  EXPECT_LE(avoiding->distance, GuidePassingOptions{}.avoid_distance);
+  EXPECT_FALSE(avoiding->side.empty());
+  EXPECT_EQ(avoiding->side, passed->side);
   EXPECT_GT(run.min_obstacle_clearance, 0.05);
   EXPECT_GT(run.min_person_obstacle_clearance, 0.15);
   // Back on the taught line (y = 0) within 5 cm no more than 4 m past the box's far side.
@@ -313,7 +360,7 @@ TEST(GuideMissionTest, ABoxInMidSidewalkIsSteppedAroundAndTheRouteTakenUpAgain) 
   EXPECT_LT(worst_after, 0.05);
 }
 
-// A sign board 1.6 m up across the taught line (issue 11's overhang): the robot would fit
+// A sign board 1.6 m up across the taught line: the robot would fit
 // under it, its person would not. Never in two-mirror stereo; motion stereo on Mirror 1 sees it
 // from ≈ 5–10 m and the robot steps around it as around a box.
 TEST(GuideMissionTest, ASignAtThePersonsHeadIsSteppedAroundThoughTheRobotFitsUnderIt) {
@@ -356,11 +403,11 @@ TEST(GuideMissionTest, ABoxJustBeforeATurnIsPassedOnToTheNodeAfterTheTurn) {
   }
   std::printf("corner box: robot %.2f m, person %.2f m, axle to curb min %.2f m\n",
               run.min_obstacle_clearance, run.min_person_obstacle_clearance, worst);
-  EXPECT_GT(worst, robot::kPioneerHalfWidth);
+  EXPECT_GT(worst, robot::kPioneerFootprint.half_width);
 }
 
 // Road works across the whole sidewalk that never clear: the robot stops before them, waits
-// blocked_timeout and gives up with the reason (issue 11: "stops with the reason").
+// blocked_timeout and gives up with the reason ("stops with the reason").
 TEST(GuideMissionTest, ASidewalkBlockedForGoodIsWaitedAtThenGivenUpWithTheReason) {
   if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";
   const sim::Obstacle works =
@@ -373,6 +420,10 @@ TEST(GuideMissionTest, ASidewalkBlockedForGoodIsWaitedAtThenGivenUpWithTheReason
   EXPECT_EQ(run.result.blocked_waits, 1);
   EXPECT_EQ(run.result.obstacles_avoided, 0);
   EXPECT_GT(run.min_obstacle_clearance, 0.3);
+  ExpectOneEventStream(run);
+  ASSERT_FALSE(run.result.events.empty());
+  EXPECT_EQ(run.result.events.back().kind, GuidanceEventKind::kGaveUp);
+  EXPECT_EQ(run.result.events.back().reason, run.result.reason);
 }
 
 TEST(GuideMissionTest, AMapWithoutPlannedNodesIsRefused) {

@@ -29,8 +29,9 @@ std::function<Expected<cv::Mat>(double)> ExposureGrabber(robot::OmniCamera& came
 }
 
 vision::PerceptionResult PerceiveFrame(const vision::TeachPerception& perception,
-                                       robot::OmniCamera& camera, const robot::OmniFrame& frame) {
-  vision::PerceptionResult seen = perception.Perceive(frame.image, frame.exposure);
+                                       robot::OmniCamera& camera, const robot::OmniFrame& frame,
+                                       bool detect_hands) {
+  vision::PerceptionResult seen = perception.Perceive(frame.image, frame.exposure, detect_hands);
   if (std::abs(seen.next_exposure - frame.exposure) > 1e-9) {
     (void)camera.SetExposure(seen.next_exposure);
   }
@@ -61,6 +62,38 @@ bool RepeatedFrameDetector::Repeated(const cv::Mat& image) {
 
 nav::GuideObservation ToObservation(const vision::GuideLineResult& line) {
   return {line.found, line.gamma, line.distance, line.ahead, line.ahead_distance};
+}
+
+bool IsFinite(const robot::Odometry& odometry) {
+  return std::isfinite(odometry.pose.x) && std::isfinite(odometry.pose.y) &&
+         std::isfinite(odometry.pose.yaw) && std::isfinite(odometry.distance);
+}
+
+SenseStage::SenseStage(robot::OmniCamera& camera, robot::DriveBase& drive, robot::Clock& clock,
+                       const vision::TeachPerception& perception, bool detect_hands)
+    : camera_(camera),
+      drive_(drive),
+      clock_(clock),
+      perception_(perception),
+      detect_hands_(detect_hands) {}
+
+SensedCycle SenseStage::Sense() {
+  SensedCycle sensed;
+  sensed.time = clock_.Now();
+  sensed.odometry = drive_.ReadOdometry();
+  sensed.odometry_ok = IsFinite(sensed.odometry);
+  Expected<robot::OmniFrame> frame = camera_.Capture();
+  if (frame && repeated_frames_.Repeated(frame->image)) {
+    frame = Error::Runtime("the frame repeats the previous one byte for byte: camera frozen");
+  }
+  if (frame) {
+    sensed.seen = PerceiveFrame(perception_, camera_, *frame, detect_hands_);
+    sensed.guide = ToObservation(sensed.seen->guide_line);
+    sensed.frame = std::move(*frame);
+  } else {
+    sensed.frame_error = frame.error().message;
+  }
+  return sensed;
 }
 
 }  // namespace omniguide::mission

@@ -14,10 +14,8 @@ namespace {
 class PathRecorder {
  public:
   PathRecorder(const calib::OdometerDriftModel& model, double spacing, double straight_threshold,
-               nav::CurbSide side, const nav::CurbAnchorOptions& anchor)
-      : reckoner_(model, straight_threshold, anchor, side == nav::CurbSide::kRight),
-        spacing_(spacing),
-        side_(side) {}
+               CurbSide side, const nav::CurbAnchorOptions& anchor)
+      : reckoner_(model, straight_threshold, anchor, side), spacing_(spacing), side_(side) {}
 
   Pose2 Correct(const robot::Odometry& odometry) { return reckoner_.Correct(odometry); }
   Pose2 Anchor(const nav::GuideObservation& observation, bool following) {
@@ -43,10 +41,254 @@ class PathRecorder {
  private:
   DeadReckoner reckoner_;
   double spacing_;
-  nav::CurbSide side_;
+  CurbSide side_;
   std::vector<nav::PathNode> nodes_;
   double last_travelled_ = 0.0;
 };
+
+// One lesson's state once perception is calibrated, and the cycle over it: sense (frame, hand,
+// guide line) → hand commands (Tables 5.1–5.2) → decide (curb following, Alg. 5.5, or the
+// teacher's blind commands) → safety gate → drive → path nodes at the set spacing.
+class TeachLoop {
+ public:
+  TeachLoop(robot::OmniCamera& camera, robot::DriveBase& drive, robot::Clock& clock,
+            const calib::OdometerDriftModel& odometer, const TeachOptions& options,
+            const vision::TeachPerception& perception, double start_curb_distance,
+            TeachResult& result)
+      : drive_(drive),
+        clock_(clock),
+        options_(options),
+        result_(result),
+        decoder_(options.hands),
+        follower_(options.follower),
+        blind_(options.blind),
+        supervisor_(options.safety),
+        recorder_(odometer, options.node_spacing, options.straight_threshold,
+                  options.follower.curb_side, options.anchor),
+        // The same dead reckoning without the curb anchor: what the odometer model alone gives.
+        model_only_(odometer, options.node_spacing, options.straight_threshold,
+                    options.follower.curb_side, WithoutAnchor(options.anchor)),
+        sense_(camera, drive, clock, perception, /*detect_hands=*/true) {
+    odometry_ = drive.ReadOdometry();
+    corrected_ = recorder_.Correct(odometry_);
+    model_only_pose_ = model_only_.Correct(odometry_);
+    recorder_.Add(nav::NodeType::kStart, corrected_, odometry_.distance, start_curb_distance);
+    heading_reference_ = odometry_.pose.yaw;
+    start_time_ = clock.Now();
+  }
+
+  robot::Time start_time() const { return start_time_; }
+  /// One cycle; false once the teacher finished the lesson.
+  bool Cycle(const std::function<void(double)>& advance,
+             const std::function<void(const CycleRecord&)>& observer);
+  /// The lesson's map and figures once the loop has ended.
+  void Finish();
+
+ private:
+  static nav::CurbAnchorOptions WithoutAnchor(nav::CurbAnchorOptions anchor) {
+    anchor.enabled = false;
+    return anchor;
+  }
+  void Log(const std::string& line) {
+    result_.log.push_back(fmt::format("{:8.2f} s  {}", clock_.Now(), line));
+  }
+  void ApplyCommand(const vision::CommandEvent& e);
+  robot::VelocityCommand FollowCurb(const SensedCycle& sensed, CycleRecord& record);
+
+  robot::DriveBase& drive_;
+  robot::Clock& clock_;
+  const TeachOptions& options_;
+  TeachResult& result_;
+  vision::HandCommandDecoder decoder_;
+  nav::CurbFollower follower_;
+  nav::BlindNavigator blind_;
+  const nav::SafetySupervisor supervisor_;
+  PathRecorder recorder_, model_only_;
+  SenseStage sense_;
+  TeachMode mode_ = TeachMode::kGuideLine;
+  robot::Odometry odometry_;
+  // The last good estimates: a cycle with unusable odometry keeps them.
+  Pose2 corrected_, model_only_pose_;
+  bool lost_logged_ = false;
+  // A corner also shows as the heading having turned by corner_heading_change since the last
+  // turning point while following the curb (a rounded corner never shows the curb square
+  // ahead).
+  double heading_reference_ = 0.0;
+  std::string last_stop_;
+  robot::Time start_time_ = 0.0;
+};
+
+void TeachLoop::ApplyCommand(const vision::CommandEvent& e) {
+  Log(fmt::format("hand command: {}{}", vision::ToString(e.command),
+                  e.confirmation ? " (C = 2: confirms the stop, ERRATA 17)" : ""));
+  switch (e.command) {
+    case vision::GuidanceCommand::kStopAndEndGuideLine:
+      mode_ = TeachMode::kBlind;
+      blind_.Apply(nav::BlindCommand::kStop, corrected_);
+      recorder_.Add(nav::NodeType::kBlind, corrected_, odometry_.distance, std::nullopt);
+      break;
+    case vision::GuidanceCommand::kStop:
+      mode_ = TeachMode::kBlind;
+      blind_.Apply(nav::BlindCommand::kStop, corrected_);
+      break;
+    case vision::GuidanceCommand::kGoForward:
+      mode_ = TeachMode::kBlind;
+      // On along the sidewalk: parallel to the curb line the anchor holds, if any (the robot's
+      // own heading after following is off it by the follower's last correction).
+      blind_.Apply(nav::BlindCommand::kForward, corrected_,
+                   recorder_.anchor().state() == nav::CurbAnchor::State::kAnchored
+                       ? std::optional<double>(recorder_.anchor().line().direction)
+                       : std::nullopt);
+      break;
+    case vision::GuidanceCommand::kTurnLeft:
+    case vision::GuidanceCommand::kTurnRight:
+      mode_ = TeachMode::kBlind;
+      blind_.Apply(e.command == vision::GuidanceCommand::kTurnLeft ? nav::BlindCommand::kTurnLeft
+                                                                   : nav::BlindCommand::kTurnRight,
+                   corrected_);
+      recorder_.Add(nav::NodeType::kBlind, corrected_, odometry_.distance, std::nullopt);
+      break;
+    case vision::GuidanceCommand::kResumeGuideLine:
+      mode_ = TeachMode::kGuideLine;
+      follower_.Reset();
+      heading_reference_ = odometry_.pose.yaw;
+      lost_logged_ = false;
+      break;
+    case vision::GuidanceCommand::kFinishLearning:
+      mode_ = TeachMode::kFinished;
+      break;
+  }
+}
+
+robot::VelocityCommand TeachLoop::FollowCurb(const SensedCycle& sensed, CycleRecord& record) {
+  const nav::FollowerDecision d = follower_.Update(record.guide, odometry_.pose.yaw);
+  record.follower = d.state;
+  // Following a curb: the guide line anchors the estimate. Turning in place or lost: the anchor
+  // only keeps its uncertainty up to date.
+  if (sensed.odometry_ok) {
+    const std::size_t lines_before = recorder_.anchor().lines().size();
+    corrected_ = recorder_.Anchor(record.guide,
+                                  d.state == nav::FollowerState::kFollowing && !d.turning_point);
+    record.anchored = recorder_.anchor().state() == nav::CurbAnchor::State::kAnchored;
+    if (recorder_.anchor().lines().size() > lines_before) {
+      const nav::CurbLine& line = recorder_.anchor().line();
+      Log(fmt::format("curb line {} placed through ({:.2f}, {:.2f}) m at {:.2f} deg",
+                      recorder_.anchor().lines().size(), line.point.x(), line.point.y(),
+                      RadToDeg(line.direction)));
+    }
+  }
+  const double turned = WrapAngle(odometry_.pose.yaw - heading_reference_);
+  if (d.turning_point || (d.state == nav::FollowerState::kFollowing &&
+                          std::abs(turned) >= options_.corner_heading_change)) {
+    Log(d.turning_point
+            ? fmt::format("turning point: curb ahead at {:.2f} m", record.guide.ahead_distance)
+            : fmt::format("turning point: heading turned {:.0f} deg along the curb",
+                          RadToDeg(turned)));
+    recorder_.Add(nav::NodeType::kTurning, corrected_, odometry_.distance, record.guide.distance);
+    // After a square corner the new heading is 90° on; after a rounded one, here.
+    heading_reference_ =
+        d.turning_point
+            ? WrapAngle(odometry_.pose.yaw + SideSign(options_.follower.curb_side) * kPi / 2.0)
+            : odometry_.pose.yaw;
+  }
+  if (d.state == nav::FollowerState::kLost && !lost_logged_) {
+    Log(sensed.seen ? "guide line lost (" + sensed.seen->guide_line.reason +
+                          "): stopped, waiting for the user's hand"
+                    : std::string("guide line lost: no frame"));
+    lost_logged_ = true;
+  } else if (d.state == nav::FollowerState::kFollowing) {
+    lost_logged_ = false;
+  }
+  if (record.guide.found && d.state == nav::FollowerState::kFollowing) {
+    result_.map.guide_line.push_back(
+        {corrected_.translation(), corrected_.yaw, record.guide.gamma, record.guide.distance});
+  }
+  return d.command;
+}
+
+bool TeachLoop::Cycle(const std::function<void(double)>& advance,
+                      const std::function<void(const CycleRecord&)>& observer) {
+  CycleRecord record;
+  // 1–4: odometry, frame, exposure, hand, guide line.
+  const SensedCycle sensed = sense_.Sense();
+  record.time = sensed.time;
+  odometry_ = sensed.odometry;
+  record.odometry = odometry_;
+  if (sensed.frame) {
+    record.hand = sensed.seen->hand.sighting;
+    record.guide = sensed.guide;
+    record.command = decoder_.Update(sensed.seen->hand.sighting);
+  } else {
+    Log("no frame: " + sensed.frame_error);
+    decoder_.MissedFrame();
+  }
+  if (sensed.odometry_ok) {
+    corrected_ = recorder_.Correct(odometry_);
+    model_only_pose_ = model_only_.Correct(odometry_);
+  }
+  record.corrected = corrected_;
+  record.model_only = model_only_pose_;
+  if (record.command) ApplyCommand(*record.command);
+  record.mode = mode_;
+  if (mode_ == TeachMode::kFinished) {
+    (void)drive_.Command({});
+    recorder_.Add(nav::NodeType::kEnd, corrected_, odometry_.distance,
+                  record.guide.found ? std::optional<double>(record.guide.distance) : std::nullopt);
+    result_.completed = true;
+    if (observer) observer(record);
+    ++result_.cycles;
+    return false;
+  }
+  robot::VelocityCommand wanted;
+  if (mode_ == TeachMode::kGuideLine) {
+    wanted = FollowCurb(sensed, record);
+  } else {
+    if (sensed.odometry_ok) corrected_ = recorder_.Anchor(record.guide, false);
+    wanted = blind_.Update(corrected_);
+  }
+  record.corrected = corrected_;
+  // Safety gate, then the drive.
+  const nav::SafetySupervisor::Verdict verdict =
+      supervisor_.Gate(wanted, clock_.Now(), sensed.frame_stamp(), odometry_);
+  if (verdict.stopped) {
+    record.stop_reason = verdict.reason;
+    if (verdict.reason != last_stop_) Log("safety stop: " + verdict.reason);
+  }
+  last_stop_ = verdict.reason;
+  record.sent = verdict.command;
+  if (Status s = drive_.Command(verdict.command); !s) Log("drive refused: " + s.error().message);
+  // Path nodes at the set spacing.
+  if (sensed.odometry_ok && recorder_.Due(odometry_.distance)) {
+    if (mode_ == TeachMode::kGuideLine && record.guide.found) {
+      recorder_.Add(nav::NodeType::kGeneral, corrected_, odometry_.distance, record.guide.distance);
+    } else if (mode_ == TeachMode::kBlind) {
+      recorder_.Add(nav::NodeType::kBlind, corrected_, odometry_.distance, std::nullopt);
+    }
+  }
+  if (observer) observer(record);
+  ++result_.cycles;
+  advance(options_.cycle_period);
+  return true;
+}
+
+void TeachLoop::Finish() {
+  (void)drive_.Command({});
+  const robot::Odometry odometry = drive_.ReadOdometry();
+  result_.sim_time = clock_.Now() - start_time_;
+  result_.distance = odometry.distance;
+  if (!result_.completed) {
+    result_.reason = fmt::format("not finished after {:.0f} s (no LEFT + RIGHT from the user)",
+                                 options_.max_time);
+    recorder_.Add(nav::NodeType::kEnd, recorder_.Correct(odometry), odometry.distance,
+                  std::nullopt);
+  }
+  result_.curb_lines = static_cast<int>(recorder_.anchor().lines().size());
+  result_.anchor_readings_used = recorder_.anchor().readings_used();
+  result_.anchor_readings_rejected = recorder_.anchor().readings_rejected();
+  result_.map.nodes = std::move(recorder_.nodes());
+  result_.map.planned = nav::PlanPath(result_.map.nodes, options_.planning);
+  result_.map.set_distance = options_.follower.set_distance;
+}
 
 }  // namespace
 
@@ -97,10 +339,6 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
   std::string reason;
   if (!options_.IsValid(&reason)) return Error::InvalidInput(reason);
   TeachResult result;
-  const auto log = [&](const std::string& line) {
-    result.log.push_back(fmt::format("{:8.2f} s  {}", clock_.Now(), line));
-  };
-
   // Calibration at the start (§5.3.2–5.3.3): colours, base intensity, Alg. 5.1.
   Expected<robot::OmniFrame> first = CaptureWithRetries(camera_, options_.start_frame_attempts);
   if (!first) return Error::Runtime("no camera frame at the start: " + first.error().message);
@@ -113,213 +351,15 @@ Expected<TeachResult> TeachMission::Run(double start_curb_distance,
   if (perception.exposure()) {
     (void)camera_.SetExposure(perception.exposure()->calibration().exposure);
   }
-  log(fmt::format("calibrated: base intensity {:.1f}, exposure {:.3f}", perception.base_intensity(),
-                  camera_.exposure()));
-
-  vision::HandCommandDecoder decoder(options_.hands);
-  nav::CurbFollower follower(options_.follower);
-  nav::BlindNavigator blind(options_.blind);
-  const nav::SafetySupervisor supervisor(options_.safety);
-  const nav::CurbSide side =
-      options_.follower.curb_on_right ? nav::CurbSide::kRight : nav::CurbSide::kLeft;
-  PathRecorder recorder(odometer_, options_.node_spacing, options_.straight_threshold, side,
-                        options_.anchor);
-  // The same dead reckoning without the curb anchor: what the odometer model alone gives.
-  nav::CurbAnchorOptions no_anchor = options_.anchor;
-  no_anchor.enabled = false;
-  PathRecorder model_only(odometer_, options_.node_spacing, options_.straight_threshold, side,
-                          no_anchor);
-
-  robot::Odometry odometry = drive_.ReadOdometry();
-  // The last good estimates: a cycle with unusable odometry keeps them.
-  Pose2 corrected = recorder.Correct(odometry);
-  Pose2 model_only_pose = model_only.Correct(odometry);
-  recorder.Add(nav::NodeType::kStart, corrected, odometry.distance, start_curb_distance);
-  TeachMode mode = TeachMode::kGuideLine;
-  std::optional<robot::Time> last_frame_stamp;
-  RepeatedFrameDetector repeated_frames;
-  bool lost_logged = false;
-  // A corner also shows as the heading having turned by corner_heading_change since the last
-  // turning point while following the curb (a rounded corner never shows the curb square
-  // ahead).
-  double heading_reference = odometry.pose.yaw;
-  std::string last_stop;
-  const double t0 = clock_.Now();
-  while (clock_.Now() - t0 < options_.max_time) {
-    CycleRecord record;
-    record.time = clock_.Now();
-    odometry = drive_.ReadOdometry();
-    record.odometry = odometry;
-    // 1–4: frame, exposure, hand, guide line.
-    Expected<robot::OmniFrame> frame = camera_.Capture();
-    if (frame && repeated_frames.Repeated(frame->image)) {
-      frame = Error::Runtime("the frame repeats the previous one byte for byte: camera frozen");
-    }
-    std::optional<vision::PerceptionResult> seen;
-    if (frame) {
-      last_frame_stamp = frame->stamp;
-      seen = PerceiveFrame(perception, camera_, *frame);
-      record.hand = seen->hand.sighting;
-      record.guide = ToObservation(seen->guide_line);
-      record.command = decoder.Update(seen->hand.sighting);
-    } else {
-      log("no frame: " + frame.error().message);
-      decoder.MissedFrame();
-    }
-    const bool odometry_ok = std::isfinite(odometry.pose.x) && std::isfinite(odometry.pose.y) &&
-                             std::isfinite(odometry.pose.yaw) && std::isfinite(odometry.distance);
-    if (odometry_ok) {
-      corrected = recorder.Correct(odometry);
-      model_only_pose = model_only.Correct(odometry);
-    }
-    record.corrected = corrected;
-    record.model_only = model_only_pose;
-
-    // Hand commands (Tables 5.1–5.2).
-    if (record.command) {
-      const vision::CommandEvent& e = *record.command;
-      log(fmt::format("hand command: {}{}", vision::ToString(e.command),
-                      e.confirmation ? " (C = 2: confirms the stop, ERRATA 17)" : ""));
-      switch (e.command) {
-        case vision::GuidanceCommand::kStopAndEndGuideLine:
-          mode = TeachMode::kBlind;
-          blind.Apply(nav::BlindCommand::kStop, corrected);
-          recorder.Add(nav::NodeType::kBlind, corrected, odometry.distance, std::nullopt);
-          break;
-        case vision::GuidanceCommand::kStop:
-          mode = TeachMode::kBlind;
-          blind.Apply(nav::BlindCommand::kStop, corrected);
-          break;
-        case vision::GuidanceCommand::kGoForward:
-          mode = TeachMode::kBlind;
-          // On along the sidewalk: parallel to the curb line the anchor holds, if any (the
-          // robot's own heading after following is off it by the follower's last correction).
-          blind.Apply(nav::BlindCommand::kForward, corrected,
-                      recorder.anchor().state() == nav::CurbAnchor::State::kAnchored
-                          ? std::optional<double>(recorder.anchor().line().direction)
-                          : std::nullopt);
-          break;
-        case vision::GuidanceCommand::kTurnLeft:
-        case vision::GuidanceCommand::kTurnRight:
-          mode = TeachMode::kBlind;
-          blind.Apply(e.command == vision::GuidanceCommand::kTurnLeft
-                          ? nav::BlindCommand::kTurnLeft
-                          : nav::BlindCommand::kTurnRight,
-                      corrected);
-          recorder.Add(nav::NodeType::kBlind, corrected, odometry.distance, std::nullopt);
-          break;
-        case vision::GuidanceCommand::kResumeGuideLine:
-          mode = TeachMode::kGuideLine;
-          follower.Reset();
-          heading_reference = odometry.pose.yaw;
-          lost_logged = false;
-          break;
-        case vision::GuidanceCommand::kFinishLearning:
-          mode = TeachMode::kFinished;
-          break;
-      }
-    }
-    record.mode = mode;
-    if (mode == TeachMode::kFinished) {
-      (void)drive_.Command({});
-      recorder.Add(
-          nav::NodeType::kEnd, corrected, odometry.distance,
-          record.guide.found ? std::optional<double>(record.guide.distance) : std::nullopt);
-      result.completed = true;
-      if (observer) observer(record);
-      ++result.cycles;
-      break;
-    }
-
-    // Decide.
-    robot::VelocityCommand wanted;
-    if (mode == TeachMode::kGuideLine) {
-      const nav::FollowerDecision d = follower.Update(record.guide, odometry.pose.yaw);
-      record.follower = d.state;
-      wanted = d.command;
-      // Following a curb: the guide line anchors the estimate. Turning in place or lost: the
-      // anchor only keeps its uncertainty up to date.
-      if (odometry_ok) {
-        const std::size_t lines_before = recorder.anchor().lines().size();
-        corrected = recorder.Anchor(record.guide,
-                                    d.state == nav::FollowerState::kFollowing && !d.turning_point);
-        record.anchored = recorder.anchor().state() == nav::CurbAnchor::State::kAnchored;
-        if (recorder.anchor().lines().size() > lines_before) {
-          const nav::CurbLine& line = recorder.anchor().line();
-          log(fmt::format("curb line {} placed through ({:.2f}, {:.2f}) m at {:.2f} deg",
-                          recorder.anchor().lines().size(), line.point.x(), line.point.y(),
-                          RadToDeg(line.direction)));
-        }
-      }
-      const double turned = WrapAngle(odometry.pose.yaw - heading_reference);
-      if (d.turning_point || (d.state == nav::FollowerState::kFollowing &&
-                              std::abs(turned) >= options_.corner_heading_change)) {
-        log(d.turning_point
-                ? fmt::format("turning point: curb ahead at {:.2f} m", record.guide.ahead_distance)
-                : fmt::format("turning point: heading turned {:.0f} deg along the curb",
-                              RadToDeg(turned)));
-        recorder.Add(nav::NodeType::kTurning, corrected, odometry.distance, record.guide.distance);
-        // After a square corner the new heading is 90° on; after a rounded one, here.
-        heading_reference =
-            d.turning_point ? WrapAngle(odometry.pose.yaw +
-                                        (options_.follower.curb_on_right ? 1.0 : -1.0) * kPi / 2.0)
-                            : odometry.pose.yaw;
-      }
-      if (d.state == nav::FollowerState::kLost && !lost_logged) {
-        log(seen ? "guide line lost (" + seen->guide_line.reason +
-                       "): stopped, waiting for the user's hand"
-                 : std::string("guide line lost: no frame"));
-        lost_logged = true;
-      } else if (d.state == nav::FollowerState::kFollowing) {
-        lost_logged = false;
-      }
-      if (record.guide.found && d.state == nav::FollowerState::kFollowing) {
-        result.map.guide_line.push_back(
-            {corrected.translation(), corrected.yaw, record.guide.gamma, record.guide.distance});
-      }
-    } else {
-      if (odometry_ok) corrected = recorder.Anchor(record.guide, false);
-      wanted = blind.Update(corrected);
-    }
-    record.corrected = corrected;
-    // Safety gate, then the drive.
-    const nav::SafetySupervisor::Verdict verdict =
-        supervisor.Gate(wanted, clock_.Now(), frame ? last_frame_stamp : std::nullopt, odometry);
-    if (verdict.stopped) {
-      record.stop_reason = verdict.reason;
-      if (verdict.reason != last_stop) log("safety stop: " + verdict.reason);
-    }
-    last_stop = verdict.reason;
-    record.sent = verdict.command;
-    if (Status s = drive_.Command(verdict.command); !s) log("drive refused: " + s.error().message);
-
-    // Path nodes at the set spacing.
-    if (odometry_ok && recorder.Due(odometry.distance)) {
-      if (mode == TeachMode::kGuideLine && record.guide.found) {
-        recorder.Add(nav::NodeType::kGeneral, corrected, odometry.distance, record.guide.distance);
-      } else if (mode == TeachMode::kBlind) {
-        recorder.Add(nav::NodeType::kBlind, corrected, odometry.distance, std::nullopt);
-      }
-    }
-    if (observer) observer(record);
-    ++result.cycles;
-    advance(options_.cycle_period);
+  result.log.push_back(fmt::format("{:8.2f} s  {}", clock_.Now(),
+                                   fmt::format("calibrated: base intensity {:.1f}, exposure {:.3f}",
+                                               perception.base_intensity(), camera_.exposure())));
+  TeachLoop loop(camera_, drive_, clock_, odometer_, options_, perception, start_curb_distance,
+                 result);
+  while (clock_.Now() - loop.start_time() < options_.max_time) {
+    if (!loop.Cycle(advance, observer)) break;
   }
-  (void)drive_.Command({});
-  odometry = drive_.ReadOdometry();
-  result.sim_time = clock_.Now() - t0;
-  result.distance = odometry.distance;
-  if (!result.completed) {
-    result.reason = fmt::format("not finished after {:.0f} s (no LEFT + RIGHT from the user)",
-                                options_.max_time);
-    recorder.Add(nav::NodeType::kEnd, recorder.Correct(odometry), odometry.distance, std::nullopt);
-  }
-  result.curb_lines = static_cast<int>(recorder.anchor().lines().size());
-  result.anchor_readings_used = recorder.anchor().readings_used();
-  result.anchor_readings_rejected = recorder.anchor().readings_rejected();
-  result.map.nodes = std::move(recorder.nodes());
-  result.map.planned = nav::PlanPath(result.map.nodes, options_.planning);
-  result.map.set_distance = options_.follower.set_distance;
+  loop.Finish();
   result.map.odometer_coefficients_m = odometer_.polynomial().coefficients;
   return result;
 }

@@ -69,7 +69,7 @@ std::vector<Eigen::Vector2d> CollisionMonitor::SonarPoints(const robot::SonarSca
 
 double CollisionMonitor::StopReach(double speed) const {
   const double v = std::max(0.0, speed);
-  return robot::kPioneerFrontOffset + options_.stop_margin +
+  return robot::kPioneerFootprint.front + options_.stop_margin +
          v * v / (2.0 * limits_.emergency_deceleration);
 }
 
@@ -79,11 +79,11 @@ CollisionVerdict CollisionMonitor::Gate(const robot::VelocityCommand& wanted,
   CollisionVerdict verdict;
   verdict.command = wanted;
   verdict.nearest_ahead = std::numeric_limits<double>::infinity();
-  const double front = robot::kPioneerFrontOffset;
+  const double front = robot::kPioneerFootprint.front;
   const double stop_reach = StopReach(speed);
   const double slow_reach = front + options_.slow_length;
-  const double stop_half = robot::kPioneerHalfWidth + options_.stop_side_margin;
-  const double slow_half = robot::kPioneerHalfWidth + options_.slow_side_margin;
+  const double stop_half = robot::kPioneerFootprint.half_width + options_.stop_side_margin;
+  const double slow_half = robot::kPioneerFootprint.half_width + options_.slow_side_margin;
   bool stop = false, slow = false;
   // `transducer` < 0: a stereo point. The source is named only for the zone's first point.
   const auto source_of = [&scan](int transducer) {
@@ -97,7 +97,8 @@ CollisionVerdict CollisionMonitor::Gate(const robot::VelocityCommand& wanted,
   // (the person after a turn, who walks the robot's track) does not.
   const bool turning_in_place = wanted.linear == 0.0 && wanted.angular != 0.0;
   const double sweep_radius =
-      std::hypot(robot::kPioneerRearOffset, robot::kPioneerHalfWidth) + options_.stop_side_margin;
+      std::hypot(robot::kPioneerFootprint.rear, robot::kPioneerFootprint.half_width) +
+      options_.stop_side_margin;
   bool spin_blocked = false;
   const auto consider = [&](const Eigen::Vector2d& p, int transducer) {
     if (turning_in_place && p.norm() <= sweep_radius) {

@@ -66,7 +66,7 @@ TEST(CollisionMonitorTest, TheStopZoneStretchesWithTheBrakingDistance) {
   const CollisionMonitorOptions options;
   const robot::DriveLimits limits;
   CollisionMonitor monitor(options, limits);
-  EXPECT_DOUBLE_EQ(monitor.StopReach(0.0), robot::kPioneerFrontOffset + options.stop_margin);
+  EXPECT_DOUBLE_EQ(monitor.StopReach(0.0), robot::kPioneerFootprint.front + options.stop_margin);
   EXPECT_NEAR(monitor.StopReach(0.9) - monitor.StopReach(0.0),
               0.81 / (2.0 * limits.emergency_deceleration), 1e-12);
   // 0.75 m from sonar 3: clear of a standing robot's stop zone, inside a 0.9 m/s one's.

@@ -97,7 +97,7 @@ TEST(CurbAnchorTest, StopsTheHeadingWalkAlongAStraightCurb) {
   CurbWorld world(7, kWalk);
   CurbAnchorOptions options;
   options.heading_walk = kWalk;
-  CurbAnchor anchor(options, /*curb_on_right=*/true);
+  CurbAnchor anchor(options, CurbSide::kRight);
   double worst_heading_drift = 0.0, worst_offset_error = 0.0, drift_sq = 0.0, sigma_sum = 0.0;
   double late_drift_sum = 0.0;
   int anchored_cycles = 0, late_cycles = 0;
@@ -150,7 +150,7 @@ TEST(CurbAnchorTest, MirrorImageForACurbOnTheLeft) {
   CurbWorld world(8, 0.0075);
   // Curb 1 m to the left: the reading's distance is measured toward the right of the line.
   world.SetCurb({0.0, 1.0}, 0.0);
-  CurbAnchor anchor(CurbAnchorOptions{}, /*curb_on_right=*/false);
+  CurbAnchor anchor(CurbAnchorOptions{}, CurbSide::kLeft);
   for (int k = 0; k < 300; ++k) {
     world.Weave(kStep, k);
     GuideObservation o = world.Read(0.005, 0.007);
@@ -166,7 +166,7 @@ TEST(CurbAnchorTest, MirrorImageForACurbOnTheLeft) {
 TEST(CurbAnchorTest, ACornerEndsTheStretchAndANewLineIsPlacedPastIt) {
   CurbWorld world(9, 0.0075);
   CurbAnchorOptions options;
-  CurbAnchor anchor(options, true);
+  CurbAnchor anchor(options, CurbSide::kRight);
   for (int k = 0; k < 100; ++k) {
     world.Weave(kStep, k);
     world.Anchor(anchor, world.Read(0.005, 0.007));
@@ -203,7 +203,7 @@ struct GapRun {
 };
 GapRun DriveAcrossAGap(double beyond_offset) {
   CurbWorld world(10, 0.0075);
-  CurbAnchor anchor(CurbAnchorOptions{}, true);
+  CurbAnchor anchor(CurbAnchorOptions{}, CurbSide::kRight);
   const auto offset_error = [&](double curb_y) {
     const Eigen::Vector2d left(-std::sin(anchor.line().direction),
                                std::cos(anchor.line().direction));
@@ -244,7 +244,7 @@ TEST(CurbAnchorTest, TheSameCurbAfterAGapCorrectsTheBlindDrive) {
 
 TEST(CurbAnchorTest, IgnoresUnusableReadingsAndCanBeSwitchedOff) {
   CurbWorld world(11, 0.0075);
-  CurbAnchor anchor(CurbAnchorOptions{}, true);
+  CurbAnchor anchor(CurbAnchorOptions{}, CurbSide::kRight);
   for (int k = 0; k < 50; ++k) {
     world.Weave(kStep, k);
     world.Anchor(anchor, world.Read(0.005, 0.007));
@@ -266,7 +266,7 @@ TEST(CurbAnchorTest, IgnoresUnusableReadingsAndCanBeSwitchedOff) {
 
   CurbAnchorOptions off;
   off.enabled = false;
-  CurbAnchor disabled(off, true);
+  CurbAnchor disabled(off, CurbSide::kRight);
   const Pose2 pose{1.0, 2.0, 0.3};
   const Pose2 same = disabled.Update(pose, kStep, 0.0, world.Read(0.0, 0.0));
   EXPECT_EQ(same.x, pose.x);

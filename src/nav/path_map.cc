@@ -19,7 +19,7 @@ Json NodeJson(const PathNode& n) {
             {"y", n.position.y()},
             {"heading", n.heading},
             {"guide_distance", n.guide_distance ? Json(*n.guide_distance) : Json(nullptr)},
-            {"curb_side", n.curb_side == CurbSide::kRight ? "right" : "left"},
+            {"curb_side", ToString(n.curb_side)},
             {"travelled", n.travelled}};
   return j;
 }
@@ -66,8 +66,9 @@ class Reader {
       n.guide_distance = d;
     }
     const std::string side = j.value("curb_side", "right");
-    if (side != "right" && side != "left") return Fail(path + ".curb_side", "right or left");
-    n.curb_side = side == "right" ? CurbSide::kRight : CurbSide::kLeft;
+    const std::optional<CurbSide> parsed = CurbSideFromString(side);
+    if (!parsed) return Fail(path + ".curb_side", "right or left");
+    n.curb_side = *parsed;
     return n;
   }
 

@@ -35,6 +35,22 @@ bool RouteTrackerOptions::IsValid(std::string* error) const {
 RouteTracker::RouteTracker(std::vector<PathNode> planned, const RouteTrackerOptions& options)
     : nodes_(std::move(planned)), options_(options) {
   arrived_ = nodes_.size() < 2;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].type == NodeType::kTurning || TurnsAt(static_cast<int>(i))) {
+      corners_.push_back(nodes_[i].position);
+    }
+  }
+}
+
+bool RouteTracker::NearCorner(const Pose2& estimate, double radius) const {
+  return std::any_of(corners_.begin(), corners_.end(), [&](const Eigen::Vector2d& corner) {
+    return (corner - estimate.translation()).norm() < radius;
+  });
+}
+
+bool RouteTracker::InCornerZone(const Pose2& estimate, double zone) const {
+  return (from().type == NodeType::kTurning && Along(estimate) < zone) ||
+         (to().type == NodeType::kTurning && Remaining(estimate) < zone);
 }
 
 SegmentKind RouteTracker::KindOf(int segment) const {
@@ -119,7 +135,7 @@ CurbLine RouteTracker::CurbLineOf(int segment) const {
   segment = Reference(segment);
   const PathNode& a = nodes_[segment];
   const PathNode& b = nodes_[segment + 1];
-  const double side = a.curb_side == CurbSide::kRight ? 1.0 : -1.0;
+  const double side = SideSign(a.curb_side);
   const double direction = Direction(segment);
   // Each node lies d_node2line from the guide line, on the sidewalk side.
   const Eigen::Vector2d toward_sidewalk = side * LeftOf(direction);
@@ -167,7 +183,7 @@ double RouteTracker::TurnSweepClearance(const Pose2& estimate) const {
   for (const int segment : {segment_, segment_ + 1}) {
     const PathNode& a = nodes_[segment];
     if (KindOf(segment) != SegmentKind::kCurb) continue;
-    side = a.curb_side == CurbSide::kRight ? 1.0 : -1.0;
+    side = SideSign(a.curb_side);
     const CurbLine line = CurbLineOf(segment);
     edges.push_back({line, side * LeftOf(line.direction)});
   }
@@ -179,8 +195,9 @@ double RouteTracker::TurnSweepClearance(const Pose2& estimate) const {
   for (int k = 0; k <= steps; ++k) {
     const double yaw = estimate.yaw + turn * static_cast<double>(k) / steps;
     const Eigen::Vector2d forward(std::cos(yaw), std::sin(yaw)), left = LeftOf(yaw);
-    for (const double x : {robot::kPioneerFrontOffset, -robot::kPioneerRearOffset}) {
-      for (const double y : {robot::kPioneerHalfWidth, -robot::kPioneerHalfWidth}) {
+    for (const double x : {robot::kPioneerFootprint.front, -robot::kPioneerFootprint.rear}) {
+      for (const double y :
+           {robot::kPioneerFootprint.half_width, -robot::kPioneerFootprint.half_width}) {
         const Eigen::Vector2d corner = estimate.translation() + x * forward + y * left;
         double d = outer ? std::numeric_limits<double>::infinity()
                          : -std::numeric_limits<double>::infinity();

@@ -54,6 +54,26 @@ TEST(RouteTrackerTest, ATurningNodeIsNotPassedUntilTheTurnIsDone) {
   EXPECT_EQ(tracker.segment(), 1);
 }
 
+TEST(RouteTrackerTest, CornersAreTheTurningNodesAndTheNodesTurnedInPlaceAt) {
+  // A general node where the route turns by 90° is a corner too (turned in place at); a
+  // turning node on a straight line is one by its type; the start and end are not.
+  RouteTracker tracker({Node(0, 0, 1.0, NodeType::kStart), Node(5, 0, 1.0),
+                        Node(5, 5, 1.0, NodeType::kTurning), Node(5, 10, 1.0, NodeType::kEnd)},
+                       RouteTrackerOptions{});
+  EXPECT_TRUE(tracker.NearCorner({4.0, 0.0, 0.0}, 1.01));
+  EXPECT_FALSE(tracker.NearCorner({3.9, 0.0, 0.0}, 1.0));
+  EXPECT_TRUE(tracker.NearCorner({5.0, 4.5, 0.0}, 0.6));
+  EXPECT_FALSE(tracker.NearCorner({0.0, 0.0, 0.0}, 0.5));
+  EXPECT_FALSE(tracker.NearCorner({5.0, 10.0, 0.0}, 0.5));
+  // The corner zone: along a segment that starts or ends at a turning node.
+  RouteTracker corner(LeftCorner(), RouteTrackerOptions{});
+  EXPECT_TRUE(corner.InCornerZone({8.6, 0.0, 0.0}, 1.5));   // 1.4 m before the turning node
+  EXPECT_FALSE(corner.InCornerZone({8.4, 0.0, 0.0}, 1.5));  // 1.6 m before it
+  corner.FinishTurn();
+  EXPECT_TRUE(corner.InCornerZone({10.0, 1.4, kPi / 2.0}, 1.5));  // 1.4 m after it
+  EXPECT_FALSE(corner.InCornerZone({10.0, 1.6, kPi / 2.0}, 1.5));
+}
+
 TEST(RouteTrackerTest, TheTaughtCurbLineLiesTheNodesGuideDistanceToTheCurbSide) {
   const RouteTracker tracker(LeftCorner(), RouteTrackerOptions{});
   const CurbLine first = tracker.CurbLineOf(0), second = tracker.CurbLineOf(1);
@@ -68,8 +88,10 @@ TEST(RouteTrackerTest, TheTurnSweepClearanceIsTheNearestCornerOfTheTurningBody) 
   // At the node heading +x: the front corners reach furthest toward the next leg's curb
   // (x = 11) at 45° into the turn, r = √(0.210² + 0.2125²) from the axle; the rear corners
   // swing toward the first leg's curb (y = −1) by up to √(0.301² + 0.2125²) ≈ 0.368 m.
-  const double front_reach = std::hypot(robot::kPioneerFrontOffset, robot::kPioneerHalfWidth);
-  const double rear_reach = std::hypot(robot::kPioneerRearOffset, robot::kPioneerHalfWidth);
+  const double front_reach =
+      std::hypot(robot::kPioneerFootprint.front, robot::kPioneerFootprint.half_width);
+  const double rear_reach =
+      std::hypot(robot::kPioneerFootprint.rear, robot::kPioneerFootprint.half_width);
   EXPECT_NEAR(tracker.TurnSweepClearance({10.0, 0.0, 0.0}),
               std::min(1.0 - front_reach, 1.0 - rear_reach), 2e-3);
   // Nearer the next curb, it is that curb's distance minus the front corners' reach.
@@ -77,8 +99,8 @@ TEST(RouteTrackerTest, TheTurnSweepClearanceIsTheNearestCornerOfTheTurningBody) 
   // Part-way into the turn the sweep left is shorter: from 60° on, the front corner's reach
   // toward the next curb is its reach at 60°.
   EXPECT_NEAR(tracker.TurnSweepClearance({10.3, 0.3, DegToRad(60.0)}),
-              0.7 - (robot::kPioneerFrontOffset * 0.5 +
-                     robot::kPioneerHalfWidth * std::sin(DegToRad(60.0))),
+              0.7 - (robot::kPioneerFootprint.front * 0.5 +
+                     robot::kPioneerFootprint.half_width * std::sin(DegToRad(60.0))),
               2e-3);
   // An inner corner (turning right, toward the curb): the next leg's curb line (x = 9)
   // extended behind the robot is the pavement it came along, not curb. Short of that line

@@ -159,6 +159,20 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
                                         double robot_speed) {
   dt = std::max(dt, 0.0);
   robot_speed = std::isfinite(robot_speed) ? std::max(0.0, robot_speed) : state_.speed;
+  Track(ReadingsBehind(scan, now), now, robot_speed);
+  // Just after starting off (after a turn in place the person steps in behind, possibly
+  // through the beams' blind spots) the timers count from the end of the grace.
+  const bool getting_going = started_off_at_ && now - *started_off_at_ < options_.start_grace;
+  UpdatePerson(now);
+  const GapRegion before = state_.region;
+  const GapRegion region = UpdateRegion(now, getting_going);
+  UpdateWaiting(now, robot_speed, before, region);
+  RampTo(TargetSpeed(now, robot_speed, getting_going), dt);
+  return state_;
+}
+
+std::vector<std::pair<robot::Time, double>> SpeedSync::ReadingsBehind(const robot::SonarScan& scan,
+                                                                      robot::Time now) {
   // Alg. 6.1 Steps 1 (4): new readings of sonars 9–14 in the detectable range, in the lane
   // behind the robot, as gaps from the rear edge along the robot's axis; in firing order.
   std::vector<std::pair<robot::Time, double>> readings;
@@ -179,7 +193,11 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
     readings.emplace_back(stamp, std::max(0.0, -echo.x() - rear_offset_));
   }
   std::sort(readings.begin(), readings.end());
+  return readings;
+}
 
+void SpeedSync::Track(std::vector<std::pair<robot::Time, double>> readings, robot::Time now,
+                      double robot_speed) {
   // Step 2 (5): the filter instead of one round's average.
   state_.readings = 0;
   if (tracking_ && last_seen_ && now - *last_seen_ > options_.lost_timeout) tracking_ = false;
@@ -197,42 +215,40 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
     ++state_.readings;
   }
   for (const auto& [stamp, gap] : readings) {
-    {
-      Predict(stamp, robot_speed);
-      const double innovation = gap - x_.x();
-      const double s = P_(0, 0) + options_.reading_sigma * options_.reading_sigma;
-      // Not the person: too far off the track for the filter's spread, or a jump no walker
-      // makes between two readings (the curb or a wall at a corner, a passer-by). Readings
-      // that keep disagreeing mean the track is lost: they start a new one.
-      // A refused reading much nearer than the track counts double: the person is the
-      // nearest thing in the lane, and a track on something further (the curb corner behind
-      // the robot after a turn) must give way to them quickly.
-      if (innovation * innovation > options_.gate_sigmas * options_.gate_sigmas * s ||
-          std::abs(innovation) > options_.max_jump) {
-        rejected_in_row_ += innovation < -options_.max_jump ? 2 : 1;
-        if (rejected_in_row_ >= options_.reseed_after) {
-          Seed(gap, robot_speed);
-          filter_time_ = stamp;
-          rejected_in_row_ = 0;
-          last_seen_ = stamp;
-          ++state_.readings;
-        }
-        continue;
+    Predict(stamp, robot_speed);
+    const double innovation = gap - x_.x();
+    const double s = P_(0, 0) + options_.reading_sigma * options_.reading_sigma;
+    // Not the person: too far off the track for the filter's spread, or a jump no walker
+    // makes between two readings (the curb or a wall at a corner, a passer-by). Readings that
+    // keep disagreeing mean the track is lost: they start a new one. A refused reading much
+    // nearer than the track counts double: the person is the nearest thing in the lane, and a
+    // track on something further (the curb corner behind the robot after a turn) must give way
+    // to them quickly.
+    if (innovation * innovation > options_.gate_sigmas * options_.gate_sigmas * s ||
+        std::abs(innovation) > options_.max_jump) {
+      rejected_in_row_ += innovation < -options_.max_jump ? 2 : 1;
+      if (rejected_in_row_ >= options_.reseed_after) {
+        Seed(gap, robot_speed);
+        filter_time_ = stamp;
+        rejected_in_row_ = 0;
+        last_seen_ = stamp;
+        ++state_.readings;
       }
-      rejected_in_row_ = 0;
-      const Eigen::Vector2d k = P_.col(0) / s;
-      x_ += k * innovation;
-      P_ -= k * P_.row(0);
+      continue;
     }
+    rejected_in_row_ = 0;
+    const Eigen::Vector2d k = P_.col(0) / s;
+    x_ += k * innovation;
+    P_ -= k * P_.row(0);
     last_seen_ = stamp;
     ++state_.readings;
   }
   if (tracking_) Predict(now, robot_speed);
+}
 
-  // Nobody seen yet is not "lost": the robot waits for its person to step up.
-  // Just after starting off (after a turn in place the person steps in behind, possibly
-  // through the beams' blind spots) the timers count from the end of the grace.
-  const bool getting_going = started_off_at_ && now - *started_off_at_ < options_.start_grace;
+void SpeedSync::UpdatePerson(robot::Time now) {
+  // Nobody seen yet is not "lost": the robot waits for its person to step up. Just after
+  // starting off the timers count from the end of the grace.
   std::optional<robot::Time> seen = last_seen_;
   if (seen && started_off_at_) seen = std::max(*seen, *started_off_at_ + options_.start_grace);
   state_.person_lost = seen && now - *seen > options_.lost_timeout;
@@ -244,7 +260,9 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
     state_.gap.reset();
     state_.person_speed = 0.0;
   }
+}
 
+GapRegion SpeedSync::UpdateRegion(robot::Time now, bool getting_going) {
   // Step 3 (6): the region, with hysteresis; a change must hold for `confirm` and come
   // `dwell` after the last one; "too far" acts without the dwell (and losing the person
   // without the confirmation) while the robot is still asked to move.
@@ -264,7 +282,7 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   // The confirmation counts from when the gap first left the present region, whichever
   // region it is in now: a walker closing in on a robot still in its far region reads near
   // and middle by turns (the legs' swing about the near bound), and restarting the count at
-  // each flip kept the robot in "far" for 2 s after they had caught up (campus seed 4).
+  // each flip would keep the robot in "far" for seconds after they had caught up.
   if (region == state_.region) {
     away_since_.reset();
   } else if (!away_since_) {
@@ -283,7 +301,11 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
     away_since_.reset();  // a new region: the next departure from it counts afresh
   }
   state_.region = region;
+  return region;
+}
 
+void SpeedSync::UpdateWaiting(robot::Time now, double robot_speed, GapRegion before,
+                              GapRegion region) {
   // Stop and wait at too far (or lost); go again once the person is back within the middle
   // region's far bound (near counts: someone standing close behind a waiting robot is there).
   if (region == GapRegion::kTooFar) state_.waiting = true;
@@ -297,15 +319,18 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   if (state_.waiting && within && now - middle_since_ >= options_.resume_after) {
     state_.waiting = false;
     if (region == GapRegion::kTooFar) {  // walking up from beyond the far region
-      region = state_.region = GapRegion::kFar;
-      state_.region_changed = region != before;
+      state_.region = GapRegion::kFar;
+      state_.region_changed = GapRegion::kFar != before;
       region_since_ = now;
       away_since_.reset();
     }
     Resume(now);  // they stood because the robot did: off at the default speed
   }
+}
 
+double SpeedSync::TargetSpeed(robot::Time now, double robot_speed, bool getting_going) {
   // Table 6.1, with the person's own speed as the middle region's default.
+  const GapRegion region = state_.region;
   state_.command = state_.waiting ? SyncCommand::kStop : CommandFor(region);
   const double walking = tracking_ ? std::max(0.0, x_.y()) : 0.0;
   // The middle's pull toward the target gap. (Without it, inside the middle the robot would
@@ -359,28 +384,30 @@ const SpeedSyncState& SpeedSync::Update(const robot::SonarScan& scan, robot::Tim
   if (getting_going && !state_.waiting) target = std::max(target, options_.default_speed);
   target = std::clamp(target, 0.0, options_.max_speed);
   state_.target_speed = target;
+  return target;
+}
+
+void SpeedSync::RampTo(double target, double dt) {
   // Jerk-limited approach: the acceleration that can still fall to zero, under the jerk
   // limit, by the time the speed reaches the target (a = √(2·J·|e|)), capped by the comfort
   // limits, reached from the present acceleration at most J·dt away.
-  if (dt > 0.0) {
-    const double error = target - state_.speed;
-    const double limit = error >= 0.0 ? options_.max_acceleration : options_.max_deceleration;
-    const double wanted =
-        std::copysign(std::min(limit, std::sqrt(2.0 * options_.max_jerk * std::abs(error))), error);
-    double a = state_.acceleration + std::clamp(wanted - state_.acceleration,
-                                                -options_.max_jerk * dt, options_.max_jerk * dt);
-    a = std::clamp(a, -options_.max_deceleration, options_.max_acceleration);
-    double speed = state_.speed + a * dt;
-    if ((error >= 0.0 && speed > target) || (error < 0.0 && speed < target)) {
-      // Arriving: land on the target if the jerk limit allows, else as near as it does.
-      a = std::clamp(error / dt, state_.acceleration - options_.max_jerk * dt,
-                     state_.acceleration + options_.max_jerk * dt);
-      speed = state_.speed + a * dt;
-    }
-    state_.speed = std::max(0.0, speed);
-    state_.acceleration = a;
+  if (!(dt > 0.0)) return;
+  const double error = target - state_.speed;
+  const double limit = error >= 0.0 ? options_.max_acceleration : options_.max_deceleration;
+  const double wanted =
+      std::copysign(std::min(limit, std::sqrt(2.0 * options_.max_jerk * std::abs(error))), error);
+  double a = state_.acceleration + std::clamp(wanted - state_.acceleration, -options_.max_jerk * dt,
+                                              options_.max_jerk * dt);
+  a = std::clamp(a, -options_.max_deceleration, options_.max_acceleration);
+  double speed = state_.speed + a * dt;
+  if ((error >= 0.0 && speed > target) || (error < 0.0 && speed < target)) {
+    // Arriving: land on the target if the jerk limit allows, else as near as it does.
+    a = std::clamp(error / dt, state_.acceleration - options_.max_jerk * dt,
+                   state_.acceleration + options_.max_jerk * dt);
+    speed = state_.speed + a * dt;
   }
-  return state_;
+  state_.speed = std::max(0.0, speed);
+  state_.acceleration = a;
 }
 
 }  // namespace omniguide::nav

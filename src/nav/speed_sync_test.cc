@@ -17,7 +17,7 @@ robot::SonarScan PersonAt(double gap, robot::Time now) {
   robot::SonarScan scan;
   for (int i : {11, 12}) {
     const robot::SonarMount& m = robot::PioneerSonarRing()[i];
-    const double x = -(gap + robot::kPioneerRearOffset);
+    const double x = -(gap + robot::kPioneerFootprint.rear);
     scan.ranges[i] = (x - m.position_base.x()) / std::cos(m.heading);
     scan.stamps[i] = now;
   }
@@ -62,6 +62,24 @@ struct Walk {
     return sync.Update(PersonAt(gap - swing, now), now, kDt, robot);
   }
 };
+
+TEST(SpeedSyncTest, TheCycleHoldsApplyOnceTheLowestWinning) {
+  SpeedCaps caps;
+  EXPECT_FALSE(caps.lowest());
+  caps.Hold(0.4);
+  caps.Hold(0.7);
+  caps.Hold(0.25);
+  ASSERT_TRUE(caps.lowest());
+  EXPECT_EQ(*caps.lowest(), 0.25);
+  SpeedSync sync(SpeedSyncOptions{});
+  robot::SonarScan nobody;
+  (void)sync.Update(nobody, 0.2, 0.2, 0.0);
+  sync.Apply(caps);
+  EXPECT_EQ(sync.state().speed, 0.25);
+  EXPECT_EQ(sync.state().acceleration, 0.0);
+  sync.Apply(SpeedCaps{});  // no holds: the ramp goes on untouched
+  EXPECT_EQ(sync.state().speed, 0.25);
+}
 
 TEST(SpeedSyncTest, EachRowOfTable61GivesItsCommand) {
   EXPECT_EQ(CommandFor(GapRegion::kNear), SyncCommand::kAccelerate);

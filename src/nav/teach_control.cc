@@ -41,7 +41,7 @@ bool CurbFollowerOptions::IsValid(std::string* error) const {
 
 FollowerDecision CurbFollower::Update(const GuideObservation& observation, double heading) {
   FollowerDecision decision;
-  const double side = options_.curb_on_right ? 1.0 : -1.0;  // +1: curb on the right
+  const double side = SideSign(options_.curb_side);
   if (turning_) {
     const double remaining = WrapAngle(turn_target_ - heading);
     if (std::abs(remaining) > options_.corner_tolerance) {

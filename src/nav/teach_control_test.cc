@@ -32,7 +32,7 @@ TEST(CurbFollowerTest, SteersTowardTheSetDistanceAndParallel) {
   EXPECT_FALSE(on.in_damage_zone);
   // The mirror image for a curb on the left.
   CurbFollowerOptions left;
-  left.curb_on_right = false;
+  left.curb_side = CurbSide::kLeft;
   CurbFollower left_follower{left};
   EXPECT_GT(left_follower.Update(Line(0.0, 1.2), 0.0).command.angular, 0.0);
 }

@@ -1,5 +1,5 @@
-// The as-built (misaligned) two-mirror camera: the exact ray tracer and its oracles (issue 12,
-// item 1). The design's closed forms no longer hold, so each test checks the general path
+// The as-built (misaligned) two-mirror camera: the exact ray tracer and its oracles. The
+// design's closed forms no longer hold, so each test checks the general path
 // against something independent of it: the law of reflection itself, a one-dimensional
 // meridional ray trace where the camera stays rotationally symmetric, or the design where the
 // difference is only a shift of the image.

@@ -24,7 +24,7 @@ bool SegmentHitsBox(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const 
 // Classifies ground points for one camera and body, with the transforms computed once.
 class GroundViewer {
  public:
-  GroundViewer(const TwoMirrorCamera& camera, const RobotBodyBox& body)
+  GroundViewer(const TwoMirrorCamera& camera, const robot::Footprint& body)
       : camera_(camera),
         T_base_cam_(camera.T_base_cam()),
         T_cam_base_(T_base_cam_.inverse()),
@@ -122,7 +122,7 @@ Eigen::Vector2d CoverageMap::CellCentre(int row, int col) const {
   return {half_extent - (row + 0.5) * cell_size, half_extent - (col + 0.5) * cell_size};
 }
 
-GroundView ViewOfGroundPoint(const TwoMirrorCamera& camera, const RobotBodyBox& body,
+GroundView ViewOfGroundPoint(const TwoMirrorCamera& camera, const robot::Footprint& body,
                              const Eigen::Vector2d& ground_base) {
   return GroundViewer(camera, body).View(ground_base);
 }
@@ -192,7 +192,7 @@ Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
   return map;
 }
 
-GroundView ViewOfPoint(const TwoMirrorCamera& camera, const RobotBodyBox& body,
+GroundView ViewOfPoint(const TwoMirrorCamera& camera, const robot::Footprint& body,
                        const Eigen::Vector3d& point_base) {
   return GroundViewer(camera, body).View(point_base);
 }

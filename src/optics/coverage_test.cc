@@ -30,7 +30,7 @@ TEST(CoverageTest, ShippedMountMeetsTheIssueFigures) {
 }
 
 TEST(CoverageTest, ThesisMountHasNoStereoAhead) {
-  // DESIGN.md: at γ = 45° only a band beside the robot is seen by both mirrors.
+  // docs/design.md: at γ = 45° only a band beside the robot is seen by both mirrors.
   TwoMirrorCameraConfig config;
   config.mount.tilt = DegToRad(45.0);
   config.mount.position_base = {0.1, 0.0, 0.45};
@@ -43,7 +43,7 @@ TEST(CoverageTest, ThesisMountHasNoStereoAhead) {
 
 TEST(CoverageTest, ClassifiesGroundPoints) {
   const TwoMirrorCamera camera = *LoadCameraYaml(testing::SourcePath("config/thesis_camera.yaml"));
-  const RobotBodyBox body;
+  const robot::Footprint body;
   EXPECT_EQ(ViewOfGroundPoint(camera, body, {0.0, 0.0}), GroundView::kNone);  // under the robot
   EXPECT_EQ(ViewOfGroundPoint(camera, body, {0.0, 1.2}), GroundView::kBoth);
   // Close beside the robot only Mirror 2 sees the ground (Mirror 1's steep part is hidden).
@@ -103,7 +103,7 @@ TEST(StereoEnvelopeTest, TheShippedMountSeesTheCorridorAheadInStereo) {
   }
   std::printf("ground in stereo from %.1f m; the whole 2 m from %.1f m\n", first_ground,
               envelope->full_height_from_m);
-  // The ground ahead is in stereo from ≈ 1.3 m (issue 11: "stereo ahead starts ≈ 1.3 m out"),
+  // The ground ahead is in stereo from ≈ 1.3 m ("stereo ahead starts ≈ 1.3 m out"),
   // as the ground coverage map says.
   EXPECT_GE(first_ground, 1.0);
   EXPECT_LE(first_ground, 1.5);

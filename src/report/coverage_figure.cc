@@ -22,7 +22,7 @@ std::string Metres(double value) {
 
 }  // namespace
 
-cv::Mat RenderCoverageFigure(const optics::CoverageMap& map, const optics::RobotBodyBox& body,
+cv::Mat RenderCoverageFigure(const optics::CoverageMap& map, const robot::Footprint& body,
                              const CoverageFigureOptions& options) {
   const int side = options.map_pixels;
   const int legend_width = 300;

@@ -27,7 +27,7 @@ const std::vector<int>& GuideFrontPolling() {
 }
 
 const std::array<SonarMount, kSonarCount>& PioneerSonarRing() {
-  // reference/pioneer3dx.md, "SonarUnit n x_mm y_mm heading_deg".
+  // docs/reference/pioneer3dx.md, "SonarUnit n x_mm y_mm heading_deg".
   static const std::array<SonarMount, kSonarCount> ring = [] {
     const double table[kSonarCount][3] = {
         {69, 136, 90},     {114, 119, 50},     {148, 78, 30},     {166, 27, 10},

@@ -25,7 +25,7 @@ void Drive(GuidedPersonModel& person, Pose2& robot, double& time, double speed, 
 TEST(GuidedPersonTest, WalksBehindASlowerRobotNeverCloserThanTheComfortGap) {
   GuidedPerson p;
   p.speed = 1.0;
-  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerRearOffset);
+  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerFootprint.rear);
   EXPECT_NEAR(person.gap(), p.start_gap, 1e-9);
   Pose2 robot;
   double time = 0.0, min_gap = 1e9;
@@ -44,7 +44,7 @@ TEST(GuidedPersonTest, WalksBehindASlowerRobotNeverCloserThanTheComfortGap) {
 TEST(GuidedPersonTest, FallsBehindARobotFasterThanTheyWalk) {
   GuidedPerson p;
   p.speed = 0.7;
-  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerRearOffset);
+  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerFootprint.rear);
   Pose2 robot;
   double time = 0.0;
   Drive(person, robot, time, 1.0, 10.0);
@@ -58,7 +58,7 @@ TEST(GuidedPersonTest, ThePauseSlowAndStepAsideEventsRunAsScripted) {
   p.events = {{std::nullopt, 2.0, PersonEventType::kPause, 3.0, 0.0, 0.0},
               {std::nullopt, 6.0, PersonEventType::kSlow, 4.0, 0.5, 0.0},
               {20.0, std::nullopt, PersonEventType::kStepAside, 4.0, 0.0, 1.2}};
-  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerRearOffset);
+  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerFootprint.rear);
   Pose2 robot;
   double time = 0.0;
   bool paused = false, slowed = false, aside = false, returned = false;
@@ -94,7 +94,7 @@ TEST(GuidedPersonTest, ThePauseSlowAndStepAsideEventsRunAsScripted) {
 TEST(GuidedPersonTest, TwoShanksAtThePersonSwingingWithTheGaitTheNearerOneIsWhatSonarSees) {
   GuidedPerson p;
   const Follower gait;
-  GuidedPersonModel person(p, gait, Pose2{}, robot::kPioneerRearOffset);
+  GuidedPersonModel person(p, gait, Pose2{}, robot::kPioneerFootprint.rear);
   Pose2 robot;
   double time = 0.0;
   double spread_max = 0.0, ahead_max = 0.0;
@@ -125,7 +125,7 @@ TEST(GuidedPersonTest, TwoShanksAtThePersonSwingingWithTheGaitTheNearerOneIsWhat
 
 TEST(GuidedPersonTest, StandsAtTheStartUntilTheRobotSetsOff) {
   GuidedPerson p;
-  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerRearOffset);
+  GuidedPersonModel person(p, Follower{}, Pose2{}, robot::kPioneerFootprint.rear);
   Pose2 robot;
   double time = 0.0;
   Drive(person, robot, time, 0.0, 2.0);  // the robot waits for its person

@@ -69,11 +69,11 @@ double QuadQuad(const Quad& a, const Quad& b) {
 }  // namespace
 
 std::array<Eigen::Vector2d, 4> RobotFootprint(const Pose2& T_world_base) {
-  const double half_length = 0.5 * (robot::kPioneerFrontOffset + robot::kPioneerRearOffset);
+  const double half_length = 0.5 * (robot::kPioneerFootprint.front + robot::kPioneerFootprint.rear);
   const Eigen::Vector2d centre =
       T_world_base *
-      Eigen::Vector2d(0.5 * (robot::kPioneerFrontOffset - robot::kPioneerRearOffset), 0.0);
-  return Rectangle(centre, half_length, robot::kPioneerHalfWidth, T_world_base.yaw);
+      Eigen::Vector2d(0.5 * (robot::kPioneerFootprint.front - robot::kPioneerFootprint.rear), 0.0);
+  return Rectangle(centre, half_length, robot::kPioneerFootprint.half_width, T_world_base.yaw);
 }
 
 double FootprintClearance(const std::array<Eigen::Vector2d, 4>& footprint,

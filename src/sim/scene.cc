@@ -323,9 +323,10 @@ std::vector<Eigen::Vector3d> Checkerboard::InnerCorners() const {
 }
 
 OrientedBox Scene::RobotBody(const Pose2& T_world_base) {
-  // reference/pioneer3dx.md: 511 × 425 mm, front 210 mm and rear 301 mm from the axle; 0.22 m.
-  constexpr float kFront = robot::kPioneerFrontOffset, kRear = robot::kPioneerRearOffset,
-                  kHalfWidth = robot::kPioneerHalfWidth, kHeight = 0.22f;
+  constexpr robot::Footprint kBody = robot::kPioneerFootprint;
+  constexpr float kFront = static_cast<float>(kBody.front), kRear = static_cast<float>(kBody.rear),
+                  kHalfWidth = static_cast<float>(kBody.half_width),
+                  kHeight = static_cast<float>(kBody.height);
   const Eigen::Vector2d centre_base(0.5 * (kFront - kRear), 0.0);
   const Eigen::Vector2d centre = T_world_base * centre_base;
   return OrientedBox::Make(Eigen::Vector3f(centre.x(), centre.y(), 0.5f * kHeight),

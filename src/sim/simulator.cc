@@ -165,8 +165,8 @@ Simulator::Simulator(const World& world, const optics::TwoMirrorCamera& camera,
       pedestrian_appeared_at_(world_.pedestrians.size()) {
   drive_model_.PlaceTruth(options_.start_pose);
   if (options_.guided_person) {
-    person_ = std::make_unique<GuidedPersonModel>(world_.guided_person, world_.follower,
-                                                  options_.start_pose, robot::kPioneerRearOffset);
+    person_ = std::make_unique<GuidedPersonModel>(
+        world_.guided_person, world_.follower, options_.start_pose, robot::kPioneerFootprint.rear);
   }
   UpdateAppearances();
 }

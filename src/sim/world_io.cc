@@ -58,7 +58,7 @@ Expected<double> ReadNonNegativeOr(const Object& object, std::string_view key, d
 }
 
 // Like ReadNonNegativeOr, with an upper bound too (a value beyond it has no meaning, and a
-// huge one overflowed the renderer's radiance into NaN: found by fuzz_world).
+// huge one overflows the renderer's radiance into NaN).
 Expected<double> ReadRangeOr(const Object& object, std::string_view key, double fallback,
                              double high, const std::string& why) {
   double value = 0.0;
@@ -141,8 +141,9 @@ Status ReadCurb(const Object& root, World& world) {
   if (curb->Has("side")) {
     std::string side;
     OMNIGUIDE_ASSIGN_OR_RETURN(side, curb->String("side"));
-    if (side != "left" && side != "right") return curb->Fail("side", "must be left or right");
-    world.curb.side = side == "left" ? CurbSide::kLeft : CurbSide::kRight;
+    const std::optional<CurbSide> parsed = CurbSideFromString(side);
+    if (!parsed) return curb->Fail("side", "must be left or right");
+    world.curb.side = *parsed;
   }
   OMNIGUIDE_ASSIGN_OR_RETURN(world.curb.height,
                              ReadNonNegativeOr(*curb, "height", world.curb.height));
@@ -577,7 +578,7 @@ Status ReadNoise(const Object& root, World& world) {
 
 // The start pose must be where the thesis's GCS puts it (§5.2): on the first segment's
 // offset line at the following distance from the curb, heading +x.
-// faults: (issue 14). Every key optional; see sim::Faults.
+// faults:. Every key optional; see sim::Faults.
 Status ReadFaults(const Object& root, World& world) {
   Expected<Object> faults = root.Child("faults");
   if (!faults) return faults.error();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "omniguide/core/pose.h"
+#include "omniguide/core/statistics.h"
 #include "omniguide/optics/camera_io.h"
 #include "omniguide/sim/simulator.h"
 #include "omniguide/sim/world.h"
@@ -114,7 +115,7 @@ class PerceptionRig {
   /// A pose `curb_distance` from the curb at arc length s, heading `heading` off the route.
   CurbPose PoseAt(double s, double curb_distance, double heading) const {
     const sim::Scene& scene = simulator_->scene();
-    const double side = world_.curb.side == sim::CurbSide::kRight ? 1.0 : -1.0;
+    const double side = SideSign(world_.curb.side);
     const double lateral = scene.curb_inner_lateral() + side * curb_distance;
     CurbPose p;
     const Eigen::Vector2d xy = scene.route().PointAt(s, lateral);
@@ -157,10 +158,6 @@ class PerceptionRig {
   mutable std::unique_ptr<sim::Renderer> renderer_;
 };
 
-inline double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1];
-}
+using omniguide::Percentile;  // NaN for no samples: a check on an empty run fails
 
 }  // namespace omniguide::testing

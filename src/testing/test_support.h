@@ -52,7 +52,7 @@ inline optics::TwoMirrorCamera ThesisCamera() {
   return *optics::TwoMirrorCamera::Create(optics::TwoMirrorCameraConfig{});
 }
 
-/// The thesis camera as issue 12's acceptance builds it: principal point 5 px off, focal length
+/// The thesis camera as the acceptance builds it: principal point 5 px off, focal length
 /// 1 % long, Mirror 2 tilted 0.5° and shifted 1 mm across the axis, Mirror 1 2 mm up the axis.
 inline optics::TwoMirrorCameraConfig AsBuiltThesisConfig() {
   optics::TwoMirrorCameraConfig config;

@@ -337,7 +337,7 @@ void DetectWindow(const cv::Mat& bgr, const Geometry& geometry, const GroundRect
   }
   // Which way along a radial line the sidewalk lies, per mirror, from the window's middle.
   const double x_mid = 0.5 * (ground.x_min + ground.x_max);
-  const double side = options.curb_on_right ? -1.0 : 1.0;
+  const double side = -SideSign(options.curb_side);
   const GroundSegment probe{{x_mid, side * options.band_near, 0.0},
                             {x_mid, side * options.band_far, 0.0}};
   std::optional<RadialScan> probes[2];
@@ -418,7 +418,7 @@ bool GuideLineOptions::IsValid(std::string* error) const {
 }
 
 GroundRectangle LateralGround(const GuideLineOptions& o) {
-  const double side = o.curb_on_right ? -1.0 : 1.0;
+  const double side = -SideSign(o.curb_side);
   const double y0 = side * o.band_near, y1 = side * o.band_far;
   return {o.band_back, o.band_front, std::min(y0, y1), std::max(y0, y1)};
 }
@@ -446,7 +446,7 @@ GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamer
     return result;
   }
   const Geometry geometry(camera);
-  const double side = options.curb_on_right ? -1.0 : 1.0;
+  const double side = -SideSign(options.curb_side);
   if (options.method == GuideLineMethod::kRadial) {
     std::vector<GroundSegment> lateral;
     for (int k = 0; k < options.azimuth_samples; ++k) {

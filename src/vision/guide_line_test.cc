@@ -150,7 +150,7 @@ TEST(GuideLineTest, NoLineWithoutCurbColour) {
     }
   }
   GuideLineOptions left;
-  left.curb_on_right = false;
+  left.curb_side = CurbSide::kLeft;
   for (const double s : rig.StraightArcLengths(3)) {
     if (index++ % testing::SampleStride() != 0) continue;
     const CurbPose truth = rig.PoseAt(s, 1.0, 0.0);

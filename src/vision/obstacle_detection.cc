@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "omniguide/core/statistics.h"
 #include "omniguide/core/units.h"
 
 namespace omniguide::vision {
@@ -28,7 +29,7 @@ struct RunCounter {
 
 }  // namespace
 
-SidewalkStrip StripFromGuideLine(bool found, double gamma, double distance, bool curb_on_right,
+SidewalkStrip StripFromGuideLine(bool found, double gamma, double distance, CurbSide curb_side,
                                  double curb_distance, double width) {
   if (!found) {
     gamma = 0.0;
@@ -37,8 +38,9 @@ SidewalkStrip StripFromGuideLine(bool found, double gamma, double distance, bool
   SidewalkStrip strip;
   strip.slope = std::tan(gamma);
   const double curb = distance / std::cos(gamma), across = width / std::cos(gamma);
-  strip.right = curb_on_right ? -curb : curb - across;
-  strip.left = curb_on_right ? -curb + across : curb;
+  const bool right = curb_side == CurbSide::kRight;
+  strip.right = right ? -curb : curb - across;
+  strip.left = right ? -curb + across : curb;
   return strip;
 }
 
@@ -159,148 +161,197 @@ Expected<ObstacleDetector> ObstacleDetector::Create(const optics::TwoMirrorCamer
   return detector;
 }
 
-Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
-                                                           const PavingColours& sidewalk,
-                                                           const SidewalkStrip& strip) const {
-  const cv::Size expected(camera_.config().width, camera_.config().height);
-  if (bgr.type() != CV_8UC3 || bgr.size() != expected) {
-    return Error::InvalidInput("obstacle detection: expected a " + std::to_string(expected.width) +
-                               "x" + std::to_string(expected.height) + " BGR frame, got " +
-                               std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
+namespace {
+
+// One frame's look along the detector's scans (§6.2.2, Alg. 6.4 Steps 1–4): the paving's
+// brightness this frame, each scan's outline (its foot and top in both mirrors, triangulated),
+// and neighbouring outlines grouped into measured obstacles.
+class FrameLook {
+ public:
+  using Sample = ObstacleDetector::Sample;
+  using Scan = ObstacleDetector::Scan;
+
+  FrameLook(const optics::TwoMirrorCamera& camera, const ObstacleDetectionOptions& options,
+            const std::vector<Scan>& scans, const cv::Mat& frame, const PavingColours& sidewalk,
+            const SidewalkStrip& strip)
+      : camera_(camera),
+        o_(options),
+        scans_(scans),
+        pixels_(frame.ptr<cv::Vec3b>()),
+        sidewalk_(sidewalk),
+        strip_(strip),
+        T_base_cam_(camera.T_base_cam()),
+        R_(T_base_cam_.linear()) {
+    MeasurePaving();
   }
-  const ObstacleDetectionOptions& o = options_;
-  // Frames of the camera's size, continuous (a view of a larger frame is copied once).
-  const cv::Mat frame = bgr.isContinuous() ? bgr : bgr.clone();
-  const cv::Vec3b* pixels = frame.ptr<cv::Vec3b>();
-  const auto bgr_at = [&](const Sample& s) { return pixels[s.offset]; };
-  const auto colour_at = [&](const Sample& s) { return ToHsi(bgr_at(s)); };
-  const auto intensity_of = [](const cv::Vec3b& c) { return (c[0] + c[1] + c[2]) / (3.0 * 255.0); };
+
+  ObstacleDetectionResult Run() const {
+    ObstacleDetectionResult result;
+    std::vector<OutlineScan> outlines(scans_.size());
+    std::vector<bool> has_bottom(scans_.size(), false);
+    for (std::size_t j = 0; j < scans_.size(); ++j) {
+      has_bottom[j] = Outline(scans_[j], outlines[j]);
+      result.scans_with_outline += has_bottom[j];
+    }
+    // Neighbouring scans with bottoms at about the same range are one obstacle.
+    std::size_t j = 0;
+    while (j < scans_.size()) {
+      if (!has_bottom[j]) {
+        ++j;
+        continue;
+      }
+      std::vector<OutlineScan> group{outlines[j]};
+      std::size_t k = j + 1;
+      while (k < scans_.size() && has_bottom[k] &&
+             std::abs(outlines[k].bottom->position.x() - outlines[k - 1].bottom->position.x()) <
+                 o_.group_gap) {
+        group.push_back(outlines[k]);
+        ++k;
+      }
+      j = k;
+      if (static_cast<int>(group.size()) < o_.min_scans) continue;
+      if (std::optional<DetectedObstacle> obstacle = Measure(std::move(group))) {
+        result.obstacles.push_back(std::move(*obstacle));
+      }
+    }
+    return result;
+  }
+
+ private:
+  cv::Vec3b BgrAt(const Sample& s) const { return pixels_[s.offset]; }
+  Hsi ColourAt(const Sample& s) const { return ToHsi(BgrAt(s)); }
+  static double IntensityOf(const cv::Vec3b& c) { return (c[0] + c[1] + c[2]) / (3.0 * 255.0); }
+
   // The paving's brightness in each mirror this frame: the median intensity of each scan's
   // first ground sample in the band that has the paving's chromaticity. Paving's own hue and
   // saturation say nothing about a grey obstacle on grey paving; its brightness does.
-  double paving[2] = {0.0, 0.0};
-  for (int m = 0; m < 2; ++m) {
-    std::vector<double> levels;
-    for (const Scan& scan : scans_) {
-      for (const Sample& s : scan.samples[m]) {
-        if (!s.meets_ground || s.ground.x() < o.near) continue;
-        const cv::Vec3b c = bgr_at(s);
-        if (sidewalk.IsSidewalk(c)) levels.push_back(intensity_of(c));
-        break;
-      }
-    }
-    if (levels.empty()) continue;
-    std::nth_element(levels.begin(), levels.begin() + levels.size() / 2, levels.end());
-    paving[m] = levels[levels.size() / 2];
-  }
-  const auto is_paving = [&](const cv::Vec3b& c, int m) {
-    if (!sidewalk.IsSidewalk(c)) return false;
-    const double intensity = intensity_of(c);
-    return paving[m] <= 0.0 ||
-           (intensity >= o.dark_ratio * paving[m] && intensity <= o.bright_ratio * paving[m]);
-  };
-  // Whether a colour still belongs to the obstacle whose first samples averaged `own`: the
-  // same chromaticity (its faces differ in shading, not in hue and saturation) and not
-  // sidewalk. What lies behind its top (far paving, planting, road, sky) differs in one.
-  const auto same_object = [&](const Hsi& own, const cv::Vec3b& bgr_colour, int m) {
-    if (is_paving(bgr_colour, m)) return false;
-    const Hsi c = ToHsi(bgr_colour);
-    if (std::abs(c.saturation - own.saturation) > o.saturation_tolerance) return false;
-    const bool chromatic = std::min(c.saturation, own.saturation) > o.chromatic_saturation;
-    if (chromatic && std::abs(HueDifference(c.hue, own.hue)) > o.hue_tolerance) return false;
-    const double ratio = (c.intensity + 1e-3) / (own.intensity + 1e-3);
-    return ratio > 1.0 / o.shading_ratio && ratio < o.shading_ratio;
-  };
-  const auto inside_strip = [&](const Eigen::Vector2d& g) {
-    return g.y() >= strip.RightAt(g.x()) + o.edge_margin &&
-           g.y() <= strip.LeftAt(g.x()) - o.edge_margin;
-  };
-  const Pose3 T_base_cam = camera_.T_base_cam();
-  const Eigen::Matrix3d R = T_base_cam.linear();
-  const auto to_base = [&](const optics::StereoPoint& p) {
-    return OutlinePoint{T_base_cam * p.point, R * p.covariance * R.transpose()};
-  };
-
-  ObstacleDetectionResult result;
-  std::vector<OutlineScan> outlines(scans_.size());
-  std::vector<bool> has_bottom(scans_.size(), false);
-  for (std::size_t j = 0; j < scans_.size(); ++j) {
-    const Scan& scan = scans_[j];
-    OutlineScan& outline = outlines[j];
-    outline.azimuth = scan.azimuth;
-    bool found[2] = {false, false}, closed[2] = {false, false};
+  void MeasurePaving() {
     for (int m = 0; m < 2; ++m) {
-      const std::vector<Sample>& samples = scan.samples[m];
-      RunCounter obstacle_run, other_run;
-      int start = -1;
-      Hsi own;
-      for (int i = 0; i < static_cast<int>(samples.size()); ++i) {
-        const Sample& s = samples[i];
-        if (start < 0) {
-          // Looking for a foot: only on the sidewalk strip's ground in the band.
-          if (!s.meets_ground || s.ground.x() > o.far || !inside_strip(s.ground)) break;
-          if (obstacle_run.Push(!is_paving(bgr_at(s), m), o.run_start)) {
-            start = i - o.run_start + 1;
-            // The edge: midway between the last sidewalk sample and the first obstacle one.
-            const cv::Point2f before = samples[std::max(0, start - 1)].pixel;
-            const cv::Point2f first = samples[start].pixel;
-            outline.bottom_pixel[m] = {0.5 * (before.x + first.x), 0.5 * (before.y + first.y)};
-            if (samples[start].ground.x() < o.near) {
-              start = -2;  // the run began before the band: something nearer, not judged here
-              break;
-            }
-            double sin_sum = 0.0, cos_sum = 0.0;
-            for (int r = start; r <= i; ++r) {
-              const Hsi c = colour_at(samples[r]);
-              own.saturation += c.saturation / o.run_start;
-              own.intensity += c.intensity / o.run_start;
-              sin_sum += std::sin(c.hue);
-              cos_sum += std::cos(c.hue);
-            }
-            own.hue = std::atan2(sin_sum, cos_sum);
-            if (own.hue < 0.0) own.hue += 2.0 * kPi;
-          }
-        } else if (other_run.Push(!same_object(own, bgr_at(s), m), o.run_end)) {
-          const int last = i - o.run_end;  // the last obstacle sample
-          const cv::Point2f a = samples[last].pixel, b = samples[last + 1].pixel;
-          outline.top_pixel[m] = {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
-          closed[m] = true;
+      std::vector<double> levels;
+      for (const Scan& scan : scans_) {
+        for (const Sample& s : scan.samples[m]) {
+          if (!s.meets_ground || s.ground.x() < o_.near) continue;
+          const cv::Vec3b c = BgrAt(s);
+          if (sidewalk_.IsSidewalk(c)) levels.push_back(IntensityOf(c));
           break;
         }
       }
-      found[m] = start >= 0;
-      if (found[m] && !closed[m]) {
-        const cv::Point2f last = samples.back().pixel;
-        outline.top_pixel[m] = {last.x, last.y};
+      if (levels.empty()) continue;
+      std::nth_element(levels.begin(), levels.begin() + levels.size() / 2, levels.end());
+      paving_[m] = levels[levels.size() / 2];
+    }
+  }
+  bool IsPaving(const cv::Vec3b& c, int m) const {
+    if (!sidewalk_.IsSidewalk(c)) return false;
+    const double intensity = IntensityOf(c);
+    return paving_[m] <= 0.0 ||
+           (intensity >= o_.dark_ratio * paving_[m] && intensity <= o_.bright_ratio * paving_[m]);
+  }
+  // Whether a colour still belongs to the obstacle whose first samples averaged `own`: the same
+  // chromaticity (its faces differ in shading, not in hue and saturation) and not sidewalk.
+  // What lies behind its top (far paving, planting, road, sky) differs in one.
+  bool SameObject(const Hsi& own, const cv::Vec3b& bgr_colour, int m) const {
+    if (IsPaving(bgr_colour, m)) return false;
+    const Hsi c = ToHsi(bgr_colour);
+    if (std::abs(c.saturation - own.saturation) > o_.saturation_tolerance) return false;
+    const bool chromatic = std::min(c.saturation, own.saturation) > o_.chromatic_saturation;
+    if (chromatic && std::abs(HueDifference(c.hue, own.hue)) > o_.hue_tolerance) return false;
+    const double ratio = (c.intensity + 1e-3) / (own.intensity + 1e-3);
+    return ratio > 1.0 / o_.shading_ratio && ratio < o_.shading_ratio;
+  }
+  bool InsideStrip(const Eigen::Vector2d& g) const {
+    return g.y() >= strip_.RightAt(g.x()) + o_.edge_margin &&
+           g.y() <= strip_.LeftAt(g.x()) - o_.edge_margin;
+  }
+  OutlinePoint ToBase(const optics::StereoPoint& p) const {
+    return OutlinePoint{T_base_cam_ * p.point, R_ * p.covariance * R_.transpose()};
+  }
+
+  // Along one mirror's samples of a scan: the foot (a run of non-paving on the strip's ground
+  // in the band) and the top (where a run stops being the same object). Returns whether a
+  // foot was found; `closed` whether the top was.
+  bool TraceMirror(const Scan& scan, int m, OutlineScan& outline, bool& closed) const {
+    const std::vector<Sample>& samples = scan.samples[m];
+    RunCounter obstacle_run, other_run;
+    int start = -1;
+    Hsi own;
+    for (int i = 0; i < static_cast<int>(samples.size()); ++i) {
+      const Sample& s = samples[i];
+      if (start < 0) {
+        // Looking for a foot: only on the sidewalk strip's ground in the band.
+        if (!s.meets_ground || s.ground.x() > o_.far || !InsideStrip(s.ground)) break;
+        if (obstacle_run.Push(!IsPaving(BgrAt(s), m), o_.run_start)) {
+          start = i - o_.run_start + 1;
+          // The edge: midway between the last sidewalk sample and the first obstacle one.
+          const cv::Point2f before = samples[std::max(0, start - 1)].pixel;
+          const cv::Point2f first = samples[start].pixel;
+          outline.bottom_pixel[m] = {0.5 * (before.x + first.x), 0.5 * (before.y + first.y)};
+          if (samples[start].ground.x() < o_.near) {
+            start = -2;  // the run began before the band: something nearer, not judged here
+            break;
+          }
+          double sin_sum = 0.0, cos_sum = 0.0;
+          for (int r = start; r <= i; ++r) {
+            const Hsi c = ColourAt(samples[r]);
+            own.saturation += c.saturation / o_.run_start;
+            own.intensity += c.intensity / o_.run_start;
+            sin_sum += std::sin(c.hue);
+            cos_sum += std::cos(c.hue);
+          }
+          own.hue = std::atan2(sin_sum, cos_sum);
+          if (own.hue < 0.0) own.hue += 2.0 * kPi;
+        }
+      } else if (other_run.Push(!SameObject(own, BgrAt(s), m), o_.run_end)) {
+        const int last = i - o_.run_end;  // the last obstacle sample
+        const cv::Point2f a = samples[last].pixel, b = samples[last + 1].pixel;
+        outline.top_pixel[m] = {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+        closed = true;
+        break;
       }
     }
-    if (!found[0] || !found[1]) continue;
-    const std::optional<optics::StereoPoint> bottom =
-        camera_.Triangulate(outline.bottom_pixel[0], outline.bottom_pixel[1], o.pixel_sigma);
-    if (!bottom) continue;
-    const OutlinePoint bottom_base = to_base(*bottom);
-    // A foot is on the ground, in the band: anything else was two different things matched.
-    if (std::abs(bottom_base.position.z()) > 0.2 || bottom_base.position.x() < o.near - 0.4 ||
-        bottom_base.position.x() > o.far + 0.6) {
-      continue;
+    const bool found = start >= 0;
+    if (found && !closed) {
+      const cv::Point2f last = samples.back().pixel;
+      outline.top_pixel[m] = {last.x, last.y};
     }
-    // The foot is on the ground: where Mirror 1's ray (the finer of the two) meets z = 0 is
-    // the better place for it than the triangulation, whose range σ grows as the distance
-    // squared (11.8 cm at 3 m). The stereo point stays the check above that it is a foot.
-    const auto ground_hit = [&](const Eigen::Vector2d& pixel) -> std::optional<Eigen::Vector3d> {
-      const std::optional<optics::MirrorRay> ray = camera_.BackProject(pixel, MirrorId::kMirror1);
-      if (!ray) return std::nullopt;
-      const Eigen::Vector3d origin = T_base_cam * ray->origin, direction = R * ray->direction;
-      if (direction.z() > -1e-6) return std::nullopt;
-      return origin - (origin.z() / direction.z()) * direction;
-    };
-    const std::optional<Eigen::Vector3d> foot = ground_hit(outline.bottom_pixel[0]);
+    return found;
+  }
+
+  // Where Mirror 1's ray through `pixel` meets the ground (base frame).
+  std::optional<Eigen::Vector3d> GroundHit(const Eigen::Vector2d& pixel) const {
+    const std::optional<optics::MirrorRay> ray = camera_.BackProject(pixel, MirrorId::kMirror1);
+    if (!ray) return std::nullopt;
+    const Eigen::Vector3d origin = T_base_cam_ * ray->origin, direction = R_ * ray->direction;
+    if (direction.z() > -1e-6) return std::nullopt;
+    return origin - (origin.z() / direction.z()) * direction;
+  }
+
+  // One scan's outline: both mirrors' foot and top, the foot placed on the ground, the top
+  // triangulated where both mirrors closed it. Returns whether the scan has a foot.
+  bool Outline(const Scan& scan, OutlineScan& outline) const {
+    outline.azimuth = scan.azimuth;
+    bool found[2] = {false, false}, closed[2] = {false, false};
+    for (int m = 0; m < 2; ++m) found[m] = TraceMirror(scan, m, outline, closed[m]);
+    if (!found[0] || !found[1]) return false;
+    const std::optional<optics::StereoPoint> bottom =
+        camera_.Triangulate(outline.bottom_pixel[0], outline.bottom_pixel[1], o_.pixel_sigma);
+    if (!bottom) return false;
+    const OutlinePoint bottom_base = ToBase(*bottom);
+    // A foot is on the ground, in the band: anything else was two different things matched.
+    if (std::abs(bottom_base.position.z()) > 0.2 || bottom_base.position.x() < o_.near - 0.4 ||
+        bottom_base.position.x() > o_.far + 0.6) {
+      return false;
+    }
+    // The foot is on the ground: where Mirror 1's ray (the finer of the two) meets z = 0 is the
+    // better place for it than the triangulation, whose range σ grows as the distance squared
+    // (11.8 cm at 3 m). The stereo point stays the check above that it is a foot.
+    const std::optional<Eigen::Vector3d> foot = GroundHit(outline.bottom_pixel[0]);
     if (foot) {
       OutlinePoint on_ground{*foot, Eigen::Matrix3d::Zero()};
       for (const Eigen::Vector2d& step : {Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(0.0, 1.0)}) {
-        const std::optional<Eigen::Vector3d> moved = ground_hit(outline.bottom_pixel[0] + step);
+        const std::optional<Eigen::Vector3d> moved = GroundHit(outline.bottom_pixel[0] + step);
         if (!moved) continue;
-        const Eigen::Vector3d d = (*moved - *foot) * o.pixel_sigma;
+        const Eigen::Vector3d d = (*moved - *foot) * o_.pixel_sigma;
         on_ground.covariance += d * d.transpose();
       }
       outline.bottom = on_ground;
@@ -310,39 +361,53 @@ Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
     outline.top_open = !closed[0] || !closed[1];
     if (!outline.top_open) {
       const std::optional<optics::StereoPoint> top =
-          camera_.Triangulate(outline.top_pixel[0], outline.top_pixel[1], o.pixel_sigma);
-      // The same azimuth's top lies above its foot and not far behind it; an edge scan can
-      // pair a side face in one mirror with the background in the other.
-      const OutlinePoint top_base = top ? to_base(*top) : OutlinePoint{};
+          camera_.Triangulate(outline.top_pixel[0], outline.top_pixel[1], o_.pixel_sigma);
+      // The same azimuth's top lies above its foot and not far behind it; an edge scan can pair
+      // a side face in one mirror with the background in the other.
+      const OutlinePoint top_base = top ? ToBase(*top) : OutlinePoint{};
       const Eigen::Vector3d rise = top_base.position - outline.bottom->position;
-      if (top && rise.z() > 0.0 && rise.x() > -o.top_consistency && rise.x() < o.max_depth &&
-          std::abs(rise.y()) < o.top_consistency) {
+      if (top && rise.z() > 0.0 && rise.x() > -o_.top_consistency && rise.x() < o_.max_depth &&
+          std::abs(rise.y()) < o_.top_consistency) {
         outline.top = top_base;
       } else if (!top) {
         outline.top_open = true;
       }
     }
-    has_bottom[j] = true;
-    ++result.scans_with_outline;
+    return true;
   }
 
-  // Neighbouring scans with bottoms at about the same range are one obstacle.
-  std::size_t j = 0;
-  while (j < scans_.size()) {
-    if (!has_bottom[j]) {
-      ++j;
-      continue;
+  // The top above what both mirrors see: the height at least that of the highest point both
+  // still saw (their scans' last samples) at the obstacle's distance, above the mean foot.
+  double HeightBound(const std::vector<OutlineScan>& group,
+                     const std::vector<OutlinePoint>& bottom) const {
+    std::vector<double> bounds;
+    for (const OutlineScan& s : group) {
+      if (!s.top_open) continue;
+      double lowest = 1e9;
+      for (int mm = 0; mm < 2; ++mm) {
+        const std::optional<optics::MirrorRay> ray =
+            camera_.BackProject(s.top_pixel[mm], kMirrors[mm]);
+        if (!ray) continue;
+        const Eigen::Vector3d origin = T_base_cam_ * ray->origin;
+        const Eigen::Vector3d direction = R_ * ray->direction;
+        const double horizontal = direction.head<2>().norm();
+        const double reach = (s.bottom->position.head<2>() - origin.head<2>()).norm();
+        if (horizontal > 1e-9) {
+          lowest = std::min(lowest, origin.z() + direction.z() * reach / horizontal);
+        }
+      }
+      if (lowest < 1e8) bounds.push_back(lowest);
     }
-    std::vector<OutlineScan> group{outlines[j]};
-    std::size_t k = j + 1;
-    while (k < scans_.size() && has_bottom[k] &&
-           std::abs(outlines[k].bottom->position.x() - outlines[k - 1].bottom->position.x()) <
-               o.group_gap) {
-      group.push_back(outlines[k]);
-      ++k;
-    }
-    j = k;
-    if (static_cast<int>(group.size()) < o.min_scans) continue;
+    double foot_z = 0.0;
+    for (const OutlinePoint& p : bottom) foot_z += p.position.z() / bottom.size();
+    if (bounds.empty()) return 0.0;
+    std::nth_element(bounds.begin(), bounds.begin() + bounds.size() / 2, bounds.end());
+    return std::max(0.0, bounds[bounds.size() / 2] - foot_z);
+  }
+
+  // A group of neighbouring outlines measured as one obstacle (Eq. 6.1–6.2 as corrected):
+  // none when the measurement fails.
+  std::optional<DetectedObstacle> Measure(std::vector<OutlineScan> group) const {
     DetectedObstacle obstacle;
     // The first and last scans straddle the obstacle's side edges (mixed pixels, a side face
     // in one mirror only): their feet give the lateral extent, not the distance.
@@ -353,76 +418,70 @@ Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
       const OutlineScan& s = group[i];
       y_min = std::min(y_min, s.bottom->position.y());
       y_max = std::max(y_max, s.bottom->position.y());
-
       const bool edge = i == 0 || i + 1 == group.size();
       if (!edge) bottom.push_back(*s.bottom);
       if (s.top) top.push_back(*s.top);
       open += s.top_open;
     }
     obstacle.height_open = 2 * open >= static_cast<int>(group.size()) ||
-                           static_cast<int>(top.size()) < o.measure.min_points_per_portion;
+                           static_cast<int>(top.size()) < o_.measure.min_points_per_portion;
     if (!obstacle.height_open) {
-      Expected<ObstacleMeasurement> measured = MeasureObstacle(top, bottom, o.measure);
-      if (!measured) continue;
+      Expected<ObstacleMeasurement> measured = MeasureObstacle(top, bottom, o_.measure);
+      if (!measured) return std::nullopt;
       obstacle.measurement = *measured;
     } else {
-      // The top is above what both mirrors see: D₀ and the extent from the feet, the height
-      // at least that of the highest point both still saw (their scans' last samples) at the
-      // obstacle's distance.
+      // D₀ and the extent from the feet; the height a lower bound.
+      Expected<ObstacleMeasurement> from_feet = MeasureObstacle(bottom, bottom, o_.measure);
+      if (!from_feet) return std::nullopt;
       ObstacleMeasurement& m = obstacle.measurement;
-      Expected<ObstacleMeasurement> from_feet = MeasureObstacle(bottom, bottom, o.measure);
-      if (!from_feet) continue;
       m = *from_feet;
-      std::vector<double> bounds;
-      for (const OutlineScan& s : group) {
-        if (!s.top_open) continue;
-        double lowest = 1e9;
-        for (int mm = 0; mm < 2; ++mm) {
-          const std::optional<optics::MirrorRay> ray =
-              camera_.BackProject(s.top_pixel[mm], kMirrors[mm]);
-          if (!ray) continue;
-          const Eigen::Vector3d origin = T_base_cam * ray->origin;
-          const Eigen::Vector3d direction = R * ray->direction;
-          const double horizontal = direction.head<2>().norm();
-          const double reach = (s.bottom->position.head<2>() - origin.head<2>()).norm();
-          if (horizontal > 1e-9) {
-            lowest = std::min(lowest, origin.z() + direction.z() * reach / horizontal);
-          }
-        }
-        if (lowest < 1e8) bounds.push_back(lowest);
-      }
-      double foot_z = 0.0;
-      for (const OutlinePoint& p : bottom) foot_z += p.position.z() / bottom.size();
-      m.height = 0.0;
-      if (!bounds.empty()) {
-        std::nth_element(bounds.begin(), bounds.begin() + bounds.size() / 2, bounds.end());
-        m.height = std::max(0.0, bounds[bounds.size() / 2] - foot_z);
-      }
+      m.height = HeightBound(group, bottom);
       m.depth = 0.0;
       m.flat = false;
     }
     // The extent over every scan's foot: ERRATA 14's extent of the outline, on the portion
-    // that lies on the ground (adding the tops made it 4-10 cm too wide: their lateral
-    // scatter at the side edges; a back corner that no foot shows is missed instead).
+    // that lies on the ground (adding the tops made it 4-10 cm too wide: their lateral scatter
+    // at the side edges; a back corner that no foot shows is missed instead).
     obstacle.measurement.y_right = y_min;
     obstacle.measurement.y_left = y_max;
-    // D₀: the nearest face, not the mean foot (Eq. 6.1's x̄_B lies behind the nearest corner
-    // of a box turned to the robot or of a cylinder's front arc): a low percentile of the feet,
+    // D₀: the nearest face, not the mean foot (Eq. 6.1's x̄_B lies behind the nearest corner of
+    // a box turned to the robot or of a cylinder's front arc): a low percentile of the feet,
     // which one noisy foot does not move.
-    {
-      std::vector<double> feet_x;
-      std::vector<double> feet_sigma;
-      for (const OutlinePoint& p : bottom) feet_x.push_back(p.position.x());
-      const std::size_t at = static_cast<std::size_t>(o.nearest_percentile * (feet_x.size() - 1));
-      std::nth_element(feet_x.begin(), feet_x.begin() + at, feet_x.end());
-      obstacle.measurement.nearest_distance = feet_x[at];
-      obstacle.measurement.nearest_distance_sigma = std::sqrt(bottom[0].covariance(0, 0));
-    }
-    obstacle.blocking = BlocksCorridor(obstacle.measurement, o.corridor_half_width);
+    std::vector<double> feet_x;
+    for (const OutlinePoint& p : bottom) feet_x.push_back(p.position.x());
+    obstacle.measurement.nearest_distance =
+        Percentile(feet_x, o_.nearest_percentile, PercentileRule::kLowerIndex);
+    obstacle.measurement.nearest_distance_sigma = std::sqrt(bottom[0].covariance(0, 0));
+    obstacle.blocking = BlocksCorridor(obstacle.measurement, o_.corridor_half_width);
     obstacle.scans = std::move(group);
-    result.obstacles.push_back(std::move(obstacle));
+    return obstacle;
   }
-  return result;
+
+  const optics::TwoMirrorCamera& camera_;
+  const ObstacleDetectionOptions& o_;
+  const std::vector<Scan>& scans_;
+  const cv::Vec3b* pixels_;
+  const PavingColours& sidewalk_;
+  const SidewalkStrip& strip_;
+  const Pose3 T_base_cam_;
+  const Eigen::Matrix3d R_;
+  double paving_[2] = {0.0, 0.0};
+};
+
+}  // namespace
+
+Expected<ObstacleDetectionResult> ObstacleDetector::Detect(const cv::Mat& bgr,
+                                                           const PavingColours& sidewalk,
+                                                           const SidewalkStrip& strip) const {
+  const cv::Size expected(camera_.config().width, camera_.config().height);
+  if (bgr.type() != CV_8UC3 || bgr.size() != expected) {
+    return Error::InvalidInput("obstacle detection: expected a " + std::to_string(expected.width) +
+                               "x" + std::to_string(expected.height) + " BGR frame, got " +
+                               std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
+  }
+  // Frames of the camera's size, continuous (a view of a larger frame is copied once).
+  const cv::Mat frame = bgr.isContinuous() ? bgr : bgr.clone();
+  return FrameLook(camera_, options_, scans_, frame, sidewalk, strip).Run();
 }
 
 Expected<ObstacleMemory> ObstacleMemory::Create(const ObstacleDetector& detector,
@@ -433,10 +492,10 @@ Expected<ObstacleMemory> ObstacleMemory::Create(const ObstacleDetector& detector
                         options);
 }
 
-Status ObstacleMemory::Update(const Pose2& T_odom_base, double time,
+Status ObstacleMemory::Update(const Pose2& T_map_base, double time,
                               ObstacleDetectionResult* result) {
-  if (!std::isfinite(T_odom_base.x) || !std::isfinite(T_odom_base.y) ||
-      !std::isfinite(T_odom_base.yaw) || !std::isfinite(time)) {
+  if (!std::isfinite(T_map_base.x) || !std::isfinite(T_map_base.y) ||
+      !std::isfinite(T_map_base.yaw) || !std::isfinite(time)) {
     return Error::InvalidInput("obstacle memory: non-finite pose or time");
   }
   if (any_update_ && !(time - last_update_ <= options_.max_gap && time >= last_update_)) {
@@ -444,7 +503,7 @@ Status ObstacleMemory::Update(const Pose2& T_odom_base, double time,
   }
   any_update_ = true;
   last_update_ = time;
-  const Pose2 T_base_odom = T_odom_base.inverse();
+  const Pose2 T_base_map = T_map_base.inverse();
   // A ground point's CCS azimuth (the scans' atan2(X, Y)) and its distance from the axis.
   const auto in_camera = [&](const Eigen::Vector2d& base) {
     const Eigen::Vector3d c = T_cam_base_ * Eigen::Vector3d(base.x(), base.y(), 0.0);
@@ -462,7 +521,7 @@ Status ObstacleMemory::Update(const Pose2& T_odom_base, double time,
     }
     for (Foot& foot : feet_) {
       if (foot.seen < 0.0 || time - foot.seen > options_.max_age) continue;
-      const Eigen::Vector2d base = T_base_odom * foot.odom;
+      const Eigen::Vector2d base = T_base_map * foot.p_map;
       const auto [azimuth, distance] = in_camera(base);
       const double at = std::remainder(azimuth - scans[0].azimuth, 2.0 * kPi);
       // Just beyond the first or last scan counts too: a side face seen nearly edge-on shows
@@ -486,7 +545,7 @@ Status ObstacleMemory::Update(const Pose2& T_odom_base, double time,
     }
     obstacle.blocking = BlocksCorridor(obstacle.measurement, corridor_half_width_);
     for (const OutlineScan& scan : scans) {
-      kept.push_back({T_odom_base * Eigen::Vector2d(scan.bottom->position.head<2>()), time});
+      kept.push_back({T_map_base * Eigen::Vector2d(scan.bottom->position.head<2>()), time});
     }
   }
   feet_ = std::move(kept);

@@ -1,5 +1,5 @@
 // Obstacles measured from rendered frames of the shipped camera on straight_short, against the
-// simulator's truth (issue 11's measurement acceptance, on a sample of its cases).
+// simulator's truth (the measurement's acceptance figures, on a sample of cases).
 #include "omniguide/vision/obstacle_detection.h"
 
 #include <gtest/gtest.h>

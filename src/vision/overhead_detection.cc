@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <unordered_map>
 
+#include "omniguide/core/statistics.h"
+
 namespace omniguide::vision {
 namespace {
 
@@ -25,12 +27,6 @@ float Bilinear(const cv::Mat& grid, double col, double row) {
   const float* bottom = grid.ptr<float>(r + 1);
   return (1.0f - fr) * ((1.0f - fc) * top[c] + fc * top[c + 1]) +
          fr * ((1.0f - fc) * bottom[c] + fc * bottom[c + 1]);
-}
-
-double Percentile(std::vector<double> values, double q) {
-  const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
-  return values[k];
 }
 
 }  // namespace
@@ -168,7 +164,22 @@ bool OverheadDetector::GridOf(const Eigen::Vector3d& direction, double* col, dou
   return *col >= 0.0 && *col < cols_ - 1 && *row >= 1.0 && *row < rows_ - 2;
 }
 
-Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose2& T_odom_base,
+struct OverheadDetector::CurveStep {
+  double col, row, log_range;
+};
+
+// What matching this frame's edges against the older view needs, once a frame.
+struct OverheadDetector::Epipolar {
+  const View& older;
+  const View& middle;
+  Pose2 T_middle_now, T_map_base;
+  Eigen::Matrix2d R;  ///< of T_older_now
+  Eigen::Vector2d t;  ///< of T_older_now
+  Eigen::Vector2d origin_xy;
+  double log_near, log_far;
+};
+
+Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose2& T_map_base,
                                                   double time) {
   const optics::TwoMirrorCameraConfig& config = camera_.config();
   if (bgr.type() != CV_8UC3 || bgr.cols != config.width || bgr.rows != config.height) {
@@ -176,13 +187,32 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
         fmt::format("overhead detection: the frame is {}x{} (type {}), the camera's is {}x{} BGR",
                     bgr.cols, bgr.rows, bgr.type(), config.width, config.height));
   }
-  if (!std::isfinite(T_odom_base.x) || !std::isfinite(T_odom_base.y) ||
-      !std::isfinite(T_odom_base.yaw) || !std::isfinite(time)) {
+  if (!std::isfinite(T_map_base.x) || !std::isfinite(T_map_base.y) ||
+      !std::isfinite(T_map_base.yaw) || !std::isfinite(time)) {
     return Error::InvalidInput("overhead detection: the odometer pose or time is not finite");
   }
   ++frame_;
   OverheadResult result;
+  View view = MakeView(bgr, T_map_base);
+  const View* older = OlderView(T_map_base);
+  const View* middle = nullptr;
+  if (older) {
+    result.baseline = (T_map_base.translation() - older->T_map_base.translation()).norm();
+    middle = MiddleView(*older, result.baseline);
+  }
+  if (older && middle) MatchEdges(view, *older, *middle, T_map_base, time, result);
+  ForgetStale(T_map_base, time);
+  // Keep the views within max_baseline of this one (and this one).
+  std::erase_if(views_, [&](const View& v) {
+    return (T_map_base.translation() - v.T_map_base.translation()).norm() > options_.max_baseline;
+  });
+  views_.push_back(std::move(view));
+  result.obstacles = Cluster(T_map_base);
+  return result;
+}
 
+OverheadDetector::View OverheadDetector::MakeView(const cv::Mat& bgr,
+                                                  const Pose2& T_map_base) const {
   // The grid's grey levels and their vertical gradient (0 where a neighbour is not seen).
   cv::Mat sampled;
   cv::remap(bgr, sampled, map_fixed_, map_fraction_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
@@ -195,7 +225,7 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
     }
   }
   View view;
-  view.T_odom_base = T_odom_base;
+  view.T_map_base = T_map_base;
   view.gradient = cv::Mat(rows_, cols_, CV_32F, cv::Scalar(0.0f));
   for (int r = 2; r + 2 < rows_; ++r) {
     const float* up = grey.ptr<float>(r + 1);
@@ -209,205 +239,210 @@ Expected<OverheadResult> OverheadDetector::Update(const cv::Mat& bgr, const Pose
       if (v_up[c] && v_down[c]) g[c] = up[c] - down[c];
     }
   }
+  return view;
+}
 
+const OverheadDetector::View* OverheadDetector::OlderView(const Pose2& T_map_base) const {
   // The older view to match: the oldest kept (all are within max_baseline), at least
-  // min_baseline back and not turned too far. The range's resolution grows with the
-  // baseline: along an edge's ray ρ, the older elevation moves by tan e₂ · b / (ρ + b)² per m
-  // of ρ, 0.07° per m at b = 0.7 m and 8 m, but 0.5° at b = 2 m and 5 m.
-  const View* older = nullptr;
+  // min_baseline back and not turned too far. The range's resolution grows with the baseline:
+  // along an edge's ray ρ, the older elevation moves by tan e₂ · b / (ρ + b)² per m of ρ,
+  // 0.07° per m at b = 0.7 m and 8 m, but 0.5° at b = 2 m and 5 m.
   const auto usable = [&](const View& v) {
-    const double baseline = (T_odom_base.translation() - v.T_odom_base.translation()).norm();
+    const double baseline = (T_map_base.translation() - v.T_map_base.translation()).norm();
     return baseline >= options_.min_baseline && baseline <= options_.max_baseline &&
-           std::abs(WrapAngle(T_odom_base.yaw - v.T_odom_base.yaw)) <= options_.max_turn;
+           std::abs(WrapAngle(T_map_base.yaw - v.T_map_base.yaw)) <= options_.max_turn;
   };
-  if (const auto oldest = std::find_if(views_.begin(), views_.end(), usable);
-      oldest != views_.end()) {
-    // The newest view taken at that place (the views are oldest first, so those taken
-    // standing there follow it).
-    const Eigen::Vector2d place = oldest->T_odom_base.translation();
-    older = &*oldest;
-    for (auto next = std::next(oldest); next != views_.end(); ++next) {
-      if ((next->T_odom_base.translation() - place).norm() > options_.same_place) break;
-      if (usable(*next)) older = &*next;
-    }
-    result.baseline = (T_odom_base.translation() - older->T_odom_base.translation()).norm();
+  const auto oldest = std::find_if(views_.begin(), views_.end(), usable);
+  if (oldest == views_.end()) return nullptr;
+  // The newest view taken at that place (the views are oldest first, so those taken standing
+  // there follow it).
+  const Eigen::Vector2d place = oldest->T_map_base.translation();
+  const View* older = &*oldest;
+  for (auto next = std::next(oldest); next != views_.end(); ++next) {
+    if ((next->T_map_base.translation() - place).norm() > options_.same_place) break;
+    if (usable(*next)) older = &*next;
   }
-  // And a view between the two, nearest halfway: a match must show there too (three views
-  // agree), which a wrong match along the older view's curve seldom does.
-  const View* middle = nullptr;
-  if (older) {
-    double best = 1e9;
-    for (const View& v : views_) {
-      const double from_older =
-          (v.T_odom_base.translation() - older->T_odom_base.translation()).norm();
-      const double off = std::abs(from_older - 0.5 * result.baseline);
-      if (&v != older && off < best) {
-        best = off;
-        middle = &v;
-      }
-    }
-  }
+  return older;
+}
 
+const OverheadDetector::View* OverheadDetector::MiddleView(const View& older,
+                                                           double baseline) const {
+  // A view between the two, nearest halfway: a match must show there too (three views agree),
+  // which a wrong match along the older view's curve seldom does.
+  const View* middle = nullptr;
+  double best = 1e9;
+  for (const View& v : views_) {
+    const double from_older = (v.T_map_base.translation() - older.T_map_base.translation()).norm();
+    const double off = std::abs(from_older - 0.5 * baseline);
+    if (&v != &older && off < best) {
+      best = off;
+      middle = &v;
+    }
+  }
+  return middle;
+}
+
+void OverheadDetector::MatchEdges(const View& view, const View& older, const View& middle,
+                                  const Pose2& T_map_base, double time, OverheadResult& result) {
   // Edges now, each searched for along its epipolar curve in the older view.
-  const double threshold = options_.edge_threshold;
-  if (older && middle) {
-    const Pose2 T_middle_now = middle->T_odom_base.inverse() * T_odom_base;
-    const Pose2 T_older_now = older->T_odom_base.inverse() * T_odom_base;
-    const Eigen::Matrix2d R = T_older_now.rotation();
-    const Eigen::Vector2d t = T_older_now.translation();
-    const Eigen::Vector2d origin_xy = origin_base_.head<2>();
-    constexpr int kCoarse = 24;
-    constexpr double kCurveStep = 0.5;  // range samples; the curve is densified between them
-    const double log_near = std::log(options_.near), log_far = std::log(options_.far);
-    struct Step {
-      double col, row, log_range;
-    };
-    std::vector<Step> curve;
-    std::vector<float> score;
-    for (int c = 0; c < cols_; ++c) {
-      const double bearing = bearing0_ + c * options_.bearing_step;
-      for (int r = 2; r + 2 < rows_; ++r) {
-        const float g = view.gradient.at<float>(r, c);
-        const float a = std::abs(g);
-        if (a < threshold || a < std::abs(view.gradient.at<float>(r - 1, c)) ||
-            a <= std::abs(view.gradient.at<float>(r + 1, c))) {
-          continue;
-        }
-        ++result.edges;
-        const float polarity = g > 0 ? 1.0f : -1.0f;  // the match must be the same kind of edge
-        // Sub-row peak (parabola through |g| at r−1, r, r+1).
-        const double gm = std::abs(view.gradient.at<float>(r - 1, c));
-        const double gp = std::abs(view.gradient.at<float>(r + 1, c));
-        const double denominator = gm - 2.0 * a + gp;
-        const double sub = denominator < 0.0 ? 0.5 * (gm - gp) / denominator : 0.0;
-        const double elevation = elevation0_ + (r + sub) * elevation_step_;
-        const Eigen::Vector3d direction = BaseDirection(bearing, elevation);
-        const Eigen::Vector2d horizontal = direction.head<2>() / direction.head<2>().norm();
-        const double rise = std::tan(elevation);
-        // The curve, densified to ≤ kCurveStep cell per step between coarse range samples (an
-        // edge's response is ≈ 3 rows wide: the peak is interpolated below).
-        const auto older_cell = [&](double log_range, Step* step) {
-          const double range = std::exp(log_range);
-          const Eigen::Vector2d p_now = origin_xy + range * horizontal;
-          step->log_range = log_range;
-          return GridOfPoint(R * p_now + t, range * rise, &step->col, &step->row);
-        };
-        // Only the ranges that put the edge in the height band.
-        const double lowest = std::max(
-            log_near, std::log(std::max(1e-3, (options_.min_height - origin_base_.z()) / rise)));
-        const double highest =
-            std::min(log_far, std::log((options_.max_height - origin_base_.z()) / rise));
-        if (!(highest > lowest)) continue;
-        curve.clear();
-        Step previous{};
-        bool previous_ok = false;
-        for (int k = 0; k <= kCoarse; ++k) {
-          Step s{};
-          const bool ok = older_cell(highest + (lowest - highest) * k / kCoarse, &s);
-          if (ok && previous_ok) {
-            const double cells =
-                std::max(std::abs(s.col - previous.col), std::abs(s.row - previous.row));
-            const int n = std::max(1, static_cast<int>(std::ceil(cells / kCurveStep)));
-            for (int i = 1; i <= n; ++i) {
-              const double f = static_cast<double>(i) / n;
-              curve.push_back({previous.col + f * (s.col - previous.col),
-                               previous.row + f * (s.row - previous.row),
-                               previous.log_range + f * (s.log_range - previous.log_range)});
-            }
-          } else if (ok) {
-            curve.push_back(s);
-          }
-          previous = s;
-          previous_ok = ok;
-        }
-        if (curve.size() < 3) continue;
-        // The best same-polarity response along the curve, and the best other peak.
-        score.resize(curve.size());
-        for (std::size_t i = 0; i < curve.size(); ++i) {
-          score[i] = Bilinear(older->gradient, curve[i].col, curve[i].row) * polarity;
-        }
-        std::size_t best = 0;
-        for (std::size_t i = 1; i < score.size(); ++i) {
-          if (score[i] > score[best]) best = i;
-        }
-        if (best == 0 || best + 1 >= score.size()) continue;
-        if (score[best] < options_.match_ratio * a || score[best] * options_.match_ratio > a) {
-          continue;
-        }
-        float second = 0.0f;
-        for (std::size_t i = 1; i + 1 < score.size(); ++i) {
-          const bool peak = score[i] >= score[i - 1] && score[i] >= score[i + 1];
-          // Another peak: more than 2 cells along the curve from the best.
-          if (peak &&
-              std::abs(curve[i].row - curve[best].row) + std::abs(curve[i].col - curve[best].col) >
-                  2.0) {
-            second = std::max(second, score[i]);
-          }
-        }
-        if (second > options_.ambiguity_ratio * score[best]) continue;
-        const double sm = score[best - 1], s0 = score[best], sp = score[best + 1];
-        const double curvature = sm - 2.0 * s0 + sp;
-        const double shift = curvature < 0.0 ? 0.5 * (sm - sp) / curvature : 0.0;
-        const double step_log = shift >= 0.0 ? curve[best + 1].log_range - curve[best].log_range
-                                             : curve[best].log_range - curve[best - 1].log_range;
-        const double range = std::exp(curve[best].log_range + shift * step_log);
-        const double z = origin_base_.z() + range * rise;
-        if (z < options_.min_height || z > options_.max_height) continue;
-        const Eigen::Vector2d base_xy = origin_xy + range * horizontal;
-        double middle_col = 0.0, middle_row = 0.0;
-        if (!GridOfPoint(T_middle_now * base_xy, range * rise, &middle_col, &middle_row) ||
-            Bilinear(middle->gradient, middle_col, middle_row) * polarity <
-                options_.match_ratio * a) {
-          continue;
-        }
-        const Eigen::Vector2d odom_xy = T_odom_base * base_xy;
-        points_.push_back({Eigen::Vector3d(odom_xy.x(), odom_xy.y(), z), time, frame_});
+  const Pose2 T_older_now = older.T_map_base.inverse() * T_map_base;
+  const Epipolar e{older,
+                   middle,
+                   middle.T_map_base.inverse() * T_map_base,
+                   T_map_base,
+                   T_older_now.rotation(),
+                   T_older_now.translation(),
+                   origin_base_.head<2>(),
+                   std::log(options_.near),
+                   std::log(options_.far)};
+  std::vector<CurveStep> curve;
+  std::vector<float> score;
+  for (int c = 0; c < cols_; ++c) {
+    for (int r = 2; r + 2 < rows_; ++r) {
+      const float g = view.gradient.at<float>(r, c);
+      const float a = std::abs(g);
+      if (a < options_.edge_threshold || a < std::abs(view.gradient.at<float>(r - 1, c)) ||
+          a <= std::abs(view.gradient.at<float>(r + 1, c))) {
+        continue;
+      }
+      ++result.edges;
+      if (const std::optional<Eigen::Vector3d> point = MatchEdge(e, view, c, r, curve, score)) {
+        points_.push_back({*point, time, frame_});
         ++result.triangulated;
       }
     }
   }
+}
 
+std::optional<Eigen::Vector3d> OverheadDetector::MatchEdge(const Epipolar& e, const View& view,
+                                                           int c, int r,
+                                                           std::vector<CurveStep>& curve,
+                                                           std::vector<float>& score) const {
+  constexpr int kCoarse = 24;
+  constexpr double kCurveStep = 0.5;  // range samples; the curve is densified between them
+  const double bearing = bearing0_ + c * options_.bearing_step;
+  const float g = view.gradient.at<float>(r, c);
+  const float a = std::abs(g);
+  const float polarity = g > 0 ? 1.0f : -1.0f;  // the match must be the same kind of edge
+  // Sub-row peak (parabola through |g| at r−1, r, r+1).
+  const double gm = std::abs(view.gradient.at<float>(r - 1, c));
+  const double gp = std::abs(view.gradient.at<float>(r + 1, c));
+  const double denominator = gm - 2.0 * a + gp;
+  const double sub = denominator < 0.0 ? 0.5 * (gm - gp) / denominator : 0.0;
+  const double elevation = elevation0_ + (r + sub) * elevation_step_;
+  const Eigen::Vector3d direction = BaseDirection(bearing, elevation);
+  const Eigen::Vector2d horizontal = direction.head<2>() / direction.head<2>().norm();
+  const double rise = std::tan(elevation);
+  // The curve, densified to ≤ kCurveStep cell per step between coarse range samples (an
+  // edge's response is ≈ 3 rows wide: the peak is interpolated below).
+  const auto older_cell = [&](double log_range, CurveStep* step) {
+    const double range = std::exp(log_range);
+    const Eigen::Vector2d p_now = e.origin_xy + range * horizontal;
+    step->log_range = log_range;
+    return GridOfPoint(e.R * p_now + e.t, range * rise, &step->col, &step->row);
+  };
+  // Only the ranges that put the edge in the height band.
+  const double lowest = std::max(
+      e.log_near, std::log(std::max(1e-3, (options_.min_height - origin_base_.z()) / rise)));
+  const double highest =
+      std::min(e.log_far, std::log((options_.max_height - origin_base_.z()) / rise));
+  if (!(highest > lowest)) return std::nullopt;
+  curve.clear();
+  CurveStep previous{};
+  bool previous_ok = false;
+  for (int k = 0; k <= kCoarse; ++k) {
+    CurveStep s{};
+    const bool ok = older_cell(highest + (lowest - highest) * k / kCoarse, &s);
+    if (ok && previous_ok) {
+      const double cells = std::max(std::abs(s.col - previous.col), std::abs(s.row - previous.row));
+      const int n = std::max(1, static_cast<int>(std::ceil(cells / kCurveStep)));
+      for (int i = 1; i <= n; ++i) {
+        const double f = static_cast<double>(i) / n;
+        curve.push_back({previous.col + f * (s.col - previous.col),
+                         previous.row + f * (s.row - previous.row),
+                         previous.log_range + f * (s.log_range - previous.log_range)});
+      }
+    } else if (ok) {
+      curve.push_back(s);
+    }
+    previous = s;
+    previous_ok = ok;
+  }
+  if (curve.size() < 3) return std::nullopt;
+  // The best same-polarity response along the curve, and the best other peak.
+  score.resize(curve.size());
+  for (std::size_t i = 0; i < curve.size(); ++i) {
+    score[i] = Bilinear(e.older.gradient, curve[i].col, curve[i].row) * polarity;
+  }
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < score.size(); ++i) {
+    if (score[i] > score[best]) best = i;
+  }
+  if (best == 0 || best + 1 >= score.size()) return std::nullopt;
+  if (score[best] < options_.match_ratio * a || score[best] * options_.match_ratio > a) {
+    return std::nullopt;
+  }
+  float second = 0.0f;
+  for (std::size_t i = 1; i + 1 < score.size(); ++i) {
+    const bool peak = score[i] >= score[i - 1] && score[i] >= score[i + 1];
+    // Another peak: more than 2 cells along the curve from the best.
+    if (peak &&
+        std::abs(curve[i].row - curve[best].row) + std::abs(curve[i].col - curve[best].col) > 2.0) {
+      second = std::max(second, score[i]);
+    }
+  }
+  if (second > options_.ambiguity_ratio * score[best]) return std::nullopt;
+  const double sm = score[best - 1], s0 = score[best], sp = score[best + 1];
+  const double curvature = sm - 2.0 * s0 + sp;
+  const double shift = curvature < 0.0 ? 0.5 * (sm - sp) / curvature : 0.0;
+  const double step_log = shift >= 0.0 ? curve[best + 1].log_range - curve[best].log_range
+                                       : curve[best].log_range - curve[best - 1].log_range;
+  const double range = std::exp(curve[best].log_range + shift * step_log);
+  const double z = origin_base_.z() + range * rise;
+  if (z < options_.min_height || z > options_.max_height) return std::nullopt;
+  const Eigen::Vector2d base_xy = e.origin_xy + range * horizontal;
+  double middle_col = 0.0, middle_row = 0.0;
+  if (!GridOfPoint(e.T_middle_now * base_xy, range * rise, &middle_col, &middle_row) ||
+      Bilinear(e.middle.gradient, middle_col, middle_row) * polarity < options_.match_ratio * a) {
+    return std::nullopt;
+  }
+  const Eigen::Vector2d map_xy = e.T_map_base * base_xy;
+  return Eigen::Vector3d(map_xy.x(), map_xy.y(), z);
+}
+
+void OverheadDetector::ForgetStale(const Pose2& T_map_base, double time) {
   // Forget what is behind, and what Mirror 1 still sees but no recent frame confirmed.
-  const Pose2 T_base_odom = T_odom_base.inverse();
+  const Pose2 T_base_map = T_map_base.inverse();
   std::erase_if(points_, [&](const OverheadPoint& p) {
-    const Eigen::Vector2d xy = T_base_odom * Eigen::Vector2d(p.odom.x(), p.odom.y());
+    const Eigen::Vector2d xy = T_base_map * Eigen::Vector2d(p.p_map.x(), p.p_map.y());
     if (xy.x() < -options_.behind) return true;
     if (time - p.seen <= options_.refresh_time) return false;
     const double range = (xy - origin_base_.head<2>()).norm();
     double col = 0.0, row = 0.0;
     if (range < options_.near || range > options_.far ||
-        !GridOfPoint(xy, p.odom.z() - origin_base_.z(), &col, &row)) {
+        !GridOfPoint(xy, p.p_map.z() - origin_base_.z(), &col, &row)) {
       return false;
     }
     // In view only where Mirror 1 sees the cell and the rows about it.
     const int c = static_cast<int>(std::lround(col)), r = static_cast<int>(std::lround(row));
     return valid_.at<std::uint8_t>(r - 1, c) && valid_.at<std::uint8_t>(r + 1, c);
   });
-
-  // Keep the views within max_baseline of this one (and this one).
-  std::erase_if(views_, [&](const View& v) {
-    return (T_odom_base.translation() - v.T_odom_base.translation()).norm() > options_.max_baseline;
-  });
-  views_.push_back(std::move(view));
-
-  result.obstacles = Cluster(T_odom_base);
-  return result;
 }
 
-std::vector<OverheadObstacle> OverheadDetector::Cluster(const Pose2& T_odom_base) const {
+std::vector<OverheadObstacle> OverheadDetector::Cluster(const Pose2& T_map_base) const {
   std::vector<OverheadObstacle> obstacles;
   if (points_.empty()) return obstacles;
   // Connected components on a grid of cells cluster_gap / 2 wide (neighbours two cells away
   // are within the gap).
-  const Pose2 T_base_odom = T_odom_base.inverse();
+  const Pose2 T_base_map = T_map_base.inverse();
   const double cell = 0.5 * options_.cluster_gap;
   std::vector<Eigen::Vector3d> base(points_.size());
   std::unordered_map<std::int64_t, std::vector<int>> cells;
   const auto key = [](std::int64_t i, std::int64_t j) { return (i << 32) ^ (j & 0xffffffff); };
   for (std::size_t k = 0; k < points_.size(); ++k) {
     const Eigen::Vector2d xy =
-        T_base_odom * Eigen::Vector2d(points_[k].odom.x(), points_[k].odom.y());
-    base[k] = Eigen::Vector3d(xy.x(), xy.y(), points_[k].odom.z());
+        T_base_map * Eigen::Vector2d(points_[k].p_map.x(), points_[k].p_map.y());
+    base[k] = Eigen::Vector3d(xy.x(), xy.y(), points_[k].p_map.z());
     const auto i = static_cast<std::int64_t>(std::floor(xy.x() / cell));
     const auto j = static_cast<std::int64_t>(std::floor(xy.y() / cell));
     cells[key(i, j)].push_back(static_cast<int>(k));
@@ -462,10 +497,10 @@ std::vector<OverheadObstacle> OverheadDetector::Cluster(const Pose2& T_odom_base
     o.frames = static_cast<int>(std::unique(frames.begin(), frames.end()) - frames.begin());
     if (o.frames < options_.min_frames) continue;
     o.points = static_cast<int>(members.size());
-    o.nearest_distance = Percentile(xs, 0.1);
-    o.depth = std::max(0.0, Percentile(xs, 0.9) - o.nearest_distance);
+    o.nearest_distance = Percentile(xs, 0.1, PercentileRule::kLowerIndex);
+    o.depth = std::max(0.0, Percentile(xs, 0.9, PercentileRule::kLowerIndex) - o.nearest_distance);
     // The lowest point: a low percentile (one wrong match is not the sign's underside).
-    o.bottom = Percentile(zs, 0.05);
+    o.bottom = Percentile(zs, 0.05, PercentileRule::kLowerIndex);
     o.blocking = o.bottom < options_.person_height && o.y_right < options_.corridor_half_width &&
                  o.y_left > -options_.corridor_half_width;
     obstacles.push_back(o);

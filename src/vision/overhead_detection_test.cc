@@ -65,7 +65,7 @@ class OverheadDetectionTest : public ::testing::Test {
   sim::World world_;
 };
 
-// The sign of issue 11 (underside 1.6 m, 1.2 m wide) 9 m ahead: found while Mirror 1 sees it
+// A sign (underside 1.6 m, 1.2 m wide) 9 m ahead: found while Mirror 1 sees it
 // (≈ 5 m and beyond) and remembered after; at 2.5 m from its face (the guide plans its
 // avoidance at ≤ 2.2 m) its place, width and height are those of the truth.
 TEST_F(OverheadDetectionTest, ASignAboveTheRobotIsMeasuredOnTheApproachAndRemembered) {
@@ -105,7 +105,7 @@ TEST_F(OverheadDetectionTest, ASignAboveTheRobotIsMeasuredOnTheApproachAndRememb
 // The robot stands 7 m short of the sign behind a road-works barrier (as obstacles.yaml's),
 // which hides the sign from Mirror 1, then the barrier goes and it drives on. Matched against
 // the oldest view of where it stood (the barrier's), the sign was not triangulated before the
-// robot was too near to see its underside (issue 14's fault campaign: the person walked into
+// robot was too near to see its underside (the fault campaign: the person walked into
 // it); the newest view of that place shows it.
 TEST_F(OverheadDetectionTest, ASignHiddenWhileTheRobotWaitedIsMeasuredOnceItDrivesOn) {
   if (testing::SanitizerScaleDown() > 1) GTEST_SKIP() << "checked in the release build";

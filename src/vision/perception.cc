@@ -72,7 +72,7 @@ Expected<TeachPerception> TeachPerception::Calibrate(
                                " m");
   }
   TeachPerception p(camera, options);
-  const double side = options.guide_line.curb_on_right ? -1.0 : 1.0;
+  const double side = -SideSign(options.guide_line.curb_side);
   const std::vector<Hsi> sidewalk = SampleGround(
       start_frame, camera, options.train_x_min, options.train_x_max, side * options.sidewalk_near,
       side * (curb_distance - options.sidewalk_curb_gap), options.train_step);
@@ -144,7 +144,8 @@ Expected<double> TeachPerception::WindowIntensity(const cv::Mat& bgr) const {
   return sum / static_cast<double>(intensity_pixels_.size());
 }
 
-PerceptionResult TeachPerception::Perceive(const cv::Mat& bgr, double exposure_now) const {
+PerceptionResult TeachPerception::Perceive(const cv::Mat& bgr, double exposure_now,
+                                           bool detect_hands) const {
   PerceptionResult result;
   result.next_exposure = exposure_now;
   const Expected<double> intensity = WindowIntensity(bgr);
@@ -152,7 +153,7 @@ PerceptionResult TeachPerception::Perceive(const cv::Mat& bgr, double exposure_n
     result.intensity = *intensity;
     if (exposure_) result.next_exposure = exposure_->Update(exposure_now, *intensity);
   }
-  result.hand = hand_->Detect(bgr);
+  if (detect_hands) result.hand = hand_->Detect(bgr);
   result.guide_line = DetectGuideLine(bgr, camera_, colours_, options_.guide_line);
   return result;
 }

@@ -75,7 +75,7 @@ if [ -z "${OMNIGUIDE_SANITIZED:-}" ]; then  # each run renders a dozen frames
   check "perceive image" 0 "$cli" perceive --image "$work/frame.png" --camera "$camera" --json
   expect_in "perceive image found" "$work/out" '"found": true'
 fi
-# perceive: obstacles ahead (issue 11). The box in mid-sidewalk of obstacles.yaml appears only
+# perceive: obstacles ahead. The box in mid-sidewalk of obstacles.yaml appears only
 # in the guide phase: 2.05 m ahead of the robot at x = 11.7, y -0.10 to +0.40, 0.8 m tall.
 obstacles="$repo/config/worlds/obstacles.yaml"
 if [ -z "${OMNIGUIDE_SANITIZED:-}" ]; then  # each renders a dozen frames; ObstacleDetectionTest runs there
@@ -130,7 +130,7 @@ printf '{"version": 1, "set_distance": 1.0, "nodes": %s, "planned": [%s, %s, %s]
 check "guide nodes out of order" 2 "$cli" guide --world "$ss" --map "$work/order.json"
 expect_in "guide order message" "$work/err" "goes backwards"
 check "guide bad start offset" 2 "$cli" guide --world "$ss" --map "$work/good.json" --start-offset 0.1,x
-# The soak's lap loop (issue 14): two short laps in one process, a table of memory and time
+# The soak's lap loop: two short laps in one process, a table of memory and time
 # per cycle; under the sanitizers LeakSanitizer checks the process at exit.
 check "guide laps" 1 "$cli" guide --world "$ss" --map "$work/good.json" --laps 2 --max-time 0.4 --json
 expect_in "guide laps table" "$work/err" "heap in use"

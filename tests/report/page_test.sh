@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The demo's report.html in headless Chromium (issue 14):
+# The demo's report.html in headless Chromium:
 #   page_test.sh OMNIGUIDE SOURCE_DIR OUT_DIR
 # Runs `omniguide demo` on straight_short, opens OUT_DIR/demo/report.html with no network,
 # and checks that the page rendered (its load handler ran), that every figure decoded, that

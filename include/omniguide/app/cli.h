@@ -1,4 +1,4 @@
-// The `omniguide` command line: one verb per use (DESIGN.md "CLI"). Results go to `out`
+// The `omniguide` command line: one verb per use (docs/design.md "CLI"). Results go to `out`
 // (`--json` for a machine-readable object), messages to `err`. Exit 0 on success, 2 on bad
 // usage or bad input (the message names what is wrong), 1 on a runtime failure.
 #pragma once

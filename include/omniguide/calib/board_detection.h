@@ -1,4 +1,4 @@
-// Checkerboard corners found in each mirror's view of a two-mirror frame (issue 12, item 2).
+// Checkerboard corners found in each mirror's view of a two-mirror frame.
 //
 // OpenCV's finders need a view that is close to perspective: on the whole omni frame the
 // classic finder finds nothing and the sector finder mixes the two mirrors' views

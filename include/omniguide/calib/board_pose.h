@@ -1,5 +1,5 @@
 // The pose of a planar target (a checkerboard, a landmark grid) from the rays a central camera
-// sees its points along: the starting point for every calibration fit (issue 12, items 5–6),
+// sees its points along: the starting point for every calibration fit,
 // where each view's pose must be guessed before the intrinsics are refined.
 //
 // A point p = (X, Y, 0) of the board images along d ∝ R p + t = H (X, Y, 1)ᵀ with

@@ -1,5 +1,5 @@
 // calibration.yaml: what `omniguide calibrate-camera` found, for `perceive`, `learn` and
-// `guide --calibration` (issue 12, item 7). Versioned, read strictly (unknown keys, missing
+// `guide --calibration`. Versioned, read strictly (unknown keys, missing
 // keys, NaN and out-of-range values are refused with the file, the key and the reason),
 // written atomically.
 //

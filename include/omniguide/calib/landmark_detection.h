@@ -1,4 +1,4 @@
-// Landmark centres found in an omni image (issue 12, item 2): the calibration rig's markers are
+// Landmark centres found in an omni image: the calibration rig's markers are
 // saturated magenta spheres (nothing else in a street scene is), found as colour blobs, their
 // centres sub-pixel as the blobs' colour-weighted centroids, and matched to the rig's known
 // landmarks by where the design camera would image them — first loosely, to learn how far the

@@ -1,4 +1,4 @@
-// Calibration landmarks around the two-mirror camera and their detections (issue 12, item 2).
+// Calibration landmarks around the two-mirror camera and their detections.
 //
 // Landmarks are points at known CCS positions (m). The thesis's rig is Table 4.4's grid read as
 // ERRATA 9: a plane A perpendicular to the optical axis 0.57 m on the lens side of O₁, with

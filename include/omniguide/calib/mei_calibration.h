@@ -1,4 +1,4 @@
-// A generic single-view omnidirectional camera calibrator (issue 12, item 6): the unified Mei
+// A generic single-view omnidirectional camera calibrator: the unified Mei
 // model (mei_camera.h) fitted to checkerboard corners by nonlinear least squares (Ceres,
 // Levenberg–Marquardt), the peer of `cv::omnidir::calibrate` with flags 0 (all ten intrinsics
 // free). Each view gets a first pose from its corners' rays under a guessed camera

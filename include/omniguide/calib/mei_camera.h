@@ -1,6 +1,6 @@
 // The unified omnidirectional camera model with lens distortion (Mei & Rives 2007), as OpenCV's
 // `cv::omnidir` uses it: the generic single-view model the camera calibrator fits to
-// checkerboard views of any central catadioptric or fisheye camera (issue 12, item 6), and the
+// checkerboard views of any central catadioptric or fisheye camera, and the
 // form each mirror of a fitted two-mirror camera is exported in.
 //
 // A point X in the camera frame goes onto the unit sphere, Xs = X / ‖X‖, is projected from the

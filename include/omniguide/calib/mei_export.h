@@ -1,5 +1,5 @@
 // Each mirror's view of a (fitted) two-mirror camera as an OpenCV omnidir (Mei) camera
-// (issue 12, item 5): what users of cv::omnidir, Kalibr or OCamCalib can load.
+//: what users of cv::omnidir, Kalibr or OCamCalib can load.
 //
 // A mirror image is mirror-reversed, so the Mei frame is a reflection of the CCS, not a
 // rotation: object points go in as D·p (D = diag(1, 1, −1)), then a rigid pose (rvec, tvec)

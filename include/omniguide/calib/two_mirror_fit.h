@@ -1,4 +1,4 @@
-// The physical two-mirror model fitted by nonlinear least squares (issue 12, item 5).
+// The physical two-mirror model fitted by nonlinear least squares.
 //
 // Parameters (13): the lens's focal length and principal point (px), and for each mirror the
 // pose of its focus frame relative to the lens — lateral offset (x, y) and axial offset (m),
@@ -102,7 +102,7 @@ Expected<TwoMirrorFit> FitTwoMirrorModel(const std::vector<LandmarkDetection>& d
                                          const optics::TwoMirrorCamera& design,
                                          const TwoMirrorFitOptions& options = {});
 
-/// Fits the model to checkerboard sightings (issue 12, item 5): the 13 camera parameters and
+/// Fits the model to checkerboard sightings: the 13 camera parameters and
 /// each sighting's pose T_cam_board (6 more, guessed first from the design's rays of its
 /// Mirror 1 corners, else its Mirror 2 corners). The residuals are the corners' exact
 /// reprojections in both mirrors; `sigma` and `covariance` are the camera's with the poses

@@ -15,7 +15,7 @@ class DeadReckoner {
   /// `straight_threshold` (rad/s): below this measured turn rate the robot is on a straight
   /// run, the motion the odometer model describes; a faster turn (or a stop) ends the run.
   DeadReckoner(const calib::OdometerDriftModel& model, double straight_threshold,
-               const nav::CurbAnchorOptions& anchor, bool curb_on_right,
+               const nav::CurbAnchorOptions& anchor, CurbSide curb_side,
                const Pose2& start = Pose2{});
 
   /// One reading's motion since the last one added to the estimate, with the model's drift: on

@@ -7,6 +7,7 @@
 #include <functional>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <string>
 
 #include "omniguide/core/expected.h"
 #include "omniguide/nav/teach_control.h"
@@ -23,12 +24,14 @@ Expected<robot::OmniFrame> CaptureWithRetries(robot::OmniCamera& camera, int att
 std::function<Expected<cv::Mat>(double)> ExposureGrabber(robot::OmniCamera& camera, bool enabled,
                                                          int attempts = 1);
 
-/// Perceives `frame` and sets the camera's exposure for the next one (Eq. 5.7).
+/// Perceives `frame` and sets the camera's exposure for the next one (Eq. 5.7); the hand is
+/// looked for only when `detect_hands`.
 vision::PerceptionResult PerceiveFrame(const vision::TeachPerception& perception,
-                                       robot::OmniCamera& camera, const robot::OmniFrame& frame);
+                                       robot::OmniCamera& camera, const robot::OmniFrame& frame,
+                                       bool detect_hands = true);
 
 /// A camera whose driver froze sends the same image again, byte for byte; a real sensor's noise
-/// never repeats a frame (issue 14's fault campaign). The missions treat a repeated frame as no
+/// never repeats a frame. The missions treat a repeated frame as no
 /// frame, so a frozen camera stops the robot as a lost one does instead of steering it by an
 /// old picture. (A simulated world without sensor noise, standing still, repeats frames too:
 /// the robot then waits until something in view changes.)
@@ -44,5 +47,43 @@ class RepeatedFrameDetector {
 
 /// The guide line (γ, d, curb ahead) in nav's terms.
 nav::GuideObservation ToObservation(const vision::GuideLineResult& line);
+
+/// Every field finite: a driver that lost its odometry sends NaN, and the cycle then keeps
+/// its last estimate.
+bool IsFinite(const robot::Odometry& odometry);
+
+/// What the sense stage read at the start of one cycle.
+struct SensedCycle {
+  robot::Time time = 0.0;  ///< s, the mission clock
+  robot::Odometry odometry;
+  bool odometry_ok = false;  ///< IsFinite(odometry)
+  std::optional<robot::OmniFrame> frame;
+  std::string frame_error;                       ///< why there is no frame
+  std::optional<vision::PerceptionResult> seen;  ///< the frame perceived
+  nav::GuideObservation guide;                   ///< the guide line, when there is a frame
+
+  /// The frame's stamp (s), for the safety supervisor's frame timeout; none without a frame.
+  std::optional<robot::Time> frame_stamp() const {
+    return frame ? std::optional<robot::Time>(frame->stamp) : std::nullopt;
+  }
+};
+
+/// The sense stage the teach and guide cycles share: the odometry, then a frame (one that
+/// repeats the last byte for byte is none), perceived with the exposure carried to the next.
+class SenseStage {
+ public:
+  /// `detect_hands`: whether the hand on the enclosure is looked for (teach only).
+  SenseStage(robot::OmniCamera& camera, robot::DriveBase& drive, robot::Clock& clock,
+             const vision::TeachPerception& perception, bool detect_hands);
+  SensedCycle Sense();
+
+ private:
+  robot::OmniCamera& camera_;
+  robot::DriveBase& drive_;
+  robot::Clock& clock_;
+  const vision::TeachPerception& perception_;
+  bool detect_hands_;
+  RepeatedFrameDetector repeated_frames_;
+};
 
 }  // namespace omniguide::mission

@@ -1,4 +1,4 @@
-// The teach cycle (thesis Alg. 5.5 with §5.4–5.5; DESIGN.md "One cycle of the teach phase"):
+// The teach cycle (thesis Alg. 5.5 with §5.4–5.5; docs/design.md "One cycle of the teach phase"):
 // grab a frame → exposure → hand check → guide line → CurbFollower or BlindNavigator →
 // SafetySupervisor → drive command, while the PathRecorder lays down the route's nodes from
 // odometry corrected by the odometer model. Runs on the robot interfaces only; the caller
@@ -42,7 +42,7 @@ struct TeachOptions {
   bool calibrate_exposure = true;
   /// Captures tried for each frame the start needs (the calibration's, Alg. 5.1's exposure
   /// grabs) before the mission gives up: a camera that loses a frame now and then must not
-  /// fail the start (issue 14's fault campaign found a 20 % frame loss did, one run in two).
+  /// fail the start (the fault campaign found a 20 % frame loss did, one run in two).
   int start_frame_attempts = 10;
   bool IsValid(std::string* error) const;
 };

@@ -1,4 +1,4 @@
-// Close-range safety ahead of the robot (issue 11; the thesis has none): a stop zone and a
+// Close-range safety ahead of the robot (the thesis has none): a stop zone and a
 // slow-down zone around the robot's footprint, fed by the front sonars (0–7) and by points the
 // stereo obstacle measurement adds, overriding every other command. The design is Nav2's
 // collision monitor: polygons in the base frame, a stop action and a slow-down action, the
@@ -19,7 +19,8 @@
 namespace omniguide::nav {
 
 struct CollisionMonitorOptions {
-  int first_transducer = 0, last_transducer = 7;  ///< the front array (reference/pioneer3dx.md)
+  int first_transducer = 0,
+      last_transducer = 7;  ///< the front array (docs/reference/pioneer3dx.md)
   /// rad: half the beam's width (15° at −6 dB, echoes from a little beyond): an echo can come
   /// from anywhere on that arc, so each reading stands for the arc's ends and middle.
   double beam_half_width = DegToRad(7.5);

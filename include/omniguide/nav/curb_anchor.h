@@ -1,7 +1,7 @@
 // Curb-anchored dead reckoning for the teach phase's path recording (§5.3.6, §5.5).
 //
 // The odometer model (Table 4.1) removes the vehicle's systematic drift, but not its random
-// heading error, which grows with every radian turned (≈ 0.75 %/√rad, reference/pioneer3dx.md)
+// heading error, which grows with every radian turned (≈ 0.75 %/√rad, docs/reference/pioneer3dx.md)
 // — and a curb follower steers all the time. Along a straight curb the guide line measures
 // what odometry cannot: the heading relative to the curb (γ, Eq. 5.11) and the offset from it
 // (d, Eq. 5.12), every cycle. So each straight stretch gets a line in the map frame, placed
@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "omniguide/core/curb_side.h"
 #include "omniguide/core/pose.h"
 #include "omniguide/nav/teach_control.h"
 
@@ -31,7 +32,7 @@ struct CurbAnchorOptions {
   /// heading comes mostly from the trend of d along the curb.
   double gamma_sigma = 0.02;      ///< rad
   double distance_sigma = 0.007;  ///< m
-  /// The odometer's random heading walk: 1-σ after 1 rad turned (reference/pioneer3dx.md).
+  /// The odometer's random heading walk: 1-σ after 1 rad turned (docs/reference/pioneer3dx.md).
   double heading_walk = 0.0075;  ///< rad/√rad
   /// What the odometer model leaves per metre driven straight (its Table 4.1 fit leaves a
   /// 2.8 cm RMS residual over 15.6 m): heading and sideways random walks.
@@ -64,9 +65,9 @@ class CurbAnchor {
  public:
   enum class State { kSettling, kAnchored };
 
-  /// `curb_on_right`: the curb's side of the direction of travel (the follower's).
-  CurbAnchor(const CurbAnchorOptions& options, bool curb_on_right)
-      : options_(options), side_(curb_on_right ? 1.0 : -1.0) {}
+  /// `curb_side`: the curb's side of the direction of travel (the follower's).
+  CurbAnchor(const CurbAnchorOptions& options, CurbSide curb_side)
+      : options_(options), side_(SideSign(curb_side)) {}
 
   /// One cycle. `pose` is the odometry-propagated estimate T_map_base (odometer model applied),
   /// `travelled` the path length (m) and `turned` the absolute heading change (rad) since the

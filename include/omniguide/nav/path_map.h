@@ -1,4 +1,4 @@
-// The taught route as a map (thesis §5.5, Table 5.3) and its file, map.json (DESIGN.md:
+// The taught route as a map (thesis §5.5, Table 5.3) and its file, map.json (docs/design.md:
 // machine output, versioned, validated on load, written atomically).
 #pragma once
 
@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "omniguide/core/curb_side.h"
 #include "omniguide/core/expected.h"
 
 namespace omniguide::nav {
@@ -25,8 +26,6 @@ enum class NodeType {
 };
 std::string_view ToString(NodeType type);
 std::optional<NodeType> NodeTypeFromString(std::string_view text);
-
-enum class CurbSide { kRight, kLeft };
 
 struct PathNode {
   NodeType type = NodeType::kGeneral;

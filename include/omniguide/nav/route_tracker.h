@@ -97,12 +97,22 @@ class RouteTracker {
   /// In-place turn command toward TurnHeading().
   robot::VelocityCommand TurnCommand(double heading) const;
   bool TurnDone(double heading) const;
+  /// Whether the estimate lies within `radius` (m) of a corner: a turning node, or a node the
+  /// route turns in place at. A taught corner is often several nodes where the route bends
+  /// (an inserted node turned by a fraction of the corner before the turning node), so every
+  /// one of them counts.
+  bool NearCorner(const Pose2& estimate, double radius) const;
+  /// Whether the present segment leaves a turning node less than `zone` (m) behind the
+  /// estimate, or comes to one less than `zone` ahead: there the lateral view sees the curb
+  /// bend.
+  bool InCornerZone(const Pose2& estimate, double zone) const;
   const std::vector<PathNode>& nodes() const { return nodes_; }
   const RouteTrackerOptions& options() const { return options_; }
 
  private:
   std::vector<PathNode> nodes_;
   RouteTrackerOptions options_;
+  std::vector<Eigen::Vector2d> corners_;  ///< map frame, see NearCorner()
   int segment_ = 0;
   bool arrived_ = false;
 };

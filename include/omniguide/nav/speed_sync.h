@@ -23,8 +23,11 @@
 //   again only when the person is back within the middle region's far bound.
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "omniguide/robot/interfaces.h"
 
@@ -39,7 +42,7 @@ const char* ToString(SyncCommand command);  ///< "accelerate", "default speed", 
 SyncCommand CommandFor(GapRegion region);   ///< Table 6.1, row by row
 
 struct SpeedSyncOptions {
-  /// The rear transducers that watch the person (reference/pioneer3dx.md numbering).
+  /// The rear transducers that watch the person (docs/reference/pioneer3dx.md numbering).
   int first_transducer = 9, last_transducer = 14;
   /// Alg. 6.1's detectable range (m of sonar range); beyond it a reading is "un-detected".
   double min_range = 0.1, detect_range = 2.5;
@@ -126,12 +129,25 @@ struct SpeedSyncState {
   bool making_room = false;      ///< moving off at min_speed from a person standing close
 };
 
+/// The speed holds one cycle's stages ask for (the route stopping the robot, a cap where it
+/// must be able to stop): collected during the cycle and applied once, the lowest winning
+/// (SpeedSync::Apply).
+class SpeedCaps {
+ public:
+  /// Holds the command at no more than `speed` (m/s) from here on.
+  void Hold(double speed) { lowest_ = lowest_ ? std::min(*lowest_, speed) : speed; }
+  std::optional<double> lowest() const { return lowest_; }
+
+ private:
+  std::optional<double> lowest_;
+};
+
 class SpeedSync {
  public:
   explicit SpeedSync(
       const SpeedSyncOptions& options,
       const std::array<robot::SonarMount, robot::kSonarCount>& ring = robot::PioneerSonarRing(),
-      double rear_offset = robot::kPioneerRearOffset);
+      double rear_offset = robot::kPioneerFootprint.rear);
 
   /// One cycle at `now` (s): the latest scan, dt (s) since the last update and the robot's
   /// measured speed (m/s). Returns the speed to drive at (before steering and safety). Starts
@@ -141,6 +157,10 @@ class SpeedSync {
   /// The route stopped the robot (a turn in place, a safety stop): the command restarts from
   /// the speed the robot really has.
   void HoldSpeed(double speed);
+  /// The cycle's holds, if any: HoldSpeed(the lowest).
+  void Apply(const SpeedCaps& caps) {
+    if (caps.lowest()) HoldSpeed(*caps.lowest());
+  }
   /// The route lets the robot go again after it stopped it (at `now`, s): a person standing
   /// behind or beside it (they stopped because the robot did) walks off with it at the
   /// default speed for start_grace, while the filter learns their pace.
@@ -149,6 +169,16 @@ class SpeedSync {
   const SpeedSyncOptions& options() const { return options_; }
 
  private:
+  // Update's steps (Alg. 6.1 and Table 6.1), in order.
+  std::vector<std::pair<robot::Time, double>> ReadingsBehind(const robot::SonarScan& scan,
+                                                             robot::Time now);
+  void Track(std::vector<std::pair<robot::Time, double>> readings, robot::Time now,
+             double robot_speed);
+  void UpdatePerson(robot::Time now);
+  GapRegion UpdateRegion(robot::Time now, bool getting_going);
+  void UpdateWaiting(robot::Time now, double robot_speed, GapRegion before, GapRegion region);
+  double TargetSpeed(robot::Time now, double robot_speed, bool getting_going);
+  void RampTo(double target, double dt);
   GapRegion Classify(double gap) const;
   void Predict(robot::Time to, double robot_speed);
   void Seed(double gap, double person_speed);

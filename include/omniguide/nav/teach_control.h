@@ -2,12 +2,13 @@
 // the curb's guide line at a set distance with the heading parallel to it, slow down in the
 // damage zones (Fig. 5.11), turn at corners; or, once the user's hand has taken over, drive
 // blind on their commands. Every command passes the SafetySupervisor. nav sees perception
-// results only (DESIGN.md), never images.
+// results only (docs/design.md), never images.
 #pragma once
 
 #include <optional>
 #include <string>
 
+#include "omniguide/core/curb_side.h"
 #include "omniguide/core/pose.h"
 #include "omniguide/robot/interfaces.h"
 
@@ -23,7 +24,7 @@ struct GuideObservation {
 };
 
 struct CurbFollowerOptions {
-  bool curb_on_right = true;
+  CurbSide curb_side = CurbSide::kRight;
   double set_distance = 1.0;   ///< m from the axle centre to the guide line
   double cruise_speed = 0.45;  ///< m/s
   /// Fig. 5.11's damage zones: closer to the curb than set − near, or farther than set + far.

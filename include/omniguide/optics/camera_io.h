@@ -1,4 +1,4 @@
-// camera.yaml: the two-mirror camera's intrinsics, mirrors and mount (DESIGN.md "Files").
+// camera.yaml: the two-mirror camera's intrinsics, mirrors and mount (docs/design.md "Files").
 //
 //   version: 1
 //   image: {width: 1600, height: 1200}          # px
@@ -13,7 +13,7 @@
 //     yaw_deg: 0                                 # optional
 //     roll_deg: 0                                # optional
 //   name: "free text"                            # optional
-//   as_built:                                    # optional: the built camera (issue 12)
+//   as_built:                                    # optional: the built camera
 //     principal_point_offset_px: [5, 0]          # px, added to principal_point
 //     focal_length_error: 0.01                   # relative: focal_length_px × (1 + this)
 //     mirror1: {axial_offset: 0.002}             # m along +Z (toward the mirrors)

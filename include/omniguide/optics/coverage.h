@@ -8,18 +8,9 @@
 
 #include "omniguide/core/expected.h"
 #include "omniguide/optics/two_mirror_camera.h"
+#include "omniguide/robot/footprint.h"
 
 namespace omniguide::optics {
-
-/// The robot's own body as an axis-aligned box in the base frame, which hides the ground next
-/// to it. Defaults: Pioneer 3-DX (reference/pioneer3dx.md: 511 × 425 mm, front 210 mm and rear
-/// 301 mm from the axle; thesis Table 2.4: 22 cm tall).
-struct RobotBodyBox {
-  double front = 0.210;        ///< m ahead of the axle
-  double rear = 0.301;         ///< m behind the axle
-  double half_width = 0.2125;  ///< m
-  double height = 0.22;        ///< top plate above the ground (m)
-};
 
 struct CoverageOptions {
   double half_extent = 4.0;   ///< the map spans [−half_extent, half_extent]² around the axle (m)
@@ -30,7 +21,7 @@ struct CoverageOptions {
   /// A stereo stretch along a probe counts once it is at least this long (m), so a sliver of
   /// overlap does not count as "stereo from here on".
   double min_stereo_run = 0.5;
-  RobotBodyBox body;
+  robot::Footprint body;  ///< the robot's own body hides the ground next to it
 
   bool IsValid(std::string* error) const;
 };
@@ -66,7 +57,7 @@ struct CoverageMap {
 };
 
 /// What the camera sees of a ground point (base frame, z = 0).
-GroundView ViewOfGroundPoint(const TwoMirrorCamera& camera, const RobotBodyBox& body,
+GroundView ViewOfGroundPoint(const TwoMirrorCamera& camera, const robot::Footprint& body,
                              const Eigen::Vector2d& ground_base);
 
 /// Computes the map; cost O(cells) projections, parallel over rows.
@@ -74,10 +65,10 @@ Expected<CoverageMap> ComputeGroundCoverage(const TwoMirrorCamera& camera,
                                             const CoverageOptions& options);
 
 /// What the camera sees of any point in the base frame (m): on the ground or above it.
-GroundView ViewOfPoint(const TwoMirrorCamera& camera, const RobotBodyBox& body,
+GroundView ViewOfPoint(const TwoMirrorCamera& camera, const robot::Footprint& body,
                        const Eigen::Vector3d& point_base);
 
-/// The stereo envelope ahead (issue 11, item 2): at each distance in front of the axle, which
+/// The stereo envelope ahead: at each distance in front of the axle, which
 /// heights both mirrors see, so that an obstacle's top and bottom can be measured there. The
 /// height runs up to the guided person's (2.0 m), not the robot's: what the person walks into
 /// counts.
@@ -89,7 +80,7 @@ struct StereoEnvelopeOptions {
   double height_step = 0.01;    ///< m
   double lateral = 0.0;         ///< m to the left of the robot's axis (the slice's y)
   double pixel_sigma = 0.5;     ///< px, for the range uncertainty
-  RobotBodyBox body;
+  robot::Footprint body;        ///< the robot's own body hides the ground next to it
   bool IsValid(std::string* error) const;
 };
 

@@ -2,7 +2,7 @@
 // focus of two coaxial hyperbolic mirrors, so one image holds two views of the scene with a
 // baseline along the optical axis.
 //
-// Frames (DESIGN.md): CCS origin at Mirror 1's focus O₁, +Z from the lens toward the mirrors,
+// Frames (docs/design.md): CCS origin at Mirror 1's focus O₁, +Z from the lens toward the mirrors,
 // lens centre at Z = −2c₁, Mirror 2's focus O₂ at Z = −2c₁ + 2c₂ = −baseline. Pixels (u, v)
 // have their origin at the top-left pixel's centre; the image of a reflection point M is
 // u = cx + f·M_x/(M_z + 2c₁), v = cy + f·M_y/(M_z + 2c₁). Elevation α of a scene point from
@@ -52,7 +52,7 @@ struct CameraBody {
   double length = 0.10;   ///< m, extending from the lens centre away from the mirrors
 };
 
-/// How one mirror sits relative to the lens axis in a built camera (issue 12). The mirror is
+/// How one mirror sits relative to the lens axis in a built camera. The mirror is
 /// moved as a rigid body: first tipped about its own focus, then shifted. Its spin about its own
 /// axis is invisible (the mirror is a surface of revolution) and so has no parameter.
 struct MirrorAlignment {

@@ -15,7 +15,7 @@ struct CoverageFigureOptions {
 };
 
 /// Renders the map as an 8-bit BGR image with grid, robot outline, probe marks and legend.
-cv::Mat RenderCoverageFigure(const optics::CoverageMap& map, const optics::RobotBodyBox& body,
+cv::Mat RenderCoverageFigure(const optics::CoverageMap& map, const robot::Footprint& body,
                              const CoverageFigureOptions& options = {});
 
 }  // namespace omniguide::report

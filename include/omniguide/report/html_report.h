@@ -1,4 +1,4 @@
-// The demo's report.html (issue 14): one self-contained page a researcher opens in a browser.
+// The demo's report.html: one self-contained page a researcher opens in a browser.
 // The teach and guide summaries as tables with what each number means, every figure (embedded
 // as data URIs, so the page needs no network and survives being mailed), each phase's event
 // log, and the world and camera files the run used.

@@ -1,4 +1,4 @@
-// The robot as the mission code sees it (DESIGN.md "robot"): a camera, a drive base, a sonar
+// The robot as the mission code sees it (docs/design.md "robot"): a camera, a drive base, a sonar
 // ring and a clock. The built-in simulator implements these; adapters to real middleware
 // (ROS) implement them outside the core library. Ground truth is never reachable from here.
 #pragma once
@@ -10,6 +10,7 @@
 
 #include "omniguide/core/expected.h"
 #include "omniguide/core/pose.h"
+#include "omniguide/robot/footprint.h"
 
 namespace omniguide::robot {
 
@@ -52,9 +53,9 @@ struct VelocityCommand {
 struct DriveLimits {
   double max_linear = 1.6;     ///< m/s (thesis §2.2.1; firmware cap 2.2 m/s)
   double max_angular = 5.236;  ///< rad/s (300 °/s, thesis)
-  double acceleration = 0.3;   ///< m/s² (reference/pioneer3dx.md)
+  double acceleration = 0.3;   ///< m/s² (docs/reference/pioneer3dx.md)
   double deceleration = 0.6;   ///< m/s²
-  /// m/s² of an emergency stop. Not in reference/pioneer3dx.md: an assumption, a third of what
+  /// m/s² of an emergency stop. Not in docs/reference/pioneer3dx.md: an assumption, a third of what
   /// rubber tyres on dry paving allow (μ ≈ 0.6: 5.9 m/s²), stated in docs/obstacles.md.
   double emergency_deceleration = 2.0;
   double angular_acceleration = 1.74;  ///< rad/s²
@@ -99,7 +100,7 @@ struct SonarMount {
   double heading = 0.0;                                     ///< rad, counter-clockwise from +x
 };
 
-/// The Pioneer 3-DX ring, sonars 0–15 (reference/pioneer3dx.md, from ARIA's p3dx.p); the
+/// The Pioneer 3-DX ring, sonars 0–15 (docs/reference/pioneer3dx.md, from ARIA's p3dx.p); the
 /// rear array is 8–15 and the thesis's guided-person sonars are 9–14.
 const std::array<SonarMount, kSonarCount>& PioneerSonarRing();
 
@@ -108,11 +109,5 @@ const std::array<SonarMount, kSonarCount>& PioneerSonarRing();
 /// 2, 5 and 1, 6; the sideways 0 and 7 not at all. The collision monitor's latency is what the
 /// straight-ahead pair's period makes it.
 const std::vector<int>& GuideFrontPolling();
-
-/// Pioneer 3-DX body (reference/pioneer3dx.md: 511 × 425 mm): the rear edge is this far
-/// behind the axle, the front edge this far ahead, and the sides this far either side (m).
-constexpr double kPioneerRearOffset = 0.301;
-constexpr double kPioneerFrontOffset = 0.210;
-constexpr double kPioneerHalfWidth = 0.2125;
 
 }  // namespace omniguide::robot

@@ -1,4 +1,4 @@
-// The calibration rig as the simulator shows it (issue 12, item 2): the camera on a stand with
+// The calibration rig as the simulator shows it: the camera on a stand with
 // its axis vertical, O₁ `height` above the ground at the world's origin, the robot away, and
 // each landmark a self-luminous sphere at its CCS position, in the world's scenery.
 #pragma once

@@ -1,4 +1,4 @@
-// Ray-traced images of the two-mirror camera in a simulated world (issue 3, item 3).
+// Ray-traced images of the two-mirror camera in a simulated world.
 //
 // A per-pixel ray table is built once from the camera model: for each pixel inside a mirror's
 // image, the reflection point on the mirror and the scene direction (CCS, exact

@@ -1,4 +1,4 @@
-// The Pioneer 3-DX sonar ring (reference/pioneer3dx.md): 16 transducers in two arrays of 8,
+// The Pioneer 3-DX sonar ring (docs/reference/pioneer3dx.md): 16 transducers in two arrays of 8,
 // each array firing one transducer at a time for 40 ms. A reading is the nearest surface in
 // the transducer's cone, with range noise, random drop-outs and specular misses (a surface hit
 // at more than `specular_limit` from its normal returns no echo: smooth ground and grazing
@@ -19,7 +19,7 @@ namespace omniguide::sim {
 // The transducer geometry is robot::PioneerSonarRing() (the mission code needs it too).
 
 struct SonarOptions {
-  /// Full cone angle (rad). 20°: the −6 dB width is 15° (reference/pioneer3dx.md; simulators
+  /// Full cone angle (rad). 20°: the −6 dB width is 15° (docs/reference/pioneer3dx.md; simulators
   /// use 15°–30°), but a strong echo comes from beyond it, and with 15° hard-edged cones the
   /// two forward transducers (±10°) leave a 5° gap straight ahead in which a leg at 1.2 m is
   /// invisible: a gap no real ring has.

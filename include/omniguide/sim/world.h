@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "omniguide/core/curb_side.h"
 #include "omniguide/core/expected.h"
 #include "omniguide/core/pose.h"
 
@@ -25,8 +26,6 @@ struct Surface {
   float texture = 0.1f;  ///< relative amplitude of the procedural texture, [0, 1]
   float tile = 0.0f;     ///< paving joint spacing (m); 0 for none
 };
-
-enum class CurbSide { kLeft, kRight };
 
 struct Route {
   std::vector<Eigen::Vector2d> centerline;  ///< sidewalk centre polyline (m), ≥ 2 points
@@ -44,7 +43,7 @@ struct Curb {
   std::vector<std::pair<double, double>> disguised;
 };
 
-/// When something is on the sidewalk (issue 11: what was not there when the route was taught).
+/// When something is on the sidewalk (what was not there when the route was taught).
 /// With no key it is always there. A distance or time trigger makes it appear then; `duration`
 /// makes it go again that long after it appeared.
 struct Presence {
@@ -160,7 +159,7 @@ struct PersonEvent {
 /// speed, never closer than the comfort gap, stopping when the robot stops, falling behind when
 /// it is faster than they walk. The legs (gait, shank size) are the follower's.
 struct GuidedPerson {
-  double speed = 0.9;  ///< preferred walking speed (m/s), 0.6–1.3 (reference/pioneer3dx.md)
+  double speed = 0.9;  ///< preferred walking speed (m/s), 0.6–1.3 (docs/reference/pioneer3dx.md)
   /// m from the robot's rear edge to the person's body centre at the start, and the closest
   /// they come (a guided person's arm and a handle).
   double start_gap = 0.6, comfort_gap = 0.35;
@@ -203,7 +202,7 @@ struct OdometryJump {
   Pose2 jump;         ///< m, m, rad
 };
 
-/// Sensor faults to inject (fault campaign, tests and demos; issue 14). Intervals are
+/// Sensor faults to inject (fault campaign, tests and demos). Intervals are
 /// [start, end) s; rates are per frame or per sonar reading, drawn from the world's seed.
 struct Faults {
   std::vector<std::pair<double, double>> frames_lost;   ///< the camera returns no frame

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "omniguide/core/curb_side.h"
 #include "omniguide/optics/two_mirror_camera.h"
 #include "omniguide/vision/colour.h"
 #include "omniguide/vision/windows.h"
@@ -44,7 +45,7 @@ struct CurbColours {
 
 struct GuideLineOptions {
   GuideLineMethod method = GuideLineMethod::kRadial;
-  bool curb_on_right = true;  ///< which side of the base frame the curb lies on
+  CurbSide curb_side = CurbSide::kRight;  ///< which side of the base frame the curb lies on
   // The lateral window: ground on the curb side (base frame, m). Its near edge sits inside the
   // shipped mount's stereo coverage from the side (0.69 m, docs/camera.md).
   double band_near = 0.45;  ///< m from the axle line to the curb side: where the band starts

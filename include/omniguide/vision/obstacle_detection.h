@@ -1,4 +1,4 @@
-// Obstacles ahead from one omni image (issue 11, item 2; thesis §6.2.2 and Alg. 6.4 Steps
+// Obstacles ahead from one omni image (thesis §6.2.2 and Alg. 6.4 Steps
 // 1–3): in the frontal region of both mirrors, pixels that are not sidewalk by the learnt
 // colour model (Method 2, Eq. 5.9–5.10, as the teach phase trains it), scanned outward along
 // each CCS azimuth (the radial lines of Alg. 5.3, along which both mirrors image the same
@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "omniguide/core/curb_side.h"
 #include "omniguide/core/expected.h"
 #include "omniguide/core/pose.h"
 #include "omniguide/core/units.h"
@@ -74,7 +75,7 @@ struct ObstacleDetectionOptions {
   bool IsValid(std::string* error) const;
 };
 
-/// What ObstacleMemory keeps of earlier frames' feet (issue 11: the extent of a box turned
+/// What ObstacleMemory keeps of earlier frames' feet (the extent of a box turned
 /// away from the robot). A box taller than the camera that is turned hides its receding back
 /// corner from near by: no foot and no top of this frame shows it. From farther out the side
 /// face that ends in that corner faced the robot, and its feet were seen.
@@ -118,7 +119,7 @@ struct SidewalkStrip {
 /// The strip as the robot knows it: the curb's edge from the guide line (Eq. 5.11–5.12:
 /// direction γ relative to the heading, distance d from the axle), or, without one,
 /// `curb_distance` straight along the heading; the other edge `width` beyond the curb's.
-SidewalkStrip StripFromGuideLine(bool found, double gamma, double distance, bool curb_on_right,
+SidewalkStrip StripFromGuideLine(bool found, double gamma, double distance, CurbSide curb_side,
                                  double curb_distance, double width);
 
 /// Whether a measured obstacle blocks the corridor ±half_width m about the robot's axis that
@@ -193,10 +194,10 @@ class ObstacleMemory {
  public:
   static Expected<ObstacleMemory> Create(const ObstacleDetector& detector,
                                          const ObstacleMemoryOptions& options = {});
-  /// `result` was detected at `T_odom_base` at `time` (s): widens each of its obstacles by
+  /// `result` was detected at `T_map_base` at `time` (s): widens each of its obstacles by
   /// the remembered feet it hides (and marks it blocking if that makes it overlap the
   /// corridor), then remembers its feet and those. Fails on a non-finite pose or time.
-  Status Update(const Pose2& T_odom_base, double time, ObstacleDetectionResult* result);
+  Status Update(const Pose2& T_map_base, double time, ObstacleDetectionResult* result);
   std::size_t size() const { return feet_.size(); }
 
  private:
@@ -206,8 +207,8 @@ class ObstacleMemory {
         corridor_half_width_(corridor_half_width),
         options_(options) {}
   struct Foot {
-    Eigen::Vector2d odom;  ///< m, odometer frame, on the ground
-    double seen = 0.0;     ///< s, when a frame last showed it
+    Eigen::Vector2d p_map;  ///< m, map frame, on the ground
+    double seen = 0.0;      ///< s, when a frame last showed it
   };
   Pose3 T_cam_base_;
   double corridor_half_width_;

@@ -1,5 +1,5 @@
-// An obstacle's size and place from its triangulated outline points (issue 11, item 2;
-// §6.2.2, Eq. 6.1–6.2 as corrected by ERRATA 14 and 19).
+// An obstacle's size and place from its triangulated outline points
+// (§6.2.2, Eq. 6.1–6.2 as corrected by ERRATA 14 and 19).
 //
 // The thesis averages the range data of the outline points on the obstacle's top (F_T) and on
 // its bottom (F_B) and subtracts: [H, D] = [d_y, d_z]ᵀ_T − [d_y, d_z]ᵀ_B in the untilted CCS.

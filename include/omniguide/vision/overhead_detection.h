@@ -1,4 +1,4 @@
-// Overhanging obstacles (issue 11: a sign board or a branch 1.2–2.0 m above the sidewalk) by
+// Overhanging obstacles (a sign board or a branch 1.2–2.0 m above the sidewalk) by
 // motion stereo on Mirror 1. The two-mirror stereo band ahead tops out near the camera's
 // height (0.74 m at 2 m, 1.38 m at 5 m: docs/obstacles.md), so a sign the robot fits under and
 // its person does not is never seen by both mirrors. Mirror 1 alone sees it from ≈ 5 m out
@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,7 @@ struct OverheadDetectionOptions {
   /// grows past a few cm.
   double near = 3.0, far = 10.0;
   /// m above the sidewalk: the heights looked at. Overhangs the person must not walk into
-  /// are 1.2–2.0 m up (issue 11), and the person is 2.0 m tall; the margins are the height's
+  /// are 1.2–2.0 m up, and the person is 2.0 m tall; the margins are the height's
   /// error. (What stands on the sidewalk is the two-mirror stereo's: its foot is seen there.)
   double min_height = 1.1, max_height = 2.2;
   /// m either side of the axis covered at `near` (the grid's bearing span): the sidewalk's
@@ -60,7 +61,7 @@ struct OverheadDetectionOptions {
   /// m: views this close to the older view chosen were taken standing at its place; of
   /// those, the newest is matched. What stood in front of the camera while the robot waited
   /// there (a road-works barrier, a passer-by) may have gone since, and the oldest view
-  /// would still show it: the sign behind a barrier was never triangulated (issue 14).
+  /// would still show it: the sign behind a barrier was never triangulated.
   double same_place = 0.02;
   /// Points within cluster_gap (m, horizontally) of each other are one obstacle, reported
   /// once `min_points` from at least `min_frames` frames agree.
@@ -69,7 +70,7 @@ struct OverheadDetectionOptions {
   /// A point is forgotten once behind the axle by this much (m), or, while Mirror 1 still
   /// sees where it is, when no frame has confirmed it for `refresh_time` s (it moved away).
   double behind = 1.0, refresh_time = 1.5;
-  /// m above the sidewalk below which an obstacle stops the person (issue 11's person, 2.0 m)
+  /// m above the sidewalk below which an obstacle stops the person (the guided person, 2.0 m)
   /// and m either side of the axis the robot and person sweep (as ObstacleDetectionOptions).
   double person_height = 2.0, corridor_half_width = 0.35;
   bool IsValid(std::string* error) const;
@@ -95,8 +96,8 @@ struct OverheadResult {
 
 /// One triangulated edge point (exposed for tests and figures).
 struct OverheadPoint {
-  Eigen::Vector3d odom = Eigen::Vector3d::Zero();  ///< in the odometer's frame (z up, m)
-  double seen = 0.0;                               ///< s, the newest frame that confirmed it
+  Eigen::Vector3d p_map = Eigen::Vector3d::Zero();  ///< in the map frame (z up, m)
+  double seen = 0.0;                                ///< s, the newest frame that confirmed it
   int frame = 0;
 };
 
@@ -106,9 +107,11 @@ class OverheadDetector {
   static Expected<OverheadDetector> Create(const optics::TwoMirrorCamera& camera,
                                            const OverheadDetectionOptions& options = {});
 
-  /// Adds a frame taken at odometer pose T_odom_base (time in s) and returns the obstacles
-  /// known now. Fails on a frame of the wrong size or type or a non-finite pose.
-  Expected<OverheadResult> Update(const cv::Mat& bgr, const Pose2& T_odom_base, double time);
+  /// Adds a frame taken at T_map_base (time in s) and returns the obstacles known now. The map
+  /// frame is any frame fixed to the ground the caller keeps (the guide's: the taught route's,
+  /// by the odometer model's estimate). Fails on a frame of the wrong size or type or a non-finite
+  /// pose.
+  Expected<OverheadResult> Update(const cv::Mat& bgr, const Pose2& T_map_base, double time);
   /// Forgets the views kept for matching, not the points: they are out of date (the guide
   /// calls it when a blocked wait ends, its views showing the blocker). Triangulation starts
   /// again once the robot has moved min_baseline.
@@ -126,7 +129,7 @@ class OverheadDetector {
   OverheadDetector(const optics::TwoMirrorCamera& camera, const OverheadDetectionOptions& options)
       : camera_(camera), options_(options) {}
   struct View {
-    Pose2 T_odom_base;
+    Pose2 T_map_base;
     cv::Mat gradient;  ///< CV_32F rows × cols: grey(r+1) − grey(r−1), 0 where invalid
   };
   /// Grid coordinates (fractional col, row) of a base-frame direction from O₁; false outside.
@@ -135,7 +138,20 @@ class OverheadDetector {
   bool GridOfPoint(const Eigen::Vector2d& xy, double rise, double* col, double* row) const {
     return GridOf({xy.x() - origin_base_.x(), xy.y() - origin_base_.y(), rise}, col, row);
   }
-  std::vector<OverheadObstacle> Cluster(const Pose2& T_odom_base) const;
+  std::vector<OverheadObstacle> Cluster(const Pose2& T_map_base) const;
+  // Update's steps: this frame's view, the older and middle views to match against, the edges
+  // matched along their epipolar curves, and forgetting what is behind or unconfirmed.
+  struct Epipolar;   // one frame's matching context (overhead_detection.cc)
+  struct CurveStep;  // a point of an edge's epipolar curve in the older view
+  View MakeView(const cv::Mat& bgr, const Pose2& T_map_base) const;
+  const View* OlderView(const Pose2& T_map_base) const;
+  const View* MiddleView(const View& older, double baseline) const;
+  void MatchEdges(const View& view, const View& older, const View& middle, const Pose2& T_map_base,
+                  double time, OverheadResult& result);
+  std::optional<Eigen::Vector3d> MatchEdge(const Epipolar& e, const View& view, int c, int r,
+                                           std::vector<CurveStep>& curve,
+                                           std::vector<float>& score) const;
+  void ForgetStale(const Pose2& T_map_base, double time);
 
   optics::TwoMirrorCamera camera_;
   OverheadDetectionOptions options_;

@@ -62,8 +62,10 @@ class TeachPerception {
       const PerceptionOptions& options,
       const std::function<Expected<cv::Mat>(double)>& set_exposure_and_grab = {});
 
-  /// One cycle on a frame taken at `exposure_now`.
-  PerceptionResult Perceive(const cv::Mat& bgr, double exposure_now) const;
+  /// One cycle on a frame taken at `exposure_now`. The guide phase takes no hand commands:
+  /// with `detect_hands` false the hand is not looked for (`hand` stays empty).
+  PerceptionResult Perceive(const cv::Mat& bgr, double exposure_now,
+                            bool detect_hands = true) const;
 
   /// Mean intensity in the lateral window; fails on a frame of the wrong size.
   Expected<double> WindowIntensity(const cv::Mat& bgr) const;

@@ -1,4 +1,4 @@
-// Verbs whose work lives outside the library (DESIGN.md: the core never includes ROS): the
+// Verbs whose work lives outside the library (docs/design.md: the core never includes ROS): the
 // CLI parses their flags, an adapter built beside it does the work. `omniguide replay` is
 // the ROS adapter's (ros/replay.cc); an omniguide built without ROS says so.
 #pragma once

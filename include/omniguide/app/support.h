@@ -1,4 +1,4 @@
-// Helpers the CLI verbs share (internal to the app): image files by extension, shipped files.
+// Helpers the CLI verbs and the ROS adapter share: image files by extension, shipped files.
 #pragma once
 
 #include <opencv2/core.hpp>

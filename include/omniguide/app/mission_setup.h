@@ -11,6 +11,7 @@
 #include "omniguide/calib/odometer_model.h"
 #include "omniguide/core/expected.h"
 #include "omniguide/core/pose.h"
+#include "omniguide/core/statistics.h"
 #include "omniguide/optics/two_mirror_camera.h"
 #include "omniguide/report/map_figure.h"
 #include "omniguide/sim/scene.h"
@@ -65,9 +66,6 @@ Status MakeDirectory(const std::string& directory);
 /// path), and leaves the new match there.
 double DistanceToPath(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& p,
                       std::size_t& hint);
-
-/// Percentile q in [0, 1] (nearest rank); 0 for no samples.
-double Percentile(std::vector<double> values, double q);
 
 /// Ground truth of the robot's body against the simulated route: clearance to the curb,
 /// contacts, leaving the sidewalk; and where the route is a straight curb stretch.
