@@ -96,6 +96,14 @@ function(omniguide_module name)
   endforeach()
   target_link_libraries(omniguide_${name} PUBLIC Eigen3::Eigen ${OpenCV_LIBS} ${deps}
                         PRIVATE ${OMNIGUIDE_PRIVATE_DEPS})
+  # The modules it may see: itself and everything below it.
+  set(sees ${name})
+  foreach(dep ${arg_DEPENDS})
+    list(APPEND sees ${OMNIGUIDE_SEES_${dep}})
+  endforeach()
+  list(REMOVE_DUPLICATES sees)
+  set(OMNIGUIDE_SEES_${name} ${sees} PARENT_SCOPE)
+  set(OMNIGUIDE_MODULES ${OMNIGUIDE_MODULES} ${name} PARENT_SCOPE)
 endfunction()
 omniguide_module(core)
 omniguide_module(fit DEPENDS core)
@@ -110,6 +118,29 @@ omniguide_module(report DEPENDS core nav optics vision)
 omniguide_module(app DEPENDS core fit optics robot calib sim vision nav mission report)
 add_library(omniguide INTERFACE)
 target_link_libraries(omniguide INTERFACE omniguide_app)
+
+# The layering, built: for each module a probe compiled with exactly the include roots its
+# sources get, which fails (#error) if it sees a header of a module that is not below it, or
+# misses one that is.
+foreach(module ${OMNIGUIDE_MODULES})
+  set(probe "// Generated: the headers omniguide_${module} may and may not see.\n")
+  foreach(other ${OMNIGUIDE_MODULES})
+    file(GLOB headers RELATIVE ${PROJECT_SOURCE_DIR}/include
+         ${PROJECT_SOURCE_DIR}/include/omniguide/${other}/*.h)
+    list(SORT headers)
+    list(GET headers 0 header)
+    if(other IN_LIST OMNIGUIDE_SEES_${module})
+      string(APPEND probe "#if !__has_include(\"${header}\")\n"
+             "#error \"omniguide_${module} cannot see ${other}, a module below it\"\n#endif\n")
+    else()
+      string(APPEND probe "#if __has_include(\"${header}\")\n"
+             "#error \"omniguide_${module} sees ${other}, a module not below it\"\n#endif\n")
+    endif()
+  endforeach()
+  file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/layering/${module}_probe.cc CONTENT "${probe}")
+  add_library(omniguide_layering_${module} OBJECT ${PROJECT_BINARY_DIR}/layering/${module}_probe.cc)
+  target_link_libraries(omniguide_layering_${module} PRIVATE omniguide_${module})
+endforeach()
 
 # ---- the executable ----------------------------------------------------------------------
 add_executable(omniguide_cli src/app/main.cc)
