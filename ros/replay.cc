@@ -47,7 +47,7 @@ class ReplayRobot : public robot::OmniCamera,
     ++frames_;
     // A copy: the mission may keep or change what it is given.
     return robot::OmniFrame{c->at("stamp").get<double>(), it->second.clone(),
-                            c->at("exposure").get<double>()};
+                            c->at("exposure").get<double>(), nullptr};
   }
   double exposure() const override {
     const json* c = Next("exposure");

@@ -195,7 +195,7 @@ Expected<robot::OmniFrame> RosRobot::Capture() {
                           {"stamp", stamp},
                           {"exposure", exposure}}
                .dump());
-  return robot::OmniFrame{stamp, std::move(*bgr), exposure};
+  return robot::OmniFrame{stamp, std::move(*bgr), exposure, nullptr};
 }
 
 Error RosRobot::CaptureFailed(const std::string& why, std::unique_lock<std::mutex>& lock) {

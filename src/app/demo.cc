@@ -74,6 +74,7 @@ int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
   learn.figures = (dir / "teach").string();
   learn.summary_out = (dir / "teach_summary.json").string();
   learn.threads = args.threads;
+  learn.whole_frames = args.whole_frames;
   learn.progress = args.progress;
   learn.json = args.json;
   err << "demo: 1/2 teaching the route on " << args.world_path << "\n";
@@ -85,6 +86,7 @@ int RunDemo(const DemoArgs& args, std::ostream& out, std::ostream& err) {
   guide.figures = (dir / "guide").string();
   guide.summary_out = (dir / "guide_summary.json").string();
   guide.threads = args.threads;
+  guide.whole_frames = args.whole_frames;
   guide.progress = args.progress;
   guide.json = args.json;
   err << "demo: 2/2 guiding a person along the map just taught (another noise seed)\n";
@@ -115,6 +117,7 @@ void AddDemoVerb(CLI::App& app, const Streams& io, Verbs& verbs) {
   CLI::Option* seed =
       cmd->add_option("--seed", args->seed, "the teach run's noise seed (guide: +100)");
   cmd->add_option("--threads", args->demo.threads, "render threads")->capture_default_str();
+  cmd->add_flag("--whole-frames", args->demo.whole_frames, kWholeFramesHelp);
   cmd->add_flag("--json", args->demo.json, "print both summaries as JSON");
   verbs.push_back({cmd, [args, seed, io] {
                      if (seed->count() > 0) args->demo.seed = args->seed;

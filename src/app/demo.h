@@ -14,6 +14,7 @@ struct DemoArgs {
   std::string out;                    ///< directory
   std::optional<std::uint64_t> seed;  ///< the teach run's (default: the world's); guide uses +100
   int threads = 2;
+  bool whole_frames = false;  ///< render whole frames, not only the pixels perception reads
   bool json = false;
   bool progress = true;
 };

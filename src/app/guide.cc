@@ -89,6 +89,7 @@ int RunGuide(const GuideArgs& args, std::ostream& out, std::ostream& err) {
 
   sim::SimulatorOptions sim_options;
   sim_options.render.threads = args.threads;
+  sim_options.render_requested_pixels = !args.whole_frames;
   sim_options.guided_person = true;
   sim_options.start_pose = args.start_offset;
   sim_options.sonar.front_polling = robot::GuideFrontPolling();
@@ -185,6 +186,7 @@ void AddGuideVerb(CLI::App& app, const Streams& io, Verbs& verbs) {
   cmd->add_option("--max-time", args->guide.max_time, "give up after this many s simulated")
       ->capture_default_str();
   cmd->add_option("--threads", args->guide.threads, "render threads")->capture_default_str();
+  cmd->add_flag("--whole-frames", args->guide.whole_frames, kWholeFramesHelp);
   cmd->add_option("--laps", args->laps,
                   "soak: guide this many laps back to back in one process (a fresh simulator "
                   "and the next seed each) and report resident memory and time per cycle per "

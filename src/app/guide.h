@@ -27,6 +27,7 @@ struct GuideArgs {
   bool json = false;
   bool progress = true;  ///< on a terminal
   int threads = 2;
+  bool whole_frames = false;  ///< render whole frames, not only the pixels perception reads
   double max_time = 900.0;
 };
 

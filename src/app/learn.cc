@@ -313,6 +313,7 @@ int RunLearn(const LearnArgs& args, std::ostream& out, std::ostream& err) {
   if (Status s = MakeDirectory(args.figures); !s) return FailMission(err, s.error());
   sim::SimulatorOptions sim_options;
   sim_options.render.threads = args.threads;
+  sim_options.render_requested_pixels = !args.whole_frames;
   Expected<std::unique_ptr<sim::Simulator>> created =
       sim::Simulator::Create(world, inputs->camera, sim_options, args.seed);
   if (!created) return FailMission(err, created.error());
@@ -413,6 +414,7 @@ void AddLearnVerb(CLI::App& app, const Streams& io, Verbs& verbs) {
   cmd->add_option("--max-time", args->learn.max_time, "give up after this many s simulated")
       ->capture_default_str();
   cmd->add_option("--threads", args->learn.threads, "render threads")->capture_default_str();
+  cmd->add_flag("--whole-frames", args->learn.whole_frames, kWholeFramesHelp);
   cmd->add_flag("--json", args->learn.json,
                 "print the summary as JSON (completed, distance_m, nodes_before_planning, "
                 "nodes_after_planning, left_sidewalk, curb_contacts, hand_retries (the "

@@ -27,6 +27,11 @@ constexpr int kExitOk = 0;
 constexpr int kExitRuntime = 1;
 constexpr int kExitUsage = 2;
 
+/// --whole-frames (learn, guide, demo): what it does and why one would.
+constexpr const char* kWholeFramesHelp =
+    "render whole camera frames instead of only the pixels perception reads (several times "
+    "slower; the run is the same)";
+
 struct Streams {
   std::istream& in;
   std::ostream& out;

@@ -8,6 +8,7 @@
 #include "mission/guide_modes.h"
 #include "mission/guide_stages.h"
 #include "omniguide/mission/perception_step.h"
+#include "omniguide/vision/pixel_reads.h"
 
 namespace omniguide::mission {
 
@@ -207,6 +208,10 @@ class GuideLoop {
     estimator_.AnchorToSegment(options.start.offset_sigma, options.start.heading_sigma);
     estimator_.Start(drive.ReadOdometry());
     start_time_ = last_time_ = clock.Now();
+    cv::Mat obstacle_reads = vision::EmptyReads(
+        cv::Size(perception.camera().config().width, perception.camera().config().height));
+    obstacles.MarkReads(obstacle_reads);
+    sense_.RequestPixels(obstacle_reads);
   }
 
   robot::Time start_time() const { return start_time_; }

@@ -126,6 +126,11 @@ class ObstacleStage {
   /// Leaving a blocked wait: the overhead views (not its points) showed what blocked the
   /// sidewalk, and a sign behind it would be matched against them.
   void ForgetOverheadViews() { overhead_.ForgetViews(); }
+  /// Marks the pixels the detectors read (fixed by the camera and options).
+  void MarkReads(cv::Mat& reads) const {
+    detector_.MarkReads(reads);
+    overhead_.MarkReads(reads);
+  }
 
  private:
   ObstacleStage(const GuideOptions& options, vision::ObstacleDetector detector,

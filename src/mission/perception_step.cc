@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "omniguide/core/hash.h"
+#include "omniguide/vision/pixel_reads.h"
 
 namespace omniguide::mission {
 
@@ -38,15 +39,27 @@ vision::PerceptionResult PerceiveFrame(const vision::TeachPerception& perception
   return seen;
 }
 
-bool RepeatedFrameDetector::Repeated(const cv::Mat& image) {
+bool RepeatedFrameDetector::Repeated(const cv::Mat& image, const cv::Mat* valid) {
   std::uint64_t hash = HashMix(static_cast<std::uint64_t>(image.rows) << 32 |
                                static_cast<std::uint64_t>(image.cols * image.channels()));
   // Every 8th row: a fresh frame's sensor noise changes every row, a frozen one none, and the
   // hash costs 0.35 ms instead of 2.8 ms a 1600 × 1200 frame.
   constexpr int kRowStride = 8;
   const std::size_t row_bytes = image.cols * image.elemSize();
+  const bool masked = valid && !valid->empty() && valid->size() == image.size() &&
+                      valid->type() == CV_8UC1 && image.type() == CV_8UC3;
   for (int r = 0; r < image.rows; r += kRowStride) {
     const uchar* row = image.ptr(r);
+    if (masked) {  // the valid pixels only: the others are not the scene's
+      const uchar* inside = valid->ptr<uchar>(r);
+      for (int u = 0; u < image.cols; ++u) {
+        if (!inside[u]) continue;
+        const uchar* p = row + 3 * u;
+        hash =
+            HashMix(hash ^ (static_cast<std::uint64_t>(u) << 24 | p[0] << 16 | p[1] << 8 | p[2]));
+      }
+      continue;
+    }
     std::size_t i = 0;
     for (; i + 8 <= row_bytes; i += 8) {
       std::uint64_t word;
@@ -83,7 +96,14 @@ SensedCycle SenseStage::Sense() {
   sensed.odometry = drive_.ReadOdometry();
   sensed.odometry_ok = IsFinite(sensed.odometry);
   Expected<robot::OmniFrame> frame = camera_.Capture();
-  if (frame && repeated_frames_.Repeated(frame->image)) {
+  if (frame && frame->valid && reads_ && frame->valid != holds_checked_) {
+    if (!vision::FrameHolds(*frame->valid, *reads_)) {
+      frame = Error::Runtime("the frame lacks pixels perception reads (its valid mask)");
+    } else {
+      holds_checked_ = frame->valid;
+    }
+  }
+  if (frame && repeated_frames_.Repeated(frame->image, frame->valid.get())) {
     frame = Error::Runtime("the frame repeats the previous one byte for byte: camera frozen");
   }
   if (frame) {
@@ -94,6 +114,16 @@ SensedCycle SenseStage::Sense() {
     sensed.frame_error = frame.error().message;
   }
   return sensed;
+}
+
+void SenseStage::RequestPixels(const cv::Mat& also) {
+  cv::Mat reads = vision::EmptyReads(
+      cv::Size(perception_.camera().config().width, perception_.camera().config().height));
+  perception_.MarkReads(reads, detect_hands_);
+  if (!also.empty() && also.size() == reads.size() && also.type() == CV_8UC1) reads |= also;
+  reads_ = std::make_shared<const cv::Mat>(std::move(reads));
+  holds_checked_.reset();
+  camera_.RequestPixels(reads_);
 }
 
 }  // namespace omniguide::mission

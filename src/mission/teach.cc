@@ -75,6 +75,7 @@ class TeachLoop {
     recorder_.Add(nav::NodeType::kStart, corrected_, odometry_.distance, start_curb_distance);
     heading_reference_ = odometry_.pose.yaw;
     start_time_ = clock.Now();
+    sense_.RequestPixels();
   }
 
   robot::Time start_time() const { return start_time_; }

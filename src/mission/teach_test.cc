@@ -37,6 +37,9 @@ class FlakyCamera : public robot::OmniCamera {
     if (t >= from_ && t < to_) return Error::Runtime("camera timed out");
     return inner_.Capture();
   }
+  void RequestPixels(std::shared_ptr<const cv::Mat> mask) override {
+    inner_.RequestPixels(std::move(mask));
+  }
   double exposure() const override { return inner_.exposure(); }
   Status SetExposure(double e) override { return inner_.SetExposure(e); }
   std::pair<double, double> exposure_range() const override { return inner_.exposure_range(); }

@@ -217,6 +217,10 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
                             mirror == optics::MirrorId::kMirror1)
                                ? entry.direction.dot(glare_direction)
                                : -2.0f;
+      const Eigen::Vector3f direction_base =
+          (camera.T_base_cam().linear() * ray->direction).cast<float>();
+      entry.sector = static_cast<std::uint16_t>(AzimuthCull::SectorOf(direction_base));
+      ray_spread_ = std::max(ray_spread_, ray->reflection_point.norm());
       rays_.push_back(entry);
     }
   }
@@ -227,11 +231,12 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
 }
 
 Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
-                                const FrameState& frame, float sun_gain, float max_distance) const {
+                                const FrameState& frame, float sun_gain, float max_distance,
+                                std::uint64_t solids) const {
   const World& world = scene_.world();
   const Lighting& light = world.lighting;
   const std::optional<Hit> hit =
-      scene_.Intersect(origin, direction, frame.dynamic, 1e-4f, max_distance);
+      scene_.Intersect(origin, direction, frame.dynamic, 1e-4f, max_distance, solids);
   if (!hit) {
     // Sky: a little darker toward the zenith, dimmer under clouds.
     const float brightness =
@@ -311,8 +316,8 @@ Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vect
 }
 
 void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options,
-                           const Pose3& T_world_cam, std::size_t begin, std::size_t end,
-                           cv::Mat& image) const {
+                           const Pose3& T_world_cam, const AzimuthCull& cull, const PixelRay* begin,
+                           const PixelRay* end, cv::Mat& image) const {
   const Eigen::Matrix3f R = T_world_cam.linear().cast<float>();
   const Eigen::Vector3f t = T_world_cam.translation().cast<float>();
   const World& world = scene_.world();
@@ -324,10 +329,10 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
   const float glare_limit = static_cast<float>(std::cos(3.0 * glare.radius));
   uchar* data = image.data;
   const float* gaussian = GaussianTable().data();
-  for (std::size_t i = begin; i < end; ++i) {
-    const PixelRay& ray = rays_[i];
-    Eigen::Vector3f radiance =
-        Shade(R * ray.origin + t, R * ray.direction, frame, sun_gain, options.max_distance);
+  for (const PixelRay* it = begin; it != end; ++it) {
+    const PixelRay& ray = *it;
+    Eigen::Vector3f radiance = Shade(R * ray.origin + t, R * ray.direction, frame, sun_gain,
+                                     options.max_distance, cull.masks[ray.sector]);
     if (glare_on && ray.glare_cosine > glare_limit) {
       const float angle =
           std::acos(std::min(1.0f, ray.glare_cosine)) / static_cast<float>(glare.radius);
@@ -343,31 +348,55 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
       if (sigma > 0.0f) {
         value += sigma * gaussian[(hash >> (kGaussianBits * c)) & ((1u << kGaussianBits) - 1)];
       }
-      // fmax/fmin, not std::clamp: a NaN radiance (a world beyond what its reader checks)
-      // becomes black instead of an undefined float-to-byte conversion.
-      pixel[c] = static_cast<uchar>(std::fmin(std::fmax(value + 0.5f, 0.0f), 255.0f));
+      // Compared so that a NaN radiance (a world beyond what its reader checks) becomes black
+      // instead of an undefined float-to-byte conversion (fmax/fmin do the same as calls).
+      const float rounded = value + 0.5f;
+      pixel[c] = static_cast<uchar>(rounded > 0.0f ? (rounded < 255.0f ? rounded : 255.0f) : 0.0f);
     }
   }
 }
 
-cv::Mat Renderer::Render(const FrameState& frame, const RenderOptions& options) const {
+cv::Mat Renderer::Render(const FrameState& frame, const RenderOptions& options,
+                         const Selection* only) const {
   cv::Mat image = background_.clone();
   const Pose3 T_world_cam = ToPose3(frame.dynamic.T_world_base) * camera_.T_base_cam();
+  const std::vector<PixelRay>& rays = only ? only->rays : rays_;
+  AzimuthCull cull;
+  if (options.cull_by_azimuth) {
+    cull = scene_.CullByAzimuth(frame.dynamic, T_world_cam.translation().head<2>(),
+                                frame.dynamic.T_world_base.yaw, ray_spread_);
+  } else {
+    cull.masks.fill(~std::uint64_t{0});
+  }
   const int threads = std::max(1, options.threads);
   if (threads == 1) {
-    RenderRange(frame, options, T_world_cam, 0, rays_.size(), image);
+    RenderRange(frame, options, T_world_cam, cull, rays.data(), rays.data() + rays.size(), image);
     return image;
   }
   std::vector<std::thread> workers;
-  const std::size_t chunk = (rays_.size() + threads - 1) / threads;
+  const std::size_t chunk = (rays.size() + threads - 1) / threads;
   for (int k = 0; k < threads; ++k) {
-    const std::size_t begin = k * chunk, end = std::min(rays_.size(), begin + chunk);
+    const std::size_t begin = k * chunk, end = std::min(rays.size(), begin + chunk);
     if (begin >= end) break;
-    workers.emplace_back(
-        [&, begin, end] { RenderRange(frame, options, T_world_cam, begin, end, image); });
+    workers.emplace_back([&, begin, end] {
+      RenderRange(frame, options, T_world_cam, cull, rays.data() + begin, rays.data() + end, image);
+    });
   }
   for (std::thread& worker : workers) worker.join();
   return image;
+}
+
+Renderer::Selection Renderer::Select(const cv::Mat& mask) const {
+  Selection selection;
+  if (mask.size() != background_.size() || mask.type() != CV_8UC1) return selection;
+  selection.mask = mask.clone();
+  const int width = background_.cols;
+  for (const PixelRay& ray : rays_) {
+    if (mask.at<uchar>(static_cast<int>(ray.pixel / width), static_cast<int>(ray.pixel % width))) {
+      selection.rays.push_back(ray);
+    }
+  }
+  return selection;
 }
 
 }  // namespace omniguide::sim

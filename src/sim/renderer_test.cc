@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "omniguide/core/hash.h"
 #include "omniguide/core/units.h"
 #include "omniguide/optics/camera_io.h"
 #include "omniguide/sim/simulator.h"
@@ -144,6 +145,84 @@ TEST(RendererTest, DeterministicPerSeedAndIndependentOfThreads) {
   EXPECT_GT(cv::norm(a, d, cv::NORM_L1), 0.0);
   // Only the noise differs between seeds: a few levels, not the scene.
   EXPECT_LT(cv::norm(a, d, cv::NORM_L1) / a.total(), 10.0);
+}
+
+TEST(RendererTest, SelectedPixelsRenderExactlyAsInTheWholeFramePerSeed) {
+  const optics::TwoMirrorCamera camera = ShippedCamera();
+  World world = *LoadWorldYaml(testing::SourcePath("config/worlds/obstacles.yaml"));
+  const Scene scene(world);
+  const Renderer renderer(camera, scene);
+  const cv::Size size(camera.config().width, camera.config().height);
+  // A sparse random selection plus a solid block across both mirrors and the rims.
+  cv::Mat mask(size, CV_8UC1);
+  cv::RNG rng(3);
+  rng.fill(mask, cv::RNG::UNIFORM, 0, 10);
+  mask = mask == 0;
+  mask(cv::Rect(size.width / 2 - 200, size.height / 2 - 40, 400, 80)).setTo(255);
+  const Renderer::Selection selection = renderer.Select(mask);
+  const Renderer::Selection none = renderer.Select(cv::Mat::zeros(size, CV_8UC1));
+  EXPECT_GT(selection.rays.size(), renderer.ray_count() / 20);
+  EXPECT_LT(selection.rays.size(), renderer.ray_count() / 4);
+  EXPECT_TRUE(none.rays.empty());
+  EXPECT_TRUE(renderer.Select(cv::Mat()).rays.empty());
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    FrameState frame;
+    frame.time = 12.0 + seed;
+    frame.noise_key = HashMix(seed);
+    frame.dynamic.T_world_base = {3.0 + seed, 0.05, 0.02 * seed};
+    frame.dynamic.robot_body = Scene::RobotBody(frame.dynamic.T_world_base);
+    RenderOptions options;
+    options.threads = static_cast<int>(seed % 2) + 1;
+    const cv::Mat whole = renderer.Render(frame, options);
+    const cv::Mat part = renderer.Render(frame, options, &selection);
+    const cv::Mat constant = renderer.Render(frame, options, &none);
+    cv::Mat whole_in, part_in, part_out, constant_out;
+    whole.copyTo(whole_in, mask);
+    part.copyTo(part_in, mask);
+    part.copyTo(part_out, ~mask);
+    constant.copyTo(constant_out, ~mask);
+    EXPECT_EQ(cv::norm(whole_in, part_in, cv::NORM_INF), 0.0) << "seed " << seed;
+    // Outside the selection nothing is traced: the constant background.
+    EXPECT_EQ(cv::norm(part_out, constant_out, cv::NORM_INF), 0.0) << "seed " << seed;
+    EXPECT_GT(cv::norm(whole, part, cv::NORM_L1), 0.0);
+  }
+}
+
+TEST(RendererTest, CullingByAzimuthLeavesTheImageAsItWas) {
+  const optics::TwoMirrorCamera camera = ShippedCamera();
+  World world = *LoadWorldYaml(testing::SourcePath("config/worlds/obstacles.yaml"));
+  // Solids all around, near and far, some nearer than the mirrors' spread allows culling.
+  for (int k = 0; k < 24; ++k) {
+    Obstacle o;
+    o.type = k % 2 ? ObstacleType::kCylinder : ObstacleType::kBox;
+    const double azimuth = DegToRad(15.0 * k), range = 0.6 + 0.35 * (k % 7);
+    o.position = {4.0 + range * std::cos(azimuth), range * std::sin(azimuth)};
+    o.size = {0.2 + 0.02 * k, 0.3, 0.4 + 0.05 * (k % 5)};
+    o.yaw = 0.1 * k;
+    o.colour = {0.2f + 0.02f * k, 0.5f, 0.3f};
+    world.obstacles.push_back(o);
+  }
+  const std::unique_ptr<Simulator> sim = std::move(*Simulator::Create(world, camera));
+  const Scene& scene = sim->scene();
+  const Renderer renderer(camera, scene);
+  for (const double yaw : {0.0, 0.7, -2.4}) {
+    FrameState frame;
+    frame.time = 3.0;
+    frame.noise_key = 11;
+    frame.dynamic = sim->DynamicAt({4.0, 0.0, yaw}, 3.0, 0.0);
+    frame.dynamic.hand.push_back({Eigen::Vector3f(4.1f, 0.05f, 0.9f), 0.04f});
+    RenderOptions culled, everything;
+    everything.cull_by_azimuth = false;
+    const cv::Mat a = renderer.Render(frame, culled), b = renderer.Render(frame, everything);
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "yaw " << yaw;
+  }
+  // The cull does skip: most sectors leave out a solid 2 m away.
+  DynamicState dynamic = sim->DynamicAt({4.0, 0.0, 0.0}, 3.0, 0.0);
+  const AzimuthCull cull = scene.CullByAzimuth(dynamic, {4.0, 0.0}, 0.0, 0.05);
+  int without_first = 0;
+  for (int s = 0; s < AzimuthCull::kSectors; ++s) without_first += (cull.masks[s] & 1u) == 0;
+  EXPECT_GT(without_first, AzimuthCull::kSectors / 2);
+  EXPECT_EQ(cull.masks[AzimuthCull::kSectors], ~std::uint64_t{0});
 }
 
 TEST(RendererTest, LightingAndExposureScaleTheImage) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "omniguide/core/units.h"
 #include "omniguide/robot/interfaces.h"
 
 namespace omniguide::sim {
@@ -164,6 +165,14 @@ inline Hit MakeHit(float t, const Eigen::Vector3f& normal, SurfaceKind kind, int
 
 // ---- RouteGeometry ----------------------------------------------------------------------
 
+namespace {
+// The grid covers the route's bounding box widened by this (m): the sidewalk, curb, road and
+// planting the camera sees near the route. Farther ground (the horizon) tests every segment.
+constexpr double kGridMargin = 30.0;
+constexpr double kGridCell = 1.0;               // m
+constexpr std::size_t kGridMaxCells = 1 << 20;  // a 1 km route box at 1 m cells
+}  // namespace
+
 RouteGeometry::RouteGeometry(const std::vector<Eigen::Vector2d>& centerline) : points_(centerline) {
   cumulative_.push_back(0.0);
   for (std::size_t i = 1; i < points_.size(); ++i) {
@@ -172,31 +181,90 @@ RouteGeometry::RouteGeometry(const std::vector<Eigen::Vector2d>& centerline) : p
     units_.push_back(ab / lengths_.back());
     cumulative_.push_back(cumulative_.back() + lengths_.back());
   }
+  const int segments = segment_count();
+  if (segments < 2 || segments > 0xFFFF) return;  // one segment: nothing to choose
+  Eigen::Vector2d lo = points_.front(), hi = points_.front();
+  for (const Eigen::Vector2d& p : points_) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  lo.array() -= kGridMargin;
+  hi.array() += kGridMargin;
+  cell_ = kGridCell;
+  while (std::ceil((hi.x() - lo.x()) / cell_) * std::ceil((hi.y() - lo.y()) / cell_) >
+         static_cast<double>(kGridMaxCells)) {
+    cell_ *= 2.0;
+  }
+  grid_origin_ = lo;
+  cols_ = static_cast<int>(std::ceil((hi.x() - lo.x()) / cell_));
+  rows_ = static_cast<int>(std::ceil((hi.y() - lo.y()) / cell_));
+  // A segment can be nearest somewhere in a cell only if its distance from the cell's centre
+  // is within a cell diagonal of the nearest segment's (each point is within half a diagonal
+  // of the centre); a millimetre more covers rounding.
+  const double diagonal = std::sqrt(2.0) * cell_ + 1e-3;
+  cell_start_.reserve(static_cast<std::size_t>(cols_) * rows_ + 1);
+  std::vector<double> distance(segments);
+  for (int r = 0; r < rows_; ++r) {
+    for (int c = 0; c < cols_; ++c) {
+      cell_start_.push_back(static_cast<std::uint32_t>(cell_segments_.size()));
+      const Eigen::Vector2d centre = grid_origin_ + cell_ * Eigen::Vector2d(c + 0.5, r + 0.5);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < segments; ++i) {
+        distance[i] = SegmentDistance(i, centre);
+        nearest = std::min(nearest, distance[i]);
+      }
+      for (int i = 0; i < segments; ++i) {
+        if (distance[i] <= nearest + diagonal) {
+          cell_segments_.push_back(static_cast<std::uint16_t>(i));
+        }
+      }
+    }
+  }
+  cell_start_.push_back(static_cast<std::uint32_t>(cell_segments_.size()));
+}
+
+double RouteGeometry::SegmentDistance(int i, const Eigen::Vector2d& point) const {
+  const Eigen::Vector2d rel = point - points_[i];
+  const double along = std::clamp(rel.dot(units_[i]), 0.0, lengths_[i]);
+  return (rel - along * units_[i]).norm();
+}
+
+inline void RouteGeometry::TrySegment(int i, const Eigen::Vector2d& point, double& best_distance2,
+                                      RouteLocation& best) const {
+  const int segments = segment_count();
+  const Eigen::Vector2d rel = point - points_[i];
+  const Eigen::Vector2d& u = units_[i];
+  const double along_raw = rel.dot(u);
+  const double along = std::clamp(along_raw, 0.0, lengths_[i]);
+  const double cross = u.x() * rel.y() - u.y() * rel.x();  // signed perpendicular offset
+  const double gap = along_raw - along;                    // beyond the segment's ends
+  const double distance2 = cross * cross + gap * gap;
+  if (distance2 < best_distance2) {
+    best_distance2 = distance2;
+    const double distance = std::sqrt(distance2);
+    best = {cumulative_[i] + along, cross >= 0.0 ? distance : -distance, i};
+    // Beyond the route's ends, use the perpendicular offset of the end segment's line.
+    if ((i == 0 && gap < 0.0) || (i + 1 == segments && gap > 0.0)) {
+      best.lateral = cross;
+      best.s = cumulative_[i] + along_raw;
+    }
+  }
 }
 
 RouteLocation RouteGeometry::Locate(const Eigen::Vector2d& point) const {
   RouteLocation best;
   double best_distance2 = std::numeric_limits<double>::infinity();
-  const int segments = segment_count();
-  for (int i = 0; i < segments; ++i) {
-    const Eigen::Vector2d rel = point - points_[i];
-    const Eigen::Vector2d& u = units_[i];
-    const double along_raw = rel.dot(u);
-    const double along = std::clamp(along_raw, 0.0, lengths_[i]);
-    const double cross = u.x() * rel.y() - u.y() * rel.x();  // signed perpendicular offset
-    const double gap = along_raw - along;                    // beyond the segment's ends
-    const double distance2 = cross * cross + gap * gap;
-    if (distance2 < best_distance2) {
-      best_distance2 = distance2;
-      const double distance = std::sqrt(distance2);
-      best = {cumulative_[i] + along, cross >= 0.0 ? distance : -distance, i};
-      // Beyond the route's ends, use the perpendicular offset of the end segment's line.
-      if ((i == 0 && gap < 0.0) || (i + 1 == segments && gap > 0.0)) {
-        best.lateral = cross;
-        best.s = cumulative_[i] + along_raw;
+  if (cols_ > 0) {
+    const double gx = (point.x() - grid_origin_.x()) / cell_,
+                 gy = (point.y() - grid_origin_.y()) / cell_;
+    if (gx >= 0.0 && gy >= 0.0 && gx < cols_ && gy < rows_) {
+      const std::size_t cell =
+          static_cast<std::size_t>(static_cast<int>(gy)) * cols_ + static_cast<int>(gx);
+      for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+        TrySegment(cell_segments_[k], point, best_distance2, best);
       }
+      return best;
     }
   }
+  const int segments = segment_count();
+  for (int i = 0; i < segments; ++i) TrySegment(i, point, best_distance2, best);
   return best;
 }
 
@@ -357,8 +425,71 @@ SurfaceKind Scene::GroundKindOf(const RouteLocation& at) const {
   return SurfaceKind::kRoad;
 }
 
+int AzimuthCull::SectorOf(const Eigen::Vector3f& d) {
+  // Below 1e-4 of horizontal travel per metre the azimuth means nothing.
+  if (d.head<2>().squaredNorm() < 1e-8f) return kSectors;
+  const double azimuth = std::atan2(static_cast<double>(d.y()), static_cast<double>(d.x()));
+  const int sector = static_cast<int>(std::floor((azimuth + kPi) / (2.0 * kPi) * kSectors));
+  return std::clamp(sector, 0, kSectors - 1);
+}
+
+AzimuthCull Scene::CullByAzimuth(const DynamicState& dynamic, const Eigen::Vector2d& eye,
+                                 double yaw, double spread) const {
+  AzimuthCull cull;
+  constexpr int n = AzimuthCull::kSectors;
+  cull.masks.fill(0);
+  cull.masks[n] = ~std::uint64_t{0};
+  int bit = 0;
+  bool overflow = false;
+  // A ray whose xy track passes within r of c (the solid's footprint) and leaves within
+  // `spread` of the eye has its direction within asin((r + spread) / |c − eye|) of c's
+  // azimuth from the eye; nearer than r + spread, any direction may reach it.
+  const auto add = [&](const Eigen::Vector2d& centre, double radius) {
+    if (bit >= 64) {
+      overflow = true;
+      return;
+    }
+    const std::uint64_t flag = std::uint64_t{1} << bit++;
+    const Eigen::Vector2d rel = centre - eye;
+    const double distance = rel.norm(), reach = radius + spread;
+    if (!(distance > reach)) {
+      for (int s = 0; s < n; ++s) cull.masks[s] |= flag;
+      return;
+    }
+    // A milliradian more covers the float rays' rounding.
+    const double half = std::asin(reach / distance) + 1e-3;
+    const double middle = std::atan2(rel.y(), rel.x()) - yaw;
+    const double width = 2.0 * kPi / n;
+    const int first = static_cast<int>(std::floor((middle - half + kPi) / width));
+    const int last = static_cast<int>(std::floor((middle + half + kPi) / width));
+    for (int k = first; k <= last && k < first + n; ++k) cull.masks[((k % n) + n) % n] |= flag;
+  };
+  for (const OrientedBox& box : obstacle_boxes_) {
+    add(box.centre.head<2>().cast<double>(), std::hypot(box.half.x(), box.half.y()));
+  }
+  for (const VerticalCylinder& c : obstacle_cylinders_) add(c.centre.cast<double>(), c.radius);
+  for (const Sphere& m : markers_) add(m.centre.head<2>().cast<double>(), m.radius);
+  for (const VerticalCylinder& c : dynamic.legs) add(c.centre.cast<double>(), c.radius);
+  for (const VerticalCylinder& c : dynamic.pedestrians) add(c.centre.cast<double>(), c.radius);
+  const OrientedBox& body = dynamic.robot_body;
+  add(body.centre.head<2>().cast<double>(), std::hypot(body.half.x(), body.half.y()));
+  // The hand's spheres as one: their bounding circle.
+  Eigen::Vector2d hand_centre = Eigen::Vector2d::Zero();
+  for (const Sphere& part : dynamic.hand) hand_centre += part.centre.head<2>().cast<double>();
+  double hand_radius = 0.0;
+  if (!dynamic.hand.empty()) hand_centre /= static_cast<double>(dynamic.hand.size());
+  for (const Sphere& part : dynamic.hand) {
+    hand_radius = std::max(
+        hand_radius, (part.centre.head<2>().cast<double>() - hand_centre).norm() + part.radius);
+  }
+  add(hand_centre, hand_radius);
+  if (overflow) cull.masks.fill(~std::uint64_t{0});
+  return cull;
+}
+
 std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
-                                    const DynamicState& dynamic, float t_min, float t_max) const {
+                                    const DynamicState& dynamic, float t_min, float t_max,
+                                    std::uint64_t solids) const {
   Hit hit;
   float t_best = t_max;
   bool found = false;
@@ -399,21 +530,25 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
   } else if (o.z() <= static_cast<float>(world_.curb.height)) {
     test_curb();  // a level or rising ray from below the curb's top
   }
+  // The bounded solids, each skipped when the cull says the ray cannot reach it.
+  int bit = 0;
+  const auto culled = [&] { return bit < 64 && ((solids >> bit++) & 1u) == 0; };
   for (std::size_t i = 0; i < obstacle_boxes_.size(); ++i) {
-    if (!dynamic.ObstaclePresent(obstacle_box_index_[i])) continue;
+    if (culled() || !dynamic.ObstaclePresent(obstacle_box_index_[i])) continue;
     if (HitBox(o, d, obstacle_boxes_[i], t_min, t_best, normal)) {
       hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_box_index_[i]);
       found = true;
     }
   }
   for (std::size_t i = 0; i < obstacle_cylinders_.size(); ++i) {
-    if (!dynamic.ObstaclePresent(obstacle_cylinder_index_[i])) continue;
+    if (culled() || !dynamic.ObstaclePresent(obstacle_cylinder_index_[i])) continue;
     if (HitCylinder(o, d, obstacle_cylinders_[i], t_min, t_best, normal)) {
       hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_cylinder_index_[i]);
       found = true;
     }
   }
   for (std::size_t i = 0; i < markers_.size(); ++i) {
+    if (culled()) continue;
     if (HitSphere(o, d, markers_[i], t_min, t_best, normal)) {
       hit = MakeHit(t_best, normal, SurfaceKind::kMarker, static_cast<int>(i));
       found = true;
@@ -435,12 +570,14 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
     found = true;
   }
   for (std::size_t i = 0; i < dynamic.legs.size(); ++i) {
+    if (culled()) continue;
     if (HitCylinder(o, d, dynamic.legs[i], t_min, t_best, normal)) {
       hit = MakeHit(t_best, normal, SurfaceKind::kLeg, static_cast<int>(i));
       found = true;
     }
   }
   for (std::size_t i = 0; i < dynamic.pedestrians.size(); ++i) {
+    if (culled()) continue;
     if (HitCylinder(o, d, dynamic.pedestrians[i], t_min, t_best, normal)) {
       hit = MakeHit(t_best, normal, SurfaceKind::kPedestrian, dynamic.pedestrian_of[i]);
       found = true;
@@ -448,13 +585,15 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
   }
   // The robot's body lies below the camera: only descending rays (or rays from below its top
   // plate, as the sonar's) can meet it.
-  const bool may_hit_body =
-      d.z() < 0.0f || o.z() <= dynamic.robot_body.centre.z() + dynamic.robot_body.half.z();
+  const bool may_hit_body = !culled() && (d.z() < 0.0f || o.z() <= dynamic.robot_body.centre.z() +
+                                                                       dynamic.robot_body.half.z());
   if (may_hit_body && HitBox(o, d, dynamic.robot_body, t_min, t_best, normal)) {
     hit = MakeHit(t_best, normal, SurfaceKind::kRobotBody, -1);
     found = true;
   }
+  const bool may_hit_hand = !culled();
   for (const Sphere& part : dynamic.hand) {
+    if (!may_hit_hand) break;
     if (HitSphere(o, d, part, t_min, t_best, normal)) {
       hit = MakeHit(t_best, normal, SurfaceKind::kHand, -1);
       found = true;

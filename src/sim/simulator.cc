@@ -70,7 +70,8 @@ class Simulator::Camera : public robot::OmniCamera {
       return Error::Runtime("camera timed out (world fault frame_drop_rate)");
     }
     if (Faults::Active(faults.frames_frozen, sim_.time_) && !sim_.last_image_.empty()) {
-      return robot::OmniFrame{sim_.time_, sim_.last_image_.clone(), sim_.exposure_};
+      return robot::OmniFrame{sim_.time_, sim_.last_image_.clone(), sim_.exposure_,
+                              sim_.last_valid_};
     }
     RenderOptions options = sim_.options_.render;
     options.exposure = sim_.exposure_;
@@ -79,11 +80,26 @@ class Simulator::Camera : public robot::OmniCamera {
     frame.noise_key = HashMix(sim_.seed_ ^ kCameraStream ^ HashMix(++sim_.frame_count_));
     frame.dynamic =
         sim_.DynamicAt(sim_.true_pose(), sim_.time_, sim_.drive_model_.distance(), /*live=*/true);
-    cv::Mat image = sim_.renderer_.Render(frame, options);
+    cv::Mat image = sim_.renderer_.Render(frame, options, sim_.requested_rays_.get());
     // Only a world with frozen frames needs the image again (a copy: the caller owns its
     // frame); the others hand the one rendering over (a 1600x1200 copy is ≈ 1 ms a frame).
-    if (!faults.frames_frozen.empty()) sim_.last_image_ = image.clone();
-    return robot::OmniFrame{sim_.time_, std::move(image), sim_.exposure_};
+    robot::OmniFrame out{sim_.time_, std::move(image), sim_.exposure_, nullptr};
+    if (sim_.requested_rays_) out.valid = sim_.requested_pixels_;
+    if (!faults.frames_frozen.empty()) {
+      sim_.last_image_ = out.image.clone();
+      sim_.last_valid_ = out.valid;
+    }
+    return out;
+  }
+  void RequestPixels(std::shared_ptr<const cv::Mat> mask) override {
+    sim_.requested_rays_.reset();
+    sim_.requested_pixels_.reset();
+    if (!mask || !sim_.options_.render_requested_pixels) return;
+    const int width = sim_.camera_model_.config().width,
+              height = sim_.camera_model_.config().height;
+    if (mask->rows != height || mask->cols != width || mask->type() != CV_8UC1) return;
+    sim_.requested_rays_ = std::make_unique<Renderer::Selection>(sim_.renderer_.Select(*mask));
+    sim_.requested_pixels_ = std::move(mask);
   }
   double exposure() const override { return sim_.exposure_; }
   Status SetExposure(double exposure) override {

@@ -7,6 +7,7 @@
 
 #include "omniguide/core/units.h"
 #include "omniguide/fit/line.h"
+#include "omniguide/vision/pixel_reads.h"
 
 namespace omniguide::vision {
 namespace {
@@ -390,6 +391,46 @@ void DetectWindow(const cv::Mat& bgr, const Geometry& geometry, const GroundRect
   }
 }
 
+// The lateral window's radial lines: across the band on the curb side, scanned outward.
+std::vector<GroundSegment> LateralSegments(const GuideLineOptions& options) {
+  const double side = -SideSign(options.curb_side);
+  std::vector<GroundSegment> lateral;
+  for (int k = 0; k < options.azimuth_samples; ++k) {
+    const double x = options.band_back +
+                     (options.band_front - options.band_back) * k / (options.azimuth_samples - 1);
+    lateral.push_back({{x, side * options.band_near, 0.0}, {x, side * options.band_far, 0.0}});
+  }
+  return lateral;
+}
+
+// The frontal window: radial lines across the path ahead, scanned away from the robot.
+std::vector<GroundSegment> FrontalSegments(const GuideLineOptions& options) {
+  std::vector<GroundSegment> frontal;
+  for (int k = 0; k < options.front_azimuth_samples; ++k) {
+    const double y = -options.front_half_width +
+                     2.0 * options.front_half_width * k / (options.front_azimuth_samples - 1);
+    frontal.push_back({{options.front_near, y, 0.0}, {options.front_far, y, 0.0}});
+  }
+  return frontal;
+}
+
+// Every sample FindColourTransition can take along the segments' scans (it may stop early:
+// this is what it reads at most), as bilinear footprints.
+void MarkRadialReads(const Geometry& geometry, const std::vector<GroundSegment>& segments,
+                     const GuideLineOptions& options, cv::Mat& reads) {
+  for (const GroundSegment& segment : segments) {
+    for (const optics::MirrorId id : kMirrors) {
+      const std::optional<RadialScan> scan = geometry.Scan(id, segment);
+      if (!scan) break;  // DetectRadial reads no further mirror of this segment
+      const RadialSteps steps(geometry, *scan, options);
+      for (int k = 0; k <= steps.samples; ++k) {
+        const Eigen::Vector2d p = steps.Pixel(steps.Radius(k));
+        MarkBilinearRead(reads, p.x(), p.y());
+      }
+    }
+  }
+}
+
 }  // namespace
 
 bool GuideLineOptions::IsValid(std::string* error) const {
@@ -446,28 +487,16 @@ GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamer
     return result;
   }
   const Geometry geometry(camera);
-  const double side = -SideSign(options.curb_side);
   if (options.method == GuideLineMethod::kRadial) {
-    std::vector<GroundSegment> lateral;
-    for (int k = 0; k < options.azimuth_samples; ++k) {
-      const double x = options.band_back +
-                       (options.band_front - options.band_back) * k / (options.azimuth_samples - 1);
-      lateral.push_back({{x, side * options.band_near, 0.0}, {x, side * options.band_far, 0.0}});
-    }
-    DetectRadial(bgr, geometry, lateral, LateralGround(options), colours, options, result);
+    DetectRadial(bgr, geometry, LateralSegments(options), LateralGround(options), colours, options,
+                 result);
   } else {
     DetectWindow(bgr, geometry, LateralGround(options), colours, options, result);
   }
   FitLine(result, options.min_points, "lateral");
 
-  // The frontal window: radial lines across the path ahead, scanned away from the robot.
-  std::vector<GroundSegment> frontal;
-  for (int k = 0; k < options.front_azimuth_samples; ++k) {
-    const double y = -options.front_half_width +
-                     2.0 * options.front_half_width * k / (options.front_azimuth_samples - 1);
-    frontal.push_back({{options.front_near, y, 0.0}, {options.front_far, y, 0.0}});
-  }
-  DetectRadial(bgr, geometry, frontal, FrontalGround(options), colours, options, result.front);
+  DetectRadial(bgr, geometry, FrontalSegments(options), FrontalGround(options), colours, options,
+               result.front);
   FitLine(result.front, options.min_points, "frontal");
   if (result.front.found) {
     const double crossing = std::abs(result.front.gamma);
@@ -479,6 +508,25 @@ GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamer
     }
   }
   return result;
+}
+
+void MarkGuideLineReads(const optics::TwoMirrorCamera& camera, const GuideLineOptions& options,
+                        cv::Mat& reads) {
+  if (!options.IsValid(nullptr)) return;
+  const Geometry geometry(camera);
+  if (options.method == GuideLineMethod::kRadial) {
+    MarkRadialReads(geometry, LateralSegments(options), options, reads);
+  } else {
+    // DetectWindow classifies every pixel of both windows; its radial scans read the masks.
+    const std::array<PixelWindow, 2> windows =
+        ToPixelWindows(WindowOverGround(LateralGround(options), camera), camera);
+    for (const PixelWindow& w : windows) {
+      if (w.pixel_count == 0) continue;
+      cv::Mat roi = reads(w.bounds);
+      roi.setTo(255, w.mask);
+    }
+  }
+  MarkRadialReads(geometry, FrontalSegments(options), options, reads);
 }
 
 }  // namespace omniguide::vision

@@ -7,6 +7,7 @@
 
 #include "omniguide/core/pose.h"
 #include "omniguide/core/units.h"
+#include "omniguide/vision/pixel_reads.h"
 
 namespace omniguide::vision {
 namespace {
@@ -180,6 +181,12 @@ double HandDetector::MeanLuminance(const cv::Mat& bgr) const {
     }
   }
   return count ? sum / static_cast<double>(count) : 0.0;
+}
+
+void HandDetector::MarkReads(cv::Mat& reads) const {
+  for (const Region& region : regions_) {
+    for (const cv::Point& p : region.pixels) MarkRead(reads, p.x, p.y);
+  }
 }
 
 Status HandDetector::SetBase(const cv::Mat& bgr) {

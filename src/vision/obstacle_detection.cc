@@ -5,6 +5,7 @@
 
 #include "omniguide/core/statistics.h"
 #include "omniguide/core/units.h"
+#include "omniguide/vision/pixel_reads.h"
 
 namespace omniguide::vision {
 namespace {
@@ -159,6 +160,15 @@ Expected<ObstacleDetector> ObstacleDetector::Create(const optics::TwoMirrorCamer
                                " m ahead in both mirrors");
   }
   return detector;
+}
+
+void ObstacleDetector::MarkReads(cv::Mat& reads) const {
+  const int width = camera_.config().width;
+  for (const Scan& scan : scans_) {
+    for (const std::vector<Sample>& samples : scan.samples) {
+      for (const Sample& s : samples) MarkRead(reads, s.offset % width, s.offset / width);
+    }
+  }
 }
 
 namespace {

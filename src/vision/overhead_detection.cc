@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "omniguide/core/statistics.h"
+#include "omniguide/vision/pixel_reads.h"
 
 namespace omniguide::vision {
 namespace {
@@ -146,6 +147,22 @@ Expected<OverheadDetector> OverheadDetector::Create(const optics::TwoMirrorCamer
   // Fixed-point maps (remap's fast path).
   cv::convertMaps(d.map_x_, d.map_y_, d.map_fixed_, d.map_fraction_, CV_16SC2);
   return d;
+}
+
+void OverheadDetector::MarkReads(cv::Mat& reads) const {
+  // remap's fixed-point bilinear path reads the 2 × 2 pixels from the map's integer part,
+  // clamped to the frame (BORDER_REPLICATE); unseen cells read pixel (0, 0).
+  for (int r = 0; r < rows_; ++r) {
+    const cv::Vec2s* xy = map_fixed_.ptr<cv::Vec2s>(r);
+    for (int c = 0; c < cols_; ++c) {
+      for (int dv = 0; dv < 2; ++dv) {
+        for (int du = 0; du < 2; ++du) {
+          MarkRead(reads, std::clamp(xy[c][0] + du, 0, reads.cols - 1),
+                   std::clamp(xy[c][1] + dv, 0, reads.rows - 1));
+        }
+      }
+    }
+  }
 }
 
 void OverheadDetector::ForgetViews() { views_.clear(); }

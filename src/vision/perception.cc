@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "omniguide/core/pose.h"
+#include "omniguide/vision/pixel_reads.h"
 
 namespace omniguide::vision {
 namespace {
@@ -156,6 +157,12 @@ PerceptionResult TeachPerception::Perceive(const cv::Mat& bgr, double exposure_n
   if (detect_hands) result.hand = hand_->Detect(bgr);
   result.guide_line = DetectGuideLine(bgr, camera_, colours_, options_.guide_line);
   return result;
+}
+
+void TeachPerception::MarkReads(cv::Mat& reads, bool detect_hands) const {
+  for (const cv::Point& p : intensity_pixels_) MarkRead(reads, p.x, p.y);
+  if (detect_hands) hand_->MarkReads(reads);
+  MarkGuideLineReads(camera_, options_.guide_line, reads);
 }
 
 }  // namespace omniguide::vision

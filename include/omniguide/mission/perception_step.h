@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -38,8 +39,9 @@ vision::PerceptionResult PerceiveFrame(const vision::TeachPerception& perception
 class RepeatedFrameDetector {
  public:
   /// Whether `image` has the same bytes as the previous image given, on every 8th row
-  /// (hashed: ≈ 0.35 ms a 1600 × 1200 frame).
-  bool Repeated(const cv::Mat& image);
+  /// (hashed: ≈ 0.35 ms a 1600 × 1200 frame); with a `valid` mask (robot::OmniFrame::valid),
+  /// only its valid pixels count.
+  bool Repeated(const cv::Mat& image, const cv::Mat* valid = nullptr);
 
  private:
   std::optional<std::uint64_t> last_hash_;
@@ -77,6 +79,12 @@ class SenseStage {
              const vision::TeachPerception& perception, bool detect_hands);
   SensedCycle Sense();
 
+  /// Tells the camera the pixels this stage's perception reads and those `also` marks (the
+  /// guide's obstacle detectors'; CV_8UC1 of the image size, or empty), so that a simulator
+  /// renders only them. From then on a frame that says which pixels it holds and lacks one
+  /// of these is no frame. Call it once perception is calibrated: its reads are fixed then.
+  void RequestPixels(const cv::Mat& also = {});
+
  private:
   robot::OmniCamera& camera_;
   robot::DriveBase& drive_;
@@ -84,6 +92,9 @@ class SenseStage {
   const vision::TeachPerception& perception_;
   bool detect_hands_;
   RepeatedFrameDetector repeated_frames_;
+  std::shared_ptr<const cv::Mat> reads_;  // what was requested (null: nothing yet)
+  // The last valid mask found to hold reads_ (kept, so that its address is not reused).
+  std::shared_ptr<const cv::Mat> holds_checked_;
 };
 
 }  // namespace omniguide::mission

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
@@ -28,12 +29,21 @@ struct OmniFrame {
   Time stamp = 0.0;
   cv::Mat image;
   double exposure = 1.0;  ///< relative exposure (1 = nominal), in the camera's range
+  /// Which pixels hold the scene: CV_8UC1 of the image's size, non-zero where they do. Null:
+  /// all of them. A camera that honours OmniCamera::RequestPixels sends only the requested
+  /// pixels; the others are undefined.
+  std::shared_ptr<const cv::Mat> valid;
 };
 
 class OmniCamera {
  public:
   virtual ~OmniCamera() = default;
   virtual Expected<OmniFrame> Capture() = 0;
+  /// The pixels the caller will read of the frames it captures from now on (a mask as
+  /// OmniFrame::valid; null: every pixel). A camera may then send only those, marking the
+  /// frame's `valid`: the simulator renders only them when it runs in step with a mission. A
+  /// real camera sends whole frames and may ignore the request, as this default does.
+  virtual void RequestPixels(std::shared_ptr<const cv::Mat> /*mask*/) {}
   virtual double exposure() const = 0;
   /// Fails (kInvalidInput) outside exposure_range().
   virtual Status SetExposure(double exposure) = 0;

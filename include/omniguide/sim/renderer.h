@@ -24,6 +24,9 @@ struct RenderOptions {
   double gain = 1.0;            ///< sensor gain
   bool noise = true;            ///< add the world's image noise
   float max_distance = 200.0f;  ///< m; beyond is sky
+  /// Skip, per azimuth sector, the solids no ray of the sector can reach (exact: the image
+  /// is the same byte for byte; off only to show that).
+  bool cull_by_azimuth = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -44,32 +47,50 @@ enum class RenderView {
 
 class Renderer {
  public:
+  /// One pixel's fixed ray: the camera is rigid on the robot, so it is traced once.
+  struct PixelRay {
+    std::uint32_t pixel;        ///< row-major index
+    Eigen::Vector3f origin;     ///< reflection point, CCS
+    Eigen::Vector3f direction;  ///< unit scene direction, CCS
+    float glare_cosine;         ///< cos of the angle to the glare spot (−2: no glare)
+    std::uint16_t sector;       ///< AzimuthCull sector of the direction in the base frame
+  };
+  /// The rays of some pixels (Select), for rendering only those.
+  struct Selection {
+    std::vector<PixelRay> rays;
+    cv::Mat mask;  ///< CV_8UC1: the pixels selected
+  };
+
   Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene,
            RenderView view = RenderView::kComposite);
 
-  /// Renders one 8-bit BGR frame. Deterministic for the same inputs.
-  cv::Mat Render(const FrameState& frame, const RenderOptions& options) const;
+  /// Renders one 8-bit BGR frame. Deterministic for the same inputs. With `only`, traces only
+  /// the selected pixels: they are then equal, byte for byte, to the whole frame's; the
+  /// others keep the constant background (outside the mirrors, the camera body) or are black.
+  cv::Mat Render(const FrameState& frame, const RenderOptions& options,
+                 const Selection* only = nullptr) const;
+
+  /// The rays of the pixels `mask` marks (CV_8UC1 of the image size, non-zero: selected); an
+  /// empty or mis-sized mask selects none.
+  Selection Select(const cv::Mat& mask) const;
 
   /// Number of pixels that trace a ray (the rest are constant).
   std::size_t ray_count() const { return rays_.size(); }
 
  private:
-  struct PixelRay {
-    std::uint32_t pixel;        // row-major index
-    Eigen::Vector3f origin;     // reflection point, CCS
-    Eigen::Vector3f direction;  // unit scene direction, CCS
-    float glare_cosine;         // cos of the angle to the glare spot (−2: no glare)
-  };
   void RenderRange(const FrameState& frame, const RenderOptions& options, const Pose3& T_world_cam,
-                   std::size_t begin, std::size_t end, cv::Mat& image) const;
+                   const AzimuthCull& cull, const PixelRay* begin, const PixelRay* end,
+                   cv::Mat& image) const;
   Eigen::Vector3f Shade(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
-                        const FrameState& frame, float sun_gain, float max_distance) const;
+                        const FrameState& frame, float sun_gain, float max_distance,
+                        std::uint64_t solids) const;
 
   const optics::TwoMirrorCamera& camera_;
   const Scene& scene_;
   std::vector<PixelRay> rays_;
   cv::Mat background_;  // the constant pixels: outside the mirrors, the camera body
   Eigen::Vector3f sun_direction_;
+  double ray_spread_ = 0.0;  // m: the farthest reflection point from the CCS origin
 };
 
 /// Sunlight multiplier at time t from the world's cloud events (1 when clear).

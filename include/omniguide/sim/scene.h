@@ -4,6 +4,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -19,7 +21,8 @@ struct RouteLocation {
   int segment = 0;
 };
 
-/// The sidewalk centreline with arc lengths; O(segments) queries.
+/// The sidewalk centreline with arc lengths. Locate looks only at the segments that can be
+/// nearest, from a grid over the route and its surroundings (elsewhere: all segments).
 class RouteGeometry {
  public:
   explicit RouteGeometry(const std::vector<Eigen::Vector2d>& centerline);
@@ -34,10 +37,21 @@ class RouteGeometry {
 
  private:
   int SegmentAt(double s) const;
+  // The nearest-point test of segment i, as Locate compares them.
+  void TrySegment(int i, const Eigen::Vector2d& point, double& best_distance2,
+                  RouteLocation& best) const;
+  double SegmentDistance(int i, const Eigen::Vector2d& point) const;
   std::vector<Eigen::Vector2d> points_;
   std::vector<Eigen::Vector2d> units_;  // per segment
   std::vector<double> lengths_;         // per segment
   std::vector<double> cumulative_;
+  // The grid: cells of cell_ m from grid_origin_, cols_ × rows_; per cell the segments (in
+  // index order) that can hold the nearest point of any point in it.
+  Eigen::Vector2d grid_origin_ = Eigen::Vector2d::Zero();
+  double cell_ = 1.0;
+  int cols_ = 0, rows_ = 0;
+  std::vector<std::uint32_t> cell_start_;  // cols_ × rows_ + 1 offsets into cell_segments_
+  std::vector<std::uint16_t> cell_segments_;
 };
 
 /// Material classes, for shading and for ground truth in tests.
@@ -116,6 +130,19 @@ struct DynamicState {
   }
 };
 
+/// Per azimuth sector around the camera, which of a frame's bounded solids a ray may meet
+/// (Scene::CullByAzimuth): bit i of masks[s] clear means no ray leaving within `spread` of the
+/// eye at an azimuth in sector s can reach solid i. Exact culling: it only skips solids a
+/// ray cannot hit, so the image is the same with and without it.
+struct AzimuthCull {
+  static constexpr int kSectors = 128;
+  /// Sector s covers base-frame azimuths atan2(y, x) in [−π + s·w, −π + (s + 1)·w), w =
+  /// 2π/kSectors; masks[kSectors] (all solids) is for rays too steep to have an azimuth.
+  std::array<std::uint64_t, kSectors + 1> masks{};
+  /// The sector of a base-frame direction (kSectors: near vertical).
+  static int SectorOf(const Eigen::Vector3f& direction_base);
+};
+
 class Scene {
  public:
   explicit Scene(const World& world);
@@ -128,8 +155,17 @@ class Scene {
 
   /// Closest hit along origin + t·direction, t in (t_min, t_max); nullopt for the sky.
   /// `direction` must be unit length.
+  /// `solids`: the bounded solids to test (AzimuthCull's bit order); the others are skipped.
   std::optional<Hit> Intersect(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
-                               const DynamicState& dynamic, float t_min, float t_max) const;
+                               const DynamicState& dynamic, float t_min, float t_max,
+                               std::uint64_t solids = ~std::uint64_t{0}) const;
+
+  /// The culling masks for rays leaving within `spread` m (horizontally) of `eye` (world,
+  /// m) for a robot heading `yaw` (rad): sectors are in the base frame. Solids in order:
+  /// obstacle boxes, obstacle cylinders, markers, the follower's legs, pedestrians, the robot
+  /// body, the hand (one). More than 64: every sector tests every solid.
+  AzimuthCull CullByAzimuth(const DynamicState& dynamic, const Eigen::Vector2d& eye, double yaw,
+                            double spread) const;
 
   /// Ground class of a point on z = 0 (or of the curb top above it).
   SurfaceKind GroundKindAt(const Eigen::Vector2d& point, RouteLocation* location = nullptr) const;

@@ -31,6 +31,10 @@ struct SimulatorOptions {
   /// HandEvent::retry_after) above this speed. The follower's slowest walk is far above it; a
   /// stopped robot's creep (the drive's deceleration ramp is over in 0.3 s) is below.
   double still_driving_speed = 0.05;
+  /// Render only the pixels the mission asks for (robot::OmniCamera::RequestPixels): the
+  /// simulator runs in step with the mission, which reads nothing else. Off: whole frames,
+  /// as a person or ROS would look at them.
+  bool render_requested_pixels = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -110,7 +114,11 @@ class Simulator {
   // frozen camera repeats), and per odometry jump the odometry pose it began at.
   std::uint64_t captures_ = 0;
   cv::Mat last_image_;
+  std::shared_ptr<const cv::Mat> last_valid_;  // which pixels of last_image_ hold the scene
   std::vector<std::optional<Pose2>> jump_started_at_;
+  // The pixels the mission asked for and their rays (null: whole frames).
+  std::shared_ptr<const cv::Mat> requested_pixels_;
+  std::unique_ptr<Renderer::Selection> requested_rays_;
   /// The odometry as reported, with the wheel slips that have happened (Faults::odometry_jumps).
   Pose2 ReportedOdometryPose() const;
   double ReportedDistance() const;

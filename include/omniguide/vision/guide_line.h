@@ -108,4 +108,9 @@ GroundRectangle FrontalGround(const GuideLineOptions& options);
 GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamera& camera,
                                 const CurbColours& colours, const GuideLineOptions& options);
 
+/// Marks on `reads` (CV_8UC1, the camera's image size) every pixel DetectGuideLine can read
+/// with these options: its scans and windows depend on the camera and options alone.
+void MarkGuideLineReads(const optics::TwoMirrorCamera& camera, const GuideLineOptions& options,
+                        cv::Mat& reads);
+
 }  // namespace omniguide::vision

@@ -84,6 +84,9 @@ class HandDetector {
   /// Alg. 5.9: one frame's sighting. A frame of the wrong size gives kNone with a note.
   HandDetection Detect(const cv::Mat& bgr) const;
 
+  /// Marks on `reads` (CV_8UC1, the frame's size) the pixels Detect reads.
+  void MarkReads(cv::Mat& reads) const;
+
   double base_luminance() const { return base_luminance_; }
   const HandDetectorOptions& options() const { return options_; }
   /// The region's sample pixels (for figures and tests).

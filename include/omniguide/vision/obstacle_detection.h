@@ -166,6 +166,8 @@ class ObstacleDetector {
                                            const SidewalkStrip& strip) const;
   const ObstacleDetectionOptions& options() const { return options_; }
   const optics::TwoMirrorCamera& camera() const { return camera_; }
+  /// Marks on `reads` (CV_8UC1, the camera's image size) the pixels Detect reads: its scans'.
+  void MarkReads(cv::Mat& reads) const;
 
   struct Sample {
     cv::Point2f pixel;

@@ -121,6 +121,9 @@ class OverheadDetector {
   int views() const { return static_cast<int>(views_.size()); }
 
   const OverheadDetectionOptions& options() const { return options_; }
+  /// Marks on `reads` (CV_8UC1, the camera's image size) the pixels Update reads: the bilinear
+  /// footprints of its grid's pixels.
+  void MarkReads(cv::Mat& reads) const;
   const std::vector<OverheadPoint>& points() const { return points_; }
   int rows() const { return rows_; }
   int cols() const { return cols_; }

@@ -67,6 +67,10 @@ class TeachPerception {
   PerceptionResult Perceive(const cv::Mat& bgr, double exposure_now,
                             bool detect_hands = true) const;
 
+  /// Marks on `reads` (CV_8UC1, the camera's image size) every pixel Perceive reads (with
+  /// `detect_hands` as it will be called): fixed once calibrated.
+  void MarkReads(cv::Mat& reads, bool detect_hands) const;
+
   /// Mean intensity in the lateral window; fails on a frame of the wrong size.
   Expected<double> WindowIntensity(const cv::Mat& bgr) const;
 
