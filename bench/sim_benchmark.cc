@@ -1,12 +1,17 @@
-// Rendering a 1600×1200 frame of the campus loop, single- and two-thread. Report ratios
-// against BM_Baseline_FrameClone (copying one frame, memory bandwidth), which runs in the same
-// process: this machine's speed drifts.
+// Rendering a 1600×1200 frame of the campus loop, single- and two-thread, and the pixels a
+// teach or guide cycle reads of it (what the simulator renders in lockstep with a mission). Report
+// ratios against BM_Baseline_FrameClone (copying one frame, memory bandwidth), which runs in the
+// same process: this machine's speed drifts.
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
 #include "omniguide/optics/camera_io.h"
 #include "omniguide/sim/simulator.h"
+#include "omniguide/vision/obstacle_detection.h"
+#include "omniguide/vision/overhead_detection.h"
+#include "omniguide/vision/perception.h"
+#include "omniguide/vision/pixel_reads.h"
 
 namespace {
 
@@ -47,6 +52,54 @@ void BM_RenderCampusFrame(benchmark::State& state) {
       static_cast<double>(state.iterations()) * 1600.0 * 1200.0 / 1e6, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderCampusFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The mission's frame in lockstep: only the pixels perception reads are traced (teach: the
+// guide line, intensity and hand pixels; guide: the guide line, intensity and both obstacle
+// detectors'), as the simulator renders them for an in-process mission.
+struct Requests {
+  cv::Mat teach, guide;
+};
+const Requests& Reads() {
+  static const Requests reads = [] {
+    const Simulator& sim = Sim();
+    const omniguide::optics::TwoMirrorCamera& camera = sim.camera_model();
+    const auto perception = *omniguide::vision::TeachPerception::Calibrate(
+        sim.RenderAt({0.0, 0.0, 0.0}, 0.0, {}), camera,
+        sim.scene().world().route.start_curb_distance, {});
+    const cv::Size size(camera.config().width, camera.config().height);
+    Requests r{omniguide::vision::EmptyReads(size), omniguide::vision::EmptyReads(size)};
+    perception.MarkReads(r.teach, /*detect_hands=*/true);
+    perception.MarkReads(r.guide, /*detect_hands=*/false);
+    omniguide::vision::ObstacleDetector::Create(camera)->MarkReads(r.guide);
+    omniguide::vision::OverheadDetector::Create(camera)->MarkReads(r.guide);
+    return r;
+  }();
+  return reads;
+}
+
+void BM_RenderCampusRequestedPixels(benchmark::State& state) {
+  const bool guide = state.range(0) == 1;
+  const omniguide::sim::Renderer renderer(Sim().camera_model(), Sim().scene());
+  const omniguide::sim::Renderer::Selection selection =
+      renderer.Select(guide ? Reads().guide : Reads().teach);
+  omniguide::sim::FrameState frame;
+  frame.time = 20.0;
+  frame.noise_key = 1;
+  frame.dynamic = Sim().DynamicAt({12.0, 0.05, 0.03}, 20.0, 12.0);
+  omniguide::sim::RenderOptions options;
+  options.threads = 1;
+  for (auto _ : state) {
+    cv::Mat image = renderer.Render(frame, options, &selection);
+    benchmark::DoNotOptimize(image.data);
+  }
+  state.SetLabel(std::string(guide ? "guide" : "teach") + " reads, " +
+                 std::to_string(selection.rays.size()) + " rays");
+}
+BENCHMARK(BM_RenderCampusRequestedPixels)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -7,5 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset release -G Ninja >/dev/null
-cmake --build --preset release
+# Only the command-line tool: the tests, benchmarks, fuzzers and the ROS adapter are
+# scripts/test.sh's to build.
+cmake --build --preset release --target omniguide_cli
 ./build/release/omniguide demo --world config/worlds/campus_loop.yaml --out build/demo
