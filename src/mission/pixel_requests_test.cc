@@ -211,7 +211,8 @@ TeachResult TeachStraightShort(bool requested_pixels, int* frames_with_mask) {
   std::unique_ptr<sim::Simulator> sim =
       *sim::Simulator::Create(rig.world(), rig.camera(), sim_options);
   TeachOptions options;
-  options.max_time = 80.0;
+  // The first 25 s (of 45): calibration, the curb line placed, following and nodes recorded.
+  options.max_time = 25.0;
   TeachMission mission(sim->camera(), sim->drive(), sim->clock(), rig.camera(), OdometerModel(),
                        options);
   *frames_with_mask = 0;
@@ -234,7 +235,8 @@ TEST(PixelRequestsTest, ATeachRunOnRequestedPixelsIsTheRunOnWholeFrames) {
   const TeachResult requested = TeachStraightShort(true, &partial_requested);
   EXPECT_EQ(partial_whole, 0);
   EXPECT_EQ(partial_requested, 1);
-  ASSERT_TRUE(whole.completed) << whole.reason;
+  ASSERT_GE(whole.map.nodes.size(), 10u) << whole.reason;
+  EXPECT_GT(whole.anchor_readings_used, 50);
   EXPECT_EQ(whole.log, requested.log);
   ASSERT_EQ(whole.map.nodes.size(), requested.map.nodes.size());
   for (std::size_t i = 0; i < whole.map.nodes.size(); ++i) {

@@ -9,6 +9,7 @@
 #include "omniguide/core/units.h"
 #include "omniguide/optics/camera_io.h"
 #include "omniguide/sim/simulator.h"
+#include "testing/perception_rig.h"
 #include "testing/test_support.h"
 
 namespace omniguide::sim {
@@ -147,8 +148,13 @@ TEST(RendererTest, DeterministicPerSeedAndIndependentOfThreads) {
   EXPECT_LT(cv::norm(a, d, cv::NORM_L1) / a.total(), 10.0);
 }
 
+// The shipped camera, on a smaller sensor under the sanitizers (the same code paths).
+optics::TwoMirrorCamera TestCamera() {
+  return testing::PerceptionRig("straight_short").render_camera();
+}
+
 TEST(RendererTest, SelectedPixelsRenderExactlyAsInTheWholeFramePerSeed) {
-  const optics::TwoMirrorCamera camera = ShippedCamera();
+  const optics::TwoMirrorCamera camera = TestCamera();
   World world = *LoadWorldYaml(testing::SourcePath("config/worlds/obstacles.yaml"));
   const Scene scene(world);
   const Renderer renderer(camera, scene);
@@ -189,7 +195,7 @@ TEST(RendererTest, SelectedPixelsRenderExactlyAsInTheWholeFramePerSeed) {
 }
 
 TEST(RendererTest, CullingByAzimuthLeavesTheImageAsItWas) {
-  const optics::TwoMirrorCamera camera = ShippedCamera();
+  const optics::TwoMirrorCamera camera = TestCamera();
   World world = *LoadWorldYaml(testing::SourcePath("config/worlds/obstacles.yaml"));
   // Solids all around, near and far, some nearer than the mirrors' spread allows culling.
   for (int k = 0; k < 24; ++k) {
