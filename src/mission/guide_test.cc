@@ -15,12 +15,6 @@
 namespace omniguide::mission {
 namespace {
 
-calib::OdometerDriftModel OdometerModel() {
-  const calib::OdometerSamples samples =
-      *calib::ReadOdometerCsv(testing::SourcePath("data/thesis/odometer_table_4_1.csv"));
-  return calib::CalibrateOdometer(samples, {})->model;
-}
-
 // straight_short's route as a perfect teach run would have planned it: the robot's start line
 // y = 0 (the curb's edge is at y = −1), a node every 3 m with d_node2line 1 m, the end at 16 m.
 nav::PathMap StraightShortMap() {
@@ -161,7 +155,7 @@ GuideRun Guide(const sim::Faults& faults = {}, const Pose2& start = {},
   options.timing.max_time = 120.0;
   options.safety.max_sonar_age = 1.0;
   GuideMission mission(sim->camera(), sim->drive(), sim->sonar(), sim->clock(), rig.camera(),
-                       OdometerModel(), map, options);
+                       testing::ThesisOdometerModel(), map, options);
   GuideRun run;
   const auto observe = [&](const GuideCycle& r) {
     const Pose2& pose = sim->true_pose();
@@ -436,7 +430,7 @@ TEST(GuideMissionTest, AMapWithoutPlannedNodesIsRefused) {
   nav::PathMap map = StraightShortMap();
   map.planned.clear();
   GuideMission mission(sim->camera(), sim->drive(), sim->sonar(), sim->clock(), rig.camera(),
-                       OdometerModel(), map, GuideOptions{});
+                       testing::ThesisOdometerModel(), map, GuideOptions{});
   const Expected<GuideResult> result = mission.Run([&](double) { sim->Step(); });
   ASSERT_FALSE(result);
   EXPECT_NE(result.error().message.find("no planned nodes"), std::string::npos);

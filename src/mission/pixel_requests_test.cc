@@ -198,12 +198,6 @@ TEST(PixelRequestsTest, TheSenseStageRequestsItsReadsAndRefusesAFrameThatLacksOn
       << sensed.frame_error;
 }
 
-calib::OdometerDriftModel OdometerModel() {
-  const calib::OdometerSamples samples =
-      *calib::ReadOdometerCsv(testing::SourcePath("data/thesis/odometer_table_4_1.csv"));
-  return calib::CalibrateOdometer(samples, {})->model;
-}
-
 TeachResult TeachStraightShort(bool requested_pixels, int* frames_with_mask) {
   testing::PerceptionRig rig("straight_short", 2);
   sim::SimulatorOptions sim_options;
@@ -213,8 +207,8 @@ TeachResult TeachStraightShort(bool requested_pixels, int* frames_with_mask) {
   TeachOptions options;
   // The first 25 s (of 45): calibration, the curb line placed, following and nodes recorded.
   options.max_time = 25.0;
-  TeachMission mission(sim->camera(), sim->drive(), sim->clock(), rig.camera(), OdometerModel(),
-                       options);
+  TeachMission mission(sim->camera(), sim->drive(), sim->clock(), rig.camera(),
+                       testing::ThesisOdometerModel(), options);
   *frames_with_mask = 0;
   const auto observe = [&](const CycleRecord&) {};
   const auto advance = [&](double dt) {

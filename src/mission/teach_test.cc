@@ -21,12 +21,6 @@
 namespace omniguide::mission {
 namespace {
 
-calib::OdometerDriftModel OdometerModel() {
-  const calib::OdometerSamples samples =
-      *calib::ReadOdometerCsv(testing::SourcePath("data/thesis/odometer_table_4_1.csv"));
-  return calib::CalibrateOdometer(samples, {})->model;
-}
-
 // A camera that loses frames or a drive whose odometry turns NaN, from a given time on.
 class FlakyCamera : public robot::OmniCamera {
  public:
@@ -95,7 +89,8 @@ TeachRun Teach(double camera_fault_from = -1, double camera_fault_to = -1,
   FlakyDrive drive(sim->drive(), sim->clock(), odo_fault_from, odo_fault_to);
   TeachOptions options;
   options.max_time = 80.0;
-  TeachMission mission(camera, drive, sim->clock(), rig.camera(), OdometerModel(), options);
+  TeachMission mission(camera, drive, sim->clock(), rig.camera(), testing::ThesisOdometerModel(),
+                       options);
   TeachRun run;
   std::vector<std::pair<double, Eigen::Vector2d>> truth;
   const auto observe = [&](const CycleRecord& r) {

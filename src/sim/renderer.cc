@@ -389,7 +389,6 @@ cv::Mat Renderer::Render(const FrameState& frame, const RenderOptions& options,
 Renderer::Selection Renderer::Select(const cv::Mat& mask) const {
   Selection selection;
   if (mask.size() != background_.size() || mask.type() != CV_8UC1) return selection;
-  selection.mask = mask.clone();
   const int width = background_.cols;
   for (const PixelRay& ray : rays_) {
     if (mask.at<uchar>(static_cast<int>(ray.pixel / width), static_cast<int>(ray.pixel % width))) {

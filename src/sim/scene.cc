@@ -435,9 +435,8 @@ int AzimuthCull::SectorOf(const Eigen::Vector3f& d) {
 
 AzimuthCull Scene::CullByAzimuth(const DynamicState& dynamic, const Eigen::Vector2d& eye,
                                  double yaw, double spread) const {
-  AzimuthCull cull;
+  AzimuthCull cull;  // masks value-initialised: nothing tested yet
   constexpr int n = AzimuthCull::kSectors;
-  cull.masks.fill(0);
   cull.masks[n] = ~std::uint64_t{0};
   int bit = 0;
   bool overflow = false;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "omniguide/calib/mei_camera.h"
+#include "omniguide/calib/odometer_model.h"
 #include "omniguide/optics/two_mirror_camera.h"
 
 namespace omniguide::testing {
@@ -18,6 +19,13 @@ std::string SourceDir();
 
 /// A path under the repository root, for shipped data and configs.
 inline std::string SourcePath(const std::string& relative) { return SourceDir() + "/" + relative; }
+
+/// The odometer drift model the missions use by default: fitted to the thesis's Table 4.1.
+inline calib::OdometerDriftModel ThesisOdometerModel() {
+  const calib::OdometerSamples samples =
+      *calib::ReadOdometerCsv(SourcePath("data/thesis/odometer_table_4_1.csv"));
+  return calib::CalibrateOdometer(samples, {})->model;
+}
 
 /// The thesis camera (Table 3.1 read as ERRATA 4) on the 1600×1200 sensor, default mount.
 /// A vector of independent draws, the last component first. Eigen::Vector2d(d(rng), d(rng))

@@ -58,7 +58,6 @@ class Renderer {
   /// The rays of some pixels (Select), for rendering only those.
   struct Selection {
     std::vector<PixelRay> rays;
-    cv::Mat mask;  ///< CV_8UC1: the pixels selected
   };
 
   Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene,
