@@ -66,6 +66,7 @@ if(OMNIGUIDE_BUILD_TESTS)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/integration.sh
                      $<TARGET_FILE:omniguide_ros> $<TARGET_FILE:omniguide_sim_ros>
                      $<TARGET_FILE:omniguide_cli> ${PROJECT_SOURCE_DIR})
-    set_tests_properties(ros_integration PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+    # Not serial: in lockstep the load of the tests beside it changes nothing it checks.
+    set_tests_properties(ros_integration PROPERTIES TIMEOUT 900)
   endif()
 endif()

@@ -273,17 +273,19 @@ void GuideNodeOutputs::Mount(const Pose3& T_base_cam) {
 struct SimOutputs::Impl {
   bool wall_stamps = false;
   ros::Publisher clock, image, odometry, sonar, truth, person;
-  ros::Subscriber cmd_vel, exposure;
+  ros::Subscriber cmd_vel, exposure, requests;
   mutable std::mutex mutex;
   double sim_now = 0.0;
   Twist twist;
+  ClockRequests requests_received;
   std::optional<double> exposure_request;
   ros::Time Stamp(double t) const {
     return wall_stamps ? ros::Time(ros::WallTime::now().toSec()) : ros::Time(1.0 + t);
   }
 };
 
-SimOutputs::SimOutputs(NodeIo& io, const RobotTopics& topics, bool wall_stamps)
+SimOutputs::SimOutputs(NodeIo& io, const RobotTopics& topics, bool wall_stamps,
+                       const std::string& request_topic)
     : impl_(std::make_unique<Impl>()) {
   ros::NodeHandle& node = *io.impl_->node;
   impl_->wall_stamps = wall_stamps;
@@ -309,6 +311,24 @@ SimOutputs::SimOutputs(NodeIo& io, const RobotTopics& topics, bool wall_stamps)
         std::lock_guard<std::mutex> lock(impl->mutex);
         impl->exposure_request = m->data;
       });
+  if (!request_topic.empty()) {
+    // Only the newest matters, but every one is counted: deep enough that none is dropped.
+    impl_->requests = node.subscribe<std_msgs::String>(
+        request_topic, 100,
+        [impl](const std_msgs::StringConstPtr& m) {
+          std::lock_guard<std::mutex> lock(impl->mutex);
+          ++impl->requests_received.count;
+          impl->requests_received.json = m->data;
+        },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  }
+}
+
+std::uint64_t SimOutputs::StampNs(double t) const { return impl_->Stamp(t).toNSec(); }
+
+SimOutputs::ClockRequests SimOutputs::LatestRequest() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->requests_received;
 }
 
 SimOutputs::~SimOutputs() = default;

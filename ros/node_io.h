@@ -2,6 +2,7 @@
 // robot_handle.h for why): init and parameters, logging, and what each node publishes.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -97,11 +98,16 @@ class GuideNodeOutputs {
 /// odometry, sonar and ground-truth topics out; cmd_vel and exposure requests in.
 class SimOutputs {
  public:
-  /// `wall_stamps`: stamp with the wall clock and publish no /clock.
-  SimOutputs(NodeIo& io, const RobotTopics& topics, bool wall_stamps);
+  /// `wall_stamps`: stamp with the wall clock and publish no /clock. `request_topic`, when not
+  /// empty: the mission node's clock requests, which LatestRequest counts (lockstep).
+  SimOutputs(NodeIo& io, const RobotTopics& topics, bool wall_stamps,
+             const std::string& request_topic = "");
   ~SimOutputs();
   /// The stamp for sim time t (s): sim time + 1 s (ROS treats 0 as unset), or the wall clock.
   void Clock(double t);
+  /// The stamp of sim time t as published, in ns (what the node's cycle marks are compared
+  /// against).
+  std::uint64_t StampNs(double t) const;
   void Image(const cv::Mat& bgr, double t, int sequence);
   void Odometry(const Pose2& pose, const robot::VelocityCommand& velocity, double t);
   void Sonar(const robot::SonarScan& scan, double t, double max_range);
@@ -116,6 +122,12 @@ class SimOutputs {
     int count = 0;
   };
   Twist LatestTwist() const;
+  /// The mission node's clock requests: how many came, and the newest (JSON text).
+  struct ClockRequests {
+    std::uint64_t count = 0;
+    std::string json;
+  };
+  ClockRequests LatestRequest() const;
   /// An exposure request received since the last call.
   std::optional<double> TakeExposure();
 

@@ -47,6 +47,11 @@ struct RosRobotOptions {
   /// which are on image_topic). A bag of it and of image_topic is what `omniguide replay`
   /// re-runs bit for bit. Empty: not published.
   std::string inputs_topic = "inputs";
+  /// std_msgs/String on the node's private namespace (~clock_request): before each wait on
+  /// ROS time (Advance, Capture), the time it waits for, whether a new frame ends it, and the
+  /// last twist sent, as JSON. A simulator in lockstep (omniguide_sim_ros ~lockstep) lets sim
+  /// time run only that far. Empty: not published.
+  std::string clock_request_topic = "clock_request";
   bool IsValid(std::string* error) const;
 };
 

@@ -47,6 +47,11 @@ RosRobot::RosRobot(ros::NodeHandle& node, const RosRobotOptions& options)
                               ros::TransportHints().tcpNoDelay());
   cmd_vel_pub_ = node.advertise<geometry_msgs::Twist>(options_.topics.cmd_vel, 1);
   exposure_pub_ = node.advertise<std_msgs::Float64>(options_.topics.exposure, 1, /*latch=*/true);
+  if (!options_.clock_request_topic.empty()) {
+    ros::NodeHandle local("~");
+    // Deep: the simulator must see the newest; each is small.
+    clock_request_pub_ = local.advertise<std_msgs::String>(options_.clock_request_topic, 100);
+  }
   if (!options_.inputs_topic.empty()) {
     ros::NodeHandle local("~");
     // Deep: a recorder must not lose one (the replay follows the calls one by one).
@@ -58,10 +63,33 @@ RosRobot::RosRobot(ros::NodeHandle& node, const RosRobotOptions& options)
 }
 
 RosRobot::~RosRobot() {
+  if (clock_request_pub_) {
+    // Nothing waits on ROS time any more: a simulator in lockstep may run free.
+    std_msgs::String m;
+    m.data = nlohmann::json{{"free", true}, {"seq", ++clock_requests_}}.dump();
+    clock_request_pub_.publish(m);
+  }
   // ros::Subscriber::shutdown waits for a callback in progress and none runs after it.
   image_sub_.shutdown();
   odometry_sub_.shutdown();
   sonar_sub_.shutdown();
+}
+
+void RosRobot::RequestTime(const ros::Time& until, const std::optional<ros::Time>& after_frame) {
+  if (!clock_request_pub_) return;
+  std_msgs::String m;
+  m.data = nlohmann::json{{"until_ns", until.toNSec()},
+                          {"after_frame_ns", after_frame ? nlohmann::json(after_frame->toNSec())
+                                                         : nlohmann::json(nullptr)},
+                          {"twist", {last_twist_.linear, last_twist_.angular}},
+                          {"seq", ++clock_requests_}}
+               .dump();
+  clock_request_pub_.publish(m);
+}
+
+bool RosRobot::NextFrameIn(const ros::Time& earliest) const {
+  return latest_image_ && latest_image_->header.stamp > returned_stamp_ &&
+         latest_image_->header.stamp >= earliest;
 }
 
 void RosRobot::LogInput(const std::string& json) {
@@ -154,13 +182,21 @@ Expected<robot::OmniFrame> RosRobot::Capture() {
   // the frame must have the exposure just set, a frame period or two away.
   const bool in_cycle = cycle_waited_;
   cycle_waited_ = false;
+
   const double wait = in_cycle ? 0.0 : options_.frame_wait;
   const ros::Time deadline = ros::Time::now() + ros::Duration(wait);
   const auto fresh = [&] {
     return latest_image_ && latest_image_->header.stamp > returned_stamp_ &&
            (in_cycle || latest_image_->header.stamp >= exposure_ready_);
   };
+  // A frame that is not the one wanted (taken before the exposure was set) asks for the next.
+  std::optional<ros::Time> requested_after;
   while (!fresh()) {
+    const ros::Time newest = latest_image_ ? latest_image_->header.stamp : ros::Time();
+    if (wait > 0.0 && (!requested_after || *requested_after < newest)) {
+      requested_after = std::max(newest, returned_stamp_);
+      RequestTime(deadline, requested_after);
+    }
     if (!Going()) return Error::Runtime("camera: the node is stopping");
     if (ros::Time::now() >= deadline) {
       return CaptureFailed(
@@ -174,6 +210,13 @@ Expected<robot::OmniFrame> RosRobot::Capture() {
   }
   const sensor_msgs::ImageConstPtr image = latest_image_;
   returned_stamp_ = image->header.stamp;
+  if (!in_cycle) {
+    // A capture outside a cycle's wait (the calibration's, the first cycle's) starts the
+    // cycle as its frame comes: the first cycle's end is then a cycle after it, not after the
+    // robot was made (long past, which would end that cycle at once, without its frame).
+    cycle_start_ = ros::Time::now();
+    elapsed_ = 0.0;
+  }
   // The exposure the frame was taken at: the last one set that was ready by its stamp.
   double exposure = exposure_history_.front().second;
   for (const auto& [ready, value] : exposure_history_) {
@@ -244,8 +287,12 @@ Status RosRobot::Command(const robot::VelocityCommand& command) {
       std::clamp(command.linear, -options_.limits.max_linear, options_.limits.max_linear);
   clamped.angular =
       std::clamp(command.angular, -options_.limits.max_angular, options_.limits.max_angular);
-  cmd_vel_pub_.publish(TwistFromCommand(clamped));
   std::lock_guard<std::mutex> lock(mutex_);
+  // Under the lock, so a cycle mark never names a twist not yet published.
+  const geometry_msgs::Twist twist = TwistFromCommand(clamped);
+  cmd_vel_pub_.publish(twist);
+  last_twist_.linear = twist.linear.x;
+  last_twist_.angular = twist.angular.z;
   last_command_wall_ = std::chrono::steady_clock::now();
   return Status::Ok();
 }
@@ -299,6 +346,10 @@ void RosRobot::Advance(double seconds, double cycle_period) {
   if (elapsed_ < cycle_period - 1e-9) {
     // A sub-step (the collision monitor's): plain waiting; the cycle's start stays. In small
     // slices, so an interrupt ends it (ros::Time::sleepUntil waits for a stopped clock).
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      RequestTime(target, std::nullopt);
+    }
     const ros::WallDuration slice(0.001);
     while (Going() && ros::Time::now() < target) slice.sleep();
     return;
@@ -315,11 +366,16 @@ void RosRobot::Advance(double seconds, double cycle_period) {
                                  ? ros::Time(0, 0)
                                  : returned_stamp_ + ros::Duration(0.5 * cycle_period);
   const ros::Time latest = target + ros::Duration(options_.late_frame);
+  std::optional<ros::Time> requested_after;
   while (Going()) {
     const ros::Time now = ros::Time::now();
-    const bool new_frame = latest_image_ && latest_image_->header.stamp > returned_stamp_ &&
-                           latest_image_->header.stamp >= earliest;
-    if (new_frame || now >= latest) break;
+    if (NextFrameIn(earliest) || now >= latest) break;
+    // Until the cycle's last moment or a frame; one too early to count asks for the next.
+    const ros::Time newest = latest_image_ ? latest_image_->header.stamp : ros::Time();
+    if (!requested_after || *requested_after < newest) {
+      requested_after = std::max(newest, returned_stamp_);
+      RequestTime(latest, requested_after);
+    }
     arrived_.wait_for(lock, std::chrono::milliseconds(1));
   }
   cycle_start_ = ros::Time::now();
@@ -361,7 +417,11 @@ void RosRobot::Interrupt() {
   arrived_.notify_all();
 }
 
-void RosRobot::PublishStop() { cmd_vel_pub_.publish(geometry_msgs::Twist()); }
+void RosRobot::PublishStop() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  cmd_vel_pub_.publish(geometry_msgs::Twist());
+  last_twist_ = {};
+}
 
 InputHealth RosRobot::health() const {
   std::lock_guard<std::mutex> lock(mutex_);

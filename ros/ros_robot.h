@@ -56,13 +56,20 @@ class RosRobot : public RosRobotHandle {
   void OnOdometry(const nav_msgs::OdometryConstPtr& message);
   void OnSonar(const sensor_msgs::PointCloudConstPtr& message);
   double SessionTime(const ros::Time& stamp) const { return (stamp - start_).toSec(); }
+  /// Publishes a clock request (RosRobotOptions::clock_request_topic): ROS time may run to
+  /// `until`, or stop at a frame stamped after `after_frame` when that is set. With mutex_
+  /// held (it names the last twist).
+  void RequestTime(const ros::Time& until, const std::optional<ros::Time>& after_frame);
+  /// Whether latest_image_ starts the next cycle (Advance): newer than the last frame
+  /// captured and stamped from `earliest`. With mutex_ held.
+  bool NextFrameIn(const ros::Time& earliest) const;
   /// Logs the failed capture (unlocking `lock` first) and returns its error.
   Error CaptureFailed(const std::string& why, std::unique_lock<std::mutex>& lock);
 
   RosRobotOptions options_;
   ros::Time start_;
   ros::Subscriber image_sub_, odometry_sub_, sonar_sub_;
-  ros::Publisher cmd_vel_pub_, exposure_pub_, inputs_pub_;
+  ros::Publisher cmd_vel_pub_, exposure_pub_, inputs_pub_, clock_request_pub_;
 
   mutable std::mutex mutex_;
   mutable std::condition_variable arrived_;
@@ -81,6 +88,8 @@ class RosRobot : public RosRobotHandle {
   double elapsed_ = 0.0;       ///< s of advance since cycle_start_
   bool cycle_waited_ = false;  ///< Advance ended a cycle and nothing was captured since
   InputHealth health_;
+  robot::VelocityCommand last_twist_;  ///< published on cmd_vel, stops included
+  std::uint64_t clock_requests_ = 0;
   std::atomic<bool> interrupted_{false};
 };
 

@@ -12,6 +12,13 @@
 // curb contacts and clearance, leaving the sidewalk, and the lateral error on straight curb
 // stretches (against ~reference, an earlier run's truth file, when given).
 //
+// With ~lockstep (as Gazebo's lockstep), sim time runs only as far as the mission node asks on
+// ~request_topic (default /omniguide/clock_request): before each wait on ROS time it names the
+// time it waits for (or the frame), and the twist it last sent; time stands at that point
+// until the node, its cycle done, asks again. What the node decides each cycle then does not
+// depend on how loaded the machine is. ~rate caps the pace between holds. Without it, sim time runs
+// at ~rate whatever the node does, as a real robot's would (what a latency measurement wants).
+//
 //   omniguide_sim_ros _world:=config/worlds/straight_short.yaml _phase:=teach _truth:=t.json
 #include <fmt/format.h>
 
@@ -38,7 +45,9 @@ struct Fault {
   double start = 0.0, end = 0.0;
   std::optional<double> stopped, moving;  // sim s: first zero twist after start, first
                                           // non-zero one after end
-  bool Active(double t) const { return t >= start && t < end; }
+  // Sim time is a sum of steps: a fault starting on a frame's time must hold at that frame,
+  // whatever the sum's rounding (as the frame schedule's own tolerance).
+  bool Active(double t) const { return t >= start - 1e-9 && t < end - 1e-9; }
 };
 
 // The node's parameters, read and checked (a bad one is exit 2).
@@ -50,6 +59,13 @@ struct SimParameters {
   double max_time = 900.0;
   // Wall-clock stamps and no /clock: for measuring latency in wall time.
   bool wall_stamps = false;
+  // Sim time runs only as far as the mission node asks (its clock requests on request_topic):
+  // to the time it waits for, or to the frame it waits for. lockstep_timeout: s of wall time
+  // a hold may last before the simulator warns and runs on (until the node's next request).
+  bool lockstep = false;
+  std::string request_topic = "/omniguide/clock_request";
+  // Below the node's ~clock_timeout (5 s), so the simulator warns before the node gives up.
+  double lockstep_timeout = 2.0;
   std::vector<Fault> faults;
   std::vector<Eigen::Vector2d> reference;  // a truth file's true_path, the lateral reference
 };
@@ -104,6 +120,15 @@ Expected<SimParameters> ReadSimParameters(NodeIo& io) {
   p.watchdog = io.Param("watchdog", p.watchdog);
   p.max_time = io.Param("max_time", p.max_time);
   p.wall_stamps = io.Param("wall_stamps", false);
+  p.lockstep = io.Param("lockstep", false);
+  p.request_topic = io.Param("request_topic", p.request_topic);
+  p.lockstep_timeout = io.Param("lockstep_timeout", p.lockstep_timeout);
+  if (p.lockstep && p.wall_stamps) {
+    return Error::InvalidInput("~lockstep holds sim time: it needs sim time, not ~wall_stamps");
+  }
+  if (p.lockstep && (p.request_topic.empty() || !(p.lockstep_timeout > 0.0))) {
+    return Error::InvalidInput("~lockstep needs a ~request_topic and ~lockstep_timeout > 0 s");
+  }
   p.truth_path = io.Param("truth", std::string());
   if (!(p.rate >= 0.0) || !(p.frame_rate > 0.0) || !(p.odometry_rate > 0.0) ||
       !(p.watchdog > 0.0)) {
@@ -115,6 +140,124 @@ Expected<SimParameters> ReadSimParameters(NodeIo& io) {
   }
   return p;
 }
+
+// Lockstep with the mission node, from its clock requests (RosRobot's ~clock_request): sim time
+// runs until the time the node waits for, or until the frame it waits for is published, then
+// stands until the node asks for more (after its cycle's command: the request names the last
+// twist, which must have arrived too). Until the first request (the node starting) time runs
+// free; after a hold that timed out too, until the next request, and for good once the node
+// says it waits no more.
+class Lockstep {
+ public:
+  Lockstep(NodeIo& io, SimOutputs& out, double timeout) : io_(io), out_(out), timeout_(timeout) {}
+
+  // Called once a step, after what is due at t was published (`frame_ns`: the stamp of a
+  // frame published in this step). Returns true if it held sim time.
+  bool Hold(double t, std::optional<std::uint64_t> frame_ns) {
+    if (frame_ns) last_frame_ns_ = *frame_ns;
+    Observe();
+    if (!engaged_ || !Satisfied(t)) return false;
+    const auto start = std::chrono::steady_clock::now();
+    const auto limit = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double>(timeout_));
+    ++holds_;
+    std::uint64_t answered = seen_;
+    while (io_.ok()) {
+      Observe();
+      if (!engaged_) break;
+      // A new request the node made, whose twist is here, and which asks past this step.
+      if (seen_ > answered && TwistArrived()) {
+        if (!Satisfied(t)) break;
+        answered = seen_;  // satisfied already (its frame is out): the node asks again
+      }
+      if (std::chrono::steady_clock::now() >= limit) {
+        timed_out_at_ = t;
+        io_.Warn(fmt::format(
+            "lockstep: no clock request from the mission node at t = {:.2f} s within {:.0f} s "
+            "of wall time: time runs free until its next request",
+            t, timeout_));
+        engaged_ = false;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    held_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return true;
+  }
+
+  json Figures() const {
+    return {{"holds", holds_},
+            {"held_wall_s", held_wall_s_},
+            {"timeouts", timeouts_},
+            {"requests", seen_}};
+  }
+
+ private:
+  struct Request {
+    std::uint64_t until_ns = 0;
+    std::optional<std::uint64_t> after_frame_ns;
+    double twist_linear = 0.0, twist_angular = 0.0;
+  };
+
+  // The node's wait is over at t: its time reached, or its frame published.
+  bool Satisfied(double t) const {
+    return out_.StampNs(t) >= request_.until_ns ||
+           (request_.after_frame_ns && last_frame_ns_ > *request_.after_frame_ns);
+  }
+
+  // The twist the request names is the newest received (cmd_vel and the requests are
+  // separate connections: either may come first). An equal older one does as well: it
+  // drives alike.
+  bool TwistArrived() const {
+    const SimOutputs::Twist twist = out_.LatestTwist();
+    return twist.command.linear == request_.twist_linear &&
+           twist.command.angular == request_.twist_angular;
+  }
+
+  // Takes the newest request, if a new one came.
+  void Observe() {
+    const SimOutputs::ClockRequests received = out_.LatestRequest();
+    if (received.count == seen_) return;
+    seen_ = received.count;
+    // A hold that timed out, and the node went on asking: it lost a step.
+    if (timed_out_at_) {
+      ++timeouts_;
+      timed_out_at_.reset();
+    }
+    try {
+      const json request = json::parse(received.json);
+      if (request.value("free", false)) {
+        engaged_ = false;
+        return;
+      }
+      const json& after = request.at("after_frame_ns");
+      request_ = {
+          request.at("until_ns").get<std::uint64_t>(),
+          after.is_null() ? std::nullopt : std::optional<std::uint64_t>(after.get<std::uint64_t>()),
+          request.at("twist").at(0).get<double>(), request.at("twist").at(1).get<double>()};
+    } catch (const std::exception& e) {
+      if (!malformed_warned_) {
+        io_.Warn(std::string("lockstep: a clock request that is not one (") + e.what() +
+                 "): time runs free");
+        malformed_warned_ = true;
+      }
+      engaged_ = false;
+      return;
+    }
+    engaged_ = true;
+  }
+
+  NodeIo& io_;
+  SimOutputs& out_;
+  const double timeout_;
+  Request request_;
+  std::uint64_t seen_ = 0;           // requests received
+  std::uint64_t last_frame_ns_ = 0;  // stamp of the newest frame published
+  std::optional<double> timed_out_at_;
+  bool engaged_ = false, malformed_warned_ = false;
+  int holds_ = 0, timeouts_ = 0;
+  double held_wall_s_ = 0.0;
+};
 
 // The simulator as a ROS robot: each step publishes what is due (clock, frames, odometry,
 // sonar), drives by the newest cmd_vel under RosAria's watchdog, and keeps the truth.
@@ -128,14 +271,20 @@ class SimRobotNode {
         sim_(sim),
         options_(options),
         topics_(io.Topics()),
-        out_(io, topics_, p.wall_stamps),
+        out_(io, topics_, p.wall_stamps, p.lockstep ? p.request_topic : std::string()),
+        lockstep_(io, out_, p.lockstep_timeout),
         route_truth_(sim.scene(), inputs.world),
         true_path_{sim.true_pose().translation()} {}
 
   int Run() {
     const auto wall_start = std::chrono::steady_clock::now();
-    io_.Info(fmt::format("omniguide_sim_ros: {} ({} phase) at {:.1f}x real time, frames on {}",
-                         p_.world_path, p_.phase, p_.rate, topics_.image));
+    io_.Info(fmt::format("omniguide_sim_ros: {} ({} phase) at {:.1f}x real time{}, frames on {}",
+                         p_.world_path, p_.phase, p_.rate,
+                         p_.lockstep ? " in lockstep with " + p_.request_topic : "",
+                         topics_.image));
+    // The pace's origin: sim time and wall time when time last ran free.
+    auto pace_wall = wall_start;
+    double pace_sim = sim_.time();
     while (io_.ok() && sim_.time() < p_.max_time) {
       const double t = sim_.time();
       out_.Clock(t);
@@ -145,7 +294,13 @@ class SimRobotNode {
         }
       }
       Drive(t);
-      Publish(t);
+      const std::optional<std::uint64_t> frame_ns = Publish(t);
+      if (p_.lockstep && lockstep_.Hold(t, frame_ns)) {
+        // The node's command came while time stood: it drives from t.
+        Drive(t);
+        pace_wall = std::chrono::steady_clock::now();
+        pace_sim = t;
+      }
       if (t >= next_truth_ - 1e-9) {
         next_truth_ += 0.1;
         ObserveTruth();
@@ -153,8 +308,8 @@ class SimRobotNode {
       sim_.Step();
       if (p_.rate > 0.0) {
         std::this_thread::sleep_until(
-            wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                             std::chrono::duration<double>(sim_.time() / p_.rate)));
+            pace_wall + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>((sim_.time() - pace_sim) / p_.rate)));
       }
     }
     const double wall =
@@ -204,15 +359,11 @@ class SimRobotNode {
     }
   }
 
-  // What is due at t: a frame, odometry (and the truth topic), a sonar round.
-  void Publish(double t) {
-    if (t >= next_frame_ - 1e-9) {
-      next_frame_ += 1.0 / p_.frame_rate;
-      if (!Active("camera_stop", t)) {
-        Expected<robot::OmniFrame> frame = sim_.camera().Capture();
-        if (frame) out_.Image(frame->image, t, frames_++);
-      }
-    }
+  // What is due at t: odometry (and the truth topic), a sonar round, a frame. The frame goes
+  // last, so what a cycle reads with it is usually there when the frame is (separate topics
+  // keep no order between them). Returns the stamp of the frame published, if one was.
+  std::optional<std::uint64_t> Publish(double t) {
+    std::optional<std::uint64_t> published;
     if (t >= next_odometry_ - 1e-9) {
       next_odometry_ += 1.0 / p_.odometry_rate;
       const robot::Odometry o = sim_.drive().ReadOdometry();
@@ -229,6 +380,17 @@ class SimRobotNode {
         out_.Sonar(sim_.sonar().Read(), t, options_.sonar.max_range);
       }
     }
+    if (t >= next_frame_ - 1e-9) {
+      next_frame_ += 1.0 / p_.frame_rate;
+      if (!Active("camera_stop", t)) {
+        Expected<robot::OmniFrame> frame = sim_.camera().Capture();
+        if (frame) {
+          out_.Image(frame->image, t, frames_++);
+          published = out_.StampNs(t);
+        }
+      }
+    }
+    return published;
   }
 
   // Every 0.1 s: the body against the curb, the true path, the lateral error on straight
@@ -263,6 +425,7 @@ class SimRobotNode {
                   {"min_curb_clearance_m", route_truth_.min_curb_clearance()},
                   {"left_sidewalk", route_truth_.left_sidewalk()},
                   {"end", {sim_.true_pose().x, sim_.true_pose().y}}};
+    if (p_.lockstep) truth["lockstep"] = lockstep_.Figures();
     truth["faults"] = json::array();
     for (const Fault& f : p_.faults) {
       truth["faults"].push_back(
@@ -293,6 +456,7 @@ class SimRobotNode {
   const sim::SimulatorOptions& options_;
   const RobotTopics topics_;
   SimOutputs out_;
+  Lockstep lockstep_;
   app::RouteTruth route_truth_;
   std::vector<Eigen::Vector2d> true_path_;
   std::vector<double> lateral_;  // on straight curb stretches, moving

@@ -13,6 +13,8 @@
   <arg name="camera" default="$(find omniguide)/config/thesis_camera.yaml"/>
   <arg name="seed" default="1"/>
   <arg name="rate" default="1.0"/>
+  <!-- Sim time runs only as far as omniguide_ros asks: the run does not depend on the load. -->
+  <arg name="lockstep" default="true"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -22,6 +24,7 @@
     <param name="phase" value="$(arg mode)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="rate" value="$(arg rate)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
   </node>
 
   <node pkg="omniguide" type="omniguide_ros" name="omniguide" output="screen" required="true">

@@ -11,7 +11,10 @@
 # replayed with `omniguide replay`; the replayed map's nodes must equal the live map's. A third
 # run guides again with faults injected through ROS (the camera topic silent for 2 s, odometry
 # for 1 s, the sonar sending garbage for 1 s): each must stop the robot within one cycle of
-# being seen, say why on ~state, and the run must go on and arrive when the data returns.
+# being seen, say why on ~state, and the run must go on and arrive when the data returns. In
+# sim time the simulator runs in lockstep with the node (omniguide_sim_ros ~lockstep): each
+# sim time runs only as far as the node asks before each of its waits, after its command, so
+# the fault reactions are exact in cycles whatever else loads the machine.
 # Last, the simulator is killed mid-run (sim time): the node must give up within
 # ~clock_timeout s, saying that /clock stopped.
 #
@@ -89,7 +92,7 @@ if [[ "$clock" == wall ]]; then
   clock_args=(_wall_stamps:=true)
 else
   rosparam set /use_sim_time true
-  clock_args=()
+  clock_args=(_lockstep:=true _request_topic:=/omniguide/clock_request _rate:=0)
 fi
 echo "integration: master on 127.0.0.1:$port, $clock time" >&2
 
@@ -250,6 +253,12 @@ figures = {
                                      round(guide.get("latency_ms_p95", -1), 1)),
     "inputs refused (teach, guide)": (teach["health"]["refused"], guide["health"]["refused"]),
 }
+# In sim time: lockstep throughout (a hold that timed out let the node's load decide).
+steps = {name: truth["lockstep"] for name, truth in (("teach", teach_truth), ("guide", guide_truth))
+         if "lockstep" in truth}
+for name, l in steps.items():
+    figures[f"lockstep, {name}: holds, timed out, wall s held"] = (
+        l["holds"], l["timeouts"], round(l["held_wall_s"], 1))
 for k, v in figures.items():
     print(f"  {k}: {v}")
 failures = []
@@ -260,23 +269,33 @@ if os.path.exists(f"{work}/faults_truth.json"):
     # What the supervisor says each fault is, on ~state.
     reasons = {"camera_stop": "no camera frame", "odometry_stop": "odometry is stale",
                "sonar_garbage": "sonar is silent"}
-    # s from the fault's start until the node's zero twist: when the fault can first be seen,
-    # plus one 0.2 s cycle. A frame is due 0.2 s after the last one and may be 0.1 s late;
-    # odometry (20 Hz here) stops the robot once older than 0.3 s; garbage sonar (every
-    # 0.04 s) at once, in the cycle whose gate comes after it. The fault starts on a frame's
-    # time, so whether that cycle's gate (a perception, ≈ 30 ms, after its frame) sees the
-    # first garbage message is a race: 0.08-0.10 s when it does, 0.28-0.33 s when the next
-    # cycle does (a 0.24 s limit fails that way one run in two). That cycle
-    # runs when its frame comes, which may be 0.1 s late, as for camera_stop.
-    cycle = 0.2
-    limits = {"camera_stop": 0.2 + 0.1 + cycle, "odometry_stop": 0.05 + 0.3 + cycle,
-              "sonar_garbage": 0.04 + 0.1 + cycle}
+    # Cycles from the fault's start until the node's zero twist. In lockstep each cycle
+    # decides on the data published by its frame's time, so each limit is a count of 0.2 s
+    # cycles, plus the 0.01 s simulator step the command is applied in:
+    # - camera_stop (starting on a frame's time): the cycle whose frame is missing gives up
+    #   waiting late_frame (half a cycle) past its end and stops the robot then: 0.5 cycle.
+    # - odometry_stop: the first cycle whose odometry (20 Hz, the last one 0.05 s before the
+    #   fault) is older than the 0.3 s the guide accepts, ceil((0.3 + 0.05) / 0.2): 2 cycles.
+    # - sonar_garbage (every 0.04 s from the fault's start, a frame's time): the cycle of that
+    #   frame if its gate reads the garbage already there, else the next: at most 1 cycle.
+    # On the wall clock (CLOCK=wall, no lockstep) the node's load shifts each by up to a
+    # frame's lateness (0.1 s) and a cycle.
+    cycle, step = 0.2, 0.01
+    cycles = {"camera_stop": 0.5, "odometry_stop": 2, "sonar_garbage": 1}
+    slack = 0.0 if faults_truth.get("lockstep") else 0.1 + cycle
+    limits = {k: n * cycle + step + slack for k, n in cycles.items()}
+    lockstep = faults_truth.get("lockstep")
+    if lockstep is not None:
+        print(f"  lockstep (faults run): {lockstep['holds']} holds, {lockstep['timeouts']} timed"
+              f" out, {lockstep['held_wall_s']:.1f} s of wall time held")
+        if lockstep["timeouts"] or lockstep["holds"] == 0:
+            failures.append("the faults run was not in lockstep throughout")
     for f in faults_truth["faults"]:
         stopped, moving = f["stopped_after_s"], f["moving_again_after_s"]
         said = reasons[f["kind"]] in states
         print(f"  fault {f['kind']} at {f['start_s']:.0f} s for {f['end_s'] - f['start_s']:.0f} s:"
               f" zero twist after {stopped if stopped is None else round(stopped, 2)} s"
-              f" (limit {limits[f['kind']]:.2f}), moving again"
+              f" (limit {cycles[f['kind']]} cycles: {limits[f['kind']]:.2f} s), moving again"
               f" {moving if moving is None else round(moving, 2)} s after it ended,"
               f" '{reasons[f['kind']]}' on ~state: {said}")
         if stopped is None or stopped > limits[f["kind"]] + 1e-9:
@@ -301,6 +320,9 @@ if os.path.exists(f"{work}/replayed.json"):
           f" (largest difference {worst:.3g} m)")
     if not same or len(live["nodes"]) != len(replayed["nodes"]):
         failures.append("the replayed map differs from the live map")
+for name, l in steps.items():
+    if l["timeouts"] or l["holds"] == 0:
+        failures.append(f"the {name} run was not in lockstep throughout")
 if not teach["completed"]: failures.append("teach did not complete: " + teach["reason"])
 if not guide["completed"]: failures.append("guide did not arrive: " + guide["reason"])
 if teach_truth["curb_contacts"] or guide_truth["curb_contacts"]: failures.append("curb contact")

@@ -343,14 +343,15 @@ double Simulator::ReportedDistance() const {
   return distance;
 }
 
-cv::Mat Simulator::RenderAt(const Pose2& pose, double time, const RenderOptions& options) const {
+cv::Mat Simulator::RenderAt(const Pose2& pose, double time, const RenderOptions& options,
+                            const Renderer::Selection* only) const {
   FrameState frame;
   frame.time = time;
   frame.noise_key = HashMix(seed_ ^ kCameraStream ^
                             HashMix(static_cast<std::uint64_t>(std::llround(time * 1e3))));
   const double distance = std::max(0.0, scene_.route().Locate(pose.translation()).s);
   frame.dynamic = DynamicAt(pose, time, distance);
-  return renderer_.Render(frame, options);
+  return renderer_.Render(frame, options, only);
 }
 
 robot::SonarScan Simulator::SonarAt(const Pose2& pose, double time) const {

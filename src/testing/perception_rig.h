@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "omniguide/sim/simulator.h"
 #include "omniguide/sim/world.h"
 #include "omniguide/vision/perception.h"
+#include "omniguide/vision/pixel_reads.h"
 #include "testing/test_support.h"
 
 namespace omniguide::testing {
@@ -66,12 +68,29 @@ class PerceptionRig {
   const sim::Simulator& simulator() const { return *simulator_; }
   const sim::World& world() const { return world_; }
 
+  /// From now on Render and RenderWithHands trace only the pixels `reads` marks (a
+  /// detector's MarkReads): what that detector finds is the same as on whole frames (the
+  /// read masks' contract, which PixelRequestsTest pins, and the selected pixels' equality,
+  /// which RendererTest pins), at a fraction of the cost. An empty mask: whole frames again.
+  /// Calibrate always renders whole frames.
+  void RenderOnly(const cv::Mat& reads) {
+    RenderOnlyMarked([&](cv::Mat& mask) { mask = reads.clone(); });
+  }
+  /// RenderOnly the pixels `mark` marks on an empty mask of the frame's size.
+  void RenderOnlyMarked(const std::function<void(cv::Mat&)>& mark) {
+    cv::Mat reads =
+        vision::EmptyReads(cv::Size(render_camera_.config().width, render_camera_.config().height));
+    mark(reads);
+    if (vision::ReadCount(reads) == 0) {
+      selection_.reset();
+    } else {
+      selection_ = std::make_unique<sim::Renderer::Selection>(simulator_->Select(reads));
+    }
+  }
+
   cv::Mat Render(const Pose2& pose, double gain = 1.0, double exposure = 1.0,
                  double time = 0.0) const {
-    sim::RenderOptions options;
-    options.gain = gain;
-    options.exposure = exposure;
-    return simulator_->RenderAt(pose, time, options);
+    return RenderFrame(pose, gain, exposure, time, selection_.get());
   }
 
   /// A frame with hands on the enclosure at `regions` and extra skin-coloured spheres (world
@@ -95,7 +114,7 @@ class PerceptionRig {
     for (const sim::Sphere& sphere : extra) frame.dynamic.hand.push_back(sphere);
     sim::RenderOptions options;
     options.gain = gain;
-    return renderer_->Render(frame, options);
+    return renderer_->Render(frame, options, selection_.get());
   }
 
   /// Calibrates perception at the world's start pose (exposure line by Alg. 5.1 when asked).
@@ -104,10 +123,13 @@ class PerceptionRig {
     const Pose2 start{0.0, 0.0, 0.0};
     std::function<Expected<cv::Mat>(double)> grab;
     if (with_exposure) {
-      grab = [&](double exposure) -> Expected<cv::Mat> { return Render(start, 1.0, exposure); };
+      grab = [&](double exposure) -> Expected<cv::Mat> {
+        return RenderFrame(start, 1.0, exposure, 0.0, nullptr);
+      };
     }
-    Expected<vision::TeachPerception> p = vision::TeachPerception::Calibrate(
-        Render(start), camera_, world_.route.start_curb_distance, options, grab);
+    Expected<vision::TeachPerception> p =
+        vision::TeachPerception::Calibrate(RenderFrame(start, 1.0, 1.0, 0.0, nullptr), camera_,
+                                           world_.route.start_curb_distance, options, grab);
     if (!p) throw std::runtime_error(p.error().message);
     return std::move(*p);
   }
@@ -143,6 +165,14 @@ class PerceptionRig {
   }
 
  private:
+  cv::Mat RenderFrame(const Pose2& pose, double gain, double exposure, double time,
+                      const sim::Renderer::Selection* only) const {
+    sim::RenderOptions options;
+    options.gain = gain;
+    options.exposure = exposure;
+    return simulator_->RenderAt(pose, time, options, only);
+  }
+
   static optics::TwoMirrorCamera LoadCamera(int scale_down, const optics::AsBuilt& as_built) {
     optics::TwoMirrorCameraConfig config =
         optics::LoadCameraYaml(SourcePath("config/thesis_camera.yaml"))->config();
@@ -156,6 +186,7 @@ class PerceptionRig {
   sim::World world_;
   std::unique_ptr<sim::Simulator> simulator_;
   mutable std::unique_ptr<sim::Renderer> renderer_;
+  std::unique_ptr<sim::Renderer::Selection> selection_;  ///< null: whole frames
 };
 
 using omniguide::Percentile;  // NaN for no samples: a check on an empty run fails

@@ -58,8 +58,10 @@ Accuracy Measure(const PerceptionRig& rig, const TeachPerception& perception,
 
 TEST(GuideLineTest, RadialVariantMeetsTheAccuracyOnEveryShippedWorld) {
   for (const char* world : {"straight_short", "corner", "campus_loop"}) {
-    const PerceptionRig rig(world);
+    PerceptionRig rig(world);
     const TeachPerception perception = rig.Calibrate();
+    rig.RenderOnlyMarked(
+        [&](cv::Mat& reads) { MarkGuideLineReads(rig.camera(), GuideLineOptions{}, reads); });
     const Accuracy acc = Measure(rig, perception, GuideLineOptions{}, 2);
     RecordProperty(std::string(world) + "_radial", acc.Summary());
     std::printf("[radial] %s: %s\n", world, acc.Summary().c_str());
@@ -130,8 +132,14 @@ TEST(GuideLineTest, NoLineWithoutCurbColour) {
   // The campus loop's disguised stretch (arc 52–60 m): the curb looks like the sidewalk, so
   // there is no curb colour to follow and no line may be reported; likewise on the side away
   // from the curb (planting, not curb colour).
-  const PerceptionRig rig("campus_loop");
+  PerceptionRig rig("campus_loop");
   const TeachPerception perception = rig.Calibrate();
+  GuideLineOptions left;
+  left.curb_side = CurbSide::kLeft;
+  rig.RenderOnlyMarked([&](cv::Mat& reads) {
+    MarkGuideLineReads(rig.camera(), GuideLineOptions{}, reads);
+    MarkGuideLineReads(rig.camera(), left, reads);
+  });
   int frames = 0, reported = 0, index = 0;
   for (double s = 53.5; s <= 57.5; s += 0.25) {
     for (const double distance : {0.85, 1.0, 1.3}) {
@@ -149,8 +157,6 @@ TEST(GuideLineTest, NoLineWithoutCurbColour) {
       }
     }
   }
-  GuideLineOptions left;
-  left.curb_side = CurbSide::kLeft;
   for (const double s : rig.StraightArcLengths(3)) {
     if (index++ % testing::SampleStride() != 0) continue;
     const CurbPose truth = rig.PoseAt(s, 1.0, 0.0);

@@ -13,6 +13,7 @@
 #include "omniguide/optics/camera_io.h"
 #include "omniguide/sim/simulator.h"
 #include "omniguide/vision/perception.h"
+#include "omniguide/vision/pixel_reads.h"
 #include "testing/perception_rig.h"
 #include "testing/test_support.h"
 
@@ -36,6 +37,9 @@ struct Rig {
                                                    world.route.start_curb_distance, {}));
     detector.emplace(*ObstacleDetector::Create(camera));
     paving.emplace(PavingColours::Build(perception->colours().sidewalk));
+    // Frames are rendered only where the detector reads (its MarkReads contract).
+    reads = EmptyReads(cv::Size(camera.config().width, camera.config().height));
+    detector->MarkReads(reads);
   }
   // Renders the robot at kRobot with `obstacles` (world frame) and detects.
   ObstacleDetectionResult Detect(const std::vector<sim::Obstacle>& obstacles,
@@ -43,7 +47,8 @@ struct Rig {
     sim::World w = world;
     w.obstacles = obstacles;
     const std::unique_ptr<sim::Simulator> sim = *sim::Simulator::Create(w, camera, {}, seed);
-    const cv::Mat frame = sim->RenderAt(kRobot, 0.0, {});
+    const sim::Renderer::Selection only = sim->Select(reads);
+    const cv::Mat frame = sim->RenderAt(kRobot, 0.0, {}, &only);
     Expected<ObstacleDetectionResult> r = detector->Detect(frame, *paving, kStrip);
     EXPECT_TRUE(r) << r.error().message;
     return r ? *r : ObstacleDetectionResult{};
@@ -58,6 +63,7 @@ struct Rig {
     sim::World w = world;
     w.obstacles = obstacles;
     const std::unique_ptr<sim::Simulator> sim = *sim::Simulator::Create(w, camera, {}, seed);
+    const sim::Renderer::Selection only = sim->Select(reads);
     constexpr double kStep = 0.18, kPeriod = 0.2;
     const int frames = 1 + static_cast<int>((detector->options().far - nearest) / kStep);
     ObstacleMemory memory = *ObstacleMemory::Create(*detector);
@@ -66,7 +72,7 @@ struct Rig {
       const Pose2 pose{kRobot.x - k * kStep, 0.0, 0.0};
       const double time = (frames - 1 - k) * kPeriod;
       Expected<ObstacleDetectionResult> seen =
-          detector->Detect(sim->RenderAt(pose, time, {}), *paving, kStrip);
+          detector->Detect(sim->RenderAt(pose, time, {}, &only), *paving, kStrip);
       EXPECT_TRUE(seen) << seen.error().message;
       if (!seen) return {};
       // kStrip is the sidewalk ahead of kRobot, and the robot drives along it.
@@ -81,6 +87,7 @@ struct Rig {
   std::optional<TeachPerception> perception;
   std::optional<ObstacleDetector> detector;
   std::optional<PavingColours> paving;
+  cv::Mat reads;
 };
 
 const Rig& SharedRig() {

@@ -2,6 +2,8 @@
 // shipped camera driving toward a sign on straight_short, against the world's truth.
 #include "omniguide/vision/overhead_detection.h"
 
+#include "omniguide/vision/pixel_reads.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,11 +49,15 @@ class OverheadDetectionTest : public ::testing::Test {
     w.obstacles = obstacles;
     const std::unique_ptr<sim::Simulator> sim = *sim::Simulator::Create(w, camera_, {}, seed);
     OverheadDetector detector = *OverheadDetector::Create(camera_);
+    // Frames rendered only where the detector reads (its MarkReads contract).
+    cv::Mat reads = EmptyReads(cv::Size(camera_.config().width, camera_.config().height));
+    detector.MarkReads(reads);
+    const sim::Renderer::Selection only = sim->Select(reads);
     Drive drive;
     double time = 0.0;
     for (double x = 0.0; x <= to_x + 1e-9; x += step, time += 0.2) {
       const Pose2 pose{x, lateral, 0.0};
-      const cv::Mat frame = sim->RenderAt(pose, time, {});
+      const cv::Mat frame = sim->RenderAt(pose, time, {}, &only);
       // The odometer's frame is the world's here (the detector needs only relative motion).
       Expected<OverheadResult> r = detector.Update(frame, pose, time);
       EXPECT_TRUE(r) << r.error().message;

@@ -72,8 +72,12 @@ class Simulator {
   /// the simulation's own present, where distance-triggered hands use their history.
   DynamicState DynamicAt(const Pose2& pose, double time, double distance_driven,
                          bool live = false) const;
-  /// A frame for the robot at `pose` at `time` (no simulated history needed).
-  cv::Mat RenderAt(const Pose2& pose, double time, const RenderOptions& options) const;
+  /// A frame for the robot at `pose` at `time` (no simulated history needed). With `only`,
+  /// just those pixels (Renderer::Render).
+  cv::Mat RenderAt(const Pose2& pose, double time, const RenderOptions& options,
+                   const Renderer::Selection* only = nullptr) const;
+  /// The rays of the pixels `mask` marks, for RenderAt (Renderer::Select).
+  Renderer::Selection Select(const cv::Mat& mask) const { return renderer_.Select(mask); }
   /// The sonar ring for the robot standing at `pose` at `time`.
   robot::SonarScan SonarAt(const Pose2& pose, double time) const;
 
