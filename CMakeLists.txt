@@ -168,6 +168,9 @@ if(OMNIGUIDE_BUILD_TESTS)
   add_test(NAME cli_end_to_end
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/run.sh $<TARGET_FILE:omniguide_cli>
                    ${PROJECT_SOURCE_DIR})
+  # The long scripts start first (COST: a fresh build has no timings for ctest to order by,
+  # and one started last runs alone).
+  set_tests_properties(cli_end_to_end PROPERTIES COST 500)
   if(OMNIGUIDE_SANITIZE)
     # The script leaves out its slowest rendering runs there (the unit tests cover that code).
     set_tests_properties(cli_end_to_end PROPERTIES ENVIRONMENT "OMNIGUIDE_SANITIZED=1")
@@ -180,7 +183,7 @@ if(OMNIGUIDE_BUILD_TESTS)
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/report/page_test.sh
                      $<TARGET_FILE:omniguide_cli> ${PROJECT_SOURCE_DIR}
                      ${CMAKE_CURRENT_BINARY_DIR}/report_page)
-    set_tests_properties(report_page PROPERTIES TIMEOUT 600)
+    set_tests_properties(report_page PROPERTIES TIMEOUT 600 COST 500)
   endif()
 endif()
 

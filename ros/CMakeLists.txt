@@ -66,7 +66,9 @@ if(OMNIGUIDE_BUILD_TESTS)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/integration.sh
                      $<TARGET_FILE:omniguide_ros> $<TARGET_FILE:omniguide_sim_ros>
                      $<TARGET_FILE:omniguide_cli> ${PROJECT_SOURCE_DIR})
-    # Not serial: in lockstep the load of the tests beside it changes nothing it checks.
-    set_tests_properties(ros_integration PROPERTIES TIMEOUT 900)
+    # Not serial: in lockstep the load of the tests beside it changes nothing it checks. Its
+    # COST starts it first (a fresh build has no timings for ctest to order by), so the
+    # rest run beside it instead of after it.
+    set_tests_properties(ros_integration PROPERTIES TIMEOUT 900 COST 1000)
   endif()
 endif()

@@ -373,13 +373,19 @@ cv::Mat Renderer::Render(const FrameState& frame, const RenderOptions& options,
     RenderRange(frame, options, T_world_cam, cull, rays.data(), rays.data() + rays.size(), image);
     return image;
   }
+  // Blocks dealt round-robin, not one half each: a ray's cost depends on what it meets (sky,
+  // ground, an obstacle), which varies across the image, so halves would leave one thread
+  // idle. Each pixel is its own, so the image does not depend on the split.
+  constexpr std::size_t kBlock = 2048;
   std::vector<std::thread> workers;
-  const std::size_t chunk = (rays.size() + threads - 1) / threads;
   for (int k = 0; k < threads; ++k) {
-    const std::size_t begin = k * chunk, end = std::min(rays.size(), begin + chunk);
-    if (begin >= end) break;
-    workers.emplace_back([&, begin, end] {
-      RenderRange(frame, options, T_world_cam, cull, rays.data() + begin, rays.data() + end, image);
+    if (k * kBlock >= rays.size()) break;
+    workers.emplace_back([&, k] {
+      for (std::size_t begin = k * kBlock; begin < rays.size(); begin += threads * kBlock) {
+        const std::size_t end = std::min(rays.size(), begin + kBlock);
+        RenderRange(frame, options, T_world_cam, cull, rays.data() + begin, rays.data() + end,
+                    image);
+      }
     });
   }
   for (std::thread& worker : workers) worker.join();

@@ -238,7 +238,9 @@ inline void RouteGeometry::TrySegment(int i, const Eigen::Vector2d& point, doubl
   const double distance2 = cross * cross + gap * gap;
   if (distance2 < best_distance2) {
     best_distance2 = distance2;
-    const double distance = std::sqrt(distance2);
+    // Within the segment's span the distance is |cross| (sqrt of an exact square is exact):
+    // the common case, without the square root.
+    const double distance = gap == 0.0 ? std::abs(cross) : std::sqrt(distance2);
     best = {cumulative_[i] + along, cross >= 0.0 ? distance : -distance, i};
     // Beyond the route's ends, use the perpendicular offset of the end segment's line.
     if ((i == 0 && gap < 0.0) || (i + 1 == segments && gap > 0.0)) {

@@ -1,7 +1,10 @@
 #include "omniguide/vision/guide_line.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
@@ -165,23 +168,35 @@ struct RadialSteps {
 // Along a radial scan: the first place where a run of sidewalk gives way to curb colour
 // (confirmed over min_curb_run samples), interpolated between the last sidewalk sample and
 // the first non-sidewalk one on the Mahalanobis distance. Returns the radius (px).
+// The colour rules' verdict on one colour (CurbColourMemo's bits), from the memo or worked out.
+std::uint8_t ColourVerdict(const cv::Vec3b& bgr, const CurbColours& colours,
+                           const CurbColourMemo* memo) {
+  if (memo) return memo->Verdict(bgr, colours);
+  const Hsi hsi = ToHsi(bgr);
+  std::uint8_t verdict = 0;
+  if (colours.sidewalk.MahalanobisDistance(hsi) < colours.sidewalk.threshold()) {
+    verdict |= CurbColourMemo::kSidewalk;
+  }
+  if (colours.IsCurb(hsi)) verdict |= CurbColourMemo::kCurb;
+  return verdict;
+}
+
 std::optional<double> FindColourTransition(const cv::Mat& image, const Geometry& geometry,
                                            const RadialScan& scan, const CurbColours& colours,
-                                           const GuideLineOptions& options) {
+                                           const GuideLineOptions& options,
+                                           const CurbColourMemo* memo) {
   const RadialSteps steps(geometry, scan, options);
   const double step = steps.step;
   int run = 0;
-  double previous_d = 0.0;
+  cv::Vec3b previous;  // the last sidewalk sample's colour
   for (int k = 0; k <= steps.samples; ++k) {
     const double r = steps.Radius(k);
     const Eigen::Vector2d p = steps.Pixel(r);
     const std::optional<cv::Vec3b> colour = Sample(image, p.x(), p.y());
     if (!colour) return std::nullopt;
-    const Hsi hsi = ToHsi(*colour);
-    const double d = colours.sidewalk.MahalanobisDistance(hsi);
-    if (d < colours.sidewalk.threshold()) {
+    if (ColourVerdict(*colour, colours, memo) & CurbColourMemo::kSidewalk) {
       ++run;
-      previous_d = d;
+      previous = *colour;
       continue;
     }
     if (run >= options.min_sidewalk_run) {
@@ -191,9 +206,13 @@ std::optional<double> FindColourTransition(const cv::Mat& image, const Geometry&
       for (int j = 0; j < options.min_curb_run + 2 && k + j <= steps.samples; ++j) {
         const Eigen::Vector2d q = steps.Pixel(steps.Radius(k + j));
         const std::optional<cv::Vec3b> c = Sample(image, q.x(), q.y());
-        if (c && colours.IsCurb(ToHsi(*c))) ++curb;
+        if (c && (ColourVerdict(*c, colours, memo) & CurbColourMemo::kCurb)) ++curb;
       }
       if (curb >= options.min_curb_run) {
+        // The transition between the two samples, where the Mahalanobis distance (Eq. 5.10)
+        // crosses the threshold: the distances of just these two are worked out.
+        const double previous_d = colours.sidewalk.MahalanobisDistance(ToHsi(previous));
+        const double d = colours.sidewalk.MahalanobisDistance(ToHsi(*colour));
         const double t = (colours.sidewalk.threshold() - previous_d) / (d - previous_d);
         return r - step + std::clamp(t, 0.0, 1.0) * step;
       }
@@ -277,14 +296,16 @@ void FitLine(LineMeasurement& m, int min_points, const char* what) {
 // Radial variant over a set of ground segments.
 void DetectRadial(const cv::Mat& bgr, const Geometry& geometry,
                   const std::vector<GroundSegment>& segments, const GroundRectangle& window,
-                  const CurbColours& colours, const GuideLineOptions& options, LineMeasurement& m) {
+                  const CurbColours& colours, const GuideLineOptions& options,
+                  const CurbColourMemo* memo, LineMeasurement& m) {
   for (const GroundSegment& segment : segments) {
     std::optional<double> radius[2];
     std::optional<RadialScan> scans[2];
     for (const optics::MirrorId id : kMirrors) {
       scans[Index(id)] = geometry.Scan(id, segment);
       if (!scans[Index(id)]) break;
-      radius[Index(id)] = FindColourTransition(bgr, geometry, *scans[Index(id)], colours, options);
+      radius[Index(id)] =
+          FindColourTransition(bgr, geometry, *scans[Index(id)], colours, options, memo);
       if (!radius[Index(id)]) break;
     }
     if (!radius[0] || !radius[1]) continue;
@@ -468,8 +489,34 @@ GroundRectangle FrontalGround(const GuideLineOptions& o) {
   return {o.front_near, o.front_far, -o.front_half_width, o.front_half_width};
 }
 
+CurbColourMemo::CurbColourMemo()
+    : table_(static_cast<std::uint8_t*>(std::calloc(std::size_t{1} << 24, 1))) {
+  if (!table_) throw std::bad_alloc();
+}
+
+void CurbColourMemo::Free::operator()(std::uint8_t* p) const { std::free(p); }
+
+std::uint8_t CurbColourMemo::Verdict(const cv::Vec3b& bgr, const CurbColours& colours) const {
+  std::uint8_t& cell = table_.get()[static_cast<std::size_t>(bgr[0]) << 16 |
+                                    static_cast<std::size_t>(bgr[1]) << 8 | bgr[2]];
+  // Relaxed: two threads meeting a new colour at once both work out the same verdict.
+  std::atomic_ref<std::uint8_t> shared(cell);
+  std::uint8_t verdict = shared.load(std::memory_order_relaxed);
+  if (verdict == 0) {
+    verdict = 1 | ColourVerdict(bgr, colours, nullptr);
+    shared.store(verdict, std::memory_order_relaxed);
+  }
+  return verdict;
+}
+
 GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamera& camera,
                                 const CurbColours& colours, const GuideLineOptions& options) {
+  return DetectGuideLine(bgr, camera, colours, options, nullptr);
+}
+
+GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamera& camera,
+                                const CurbColours& colours, const GuideLineOptions& options,
+                                const CurbColourMemo* memo) {
   GuideLineResult result;
   std::string reason;
   if (!options.IsValid(&reason)) {
@@ -489,14 +536,14 @@ GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamer
   const Geometry geometry(camera);
   if (options.method == GuideLineMethod::kRadial) {
     DetectRadial(bgr, geometry, LateralSegments(options), LateralGround(options), colours, options,
-                 result);
+                 memo, result);
   } else {
     DetectWindow(bgr, geometry, LateralGround(options), colours, options, result);
   }
   FitLine(result, options.min_points, "lateral");
 
   DetectRadial(bgr, geometry, FrontalSegments(options), FrontalGround(options), colours, options,
-               result.front);
+               memo, result.front);
   FitLine(result.front, options.min_points, "frontal");
   if (result.front.found) {
     const double crossing = std::abs(result.front.gamma);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
 
 #include "omniguide/calib/landmark_rig.h"
 #include "omniguide/calib/two_mirror_fit.h"
@@ -126,6 +127,78 @@ TEST(GuideLineTest, WindowVariantFindsTheSameLine) {
   EXPECT_GE(acc.found, 0.95 * acc.frames);
   EXPECT_LT(Percentile(acc.gamma_deg, 0.95), 3.0);
   EXPECT_LT(Percentile(acc.distance_m, 0.95), 0.06);
+}
+
+// Every transition point of two measurements, bit for bit.
+void ExpectSameMeasurement(const LineMeasurement& a, const LineMeasurement& b) {
+  EXPECT_EQ(a.found, b.found);
+  EXPECT_EQ(a.gamma, b.gamma);
+  EXPECT_EQ(a.distance, b.distance);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_EQ(a.points[i].pixel1, b.points[i].pixel1);
+    EXPECT_EQ(a.points[i].pixel2, b.points[i].pixel2);
+  }
+}
+
+TEST(GuideLineTest, TheColourMemoGivesTheSameLineBitForBit) {
+  // Frames along campus_loop (curb, the disguised stretch, the corner's curb ahead), both
+  // curb sides, light ×0.5 … ×1.5: the memo, filled as the frames come, changes nothing; two
+  // threads filling one memo at once neither.
+  PerceptionRig rig("campus_loop");
+  const TeachPerception perception = rig.Calibrate();
+  GuideLineOptions left;
+  left.curb_side = CurbSide::kLeft;
+  rig.RenderOnlyMarked([&](cv::Mat& reads) {
+    MarkGuideLineReads(rig.camera(), GuideLineOptions{}, reads);
+    MarkGuideLineReads(rig.camera(), left, reads);
+  });
+  const CurbColourMemo memo;
+  int found = 0, ahead = 0, frames = 0;
+  std::vector<cv::Mat> images;
+  for (double s = 2.0; s < 75.0; s += 3.0 * testing::SampleStride()) {
+    const double gain = 0.5 + std::fmod(s, 11.0) / 10.0;
+    images.push_back(
+        rig.Render(rig.PoseAt(s, 1.0, DegToRad(std::fmod(s, 21.0) - 10.0)).pose, gain));
+  }
+  // Approaching the first corner, whose far curb crosses the path at x = 41.5 (as in
+  // FrontalWindowSeesTheCornerAhead).
+  for (const double ahead : {1.6, 2.0, 2.4}) images.push_back(rig.Render({41.5 - ahead, 1.1, 0.0}));
+  for (const cv::Mat& image : images) {
+    for (const GuideLineOptions& options : {GuideLineOptions{}, left}) {
+      const GuideLineResult plain =
+          DetectGuideLine(image, rig.camera(), perception.colours(), options);
+      const GuideLineResult memoised =
+          DetectGuideLine(image, rig.camera(), perception.colours(), options, &memo);
+      ExpectSameMeasurement(plain, memoised);
+      ExpectSameMeasurement(plain.front, memoised.front);
+      EXPECT_EQ(plain.ahead, memoised.ahead);
+      ++frames;
+      found += plain.found;
+      ahead += plain.ahead;
+    }
+  }
+  // The comparison saw lines, missing ones and corners ahead.
+  EXPECT_GT(found, 0);
+  EXPECT_LT(found, frames);
+  EXPECT_GT(ahead, 0);
+  const CurbColourMemo shared;
+  std::vector<GuideLineResult> by_thread[2];
+  const auto work = [&](int k) {
+    for (const cv::Mat& image : images) {
+      by_thread[k].push_back(
+          DetectGuideLine(image, rig.camera(), perception.colours(), GuideLineOptions{}, &shared));
+    }
+  };
+  std::thread other(work, 1);
+  work(0);
+  other.join();
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    ExpectSameMeasurement(by_thread[0][i], by_thread[1][i]);
+    ExpectSameMeasurement(
+        by_thread[0][i],
+        DetectGuideLine(images[i], rig.camera(), perception.colours(), GuideLineOptions{}));
+  }
 }
 
 TEST(GuideLineTest, NoLineWithoutCurbColour) {

@@ -94,6 +94,7 @@ Expected<TeachPerception> TeachPerception::Calibrate(
       HueSaturationBand::FromSamples(curb, options.curb_hue_margin, options.curb_saturation_margin);
   if (!band) return Error::InvalidInput("curb colour: " + band.error().message);
   p.colours_ = CurbColours{*model, *band};
+  p.colour_memo_ = std::make_shared<const CurbColourMemo>();
 
   // Where the intensity is measured: the lateral window's pixels in both mirrors.
   const std::array<PixelWindow, 2> windows =
@@ -155,7 +156,8 @@ PerceptionResult TeachPerception::Perceive(const cv::Mat& bgr, double exposure_n
     if (exposure_) result.next_exposure = exposure_->Update(exposure_now, *intensity);
   }
   if (detect_hands) result.hand = hand_->Detect(bgr);
-  result.guide_line = DetectGuideLine(bgr, camera_, colours_, options_.guide_line);
+  result.guide_line =
+      DetectGuideLine(bgr, camera_, colours_, options_.guide_line, colour_memo_.get());
   return result;
 }
 

@@ -9,12 +9,17 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 passed=0
 failed=0
+timings="$work/timings"  # seconds and name of each check, for the slowest list at the end
 
 check() {  # check NAME EXPECTED_CODE COMMAND...
   local name=$1 expected=$2
   shift 2
+  local start
+  start=$(date +%s.%N)
   "$@" >"$work/out" 2>"$work/err" </dev/null
   local code=$?
+  awk -v a="$start" -v b="$(date +%s.%N)" -v n="$name" 'BEGIN { printf "%.2f %s\n", b - a, n }' \
+    >>"$timings"
   if [ "$code" -eq "$expected" ]; then
     passed=$((passed + 1))
   else
@@ -163,5 +168,6 @@ fi
 check "perceive bad method" 2 "$cli" perceive --world "$world" --method sgbm
 expect_in "perceive bad method message" "$work/err" "radial or window"
 
-echo "cli: $passed passed, $failed failed"
+echo "cli: $passed passed, $failed failed; the slowest checks (s):"
+sort -rn "$timings" | head -5 | awk '{printf "  %6.1f  %s\n", $1, substr($0, index($0, $2))}'
 [ "$failed" -eq 0 ]

@@ -19,6 +19,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -41,6 +43,28 @@ struct CurbColours {
   bool IsCurb(const Hsi& colour) const {
     return curb.Contains(colour) && !sidewalk.IsSidewalk(colour);
   }
+};
+
+/// The colour rules' verdicts per 24-bit BGR colour, each worked out (HSI, Eq. 5.10) the
+/// first time the colour is met and looked up after that: the same verdicts, exactly, and
+/// after the first frames nearly every sample of a scan is a lookup instead of an HSI
+/// conversion (a sidewalk's colours recur frame after frame). 16 MiB of address space, of
+/// which the OS backs only the pages of colours met. For one CurbColours; safe to use from
+/// several threads at once.
+class CurbColourMemo {
+ public:
+  CurbColourMemo();
+  CurbColourMemo(const CurbColourMemo&) = delete;
+  CurbColourMemo& operator=(const CurbColourMemo&) = delete;
+  static constexpr std::uint8_t kSidewalk = 2, kCurb = 4;
+  /// kSidewalk: Mahalanobis distance below the threshold (Method 2); kCurb: IsCurb.
+  std::uint8_t Verdict(const cv::Vec3b& bgr, const CurbColours& colours) const;
+
+ private:
+  struct Free {
+    void operator()(std::uint8_t* p) const;
+  };
+  std::unique_ptr<std::uint8_t, Free> table_;  ///< bit 0: known
 };
 
 struct GuideLineOptions {
@@ -107,6 +131,10 @@ GroundRectangle FrontalGround(const GuideLineOptions& options);
 /// with a reason.
 GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamera& camera,
                                 const CurbColours& colours, const GuideLineOptions& options);
+/// The same, looking the colour verdicts up in `memo` (made for `colours`): the same result.
+GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamera& camera,
+                                const CurbColours& colours, const GuideLineOptions& options,
+                                const CurbColourMemo* memo);
 
 /// Marks on `reads` (CV_8UC1, the camera's image size) every pixel DetectGuideLine can read
 /// with these options: its scans and windows depend on the camera and options alone.

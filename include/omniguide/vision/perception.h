@@ -11,6 +11,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -92,6 +93,8 @@ class TeachPerception {
   std::optional<ExposureController> exposure_;
   std::optional<HandDetector> hand_;
   std::vector<cv::Point> intensity_pixels_;
+  /// colours_' verdicts, shared by copies (the colours never change after calibration).
+  std::shared_ptr<const CurbColourMemo> colour_memo_;
 };
 
 }  // namespace omniguide::vision
