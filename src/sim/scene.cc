@@ -169,7 +169,7 @@ namespace {
 // The grid covers the route's bounding box widened by this (m): the sidewalk, curb, road and
 // planting the camera sees near the route. Farther ground (the horizon) tests every segment.
 constexpr double kGridMargin = 30.0;
-constexpr double kGridCell = 1.0;               // m
+constexpr double kGridCell = 1.0;  // m; a power of two, as its doublings: 1 / cell is exact
 constexpr std::size_t kGridMaxCells = 1 << 20;  // a 1 km route box at 1 m cells
 }  // namespace
 
@@ -193,6 +193,8 @@ RouteGeometry::RouteGeometry(const std::vector<Eigen::Vector2d>& centerline) : p
     cell_ *= 2.0;
   }
   grid_origin_ = lo;
+  // A multiplication in the lookup instead of a division (half its cost), the same bits.
+  inverse_cell_ = 1.0 / cell_;
   cols_ = static_cast<int>(std::ceil((hi.x() - lo.x()) / cell_));
   rows_ = static_cast<int>(std::ceil((hi.y() - lo.y()) / cell_));
   // A segment can be nearest somewhere in a cell only if its distance from the cell's centre
@@ -254,8 +256,8 @@ RouteLocation RouteGeometry::Locate(const Eigen::Vector2d& point) const {
   RouteLocation best;
   double best_distance2 = std::numeric_limits<double>::infinity();
   if (cols_ > 0) {
-    const double gx = (point.x() - grid_origin_.x()) / cell_,
-                 gy = (point.y() - grid_origin_.y()) / cell_;
+    const double gx = (point.x() - grid_origin_.x()) * inverse_cell_,
+                 gy = (point.y() - grid_origin_.y()) * inverse_cell_;
     if (gx >= 0.0 && gy >= 0.0 && gx < cols_ && gy < rows_) {
       const std::size_t cell =
           static_cast<std::size_t>(static_cast<int>(gy)) * cols_ + static_cast<int>(gx);

@@ -49,6 +49,7 @@ class RouteGeometry {
   // index order) that can hold the nearest point of any point in it.
   Eigen::Vector2d grid_origin_ = Eigen::Vector2d::Zero();
   double cell_ = 1.0;
+  double inverse_cell_ = 1.0;  ///< 1 / cell_, exactly: cell_ is a power of two
   int cols_ = 0, rows_ = 0;
   std::vector<std::uint32_t> cell_start_;  // cols_ × rows_ + 1 offsets into cell_segments_
   std::vector<std::uint16_t> cell_segments_;
