@@ -12,9 +12,9 @@
 # run guides again with faults injected through ROS (the camera topic silent for 2 s, odometry
 # for 1 s, the sonar sending garbage for 1 s): each must stop the robot within one cycle of
 # being seen, say why on ~state, and the run must go on and arrive when the data returns. In
-# sim time the simulator runs in lockstep with the node (omniguide_sim_ros ~lockstep): each
-# sim time runs only as far as the node asks before each of its waits, after its command, so
-# the fault reactions are exact in cycles whatever else loads the machine.
+# sim time the simulator runs in lockstep with the node (omniguide_sim_ros ~lockstep): sim
+# time goes only as far as the node asks before each of its waits, after its command, so the
+# fault reactions are exact in cycles whatever else loads the machine.
 # Last, the simulator is killed mid-run (sim time): the node must give up within
 # ~clock_timeout s, saying that /clock stopped.
 #
@@ -29,7 +29,7 @@
 set -euo pipefail
 
 if [[ $# -lt 4 ]]; then
-  sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 node="$1"
