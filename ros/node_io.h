@@ -105,8 +105,8 @@ class SimOutputs {
   ~SimOutputs();
   /// The stamp for sim time t (s): sim time + 1 s (ROS treats 0 as unset), or the wall clock.
   void Clock(double t);
-  /// The stamp of sim time t as published, in ns (what the node's cycle marks are compared
-  /// against).
+  /// The stamp of sim time t as published, in ns (what the node's clock requests are
+  /// compared against).
   std::uint64_t StampNs(double t) const;
   void Image(const cv::Mat& bgr, double t, int sequence);
   void Odometry(const Pose2& pose, const robot::VelocityCommand& velocity, double t);

@@ -87,6 +87,16 @@ void RosRobot::RequestTime(const ros::Time& until, const std::optional<ros::Time
   clock_request_pub_.publish(m);
 }
 
+void RosRobot::RequestFrameOrTime(const ros::Time& until,
+                                  std::optional<ros::Time>& requested_after) {
+  // Once per frame seen: a frame that arrived and does not count (too early, or taken before
+  // the exposure was set) asks for the next one.
+  const ros::Time newest = latest_image_ ? latest_image_->header.stamp : ros::Time();
+  if (requested_after && *requested_after >= newest) return;
+  requested_after = std::max(newest, returned_stamp_);
+  RequestTime(until, requested_after);
+}
+
 bool RosRobot::NextFrameIn(const ros::Time& earliest) const {
   return latest_image_ && latest_image_->header.stamp > returned_stamp_ &&
          latest_image_->header.stamp >= earliest;
@@ -182,21 +192,13 @@ Expected<robot::OmniFrame> RosRobot::Capture() {
   // the frame must have the exposure just set, a frame period or two away.
   const bool in_cycle = cycle_waited_;
   cycle_waited_ = false;
-
   const double wait = in_cycle ? 0.0 : options_.frame_wait;
   const ros::Time deadline = ros::Time::now() + ros::Duration(wait);
-  const auto fresh = [&] {
-    return latest_image_ && latest_image_->header.stamp > returned_stamp_ &&
-           (in_cycle || latest_image_->header.stamp >= exposure_ready_);
-  };
-  // A frame that is not the one wanted (taken before the exposure was set) asks for the next.
+  // In a cycle any new frame; otherwise one that has the exposure just set.
+  const ros::Time ready = in_cycle ? ros::Time(0, 0) : exposure_ready_;
   std::optional<ros::Time> requested_after;
-  while (!fresh()) {
-    const ros::Time newest = latest_image_ ? latest_image_->header.stamp : ros::Time();
-    if (wait > 0.0 && (!requested_after || *requested_after < newest)) {
-      requested_after = std::max(newest, returned_stamp_);
-      RequestTime(deadline, requested_after);
-    }
+  while (!NextFrameIn(ready)) {
+    if (wait > 0.0) RequestFrameOrTime(deadline, requested_after);
     if (!Going()) return Error::Runtime("camera: the node is stopping");
     if (ros::Time::now() >= deadline) {
       return CaptureFailed(
@@ -370,12 +372,7 @@ void RosRobot::Advance(double seconds, double cycle_period) {
   while (Going()) {
     const ros::Time now = ros::Time::now();
     if (NextFrameIn(earliest) || now >= latest) break;
-    // Until the cycle's last moment or a frame; one too early to count asks for the next.
-    const ros::Time newest = latest_image_ ? latest_image_->header.stamp : ros::Time();
-    if (!requested_after || *requested_after < newest) {
-      requested_after = std::max(newest, returned_stamp_);
-      RequestTime(latest, requested_after);
-    }
+    RequestFrameOrTime(latest, requested_after);  // until the cycle's last moment or a frame
     arrived_.wait_for(lock, std::chrono::milliseconds(1));
   }
   cycle_start_ = ros::Time::now();

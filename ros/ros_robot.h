@@ -60,8 +60,12 @@ class RosRobot : public RosRobotHandle {
   /// `until`, or stop at a frame stamped after `after_frame` when that is set. With mutex_
   /// held (it names the last twist).
   void RequestTime(const ros::Time& until, const std::optional<ros::Time>& after_frame);
-  /// Whether latest_image_ starts the next cycle (Advance): newer than the last frame
-  /// captured and stamped from `earliest`. With mutex_ held.
+  /// While waiting for a new frame until `until`: a clock request for it, unless one was
+  /// already made since the newest frame arrived (`requested_after`, the wait's own).
+  /// With mutex_ held.
+  void RequestFrameOrTime(const ros::Time& until, std::optional<ros::Time>& requested_after);
+  /// Whether latest_image_ is a new frame: newer than the last frame captured and stamped
+  /// from `earliest`. With mutex_ held.
   bool NextFrameIn(const ros::Time& earliest) const;
   /// Logs the failed capture (unlocking `lock` first) and returns its error.
   Error CaptureFailed(const std::string& why, std::unique_lock<std::mutex>& lock);

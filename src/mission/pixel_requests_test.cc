@@ -47,17 +47,6 @@ sim::Obstacle Sign(double x) {
   return o;
 }
 
-void ExpectSameLine(const vision::LineMeasurement& a, const vision::LineMeasurement& b) {
-  EXPECT_EQ(a.found, b.found);
-  EXPECT_EQ(a.gamma, b.gamma);
-  EXPECT_EQ(a.distance, b.distance);
-  ASSERT_EQ(a.points.size(), b.points.size());
-  for (std::size_t i = 0; i < a.points.size(); ++i) {
-    EXPECT_EQ(a.points[i].pixel1, b.points[i].pixel1);
-    EXPECT_EQ(a.points[i].pixel2, b.points[i].pixel2);
-  }
-}
-
 TEST(PixelRequestsTest, PerceptionAndTheObstacleDetectorsReadNothingButWhatTheyMark) {
   testing::PerceptionRig rig("straight_short");
   const vision::TeachPerception perception = rig.Calibrate();
@@ -103,8 +92,8 @@ TEST(PixelRequestsTest, PerceptionAndTheObstacleDetectorsReadNothingButWhatTheyM
     for (int r = 0; r < vision::kEnclosureRegionCount; ++r) {
       EXPECT_EQ(a.hand.regions[r].skin, b.hand.regions[r].skin);
     }
-    ExpectSameLine(a.guide_line, b.guide_line);
-    ExpectSameLine(a.guide_line.front, b.guide_line.front);
+    testing::ExpectSameLine(a.guide_line, b.guide_line);
+    testing::ExpectSameLine(a.guide_line.front, b.guide_line.front);
     guide_lines += a.guide_line.found;
 
     const vision::ObstacleDetectionResult oa = *detector.Detect(whole, paving, strip);

@@ -2,6 +2,8 @@
 // calibration at the start pose and ground truth for the curb line (not part of the library).
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -68,16 +70,12 @@ class PerceptionRig {
   const sim::Simulator& simulator() const { return *simulator_; }
   const sim::World& world() const { return world_; }
 
-  /// From now on Render and RenderWithHands trace only the pixels `reads` marks (a
-  /// detector's MarkReads): what that detector finds is the same as on whole frames (the
-  /// read masks' contract, which PixelRequestsTest pins, and the selected pixels' equality,
-  /// which RendererTest pins), at a fraction of the cost. An empty mask: whole frames again.
-  /// Calibrate always renders whole frames.
-  void RenderOnly(const cv::Mat& reads) {
-    RenderOnlyMarked([&](cv::Mat& mask) { mask = reads.clone(); });
-  }
-  /// RenderOnly the pixels `mark` marks on an empty mask of the frame's size.
-  void RenderOnlyMarked(const std::function<void(cv::Mat&)>& mark) {
+  /// From now on Render and RenderWithHands trace only the pixels `mark` marks on an empty
+  /// mask of the frame's size (a detector's MarkReads): what that detector finds is the same
+  /// as on whole frames (the read masks' contract, which PixelRequestsTest pins, and the
+  /// selected pixels' equality, which RendererTest pins), at a fraction of the cost. Nothing
+  /// marked: whole frames again. Calibrate always renders whole frames.
+  void RenderOnly(const std::function<void(cv::Mat&)>& mark) {
     cv::Mat reads =
         vision::EmptyReads(cv::Size(render_camera_.config().width, render_camera_.config().height));
     mark(reads);
@@ -190,5 +188,17 @@ class PerceptionRig {
 };
 
 using omniguide::Percentile;  // NaN for no samples: a check on an empty run fails
+
+/// Two measurements of a line are the same, every transition point bit for bit.
+inline void ExpectSameLine(const vision::LineMeasurement& a, const vision::LineMeasurement& b) {
+  EXPECT_EQ(a.found, b.found);
+  EXPECT_EQ(a.gamma, b.gamma);
+  EXPECT_EQ(a.distance, b.distance);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_EQ(a.points[i].pixel1, b.points[i].pixel1);
+    EXPECT_EQ(a.points[i].pixel2, b.points[i].pixel2);
+  }
+}
 
 }  // namespace omniguide::testing

@@ -510,11 +510,6 @@ std::uint8_t CurbColourMemo::Verdict(const cv::Vec3b& bgr, const CurbColours& co
 }
 
 GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamera& camera,
-                                const CurbColours& colours, const GuideLineOptions& options) {
-  return DetectGuideLine(bgr, camera, colours, options, nullptr);
-}
-
-GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamera& camera,
                                 const CurbColours& colours, const GuideLineOptions& options,
                                 const CurbColourMemo* memo) {
   GuideLineResult result;

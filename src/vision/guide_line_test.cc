@@ -14,6 +14,7 @@ namespace omniguide::vision {
 namespace {
 
 using testing::CurbPose;
+using testing::ExpectSameLine;
 using testing::Percentile;
 using testing::PerceptionRig;
 
@@ -61,7 +62,7 @@ TEST(GuideLineTest, RadialVariantMeetsTheAccuracyOnEveryShippedWorld) {
   for (const char* world : {"straight_short", "corner", "campus_loop"}) {
     PerceptionRig rig(world);
     const TeachPerception perception = rig.Calibrate();
-    rig.RenderOnlyMarked(
+    rig.RenderOnly(
         [&](cv::Mat& reads) { MarkGuideLineReads(rig.camera(), GuideLineOptions{}, reads); });
     const Accuracy acc = Measure(rig, perception, GuideLineOptions{}, 2);
     RecordProperty(std::string(world) + "_radial", acc.Summary());
@@ -129,16 +130,19 @@ TEST(GuideLineTest, WindowVariantFindsTheSameLine) {
   EXPECT_LT(Percentile(acc.distance_m, 0.95), 0.06);
 }
 
-// Every transition point of two measurements, bit for bit.
-void ExpectSameMeasurement(const LineMeasurement& a, const LineMeasurement& b) {
-  EXPECT_EQ(a.found, b.found);
-  EXPECT_EQ(a.gamma, b.gamma);
-  EXPECT_EQ(a.distance, b.distance);
-  ASSERT_EQ(a.points.size(), b.points.size());
-  for (std::size_t i = 0; i < a.points.size(); ++i) {
-    EXPECT_EQ(a.points[i].pixel1, b.points[i].pixel1);
-    EXPECT_EQ(a.points[i].pixel2, b.points[i].pixel2);
-  }
+// The radial variant with the curb on the left.
+GuideLineOptions LeftCurb() {
+  GuideLineOptions left;
+  left.curb_side = CurbSide::kLeft;
+  return left;
+}
+
+// From now on `rig` renders only what the radial variant reads with the curb on either side.
+void RenderOnlyBothSides(PerceptionRig& rig) {
+  rig.RenderOnly([&](cv::Mat& reads) {
+    MarkGuideLineReads(rig.camera(), GuideLineOptions{}, reads);
+    MarkGuideLineReads(rig.camera(), LeftCurb(), reads);
+  });
 }
 
 TEST(GuideLineTest, TheColourMemoGivesTheSameLineBitForBit) {
@@ -147,12 +151,8 @@ TEST(GuideLineTest, TheColourMemoGivesTheSameLineBitForBit) {
   // threads filling one memo at once neither.
   PerceptionRig rig("campus_loop");
   const TeachPerception perception = rig.Calibrate();
-  GuideLineOptions left;
-  left.curb_side = CurbSide::kLeft;
-  rig.RenderOnlyMarked([&](cv::Mat& reads) {
-    MarkGuideLineReads(rig.camera(), GuideLineOptions{}, reads);
-    MarkGuideLineReads(rig.camera(), left, reads);
-  });
+  const GuideLineOptions left = LeftCurb();
+  RenderOnlyBothSides(rig);
   const CurbColourMemo memo;
   int found = 0, ahead = 0, frames = 0;
   std::vector<cv::Mat> images;
@@ -170,8 +170,8 @@ TEST(GuideLineTest, TheColourMemoGivesTheSameLineBitForBit) {
           DetectGuideLine(image, rig.camera(), perception.colours(), options);
       const GuideLineResult memoised =
           DetectGuideLine(image, rig.camera(), perception.colours(), options, &memo);
-      ExpectSameMeasurement(plain, memoised);
-      ExpectSameMeasurement(plain.front, memoised.front);
+      ExpectSameLine(plain, memoised);
+      ExpectSameLine(plain.front, memoised.front);
       EXPECT_EQ(plain.ahead, memoised.ahead);
       ++frames;
       found += plain.found;
@@ -194,10 +194,9 @@ TEST(GuideLineTest, TheColourMemoGivesTheSameLineBitForBit) {
   work(0);
   other.join();
   for (std::size_t i = 0; i < images.size(); ++i) {
-    ExpectSameMeasurement(by_thread[0][i], by_thread[1][i]);
-    ExpectSameMeasurement(
-        by_thread[0][i],
-        DetectGuideLine(images[i], rig.camera(), perception.colours(), GuideLineOptions{}));
+    ExpectSameLine(by_thread[0][i], by_thread[1][i]);
+    ExpectSameLine(by_thread[0][i], DetectGuideLine(images[i], rig.camera(), perception.colours(),
+                                                    GuideLineOptions{}));
   }
 }
 
@@ -207,12 +206,8 @@ TEST(GuideLineTest, NoLineWithoutCurbColour) {
   // from the curb (planting, not curb colour).
   PerceptionRig rig("campus_loop");
   const TeachPerception perception = rig.Calibrate();
-  GuideLineOptions left;
-  left.curb_side = CurbSide::kLeft;
-  rig.RenderOnlyMarked([&](cv::Mat& reads) {
-    MarkGuideLineReads(rig.camera(), GuideLineOptions{}, reads);
-    MarkGuideLineReads(rig.camera(), left, reads);
-  });
+  const GuideLineOptions left = LeftCurb();
+  RenderOnlyBothSides(rig);
   int frames = 0, reported = 0, index = 0;
   for (double s = 53.5; s <= 57.5; s += 0.25) {
     for (const double distance : {0.85, 1.0, 1.3}) {

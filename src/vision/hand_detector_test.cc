@@ -95,7 +95,7 @@ TEST(HandDetectorTest, PrecisionAndRecallPerRegion) {
     HandDetector detector = *HandDetector::Create(rig.camera(), HandDetectorOptions{});
     ASSERT_TRUE(detector.SetBase(rig.Render({0.0, 0.0, 0.0})));
     // The frames tested: only the pixels the detector reads.
-    rig.RenderOnlyMarked([&](cv::Mat& reads) { detector.MarkReads(reads); });
+    rig.RenderOnly([&](cv::Mat& reads) { detector.MarkReads(reads); });
     for (std::size_t c = 0; c < classes.size(); ++c) {
       for (int i = 0; i < per_class / 3 + (c % 3 == 0 ? 1 : 0); ++i) {
         const double s = 2.0 + unit(rng) * 10.0, d = 0.8 + unit(rng) * 0.8;

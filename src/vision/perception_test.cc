@@ -20,7 +20,7 @@ TEST(PerceptionTest, ExposureRecoversFromGlobalLightChanges) {
     PerceptionRig rig(world);
     const TeachPerception perception = rig.Calibrate({}, /*with_exposure=*/true);
     ASSERT_TRUE(perception.exposure().has_value());
-    rig.RenderOnlyMarked([&](cv::Mat& reads) { perception.MarkReads(reads, true); });
+    rig.RenderOnly([&](cv::Mat& reads) { perception.MarkReads(reads, true); });
     const double base = perception.base_intensity();
     const double s = rig.StraightArcLengths(1).front();
     for (const double gain : {0.4, 0.6, 0.8, 1.25, 1.5, 1.8}) {

@@ -128,13 +128,11 @@ GroundRectangle FrontalGround(const GuideLineOptions& options);
 
 /// Detects the guide line in an 8-bit BGR frame of `camera` (any size the camera model says).
 /// Never throws; a frame that is empty, of the wrong size or shows no curb gives found = false
-/// with a reason.
-GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamera& camera,
-                                const CurbColours& colours, const GuideLineOptions& options);
-/// The same, looking the colour verdicts up in `memo` (made for `colours`): the same result.
+/// with a reason. With `memo` (made for `colours`) the colour verdicts are looked up there:
+/// the same result.
 GuideLineResult DetectGuideLine(const cv::Mat& bgr, const optics::TwoMirrorCamera& camera,
                                 const CurbColours& colours, const GuideLineOptions& options,
-                                const CurbColourMemo* memo);
+                                const CurbColourMemo* memo = nullptr);
 
 /// Marks on `reads` (CV_8UC1, the camera's image size) every pixel DetectGuideLine can read
 /// with these options: its scans and windows depend on the camera and options alone.
