@@ -40,6 +40,15 @@ endif()
 if(OMNIGUIDE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    # Relative to the build directory, where Ninja runs every command: an absolute path would
+    # differ per clone and keep ccache from sharing objects between them.
+    set(ubsan_ignore ${PROJECT_SOURCE_DIR}/cmake/ubsan_ignore.txt)
+    if(CMAKE_GENERATOR MATCHES "Ninja")
+      file(RELATIVE_PATH ubsan_ignore ${CMAKE_BINARY_DIR} ${ubsan_ignore})
+    endif()
+    add_compile_options(-fsanitize-ignorelist=${ubsan_ignore})
+  endif()
   # Statistical acceptance tests render hundreds of frames; under the sanitizers they run a
   # subset (testing::SampleStride) since their job there is memory and UB safety.
   add_compile_definitions(OMNIGUIDE_SANITIZED=1)
