@@ -4,6 +4,7 @@
 // same process: this machine's speed drifts.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <memory>
 
 #include "omniguide/optics/camera_io.h"
@@ -96,6 +97,45 @@ void BM_RenderCampusRequestedPixels(benchmark::State& state) {
                  std::to_string(selection.rays.size()) + " rays");
 }
 BENCHMARK(BM_RenderCampusRequestedPixels)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// A whole frame on a long winding street (80 segments, 1 km), with and without culling: the
+// curb pieces far from a ray's ground hit are skipped, so a ray's cost does not grow with the
+// route's length.
+Simulator& WindingSim() {
+  static std::unique_ptr<Simulator> sim = [] {
+    auto world = *omniguide::sim::LoadWorldYaml(Source("config/worlds/campus_loop.yaml"));
+    world.route.centerline = {{-3.0, 0.5}};
+    double heading = 0.0;
+    for (int i = 0; i < 80; ++i) {
+      const Eigen::Vector2d step(12.5 * std::cos(heading), 12.5 * std::sin(heading));
+      world.route.centerline.push_back(world.route.centerline.back() + step);
+      heading += (i % 2 ? -0.25 : 0.2);
+    }
+    world.curb.disguised.clear();
+    world.obstacles.clear();
+    const auto camera = *omniguide::optics::LoadCameraYaml(Source("config/thesis_camera.yaml"));
+    return *Simulator::Create(world, camera);
+  }();
+  return *sim;
+}
+
+void BM_RenderWindingStreetFrame(benchmark::State& state) {
+  omniguide::sim::RenderOptions options;
+  options.threads = 1;
+  options.cull = state.range(0) == 1;
+  Simulator& sim = WindingSim();
+  const omniguide::Pose2 pose{12.0, 0.5, 0.0};
+  for (auto _ : state) {
+    cv::Mat image = sim.RenderAt(pose, 20.0, options);
+    benchmark::DoNotOptimize(image.data);
+  }
+  state.SetLabel(options.cull ? "culled" : "every solid and curb piece");
+}
+BENCHMARK(BM_RenderWindingStreetFrame)
     ->Arg(0)
     ->Arg(1)
     ->Unit(benchmark::kMillisecond)

@@ -154,6 +154,7 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
       static_cast<float>(std::cos(light.glare.elevation) * std::sin(light.glare.azimuth)),
       static_cast<float>(std::cos(light.glare.elevation) * std::cos(light.glare.azimuth)),
       static_cast<float>(std::sin(light.glare.elevation)));
+  const Pose3 T_base_cam = camera.T_base_cam();
   rays_.reserve(static_cast<std::size_t>(width) * height * 2 / 3);
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {
@@ -211,15 +212,13 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
       background_.at<cv::Vec3b>(v, u) = cv::Vec3b(0, 0, 0);
       PixelRay entry;
       entry.pixel = static_cast<std::uint32_t>(v * width + u);
-      entry.origin = ray->reflection_point.cast<float>();
-      entry.direction = ray->direction.cast<float>();
+      entry.origin = (T_base_cam * ray->reflection_point).cast<float>();
+      entry.direction = (T_base_cam.linear() * ray->direction).normalized().cast<float>();
       entry.glare_cosine = (light.glare.enabled && view != RenderView::kPerspective &&
                             mirror == optics::MirrorId::kMirror1)
-                               ? entry.direction.dot(glare_direction)
+                               ? ray->direction.cast<float>().dot(glare_direction)
                                : -2.0f;
-      const Eigen::Vector3f direction_base =
-          (camera.T_base_cam().linear() * ray->direction).cast<float>();
-      entry.sector = static_cast<std::uint16_t>(AzimuthCull::SectorOf(direction_base));
+      entry.sector = static_cast<std::uint16_t>(AzimuthCull::SectorOf(entry.direction));
       ray_spread_ = std::max(ray_spread_, ray->reflection_point.norm());
       rays_.push_back(entry);
     }
@@ -232,11 +231,11 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
 
 Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
                                 const FrameState& frame, float sun_gain, float max_distance,
-                                std::uint64_t solids) const {
+                                std::uint64_t solids, bool cull) const {
   const World& world = scene_.world();
   const Lighting& light = world.lighting;
   const std::optional<Hit> hit =
-      scene_.Intersect(origin, direction, frame.dynamic, 1e-4f, max_distance, solids);
+      scene_.Intersect(origin, direction, frame.dynamic, 1e-4f, max_distance, solids, !cull);
   if (!hit) {
     // Sky: a little darker toward the zenith, dimmer under clouds.
     const float brightness =
@@ -275,8 +274,10 @@ Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vect
       break;
     case SurfaceKind::kCurbTop:
     case SurfaceKind::kCurbSide: {
-      const RouteLocation at = scene_.route().Locate(point.head<2>().cast<double>());
-      const bool disguised = scene_.CurbDisguisedAt(at.s);
+      // Where along the route only matters for a disguised stretch (a route lookup each).
+      const bool disguised =
+          !world.curb.disguised.empty() &&
+          scene_.CurbDisguisedAt(scene_.route().Locate(point.head<2>().cast<double>()).s);
       const Surface& surface = disguised ? world.sidewalk : world.curb.surface;
       albedo = surface.colour;
       texture = TextureFactor(surface, point.x() + point.z(), point.y() + point.z(), 11);
@@ -316,10 +317,15 @@ Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vect
 }
 
 void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options,
-                           const Pose3& T_world_cam, const AzimuthCull& cull, const PixelRay* begin,
-                           const PixelRay* end, cv::Mat& image) const {
-  const Eigen::Matrix3f R = T_world_cam.linear().cast<float>();
-  const Eigen::Vector3f t = T_world_cam.translation().cast<float>();
+                           const AzimuthCull& cull, const PixelRay* begin, const PixelRay* end,
+                           cv::Mat& image) const {
+  // The base moves in the plane: a ray goes into the world by a turn about z and a shift in
+  // x, y (6 products instead of a 3 × 3 matrix's 18); its heights stay as traced.
+  const Pose2& T_world_base = frame.dynamic.T_world_base;
+  const float cos_yaw = static_cast<float>(std::cos(T_world_base.yaw)),
+              sin_yaw = static_cast<float>(std::sin(T_world_base.yaw));
+  const float base_x = static_cast<float>(T_world_base.x),
+              base_y = static_cast<float>(T_world_base.y);
   const World& world = scene_.world();
   const float sun_gain = static_cast<float>(SunGainAt(world.lighting, frame.time));
   const float scale = static_cast<float>(255.0 * options.exposure * options.gain);
@@ -331,8 +337,14 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
   const float* gaussian = GaussianTable().data();
   for (const PixelRay* it = begin; it != end; ++it) {
     const PixelRay& ray = *it;
-    Eigen::Vector3f radiance = Shade(R * ray.origin + t, R * ray.direction, frame, sun_gain,
-                                     options.max_distance, cull.masks[ray.sector]);
+    const Eigen::Vector3f& o = ray.origin;
+    const Eigen::Vector3f& d = ray.direction;
+    const Eigen::Vector3f origin(cos_yaw * o.x() - sin_yaw * o.y() + base_x,
+                                 sin_yaw * o.x() + cos_yaw * o.y() + base_y, o.z());
+    const Eigen::Vector3f direction(cos_yaw * d.x() - sin_yaw * d.y(),
+                                    sin_yaw * d.x() + cos_yaw * d.y(), d.z());
+    Eigen::Vector3f radiance = Shade(origin, direction, frame, sun_gain, options.max_distance,
+                                     cull.masks[ray.sector], options.cull);
     if (glare_on && ray.glare_cosine > glare_limit) {
       const float angle =
           std::acos(std::min(1.0f, ray.glare_cosine)) / static_cast<float>(glare.radius);
@@ -362,7 +374,7 @@ cv::Mat Renderer::Render(const FrameState& frame, const RenderOptions& options,
   const Pose3 T_world_cam = ToPose3(frame.dynamic.T_world_base) * camera_.T_base_cam();
   const std::vector<PixelRay>& rays = only ? only->rays : rays_;
   AzimuthCull cull;
-  if (options.cull_by_azimuth) {
+  if (options.cull) {
     cull = scene_.CullByAzimuth(frame.dynamic, T_world_cam.translation().head<2>(),
                                 frame.dynamic.T_world_base.yaw, ray_spread_);
   } else {
@@ -370,7 +382,7 @@ cv::Mat Renderer::Render(const FrameState& frame, const RenderOptions& options,
   }
   const int threads = std::max(1, options.threads);
   if (threads == 1) {
-    RenderRange(frame, options, T_world_cam, cull, rays.data(), rays.data() + rays.size(), image);
+    RenderRange(frame, options, cull, rays.data(), rays.data() + rays.size(), image);
     return image;
   }
   // Blocks dealt round-robin, not one half each: a ray's cost depends on what it meets (sky,
@@ -383,8 +395,7 @@ cv::Mat Renderer::Render(const FrameState& frame, const RenderOptions& options,
     workers.emplace_back([&, k] {
       for (std::size_t begin = k * kBlock; begin < rays.size(); begin += threads * kBlock) {
         const std::size_t end = std::min(rays.size(), begin + kBlock);
-        RenderRange(frame, options, T_world_cam, cull, rays.data() + begin, rays.data() + end,
-                    image);
+        RenderRange(frame, options, cull, rays.data() + begin, rays.data() + end, image);
       }
     });
   }

@@ -218,7 +218,7 @@ TEST(RendererTest, CullingByAzimuthLeavesTheImageAsItWas) {
     frame.dynamic = sim->DynamicAt({4.0, 0.0, yaw}, 3.0, 0.0);
     frame.dynamic.hand.push_back({Eigen::Vector3f(4.1f, 0.05f, 0.9f), 0.04f});
     RenderOptions culled, everything;
-    everything.cull_by_azimuth = false;
+    everything.cull = false;
     const cv::Mat a = renderer.Render(frame, culled), b = renderer.Render(frame, everything);
     EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "yaw " << yaw;
   }

@@ -152,6 +152,16 @@ inline bool HitCylinder(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
   return hit;
 }
 
+// A curb piece's hit: its top or its side, by the normal.
+inline bool HitCurbPiece(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const QuadPrism& piece,
+                         float t_min, float& t_best, Hit& hit) {
+  Eigen::Vector3f normal;
+  if (!HitPrism(o, d, piece, t_min, t_best, normal)) return false;
+  hit.normal = normal;
+  hit.kind = normal.z() > 0.5f ? SurfaceKind::kCurbTop : SurfaceKind::kCurbSide;
+  return true;
+}
+
 inline Hit MakeHit(float t, const Eigen::Vector3f& normal, SurfaceKind kind, int index) {
   Hit hit;
   hit.t = t;
@@ -166,11 +176,19 @@ inline Hit MakeHit(float t, const Eigen::Vector3f& normal, SurfaceKind kind, int
 // ---- RouteGeometry ----------------------------------------------------------------------
 
 namespace {
-// The grid covers the route's bounding box widened by this (m): the sidewalk, curb, road and
-// planting the camera sees near the route. Farther ground (the horizon) tests every segment.
-constexpr double kGridMargin = 30.0;
-constexpr double kGridCell = 1.0;  // m; a power of two, as its doublings: 1 / cell is exact
-constexpr std::size_t kGridMaxCells = 1 << 20;  // a 1 km route box at 1 m cells
+// The near grid covers the route's bounding box widened by this (m): the sidewalk, curb, road
+// and planting the camera sees near the route. The far grid reaches the renderer's horizon
+// (200 m) and a little more; farther ground tests every segment.
+constexpr double kNearGridMargin = 30.0;
+constexpr double kNearGridCell = 1.0;  // m; a power of two, as its doublings: 1 / cell is exact
+constexpr std::size_t kNearGridMaxCells = 1 << 20;  // a 1 km route box at 1 m cells
+constexpr double kFarGridMargin = 260.0;
+constexpr double kFarGridCell = 8.0;
+constexpr std::size_t kFarGridMaxCells = 1 << 16;
+// A ray meets the curb only within its reach of its ground hit (the horizontal run between
+// the curb's top and the ground). Per grid cell the pieces within this reach are listed;
+// flatter rays test every piece.
+constexpr double kCurbCellReach = 3.0;  // m
 }  // namespace
 
 RouteGeometry::RouteGeometry(const std::vector<Eigen::Vector2d>& centerline) : points_(centerline) {
@@ -183,30 +201,38 @@ RouteGeometry::RouteGeometry(const std::vector<Eigen::Vector2d>& centerline) : p
   }
   const int segments = segment_count();
   if (segments < 2 || segments > 0xFFFF) return;  // one segment: nothing to choose
+  near_grid_ = BuildGrid(kNearGridMargin, kNearGridCell, kNearGridMaxCells);
+  far_grid_ = BuildGrid(kFarGridMargin, kFarGridCell, kFarGridMaxCells);
+}
+
+RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
+                                             std::size_t max_cells) const {
+  const int segments = segment_count();
   Eigen::Vector2d lo = points_.front(), hi = points_.front();
   for (const Eigen::Vector2d& p : points_) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  lo.array() -= kGridMargin;
-  hi.array() += kGridMargin;
-  cell_ = kGridCell;
-  while (std::ceil((hi.x() - lo.x()) / cell_) * std::ceil((hi.y() - lo.y()) / cell_) >
-         static_cast<double>(kGridMaxCells)) {
-    cell_ *= 2.0;
+  lo.array() -= margin;
+  hi.array() += margin;
+  Grid grid;
+  grid.cell = cell;
+  while (std::ceil((hi.x() - lo.x()) / grid.cell) * std::ceil((hi.y() - lo.y()) / grid.cell) >
+         static_cast<double>(max_cells)) {
+    grid.cell *= 2.0;
   }
-  grid_origin_ = lo;
+  grid.origin = lo;
   // A multiplication in the lookup instead of a division (half its cost), the same bits.
-  inverse_cell_ = 1.0 / cell_;
-  cols_ = static_cast<int>(std::ceil((hi.x() - lo.x()) / cell_));
-  rows_ = static_cast<int>(std::ceil((hi.y() - lo.y()) / cell_));
+  grid.inverse_cell = 1.0 / grid.cell;
+  grid.cols = static_cast<int>(std::ceil((hi.x() - lo.x()) / grid.cell));
+  grid.rows = static_cast<int>(std::ceil((hi.y() - lo.y()) / grid.cell));
   // A segment can be nearest somewhere in a cell only if its distance from the cell's centre
   // is within a cell diagonal of the nearest segment's (each point is within half a diagonal
   // of the centre); a millimetre more covers rounding.
-  const double diagonal = std::sqrt(2.0) * cell_ + 1e-3;
-  cell_start_.reserve(static_cast<std::size_t>(cols_) * rows_ + 1);
+  const double diagonal = std::sqrt(2.0) * grid.cell + 1e-3;
+  grid.cell_start.reserve(static_cast<std::size_t>(grid.cols) * grid.rows + 1);
   std::vector<double> distance(segments);
-  for (int r = 0; r < rows_; ++r) {
-    for (int c = 0; c < cols_; ++c) {
-      cell_start_.push_back(static_cast<std::uint32_t>(cell_segments_.size()));
-      const Eigen::Vector2d centre = grid_origin_ + cell_ * Eigen::Vector2d(c + 0.5, r + 0.5);
+  for (int r = 0; r < grid.rows; ++r) {
+    for (int c = 0; c < grid.cols; ++c) {
+      grid.cell_start.push_back(static_cast<std::uint32_t>(grid.cell_segments.size()));
+      const Eigen::Vector2d centre = grid.origin + grid.cell * Eigen::Vector2d(c + 0.5, r + 0.5);
       double nearest = std::numeric_limits<double>::infinity();
       for (int i = 0; i < segments; ++i) {
         distance[i] = SegmentDistance(i, centre);
@@ -214,18 +240,23 @@ RouteGeometry::RouteGeometry(const std::vector<Eigen::Vector2d>& centerline) : p
       }
       for (int i = 0; i < segments; ++i) {
         if (distance[i] <= nearest + diagonal) {
-          cell_segments_.push_back(static_cast<std::uint16_t>(i));
+          grid.cell_segments.push_back(static_cast<std::uint16_t>(i));
         }
       }
     }
   }
-  cell_start_.push_back(static_cast<std::uint32_t>(cell_segments_.size()));
+  grid.cell_start.push_back(static_cast<std::uint32_t>(grid.cell_segments.size()));
+  return grid;
 }
 
 double RouteGeometry::SegmentDistance(int i, const Eigen::Vector2d& point) const {
+  return std::sqrt(SegmentDistanceSquared(i, point));
+}
+
+double RouteGeometry::SegmentDistanceSquared(int i, const Eigen::Vector2d& point) const {
   const Eigen::Vector2d rel = point - points_[i];
   const double along = std::clamp(rel.dot(units_[i]), 0.0, lengths_[i]);
-  return (rel - along * units_[i]).norm();
+  return (rel - along * units_[i]).squaredNorm();
 }
 
 inline void RouteGeometry::TrySegment(int i, const Eigen::Vector2d& point, double& best_distance2,
@@ -252,21 +283,39 @@ inline void RouteGeometry::TrySegment(int i, const Eigen::Vector2d& point, doubl
   }
 }
 
+int RouteGeometry::NearCellOf(const Eigen::Vector2d& point) const {
+  const Grid& grid = near_grid_;
+  if (grid.cols == 0) return -1;
+  const double gx = (point.x() - grid.origin.x()) * grid.inverse_cell,
+               gy = (point.y() - grid.origin.y()) * grid.inverse_cell;
+  if (!(gx >= 0.0 && gy >= 0.0 && gx < grid.cols && gy < grid.rows)) return -1;
+  return static_cast<int>(gy) * grid.cols + static_cast<int>(gx);
+}
+
+Eigen::Vector2d RouteGeometry::NearCellCentre(int cell) const {
+  const Grid& grid = near_grid_;
+  return grid.origin + grid.cell * Eigen::Vector2d(cell % grid.cols + 0.5, cell / grid.cols + 0.5);
+}
+
+bool RouteGeometry::LocateIn(const Grid& grid, const Eigen::Vector2d& point,
+                             RouteLocation& best) const {
+  if (grid.cols == 0) return false;
+  const double gx = (point.x() - grid.origin.x()) * grid.inverse_cell,
+               gy = (point.y() - grid.origin.y()) * grid.inverse_cell;
+  if (!(gx >= 0.0 && gy >= 0.0 && gx < grid.cols && gy < grid.rows)) return false;
+  const std::size_t cell =
+      static_cast<std::size_t>(static_cast<int>(gy)) * grid.cols + static_cast<int>(gx);
+  double best_distance2 = std::numeric_limits<double>::infinity();
+  for (std::uint32_t k = grid.cell_start[cell]; k < grid.cell_start[cell + 1]; ++k) {
+    TrySegment(grid.cell_segments[k], point, best_distance2, best);
+  }
+  return true;
+}
+
 RouteLocation RouteGeometry::Locate(const Eigen::Vector2d& point) const {
   RouteLocation best;
+  if (LocateIn(near_grid_, point, best) || LocateIn(far_grid_, point, best)) return best;
   double best_distance2 = std::numeric_limits<double>::infinity();
-  if (cols_ > 0) {
-    const double gx = (point.x() - grid_origin_.x()) * inverse_cell_,
-                 gy = (point.y() - grid_origin_.y()) * inverse_cell_;
-    if (gx >= 0.0 && gy >= 0.0 && gx < cols_ && gy < rows_) {
-      const std::size_t cell =
-          static_cast<std::size_t>(static_cast<int>(gy)) * cols_ + static_cast<int>(gx);
-      for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-        TrySegment(cell_segments_[k], point, best_distance2, best);
-      }
-      return best;
-    }
-  }
   const int segments = segment_count();
   for (int i = 0; i < segments; ++i) TrySegment(i, point, best_distance2, best);
   return best;
@@ -358,7 +407,15 @@ Scene::Scene(const World& world) : world_(world), route_(world.route.centerline)
     };
     if (area2() < 0.0f) std::swap(quad[1], quad[3]);
     curb_pieces_.push_back(QuadPrism::Make(quad, static_cast<float>(world.curb.height)));
+    // The distance to a segment is convex, so over the convex quad it peaks at a vertex; a
+    // millimetre more covers the float vertices.
+    double extent = 0.0;
+    for (const Eigen::Vector2f& vertex : quad) {
+      extent = std::max(extent, std::sqrt(route_.SegmentDistanceSquared(i, vertex.cast<double>())));
+    }
+    curb_piece_extent_.push_back(extent + 1e-3);
   }
+  IndexCurbPieces();
 
   for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
     const Obstacle& o = world.obstacles[i];
@@ -384,6 +441,24 @@ Scene::Scene(const World& world) : world_(world), route_(world.route.centerline)
                        static_cast<float>(board.rows * board.square),
                        static_cast<float>(board.square)});
   }
+}
+
+void Scene::IndexCurbPieces() {
+  const int cells = route_.near_cell_count();
+  if (cells == 0 || curb_pieces_.size() > 0xFFFF) return;
+  const double half_diagonal = std::sqrt(0.5) * route_.near_cell_side();
+  curb_cell_start_.reserve(static_cast<std::size_t>(cells) + 1);
+  for (int cell = 0; cell < cells; ++cell) {
+    curb_cell_start_.push_back(static_cast<std::uint32_t>(curb_cell_pieces_.size()));
+    const Eigen::Vector2d centre = route_.NearCellCentre(cell);
+    for (std::size_t i = 0; i < curb_pieces_.size(); ++i) {
+      const double limit = curb_piece_extent_[i] + kCurbCellReach + half_diagonal;
+      if (route_.SegmentDistanceSquared(static_cast<int>(i), centre) <= limit * limit) {
+        curb_cell_pieces_.push_back(static_cast<std::uint16_t>(i));
+      }
+    }
+  }
+  curb_cell_start_.push_back(static_cast<std::uint32_t>(curb_cell_pieces_.size()));
 }
 
 std::vector<Eigen::Vector3d> Checkerboard::InnerCorners() const {
@@ -490,9 +565,33 @@ AzimuthCull Scene::CullByAzimuth(const DynamicState& dynamic, const Eigen::Vecto
   return cull;
 }
 
+bool Scene::HitCurbNear(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                        const Eigen::Vector2d& ground, double reach, bool every_piece, float t_min,
+                        float& t_best, Hit& hit) const {
+  bool found = false;
+  // Only the pieces near the ground hit: on a long route most are far from it.
+  const auto test_if_near = [&](std::size_t i) {
+    const double limit = curb_piece_extent_[i] + reach;
+    if (every_piece ||
+        route_.SegmentDistanceSquared(static_cast<int>(i), ground) <= limit * limit) {
+      found |= HitCurbPiece(o, d, curb_pieces_[i], t_min, t_best, hit);
+    }
+  };
+  const int cell =
+      curb_cell_start_.empty() || reach > kCurbCellReach ? -1 : route_.NearCellOf(ground);
+  if (cell >= 0 && !every_piece) {
+    for (std::uint32_t k = curb_cell_start_[cell]; k < curb_cell_start_[cell + 1]; ++k) {
+      test_if_near(curb_cell_pieces_[k]);
+    }
+  } else {
+    for (std::size_t i = 0; i < curb_pieces_.size(); ++i) test_if_near(i);
+  }
+  return found;
+}
+
 std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
                                     const DynamicState& dynamic, float t_min, float t_max,
-                                    std::uint64_t solids) const {
+                                    std::uint64_t solids, bool every_curb_piece) const {
   Hit hit;
   float t_best = t_max;
   bool found = false;
@@ -503,13 +602,8 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
   RouteLocation ground_location;
   bool have_location = false;
   const auto test_curb = [&] {
-    for (const QuadPrism& piece : curb_pieces_) {
-      if (HitPrism(o, d, piece, t_min, t_best, normal)) {
-        hit.normal = normal;
-        hit.kind = normal.z() > 0.5f ? SurfaceKind::kCurbTop : SurfaceKind::kCurbSide;
-        found = true;
-      }
-    }
+    for (const QuadPrism& piece : curb_pieces_)
+      found |= HitCurbPiece(o, d, piece, t_min, t_best, hit);
   };
   if (d.z() < 0.0f) {
     const float t_ground = -o.z() / d.z();
@@ -528,7 +622,10 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
       const float reach = (t_ground - t_top) * d.head<2>().norm() + 1e-3f;
       const double band_lo = std::min(curb_inner_, curb_outer_) - reach;
       const double band_hi = std::max(curb_inner_, curb_outer_) + reach;
-      if (ground_location.lateral >= band_lo && ground_location.lateral <= band_hi) test_curb();
+      if (ground_location.lateral >= band_lo && ground_location.lateral <= band_hi) {
+        found |= HitCurbNear(o, d, Eigen::Vector2d(g.x(), g.y()), reach, every_curb_piece, t_min,
+                             t_best, hit);
+      }
     }
   } else if (o.z() <= static_cast<float>(world_.curb.height)) {
     test_curb();  // a level or rising ray from below the curb's top

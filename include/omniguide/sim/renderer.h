@@ -1,12 +1,13 @@
 // Ray-traced images of the two-mirror camera in a simulated world.
 //
 // A per-pixel ray table is built once from the camera model: for each pixel inside a mirror's
-// image, the reflection point on the mirror and the scene direction (CCS, exact
-// back-projection). Each frame moves the table into the world by T_world_base · T_base_cam and
-// intersects it with the scene. Shading: Lambertian sun + ambient, procedural texture, an
-// exposure × gain model clipped to 8 bits, per-pixel sensor noise from a counter-based hash
-// (so the image does not depend on the thread count), and the glare spot. Pixels that see the
-// camera body, or lie outside both mirrors, are dark.
+// image, the reflection point on the mirror and the scene direction (exact back-projection,
+// moved into the base frame by T_base_cam: the camera is rigid on the robot). Each frame moves
+// the table into the world by the planar T_world_base and intersects it with the scene. Shading:
+// Lambertian sun + ambient, procedural texture, an exposure × gain model clipped to 8 bits,
+// per-pixel sensor noise from a counter-based hash (so the image does not depend on the thread
+// count), and the glare spot. Pixels that see the camera body, or lie outside both mirrors, are
+// dark.
 #pragma once
 
 #include <cstdint>
@@ -24,9 +25,10 @@ struct RenderOptions {
   double gain = 1.0;            ///< sensor gain
   bool noise = true;            ///< add the world's image noise
   float max_distance = 200.0f;  ///< m; beyond is sky
-  /// Skip, per azimuth sector, the solids no ray of the sector can reach (exact: the image
-  /// is the same byte for byte; off only to show that).
-  bool cull_by_azimuth = true;
+  /// Skip what a ray cannot reach: per azimuth sector the solids no ray of the sector meets,
+  /// and the curb pieces far from a ray's ground hit (exact: the image is the same byte for
+  /// byte; off only to show that).
+  bool cull = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -50,8 +52,8 @@ class Renderer {
   /// One pixel's fixed ray: the camera is rigid on the robot, so it is traced once.
   struct PixelRay {
     std::uint32_t pixel;        ///< row-major index
-    Eigen::Vector3f origin;     ///< reflection point, CCS
-    Eigen::Vector3f direction;  ///< unit scene direction, CCS
+    Eigen::Vector3f origin;     ///< reflection point, base frame (m)
+    Eigen::Vector3f direction;  ///< unit scene direction, base frame
     float glare_cosine;         ///< cos of the angle to the glare spot (−2: no glare)
     std::uint16_t sector;       ///< AzimuthCull sector of the direction in the base frame
   };
@@ -77,12 +79,11 @@ class Renderer {
   std::size_t ray_count() const { return rays_.size(); }
 
  private:
-  void RenderRange(const FrameState& frame, const RenderOptions& options, const Pose3& T_world_cam,
-                   const AzimuthCull& cull, const PixelRay* begin, const PixelRay* end,
-                   cv::Mat& image) const;
+  void RenderRange(const FrameState& frame, const RenderOptions& options, const AzimuthCull& cull,
+                   const PixelRay* begin, const PixelRay* end, cv::Mat& image) const;
   Eigen::Vector3f Shade(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
                         const FrameState& frame, float sun_gain, float max_distance,
-                        std::uint64_t solids) const;
+                        std::uint64_t solids, bool cull) const;
 
   const optics::TwoMirrorCamera& camera_;
   const Scene& scene_;

@@ -22,7 +22,8 @@ struct RouteLocation {
 };
 
 /// The sidewalk centreline with arc lengths. Locate looks only at the segments that can be
-/// nearest, from a grid over the route and its surroundings (elsewhere: all segments).
+/// nearest, from a fine grid over the route and its surroundings and a coarse one out to the
+/// renderer's horizon (beyond both: all segments).
 class RouteGeometry {
  public:
   explicit RouteGeometry(const std::vector<Eigen::Vector2d>& centerline);
@@ -34,6 +35,15 @@ class RouteGeometry {
   double length() const { return cumulative_.back(); }
   int segment_count() const { return static_cast<int>(points_.size()) - 1; }
   const std::vector<Eigen::Vector2d>& points() const { return points_; }
+  /// Squared distance (m²) from `point` to segment i (0 ≤ i < segment_count()).
+  double SegmentDistanceSquared(int i, const Eigen::Vector2d& point) const;
+  /// The fine lookup grid's cells, for indexes of one's own over the same cells: the cell
+  /// holding `point` (−1 outside the grid or without one), their count, a cell's centre (m)
+  /// and side (m).
+  int NearCellOf(const Eigen::Vector2d& point) const;
+  int near_cell_count() const { return near_grid_.cols * near_grid_.rows; }
+  Eigen::Vector2d NearCellCentre(int cell) const;
+  double near_cell_side() const { return near_grid_.cell; }
 
  private:
   int SegmentAt(double s) const;
@@ -45,14 +55,23 @@ class RouteGeometry {
   std::vector<Eigen::Vector2d> units_;  // per segment
   std::vector<double> lengths_;         // per segment
   std::vector<double> cumulative_;
-  // The grid: cells of cell_ m from grid_origin_, cols_ × rows_; per cell the segments (in
-  // index order) that can hold the nearest point of any point in it.
-  Eigen::Vector2d grid_origin_ = Eigen::Vector2d::Zero();
-  double cell_ = 1.0;
-  double inverse_cell_ = 1.0;  ///< 1 / cell_, exactly: cell_ is a power of two
-  int cols_ = 0, rows_ = 0;
-  std::vector<std::uint32_t> cell_start_;  // cols_ × rows_ + 1 offsets into cell_segments_
-  std::vector<std::uint16_t> cell_segments_;
+  // A grid: cells of `cell` m from `origin`, cols × rows; per cell the segments (in index
+  // order) that can hold the nearest point of any point in it.
+  struct Grid {
+    Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+    double cell = 1.0;
+    double inverse_cell = 1.0;  ///< 1 / cell, exactly: cell is a power of two
+    int cols = 0, rows = 0;
+    std::vector<std::uint32_t> cell_start;  // cols × rows + 1 offsets into cell_segments
+    std::vector<std::uint16_t> cell_segments;
+  };
+  // The grid over the route's box widened by `margin` (m), cells from `cell` m doubled until
+  // there are at most `max_cells`.
+  Grid BuildGrid(double margin, double cell, std::size_t max_cells) const;
+  // Locate within `grid`; false when the point lies outside it.
+  bool LocateIn(const Grid& grid, const Eigen::Vector2d& point, RouteLocation& best) const;
+  Grid near_grid_;  // where the camera sees the street: metre cells
+  Grid far_grid_;   // out to the horizon, for distant ground: coarse cells
 };
 
 /// Material classes, for shading and for ground truth in tests.
@@ -157,9 +176,12 @@ class Scene {
   /// Closest hit along origin + t·direction, t in (t_min, t_max); nullopt for the sky.
   /// `direction` must be unit length.
   /// `solids`: the bounded solids to test (AzimuthCull's bit order); the others are skipped.
+  /// `every_curb_piece`: test each piece of curb, not only those near the ray's ground hit
+  /// (the same hit; for showing that).
   std::optional<Hit> Intersect(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
                                const DynamicState& dynamic, float t_min, float t_max,
-                               std::uint64_t solids = ~std::uint64_t{0}) const;
+                               std::uint64_t solids = ~std::uint64_t{0},
+                               bool every_curb_piece = false) const;
 
   /// The culling masks for rays leaving within `spread` m (horizontally) of `eye` (world,
   /// m) for a robot heading `yaw` (rad): sectors are in the base frame. Solids in order:
@@ -178,10 +200,25 @@ class Scene {
   static OrientedBox RobotBody(const Pose2& T_world_base);
 
  private:
+  void IndexCurbPieces();
+  // The curb's nearest hit along o + t·d in (t_min, t_best) among the pieces within `reach`
+  // (m) of the ray's ground hit `ground` (all of them with every_piece); true if one is hit,
+  // and then t_best and hit are set.
+  bool HitCurbNear(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                   const Eigen::Vector2d& ground, double reach, bool every_piece, float t_min,
+                   float& t_best, Hit& hit) const;
   World world_;
   RouteGeometry route_;
   double curb_inner_ = 0.0, curb_outer_ = 0.0;
-  std::vector<QuadPrism> curb_pieces_;
+  std::vector<QuadPrism> curb_pieces_;  // one per route segment, in order
+  // Per curb piece, the farthest any of its points lies from its segment (m): a ray that
+  // meets the curb only within `reach` of a ground point cannot meet a piece whose segment
+  // is farther than this plus reach from the point.
+  std::vector<double> curb_piece_extent_;
+  // Per cell of the route's fine grid, the curb pieces a ray whose ground hit lies in the cell
+  // and whose reach is at most kCurbCellReach can meet (offsets, then piece indices).
+  std::vector<std::uint32_t> curb_cell_start_;
+  std::vector<std::uint16_t> curb_cell_pieces_;
   std::vector<OrientedBox> obstacle_boxes_;  // boxes and mats
   std::vector<int> obstacle_box_index_;      // → world.obstacles
   std::vector<VerticalCylinder> obstacle_cylinders_;
