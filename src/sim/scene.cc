@@ -232,7 +232,7 @@ RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
   for (int r = 0; r < grid.rows; ++r) {
     for (int c = 0; c < grid.cols; ++c) {
       grid.cell_start.push_back(static_cast<std::uint32_t>(grid.cell_segments.size()));
-      const Eigen::Vector2d centre = grid.origin + grid.cell * Eigen::Vector2d(c + 0.5, r + 0.5);
+      const Eigen::Vector2d centre = grid.Centre(r * grid.cols + c);
       double nearest = std::numeric_limits<double>::infinity();
       for (int i = 0; i < segments; ++i) {
         distance[i] = SegmentDistance(i, centre);
@@ -283,28 +283,28 @@ inline void RouteGeometry::TrySegment(int i, const Eigen::Vector2d& point, doubl
   }
 }
 
-int RouteGeometry::NearCellOf(const Eigen::Vector2d& point) const {
-  const Grid& grid = near_grid_;
-  if (grid.cols == 0) return -1;
-  const double gx = (point.x() - grid.origin.x()) * grid.inverse_cell,
-               gy = (point.y() - grid.origin.y()) * grid.inverse_cell;
-  if (!(gx >= 0.0 && gy >= 0.0 && gx < grid.cols && gy < grid.rows)) return -1;
-  return static_cast<int>(gy) * grid.cols + static_cast<int>(gx);
+int RouteGeometry::Grid::CellOf(const Eigen::Vector2d& point) const {
+  if (cols == 0) return -1;
+  const double gx = (point.x() - origin.x()) * inverse_cell,
+               gy = (point.y() - origin.y()) * inverse_cell;
+  if (!(gx >= 0.0 && gy >= 0.0 && gx < cols && gy < rows)) return -1;
+  return static_cast<int>(gy) * cols + static_cast<int>(gx);
 }
 
-Eigen::Vector2d RouteGeometry::NearCellCentre(int cell) const {
-  const Grid& grid = near_grid_;
-  return grid.origin + grid.cell * Eigen::Vector2d(cell % grid.cols + 0.5, cell / grid.cols + 0.5);
+Eigen::Vector2d RouteGeometry::Grid::Centre(int cell_index) const {
+  return origin + cell * Eigen::Vector2d(cell_index % cols + 0.5, cell_index / cols + 0.5);
 }
+
+int RouteGeometry::NearCellOf(const Eigen::Vector2d& point) const {
+  return near_grid_.CellOf(point);
+}
+
+Eigen::Vector2d RouteGeometry::NearCellCentre(int cell) const { return near_grid_.Centre(cell); }
 
 bool RouteGeometry::LocateIn(const Grid& grid, const Eigen::Vector2d& point,
                              RouteLocation& best) const {
-  if (grid.cols == 0) return false;
-  const double gx = (point.x() - grid.origin.x()) * grid.inverse_cell,
-               gy = (point.y() - grid.origin.y()) * grid.inverse_cell;
-  if (!(gx >= 0.0 && gy >= 0.0 && gx < grid.cols && gy < grid.rows)) return false;
-  const std::size_t cell =
-      static_cast<std::size_t>(static_cast<int>(gy)) * grid.cols + static_cast<int>(gx);
+  const int cell = grid.CellOf(point);
+  if (cell < 0) return false;
   double best_distance2 = std::numeric_limits<double>::infinity();
   for (std::uint32_t k = grid.cell_start[cell]; k < grid.cell_start[cell + 1]; ++k) {
     TrySegment(grid.cell_segments[k], point, best_distance2, best);

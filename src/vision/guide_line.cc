@@ -165,9 +165,6 @@ struct RadialSteps {
   const RadialScan& scan_;
 };
 
-// Along a radial scan: the first place where a run of sidewalk gives way to curb colour
-// (confirmed over min_curb_run samples), interpolated between the last sidewalk sample and
-// the first non-sidewalk one on the Mahalanobis distance. Returns the radius (px).
 // The colour rules' verdict on one colour (CurbColourMemo's bits), from the memo or worked out.
 std::uint8_t ColourVerdict(const cv::Vec3b& bgr, const CurbColours& colours,
                            const CurbColourMemo* memo) {
@@ -181,6 +178,9 @@ std::uint8_t ColourVerdict(const cv::Vec3b& bgr, const CurbColours& colours,
   return verdict;
 }
 
+// Along a radial scan: the first place where a run of sidewalk gives way to curb colour
+// (confirmed over min_curb_run samples), interpolated between the last sidewalk sample and
+// the first non-sidewalk one on the Mahalanobis distance. Returns the radius (px).
 std::optional<double> FindColourTransition(const cv::Mat& image, const Geometry& geometry,
                                            const RadialScan& scan, const CurbColours& colours,
                                            const GuideLineOptions& options,

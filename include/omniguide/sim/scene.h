@@ -64,6 +64,8 @@ class RouteGeometry {
     int cols = 0, rows = 0;
     std::vector<std::uint32_t> cell_start;  // cols × rows + 1 offsets into cell_segments
     std::vector<std::uint16_t> cell_segments;
+    int CellOf(const Eigen::Vector2d& point) const;  ///< row-major; −1 outside (or no grid)
+    Eigen::Vector2d Centre(int cell) const;
   };
   // The grid over the route's box widened by `margin` (m), cells from `cell` m doubled until
   // there are at most `max_cells`.
