@@ -23,6 +23,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -66,6 +67,9 @@ struct SimParameters {
   std::string request_topic = "/omniguide/clock_request";
   // Below the node's ~clock_timeout (5 s), so the simulator warns before the node gives up.
   double lockstep_timeout = 2.0;
+  // s of wall time sim time stands at 0 waiting for the node's first request (its start-up:
+  // loading the map and the calibration, connecting), repeating t = 0's outputs for it.
+  double lockstep_start_timeout = 120.0;
   std::vector<Fault> faults;
   std::vector<Eigen::Vector2d> reference;  // a truth file's true_path, the lateral reference
 };
@@ -123,11 +127,15 @@ Expected<SimParameters> ReadSimParameters(NodeIo& io) {
   p.lockstep = io.Param("lockstep", false);
   p.request_topic = io.Param("request_topic", p.request_topic);
   p.lockstep_timeout = io.Param("lockstep_timeout", p.lockstep_timeout);
+  p.lockstep_start_timeout = io.Param("lockstep_start_timeout", p.lockstep_start_timeout);
   if (p.lockstep && p.wall_stamps) {
     return Error::InvalidInput("~lockstep holds sim time: it needs sim time, not ~wall_stamps");
   }
-  if (p.lockstep && (p.request_topic.empty() || !(p.lockstep_timeout > 0.0))) {
-    return Error::InvalidInput("~lockstep needs a ~request_topic and ~lockstep_timeout > 0 s");
+  if (p.lockstep && (p.request_topic.empty() || !(p.lockstep_timeout > 0.0) ||
+                     !(p.lockstep_start_timeout > 0.0))) {
+    return Error::InvalidInput(
+        "~lockstep needs a ~request_topic, ~lockstep_timeout > 0 s and ~lockstep_start_timeout "
+        "> 0 s");
   }
   p.truth_path = io.Param("truth", std::string());
   if (!(p.rate >= 0.0) || !(p.frame_rate > 0.0) || !(p.odometry_rate > 0.0) ||
@@ -144,9 +152,9 @@ Expected<SimParameters> ReadSimParameters(NodeIo& io) {
 // Lockstep with the mission node, from its clock requests (RosRobot's ~clock_request): sim time
 // runs until the time the node waits for, or until the frame it waits for is published, then
 // stands until the node asks for more (after its cycle's command: the request names the last
-// twist, which must have arrived too). Until the first request (the node starting) time runs
-// free; after a hold that timed out too, until the next request, and for good once the node
-// says it waits no more.
+// twist, which must have arrived too). Sim time stands at 0 until the first request (the node
+// starting; see AwaitFirstRequest); after a hold that timed out it runs free until the next
+// request, and for good once the node says it waits no more.
 class Lockstep {
  public:
   Lockstep(NodeIo& io, SimOutputs& out, double timeout) : io_(io), out_(out), timeout_(timeout) {}
@@ -185,11 +193,42 @@ class Lockstep {
     return true;
   }
 
+  // Holds t = 0 until the node's first request, calling `repeat` every `period` s of wall time
+  // meanwhile. Without it a node slow to start (a loaded machine) began its mission at a sim
+  // time its load chose, and a fault timed from the start fell into its start-up. `repeat`
+  // publishes t = 0's outputs again: ROS keeps no message for a subscriber that connects
+  // later, and the node starts only once it has odometry, sonar and a frame. Returns false
+  // (time then runs free) if no request came within `timeout` s.
+  bool AwaitFirstRequest(double timeout, double period, const std::function<void()>& repeat) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto seconds = [](double s) {
+      return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(s));
+    };
+    auto next_repeat = start + seconds(period);
+    while (io_.ok() && out_.LatestRequest().count == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= start + seconds(timeout)) {
+        io_.Warn(fmt::format(
+            "lockstep: no clock request from the mission node within {:.0f} s of wall time "
+            "after the start: time runs free until its first request",
+            timeout));
+        return false;
+      }
+      if (now >= next_repeat) {
+        repeat();
+        next_repeat = now + seconds(period);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    start_wait_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    start_held_ = true;
+    return true;
+  }
+
   json Figures() const {
-    return {{"holds", holds_},
-            {"held_wall_s", held_wall_s_},
-            {"timeouts", timeouts_},
-            {"requests", seen_}};
+    return {{"start_held", start_held_},   {"start_wait_s", start_wait_s_}, {"holds", holds_},
+            {"held_wall_s", held_wall_s_}, {"timeouts", timeouts_},         {"requests", seen_}};
   }
 
  private:
@@ -255,8 +294,9 @@ class Lockstep {
   std::uint64_t last_frame_ns_ = 0;  // stamp of the newest frame published
   std::optional<double> timed_out_at_;
   bool engaged_ = false, malformed_warned_ = false;
+  bool start_held_ = false;  // t = 0 stood until the node's first request
   int holds_ = 0, timeouts_ = 0;
-  double held_wall_s_ = 0.0;
+  double held_wall_s_ = 0.0, start_wait_s_ = 0.0;
 };
 
 // The simulator as a ROS robot: each step publishes what is due (clock, frames, odometry,
@@ -295,6 +335,10 @@ class SimRobotNode {
       }
       Drive(t);
       const std::optional<std::uint64_t> frame_ns = Publish(t);
+      if (p_.lockstep && frames_ == 1 && frame_ns) {
+        lockstep_.AwaitFirstRequest(p_.lockstep_start_timeout, kRepeatPeriod,
+                                    [&] { Republish(t); });
+      }
       if (p_.lockstep && lockstep_.Hold(t, frame_ns)) {
         // The node's command came while time stood: it drives from t.
         Drive(t);
@@ -367,6 +411,7 @@ class SimRobotNode {
     if (t >= next_odometry_ - 1e-9) {
       next_odometry_ += 1.0 / p_.odometry_rate;
       const robot::Odometry o = sim_.drive().ReadOdometry();
+      last_odometry_ = o;
       if (!Active("odometry_stop", t)) out_.Odometry(o.pose, o.velocity, t);
       const sim::GuidedPersonModel* person = sim_.guided_person();
       out_.Truth(sim_.true_pose(),
@@ -377,7 +422,8 @@ class SimRobotNode {
       if (Active("sonar_garbage", t)) {
         out_.SonarGarbage(sim_.sonar().Read(), t, options_.sonar.max_range, garbage_sent_++);
       } else {
-        out_.Sonar(sim_.sonar().Read(), t, options_.sonar.max_range);
+        last_scan_ = sim_.sonar().Read();
+        out_.Sonar(last_scan_, t, options_.sonar.max_range);
       }
     }
     if (t >= next_frame_ - 1e-9) {
@@ -385,12 +431,22 @@ class SimRobotNode {
       if (!Active("camera_stop", t)) {
         Expected<robot::OmniFrame> frame = sim_.camera().Capture();
         if (frame) {
+          last_image_ = frame->image;
           out_.Image(frame->image, t, frames_++);
           published = out_.StampNs(t);
         }
       }
     }
     return published;
+  }
+
+  // What Publish sent at t, again with the same stamps (the node refuses none of them: it
+  // refuses only stamps older than the last), for a node that connected since.
+  void Republish(double t) {
+    out_.Clock(t);
+    out_.Odometry(last_odometry_.pose, last_odometry_.velocity, t);
+    out_.Sonar(last_scan_, t, options_.sonar.max_range);
+    out_.Image(last_image_, t, frames_ - 1);
   }
 
   // Every 0.1 s: the body against the curb, the true path, the lateral error on straight
@@ -464,6 +520,11 @@ class SimRobotNode {
   double next_frame_ = 0.0, next_odometry_ = 0.0, next_sonar_ = 0.0, next_truth_ = 0.0;
   bool watchdog_stopped_ = false;
   int frames_ = 0, watchdog_stops_ = 0, garbage_sent_ = 0;
+  // The last published, for Republish.
+  robot::Odometry last_odometry_;
+  robot::SonarScan last_scan_;
+  cv::Mat last_image_;
+  static constexpr double kRepeatPeriod = 0.1;  // s of wall time between repeats at the start
 };
 
 int Run(int argc, char** argv) {

@@ -257,8 +257,9 @@ figures = {
 steps = {name: truth["lockstep"] for name, truth in (("teach", teach_truth), ("guide", guide_truth))
          if "lockstep" in truth}
 for name, l in steps.items():
-    figures[f"lockstep, {name}: holds, timed out, wall s held"] = (
-        l["holds"], l["timeouts"], round(l["held_wall_s"], 1))
+    figures[f"lockstep, {name}: start held (wall s), holds, timed out, wall s held"] = (
+        l["start_held"], round(l["start_wait_s"], 1), l["holds"], l["timeouts"],
+        round(l["held_wall_s"], 1))
 for k, v in figures.items():
     print(f"  {k}: {v}")
 failures = []
@@ -286,9 +287,10 @@ if os.path.exists(f"{work}/faults_truth.json"):
     limits = {k: n * cycle + step + slack for k, n in cycles.items()}
     lockstep = faults_truth.get("lockstep")
     if lockstep is not None:
-        print(f"  lockstep (faults run): {lockstep['holds']} holds, {lockstep['timeouts']} timed"
+        print(f"  lockstep (faults run): t = 0 held {lockstep['start_wait_s']:.1f} s for the"
+              f" node's start, {lockstep['holds']} holds, {lockstep['timeouts']} timed"
               f" out, {lockstep['held_wall_s']:.1f} s of wall time held")
-        if lockstep["timeouts"] or lockstep["holds"] == 0:
+        if lockstep["timeouts"] or lockstep["holds"] == 0 or not lockstep["start_held"]:
             failures.append("the faults run was not in lockstep throughout")
     for f in faults_truth["faults"]:
         stopped, moving = f["stopped_after_s"], f["moving_again_after_s"]
@@ -321,7 +323,7 @@ if os.path.exists(f"{work}/replayed.json"):
     if not same or len(live["nodes"]) != len(replayed["nodes"]):
         failures.append("the replayed map differs from the live map")
 for name, l in steps.items():
-    if l["timeouts"] or l["holds"] == 0:
+    if l["timeouts"] or l["holds"] == 0 or not l["start_held"]:
         failures.append(f"the {name} run was not in lockstep throughout")
 if not teach["completed"]: failures.append("teach did not complete: " + teach["reason"])
 if not guide["completed"]: failures.append("guide did not arrive: " + guide["reason"])
