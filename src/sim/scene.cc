@@ -301,6 +301,36 @@ int RouteGeometry::NearCellOf(const Eigen::Vector2d& point) const {
 
 Eigen::Vector2d RouteGeometry::NearCellCentre(int cell) const { return near_grid_.Centre(cell); }
 
+std::vector<int> RouteGeometry::NearCellsCentredIn(const Eigen::Vector2d& lo,
+                                                   const Eigen::Vector2d& hi) const {
+  const Grid& g = near_grid_;
+  std::vector<int> cells;
+  if (g.cols == 0) return cells;
+  // Column c's centre is origin + (c + 0.5)·cell: from the first column whose centre can be at
+  // or above lo to the last whose centre can be at or below hi; each centre, as Centre gives
+  // it, is then checked.
+  const auto first = [&](double value, double origin, int count) {
+    return std::clamp(static_cast<int>(std::floor((value - origin) * g.inverse_cell - 0.5)), 0,
+                      count);
+  };
+  const auto last = [&](double value, double origin, int count) {
+    return std::clamp(static_cast<int>(std::ceil((value - origin) * g.inverse_cell - 0.5)), -1,
+                      count - 1);
+  };
+  const int c0 = first(lo.x(), g.origin.x(), g.cols), c1 = last(hi.x(), g.origin.x(), g.cols);
+  const int r0 = first(lo.y(), g.origin.y(), g.rows), r1 = last(hi.y(), g.origin.y(), g.rows);
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1; ++c) {
+      const int cell = r * g.cols + c;
+      const Eigen::Vector2d centre = g.Centre(cell);
+      if ((centre.array() >= lo.array()).all() && (centre.array() <= hi.array()).all()) {
+        cells.push_back(cell);
+      }
+    }
+  }
+  return cells;
+}
+
 bool RouteGeometry::LocateIn(const Grid& grid, const Eigen::Vector2d& point,
                              RouteLocation& best) const {
   const int cell = grid.CellOf(point);
@@ -447,18 +477,36 @@ void Scene::IndexCurbPieces() {
   const int cells = route_.near_cell_count();
   if (cells == 0 || curb_pieces_.size() > 0xFFFF) return;
   const double half_diagonal = std::sqrt(0.5) * route_.near_cell_side();
-  curb_cell_start_.reserve(static_cast<std::size_t>(cells) + 1);
-  for (int cell = 0; cell < cells; ++cell) {
-    curb_cell_start_.push_back(static_cast<std::uint32_t>(curb_cell_pieces_.size()));
-    const Eigen::Vector2d centre = route_.NearCellCentre(cell);
-    for (std::size_t i = 0; i < curb_pieces_.size(); ++i) {
-      const double limit = curb_piece_extent_[i] + kCurbCellReach + half_diagonal;
-      if (route_.SegmentDistanceSquared(static_cast<int>(i), centre) <= limit * limit) {
-        curb_cell_pieces_.push_back(static_cast<std::uint16_t>(i));
+  // Per piece only the cells whose centres lie in its segment's box widened by the limit (any
+  // centre within the limit of the segment lies there), not every cell of the grid: the index
+  // is built in time that grows with the route's length, not with the grid's area times the
+  // pieces. Pieces go in in index order, so each cell's list is in index order.
+  const std::vector<Eigen::Vector2d>& points = route_.points();
+  std::vector<std::vector<int>> cells_of(curb_pieces_.size());
+  std::vector<std::uint32_t> count(static_cast<std::size_t>(cells) + 1, 0);
+  for (std::size_t i = 0; i < curb_pieces_.size(); ++i) {
+    const double limit = curb_piece_extent_[i] + kCurbCellReach + half_diagonal;
+    const Eigen::Vector2d lo = points[i].cwiseMin(points[i + 1]).array() - limit;
+    const Eigen::Vector2d hi = points[i].cwiseMax(points[i + 1]).array() + limit;
+    for (const int cell : route_.NearCellsCentredIn(lo, hi)) {
+      if (route_.SegmentDistanceSquared(static_cast<int>(i), route_.NearCellCentre(cell)) <=
+          limit * limit) {
+        cells_of[i].push_back(cell);
+        ++count[static_cast<std::size_t>(cell) + 1];
       }
     }
   }
-  curb_cell_start_.push_back(static_cast<std::uint32_t>(curb_cell_pieces_.size()));
+  curb_cell_start_.assign(static_cast<std::size_t>(cells) + 1, 0);
+  for (int cell = 0; cell < cells; ++cell) {
+    curb_cell_start_[cell + 1] = curb_cell_start_[cell] + count[cell + 1];
+  }
+  curb_cell_pieces_.resize(curb_cell_start_.back());
+  std::vector<std::uint32_t> next(curb_cell_start_.begin(), curb_cell_start_.end() - 1);
+  for (std::size_t i = 0; i < curb_pieces_.size(); ++i) {
+    for (const int cell : cells_of[i]) {
+      curb_cell_pieces_[next[cell]++] = static_cast<std::uint16_t>(i);
+    }
+  }
 }
 
 std::vector<Eigen::Vector3d> Checkerboard::InnerCorners() const {

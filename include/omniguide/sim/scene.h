@@ -44,6 +44,9 @@ class RouteGeometry {
   int near_cell_count() const { return near_grid_.cols * near_grid_.rows; }
   Eigen::Vector2d NearCellCentre(int cell) const;
   double near_cell_side() const { return near_grid_.cell; }
+  /// The fine grid's cells whose centres lie in the box [lo, hi] (m), row-major (empty
+  /// without a grid).
+  std::vector<int> NearCellsCentredIn(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
 
  private:
   int SegmentAt(double s) const;
