@@ -22,12 +22,8 @@ if(OMNIGUIDE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   if(OMNIGUIDE_CCACHE_PROGRAM)
     # base_dir makes paths under the clone relative in the hash and nohashdir leaves the build
     # directory out of it, so two clones in different folders share their objects.
-    # The sloppiness lets it cache what uses the precompiled header (below): the header's
-    # definitions and file times are then not compared, only its contents' hash.
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
-        CCACHE_NOHASHDIR=1
-        CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
-        ${OMNIGUIDE_CCACHE_PROGRAM})
+        CCACHE_NOHASHDIR=1 ${OMNIGUIDE_CCACHE_PROGRAM})
   endif()
 endif()
 
@@ -73,21 +69,6 @@ find_package(fmt REQUIRED)
 find_package(Ceres 2 REQUIRED)
 find_package(Threads REQUIRED)
 
-# Precompiled third-party headers, for Clang: Eigen, OpenCV, CLI11, nlohmann/json, fmt and the
-# standard library are parsed and their common templates instantiated once per build instead of
-# in every source file (-fpch-instantiate-templates, CMake's default for Clang). Measured on
-# the app module's verbs: 30 % less compile time per file with Clang; with GCC 12 a
-# precompiled header of the same set (220 MB) gained nothing, so GCC builds go without. Every
-# target reuses the one header (REUSE_FROM), so they must share its definitions and flags.
-option(OMNIGUIDE_PCH "Precompile the third-party headers (Clang only)" ON)
-set(OMNIGUIDE_PCH_ON OFF)
-if(OMNIGUIDE_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  set(OMNIGUIDE_PCH_ON ON)
-  # PCH files carry their inputs' modification times unless told not to, which would make
-  # every clone's objects differ for ccache.
-  add_compile_options("SHELL:-Xclang -fno-pch-timestamp")
-endif()
-
 # ---- the library: one target per module ---------------------------------------------------
 # Each module is a static library that links only the modules below it, in this order (the
 # layering docs/design.md describes):
@@ -100,19 +81,6 @@ endif()
 set(OMNIGUIDE_PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt
     Threads::Threads Ceres::ceres)
 set(OMNIGUIDE_MODULE_INCLUDE ${PROJECT_BINARY_DIR}/module_include)
-# The precompiled header's own target, compiled with what every module gets.
-if(OMNIGUIDE_PCH_ON)
-  add_library(omniguide_pch OBJECT ${PROJECT_SOURCE_DIR}/cmake/pch.cc)
-  target_compile_definitions(omniguide_pch PUBLIC OMNIGUIDE_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(omniguide_pch PUBLIC Eigen3::Eigen ${OpenCV_LIBS}
-                        PRIVATE ${OMNIGUIDE_PRIVATE_DEPS})
-  target_precompile_headers(omniguide_pch PRIVATE ${PROJECT_SOURCE_DIR}/cmake/pch.h)
-endif()
-function(omniguide_use_pch target)
-  if(OMNIGUIDE_PCH_ON)
-    target_precompile_headers(${target} REUSE_FROM omniguide_pch)
-  endif()
-endfunction()
 # omniguide_module(NAME [DEPENDS ...]): the target omniguide_NAME from src/NAME/*.cc.
 function(omniguide_module name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "DEPENDS")
@@ -129,7 +97,6 @@ function(omniguide_module name)
     file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src/core ${private}/core SYMBOLIC)
   endif()
   add_library(omniguide_${name} STATIC ${sources})
-  omniguide_use_pch(omniguide_${name})
   target_include_directories(omniguide_${name} PUBLIC ${public} PRIVATE ${private})
   target_compile_definitions(omniguide_${name} PUBLIC OMNIGUIDE_VERSION="${PROJECT_VERSION}")
   set(deps)
@@ -186,7 +153,6 @@ endforeach()
 
 # ---- the executable ----------------------------------------------------------------------
 add_executable(omniguide_cli src/app/main.cc)
-omniguide_use_pch(omniguide_cli)
 set_target_properties(omniguide_cli PROPERTIES OUTPUT_NAME omniguide)
 target_link_libraries(omniguide_cli PRIVATE omniguide)
 
@@ -197,7 +163,6 @@ if(OMNIGUIDE_BUILD_TESTS)
   include(GoogleTest)
   file(GLOB_RECURSE OMNIGUIDE_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*_test.cc)
   add_executable(omniguide_tests ${OMNIGUIDE_TESTS} ${PROJECT_SOURCE_DIR}/src/testing/source_dir.cc)
-  omniguide_use_pch(omniguide_tests)
   target_include_directories(omniguide_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(omniguide_tests PRIVATE omniguide GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json yaml-cpp)
@@ -245,10 +210,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND OMNIGUIDE_SANITIZE)
   set(OMNIGUIDE_READER_SOURCES src/core/strict_yaml.cc src/core/text_io.cc src/sim/world_io.cc
       src/optics/camera_io.cc src/calib/calibration_io.cc src/nav/path_map.cc
       src/calib/odometer_model.cc)
-  # Their instrumentation is a language option the precompiled header lacks: they parse their
-  # headers themselves.
   set_source_files_properties(${OMNIGUIDE_READER_SOURCES} PROPERTIES COMPILE_OPTIONS
-                              -fsanitize=fuzzer-no-link SKIP_PRECOMPILE_HEADERS ON)
+                              -fsanitize=fuzzer-no-link)
 endif()
 if(OMNIGUIDE_BUILD_TESTS)
   add_library(omniguide_fuzz_support STATIC fuzz/fuzz_support.cc)
