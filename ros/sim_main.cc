@@ -149,6 +149,12 @@ Expected<SimParameters> ReadSimParameters(NodeIo& io) {
   return p;
 }
 
+// `seconds` of wall time as a steady_clock span, for deadlines and pacing.
+std::chrono::steady_clock::duration WallSpan(double seconds) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(seconds));
+}
+
 // Lockstep with the mission node, from its clock requests (RosRobot's ~clock_request): sim time
 // runs until the time the node waits for, or until the frame it waits for is published, then
 // stands until the node asks for more (after its cycle's command: the request names the last
@@ -166,8 +172,7 @@ class Lockstep {
     Observe();
     if (!engaged_ || !Satisfied(t)) return false;
     const auto start = std::chrono::steady_clock::now();
-    const auto limit = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                   std::chrono::duration<double>(timeout_));
+    const auto limit = start + WallSpan(timeout_);
     ++holds_;
     std::uint64_t answered = seen_;
     while (io_.ok()) {
@@ -201,14 +206,10 @@ class Lockstep {
   // (time then runs free) if no request came within `timeout` s.
   bool AwaitFirstRequest(double timeout, double period, const std::function<void()>& repeat) {
     const auto start = std::chrono::steady_clock::now();
-    const auto seconds = [](double s) {
-      return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double>(s));
-    };
-    auto next_repeat = start + seconds(period);
+    auto next_repeat = start + WallSpan(period);
     while (io_.ok() && out_.LatestRequest().count == 0) {
       const auto now = std::chrono::steady_clock::now();
-      if (now >= start + seconds(timeout)) {
+      if (now >= start + WallSpan(timeout)) {
         io_.Warn(fmt::format(
             "lockstep: no clock request from the mission node within {:.0f} s of wall time "
             "after the start: time runs free until its first request",
@@ -217,7 +218,7 @@ class Lockstep {
       }
       if (now >= next_repeat) {
         repeat();
-        next_repeat = now + seconds(period);
+        next_repeat = now + WallSpan(period);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
@@ -351,9 +352,7 @@ class SimRobotNode {
       }
       sim_.Step();
       if (p_.rate > 0.0) {
-        std::this_thread::sleep_until(
-            pace_wall + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>((sim_.time() - pace_sim) / p_.rate)));
+        std::this_thread::sleep_until(pace_wall + WallSpan((sim_.time() - pace_sim) / p_.rate));
       }
     }
     const double wall =

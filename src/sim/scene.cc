@@ -441,7 +441,7 @@ Scene::Scene(const World& world) : world_(world), route_(world.route.centerline)
     // millimetre more covers the float vertices.
     double extent = 0.0;
     for (const Eigen::Vector2f& vertex : quad) {
-      extent = std::max(extent, std::sqrt(route_.SegmentDistanceSquared(i, vertex.cast<double>())));
+      extent = std::max(extent, route_.SegmentDistance(i, vertex.cast<double>()));
     }
     curb_piece_extent_.push_back(extent + 1e-3);
   }

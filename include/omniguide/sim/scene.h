@@ -35,7 +35,9 @@ class RouteGeometry {
   double length() const { return cumulative_.back(); }
   int segment_count() const { return static_cast<int>(points_.size()) - 1; }
   const std::vector<Eigen::Vector2d>& points() const { return points_; }
-  /// Squared distance (m²) from `point` to segment i (0 ≤ i < segment_count()).
+  /// Distance (m) and squared distance (m²) from `point` to segment i
+  /// (0 ≤ i < segment_count()).
+  double SegmentDistance(int i, const Eigen::Vector2d& point) const;
   double SegmentDistanceSquared(int i, const Eigen::Vector2d& point) const;
   /// The fine lookup grid's cells, for indexes of one's own over the same cells: the cell
   /// holding `point` (−1 outside the grid or without one), their count, a cell's centre (m)
@@ -53,7 +55,6 @@ class RouteGeometry {
   // The nearest-point test of segment i, as Locate compares them.
   void TrySegment(int i, const Eigen::Vector2d& point, double& best_distance2,
                   RouteLocation& best) const;
-  double SegmentDistance(int i, const Eigen::Vector2d& point) const;
   std::vector<Eigen::Vector2d> points_;
   std::vector<Eigen::Vector2d> units_;  // per segment
   std::vector<double> lengths_;         // per segment
