@@ -1,8 +1,10 @@
 // NodeIo's wall-clock ticker (the stall watchdog's), through a real ROS master this test
 // starts on a free loopback port: ticks come on the spinner until the ticker is destroyed,
 // its destruction waits for a tick in progress, and none runs after it. omniguide_ros once
-// died at exit of a tick that ran after the objects it used were destroyed.
+// died at exit of a tick that ran after the objects it used were destroyed. And the clock
+// requests' delivery to a simulator that subscribes after they were made (the lockstep's start).
 #include "node_io.h"
+#include "robot_handle.h"
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -17,6 +19,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -61,6 +64,25 @@ TEST(NodeIoTickerTest, DestructionWaitsForATickInProgress) {
   ASSERT_FALSE(finished.load());
   ticker.reset();  // the tick is sleeping: this must wait for it
   EXPECT_TRUE(finished.load()) << "the ticker's destructor returned while its tick still ran";
+}
+
+// The lockstep's start: the simulator holds t = 0 until the node's first clock request, so
+// a request made before the simulator's subscription connected must still reach it.
+TEST(ClockRequestTest, ARequestMadeBeforeTheSimulatorSubscribesReachesIt) {
+  ASSERT_NE(g_io, nullptr);
+  RosRobotOptions options;
+  options.topics = {"/clock_request_test/image", "/clock_request_test/odometry",
+                    "/clock_request_test/sonar", "/clock_request_test/cmd_vel",
+                    "/clock_request_test/exposure"};
+  options.inputs_topic = "";
+  options.clock_request_topic = "clock_request";
+  std::unique_ptr<RosRobotHandle> robot = MakeRosRobot(options);
+  robot->Advance(0.01, 0.2);  // a sub-step: one request, 10 ms ahead, waited out in wall time
+  SimOutputs simulator(*g_io, options.topics, /*wall_stamps=*/true, "/node_io_test/clock_request");
+  ASSERT_TRUE(WaitFor([&] { return simulator.LatestRequest().count >= 1; }, milliseconds(5000)))
+      << "the request made before the simulator subscribed never reached it";
+  EXPECT_NE(simulator.LatestRequest().json.find("until_ns"), std::string::npos)
+      << simulator.LatestRequest().json;
 }
 
 TEST(NodeIoTickerTest, AMovedTickerStillStopsOnce) {

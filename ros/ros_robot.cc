@@ -49,8 +49,12 @@ RosRobot::RosRobot(ros::NodeHandle& node, const RosRobotOptions& options)
   exposure_pub_ = node.advertise<std_msgs::Float64>(options_.topics.exposure, 1, /*latch=*/true);
   if (!options_.clock_request_topic.empty()) {
     ros::NodeHandle local("~");
-    // Deep: the simulator must see the newest; each is small.
-    clock_request_pub_ = local.advertise<std_msgs::String>(options_.clock_request_topic, 100);
+    // Deep: the simulator must see the newest; each is small. Latched: a request made before
+    // the simulator's subscription has connected (the node's first, on a loaded machine)
+    // would otherwise be lost, and a simulator holding t = 0 for it would wait while the
+    // node waits for time to move.
+    clock_request_pub_ =
+        local.advertise<std_msgs::String>(options_.clock_request_topic, 100, /*latch=*/true);
   }
   if (!options_.inputs_topic.empty()) {
     ros::NodeHandle local("~");
