@@ -88,17 +88,21 @@ void BM_RenderCampusRequestedPixels(benchmark::State& state) {
   frame.noise_key = 1;
   frame.dynamic = Sim().DynamicAt({12.0, 0.05, 0.03}, 20.0, 12.0);
   omniguide::sim::RenderOptions options;
-  options.threads = 1;
+  options.threads = static_cast<int>(state.range(1));
   for (auto _ : state) {
     cv::Mat image = renderer.Render(frame, options, &selection);
     benchmark::DoNotOptimize(image.data);
   }
   state.SetLabel(std::string(guide ? "guide" : "teach") + " reads, " +
-                 std::to_string(selection.rays.size()) + " rays");
+                 std::to_string(selection.rays.size()) + " rays, " +
+                 std::to_string(options.threads) + " thread(s)");
 }
+// {teach 0 / guide 1, render threads}: 1 thread, and 2 as the simulator renders by default.
 BENCHMARK(BM_RenderCampusRequestedPixels)
-    ->Arg(0)
-    ->Arg(1)
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Args({0, 2})
+    ->Args({1, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

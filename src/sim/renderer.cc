@@ -17,6 +17,7 @@ const Eigen::Vector3f kRobotBody(0.16f, 0.14f, 0.13f);       // the Pioneer's to
 const Eigen::Vector3f kSkin(0.55f, 0.67f, 0.88f);            // a hand (RGB ≈ 224, 172, 140)
 constexpr float kJointShade = 0.72f;                         // paving joints
 constexpr float kJointHalfWidth = 0.006f;                    // m
+constexpr float kRayStart = 1e-4f;  // m: hits count from here on (not the ray's own mirror)
 
 // A 256 × 256 lattice of fixed pseudo-random values in [−1, 1] (tiles every 256 cells).
 constexpr int kLatticeSide = 256;
@@ -105,9 +106,12 @@ inline float TextureFactor(const Surface& surface, float x, float y, std::uint64
   return 1.0f + surface.texture * (top + ty * (bottom - top));
 }
 
-inline bool NearJoint(double coordinate, double spacing) {
-  if (spacing <= 0.0) return false;
-  const double f = coordinate / spacing - std::floor(coordinate / spacing);
+// Whether `coordinate` (m) lies within a joint's half width of a multiple of `spacing` (m),
+// given `inverse_spacing` = 1 / spacing (a product per ray, not a division; 0: no joints).
+inline bool NearJoint(double coordinate, double spacing, double inverse_spacing) {
+  if (!(inverse_spacing > 0.0)) return false;
+  const double cells = coordinate * inverse_spacing;
+  const double f = cells - std::floor(cells);
   return std::min(f, 1.0 - f) * spacing < kJointHalfWidth;
 }
 
@@ -219,10 +223,14 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
                                ? ray->direction.cast<float>().dot(glare_direction)
                                : -2.0f;
       entry.sector = static_cast<std::uint16_t>(AzimuthCull::SectorOf(entry.direction));
+      entry.constants = scene.ConstantsOf(entry.origin, entry.direction, kRayStart);
       ray_spread_ = std::max(ray_spread_, ray->reflection_point.norm());
       rays_.push_back(entry);
     }
   }
+  // Joints are drawn on the sidewalk only (Shade).
+  const double joint_spacing = scene.world().sidewalk.tile;
+  inverse_joint_spacing_ = joint_spacing > 0.0 ? 1.0 / joint_spacing : 0.0;
   sun_direction_ = Eigen::Vector3f(
       static_cast<float>(std::cos(light.sun_elevation) * std::cos(light.sun_azimuth)),
       static_cast<float>(std::cos(light.sun_elevation) * std::sin(light.sun_azimuth)),
@@ -230,12 +238,13 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
 }
 
 Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
-                                const FrameState& frame, float sun_gain, float max_distance,
-                                std::uint64_t solids, bool cull) const {
+                                const RayConstants& constants, const FrameState& frame,
+                                float sun_gain, float max_distance, std::uint64_t solids,
+                                bool cull) const {
   const World& world = scene_.world();
   const Lighting& light = world.lighting;
-  const std::optional<Hit> hit =
-      scene_.Intersect(origin, direction, frame.dynamic, 1e-4f, max_distance, solids, !cull);
+  const std::optional<Hit> hit = scene_.Intersect(origin, direction, frame.dynamic, kRayStart,
+                                                  max_distance, solids, !cull, &constants);
   if (!hit) {
     // Sky: a little darker toward the zenith, dimmer under clouds.
     const float brightness =
@@ -303,8 +312,9 @@ Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vect
       albedo = surface->colour;
       texture = TextureFactor(*surface, point.x(), point.y(), salt);
       if (kind == SurfaceKind::kSidewalk &&
-          (NearJoint(at.s, surface->tile) ||
-           NearJoint(at.lateral - scene_.curb_inner_lateral(), surface->tile))) {
+          (NearJoint(at.s, surface->tile, inverse_joint_spacing_) ||
+           NearJoint(at.lateral - scene_.curb_inner_lateral(), surface->tile,
+                     inverse_joint_spacing_))) {
         texture *= kJointShade;
       }
       break;
@@ -343,8 +353,8 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
                                  sin_yaw * o.x() + cos_yaw * o.y() + base_y, o.z());
     const Eigen::Vector3f direction(cos_yaw * d.x() - sin_yaw * d.y(),
                                     sin_yaw * d.x() + cos_yaw * d.y(), d.z());
-    Eigen::Vector3f radiance = Shade(origin, direction, frame, sun_gain, options.max_distance,
-                                     cull.masks[ray.sector], options.cull);
+    Eigen::Vector3f radiance = Shade(origin, direction, ray.constants, frame, sun_gain,
+                                     options.max_distance, cull.masks[ray.sector], options.cull);
     if (glare_on && ray.glare_cosine > glare_limit) {
       const float angle =
           std::acos(std::min(1.0f, ray.glare_cosine)) / static_cast<float>(glare.radius);

@@ -637,71 +637,119 @@ bool Scene::HitCurbNear(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
   return found;
 }
 
-std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
-                                    const DynamicState& dynamic, float t_min, float t_max,
-                                    std::uint64_t solids, bool every_curb_piece) const {
-  Hit hit;
-  float t_best = t_max;
-  bool found = false;
-  Eigen::Vector3f normal;
-  // The ground plane, and the curb only where the ray is low enough near the curb band: a ray
-  // is within the curb's height only between t_top and t_ground, i.e. over a short stretch of
-  // ground around its ground hit, so one route lookup there decides whether to test the curb.
-  RouteLocation ground_location;
-  bool have_location = false;
-  const auto test_curb = [&] {
-    for (const QuadPrism& piece : curb_pieces_)
-      found |= HitCurbPiece(o, d, piece, t_min, t_best, hit);
-  };
+namespace {
+// RayConstants' heights part (the body not looked at) for curbs `curb_height` m high.
+RayConstants HeightsOf(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float curb_height) {
+  RayConstants constants;
   if (d.z() < 0.0f) {
-    const float t_ground = -o.z() / d.z();
-    if (t_ground >= t_best) {
-      test_curb();  // the ground is out of range; the curb may not be
-    } else if (t_ground > t_min) {
-      t_best = t_ground;
-      hit.normal = Eigen::Vector3f::UnitZ();
-      hit.kind = SurfaceKind::kRoad;  // refined by GroundKindAt when shading
-      found = true;
-      const Eigen::Vector3f g = o + t_ground * d;
-      ground_location = route_.Locate(Eigen::Vector2d(g.x(), g.y()));
-      have_location = true;
-      const float height = static_cast<float>(world_.curb.height);
-      const float t_top = o.z() > height ? (height - o.z()) / d.z() : 0.0f;
-      const float reach = (t_ground - t_top) * d.head<2>().norm() + 1e-3f;
-      const double band_lo = std::min(curb_inner_, curb_outer_) - reach;
-      const double band_hi = std::max(curb_inner_, curb_outer_) + reach;
-      if (ground_location.lateral >= band_lo && ground_location.lateral <= band_hi) {
-        found |= HitCurbNear(o, d, Eigen::Vector2d(g.x(), g.y()), reach, every_curb_piece, t_min,
-                             t_best, hit);
+    constants.t_ground = -o.z() / d.z();
+    constants.t_curb_top = o.z() > curb_height ? (curb_height - o.z()) / d.z() : 0.0f;
+    // A millimetre more covers the rounding of the ground hit's route lookup.
+    constants.curb_reach = (constants.t_ground - constants.t_curb_top) * d.head<2>().norm() + 1e-3f;
+  }
+  return constants;
+}
+}  // namespace
+
+RayConstants Scene::ConstantsOf(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                                float t_min) const {
+  RayConstants constants = HeightsOf(o, d, static_cast<float>(world_.curb.height));
+  // The body in the base frame: its box has no yaw there, so its face normals are its axes.
+  const OrientedBox body = RobotBody(Pose2{});
+  float t_body = std::numeric_limits<float>::infinity();
+  Eigen::Vector3f normal;
+  if ((d.z() < 0.0f || o.z() <= body.centre.z() + body.half.z()) &&
+      HitBox(o, d, body, t_min, t_body, normal)) {
+    constants.t_body = t_body;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (normal(axis) != 0.0f) {
+        constants.body_face = static_cast<std::int8_t>(2 * axis + (normal(axis) > 0.0f ? 1 : 0));
       }
     }
-  } else if (o.z() <= static_cast<float>(world_.curb.height)) {
-    test_curb();  // a level or rising ray from below the curb's top
   }
-  // The bounded solids, each skipped when the cull says the ray cannot reach it.
-  int bit = 0;
-  const auto culled = [&] { return bit < 64 && ((solids >> bit++) & 1u) == 0; };
-  for (std::size_t i = 0; i < obstacle_boxes_.size(); ++i) {
-    if (culled() || !dynamic.ObstaclePresent(obstacle_box_index_[i])) continue;
-    if (HitBox(o, d, obstacle_boxes_[i], t_min, t_best, normal)) {
-      hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_box_index_[i]);
-      found = true;
+  return constants;
+}
+
+namespace {
+// Whether AzimuthCull's bit `b` of `solids` says the ray cannot reach that solid (past 64 none
+// is culled).
+inline bool Culled(std::uint64_t solids, std::size_t b) {
+  return b < 64 && ((solids >> b) & 1u) == 0;
+}
+// Whether every one of `count` solids from bit `first` on is culled (a group skipped at once).
+inline bool AllCulled(std::uint64_t solids, std::size_t first, std::size_t count) {
+  if (count == 0) return true;
+  if (first + count > 64) return false;
+  const std::uint64_t ones = count == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << count) - 1;
+  return (solids & (ones << first)) == 0;
+}
+}  // namespace
+
+bool Scene::HitSolidsBeforeBody(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                                const DynamicState& dynamic, float t_min, std::uint64_t solids,
+                                float& t_best, Hit& hit) const {
+  bool found = false;
+  Eigen::Vector3f normal;
+  const std::size_t box_bit = 0, cylinder_bit = box_bit + obstacle_boxes_.size(),
+                    marker_bit = cylinder_bit + obstacle_cylinders_.size(),
+                    leg_bit = marker_bit + markers_.size(),
+                    pedestrian_bit = leg_bit + dynamic.legs.size();
+  if (!AllCulled(solids, box_bit, obstacle_boxes_.size())) {
+    for (std::size_t i = 0; i < obstacle_boxes_.size(); ++i) {
+      if (Culled(solids, box_bit + i) || !dynamic.ObstaclePresent(obstacle_box_index_[i])) {
+        continue;
+      }
+      if (HitBox(o, d, obstacle_boxes_[i], t_min, t_best, normal)) {
+        hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_box_index_[i]);
+        found = true;
+      }
     }
   }
-  for (std::size_t i = 0; i < obstacle_cylinders_.size(); ++i) {
-    if (culled() || !dynamic.ObstaclePresent(obstacle_cylinder_index_[i])) continue;
-    if (HitCylinder(o, d, obstacle_cylinders_[i], t_min, t_best, normal)) {
-      hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_cylinder_index_[i]);
-      found = true;
+  if (!AllCulled(solids, cylinder_bit, obstacle_cylinders_.size())) {
+    for (std::size_t i = 0; i < obstacle_cylinders_.size(); ++i) {
+      if (Culled(solids, cylinder_bit + i) ||
+          !dynamic.ObstaclePresent(obstacle_cylinder_index_[i])) {
+        continue;
+      }
+      if (HitCylinder(o, d, obstacle_cylinders_[i], t_min, t_best, normal)) {
+        hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_cylinder_index_[i]);
+        found = true;
+      }
     }
   }
-  for (std::size_t i = 0; i < markers_.size(); ++i) {
-    if (culled()) continue;
-    if (HitSphere(o, d, markers_[i], t_min, t_best, normal)) {
-      hit = MakeHit(t_best, normal, SurfaceKind::kMarker, static_cast<int>(i));
-      found = true;
+  if (!AllCulled(solids, marker_bit, markers_.size())) {
+    for (std::size_t i = 0; i < markers_.size(); ++i) {
+      if (Culled(solids, marker_bit + i)) continue;
+      if (HitSphere(o, d, markers_[i], t_min, t_best, normal)) {
+        hit = MakeHit(t_best, normal, SurfaceKind::kMarker, static_cast<int>(i));
+        found = true;
+      }
     }
   }
+  if (!AllCulled(solids, leg_bit, dynamic.legs.size())) {
+    for (std::size_t i = 0; i < dynamic.legs.size(); ++i) {
+      if (Culled(solids, leg_bit + i)) continue;
+      if (HitCylinder(o, d, dynamic.legs[i], t_min, t_best, normal)) {
+        hit = MakeHit(t_best, normal, SurfaceKind::kLeg, static_cast<int>(i));
+        found = true;
+      }
+    }
+  }
+  if (!AllCulled(solids, pedestrian_bit, dynamic.pedestrians.size())) {
+    for (std::size_t i = 0; i < dynamic.pedestrians.size(); ++i) {
+      if (Culled(solids, pedestrian_bit + i)) continue;
+      if (HitCylinder(o, d, dynamic.pedestrians[i], t_min, t_best, normal)) {
+        hit = MakeHit(t_best, normal, SurfaceKind::kPedestrian, dynamic.pedestrian_of[i]);
+        found = true;
+      }
+    }
+  }
+  return found;
+}
+
+bool Scene::HitBoards(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min,
+                      float& t_best, Hit& hit) const {
+  bool found = false;
   for (std::size_t i = 0; i < boards_.size(); ++i) {
     const BoardPlane& b = boards_[i];
     const float facing = b.normal.dot(d);
@@ -713,38 +761,100 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
     if (u < -b.margin || v < -b.margin || u > b.width + b.margin || v > b.height + b.margin)
       continue;
     t_best = t;
-    normal = facing < 0.0f ? b.normal : Eigen::Vector3f(-b.normal);
+    const Eigen::Vector3f normal = facing < 0.0f ? b.normal : Eigen::Vector3f(-b.normal);
     hit = MakeHit(t_best, normal, SurfaceKind::kBoard, static_cast<int>(i));
     found = true;
   }
-  for (std::size_t i = 0; i < dynamic.legs.size(); ++i) {
-    if (culled()) continue;
-    if (HitCylinder(o, d, dynamic.legs[i], t_min, t_best, normal)) {
-      hit = MakeHit(t_best, normal, SurfaceKind::kLeg, static_cast<int>(i));
+  return found;
+}
+
+std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                                    const DynamicState& dynamic, float t_min, float t_max,
+                                    std::uint64_t solids, bool every_curb_piece,
+                                    const RayConstants* constants) const {
+  Hit hit;
+  float t_best = t_max;
+  bool found = false;
+  // The bounded solids' bits (AzimuthCull's order): obstacle boxes, obstacle cylinders,
+  // markers, the follower's legs, pedestrians, the robot body, the hand.
+  const std::size_t body_bit = obstacle_boxes_.size() + obstacle_cylinders_.size() +
+                               markers_.size() + dynamic.legs.size() + dynamic.pedestrians.size();
+  const std::size_t hand_bit = body_bit + 1;
+  const OrientedBox& body = dynamic.robot_body;
+  // The body's hit, known from the constants: in the world its face's normal turns with the
+  // robot, as HitBox turns it.
+  const auto hit_body_at = [&](float t) {
+    t_best = t;
+    Eigen::Vector3f n_box = Eigen::Vector3f::Zero();
+    n_box(constants->body_face / 2) = constants->body_face % 2 ? 1.0f : -1.0f;
+    const Eigen::Vector3f normal(body.cos_yaw * n_box.x() - body.sin_yaw * n_box.y(),
+                                 body.sin_yaw * n_box.x() + body.cos_yaw * n_box.y(), n_box.z());
+    hit = MakeHit(t_best, normal, SurfaceKind::kRobotBody, -1);
+    found = true;
+  };
+  const bool body_known = constants != nullptr && !Culled(solids, body_bit);
+  const bool body_ahead = body_known && constants->t_body > t_min && constants->t_body < t_best;
+  // The ground plane, and the curb only where the ray is low enough near the curb band: a ray
+  // is within the curb's height only between t_top and t_ground, i.e. over a short stretch of
+  // ground around its ground hit, so one route lookup there decides whether to test the curb.
+  // A ray that meets the robot's body before it comes down to the curb's height meets neither.
+  RouteLocation ground_location;
+  bool have_location = false;
+  const auto test_curb = [&] {
+    for (const QuadPrism& piece : curb_pieces_)
+      found |= HitCurbPiece(o, d, piece, t_min, t_best, hit);
+  };
+  if (body_ahead && constants->t_body <= constants->t_curb_top) {
+    hit_body_at(constants->t_body);
+  } else if (d.z() < 0.0f) {
+    const RayConstants c =
+        constants ? *constants : HeightsOf(o, d, static_cast<float>(world_.curb.height));
+    const float t_ground = c.t_ground;
+    if (t_ground >= t_best) {
+      test_curb();  // the ground is out of range; the curb may not be
+    } else if (t_ground > t_min) {
+      t_best = t_ground;
+      hit.normal = Eigen::Vector3f::UnitZ();
+      hit.kind = SurfaceKind::kRoad;  // refined by GroundKindAt when shading
       found = true;
+      const Eigen::Vector3f g = o + t_ground * d;
+      ground_location = route_.Locate(Eigen::Vector2d(g.x(), g.y()));
+      have_location = true;
+      const float reach = c.curb_reach;
+      const double band_lo = std::min(curb_inner_, curb_outer_) - reach;
+      const double band_hi = std::max(curb_inner_, curb_outer_) + reach;
+      if (ground_location.lateral >= band_lo && ground_location.lateral <= band_hi) {
+        found |= HitCurbNear(o, d, Eigen::Vector2d(g.x(), g.y()), reach, every_curb_piece, t_min,
+                             t_best, hit);
+      }
     }
+  } else if (o.z() <= static_cast<float>(world_.curb.height)) {
+    test_curb();  // a level or rising ray from below the curb's top
   }
-  for (std::size_t i = 0; i < dynamic.pedestrians.size(); ++i) {
-    if (culled()) continue;
-    if (HitCylinder(o, d, dynamic.pedestrians[i], t_min, t_best, normal)) {
-      hit = MakeHit(t_best, normal, SurfaceKind::kPedestrian, dynamic.pedestrian_of[i]);
-      found = true;
-    }
+  // The bounded solids, each skipped when the cull says the ray cannot reach it; those before
+  // the body all at once when none of them is left (most rays).
+  if (body_bit >= 64 || (solids & ((std::uint64_t{1} << body_bit) - 1)) != 0) {
+    found |= HitSolidsBeforeBody(o, d, dynamic, t_min, solids, t_best, hit);
   }
+  found |= HitBoards(o, d, t_min, t_best, hit);
   // The robot's body lies below the camera: only descending rays (or rays from below its top
   // plate, as the sonar's) can meet it.
-  const bool may_hit_body = !culled() && (d.z() < 0.0f || o.z() <= dynamic.robot_body.centre.z() +
-                                                                       dynamic.robot_body.half.z());
-  if (may_hit_body && HitBox(o, d, dynamic.robot_body, t_min, t_best, normal)) {
+  Eigen::Vector3f normal;
+  if (body_known) {
+    // Taken above already when it comes first; otherwise if nothing met so far is nearer.
+    if (constants->t_body > t_min && constants->t_body < t_best) hit_body_at(constants->t_body);
+  } else if (!Culled(solids, body_bit) &&
+             (d.z() < 0.0f || o.z() <= body.centre.z() + body.half.z()) &&
+             HitBox(o, d, body, t_min, t_best, normal)) {
     hit = MakeHit(t_best, normal, SurfaceKind::kRobotBody, -1);
     found = true;
   }
-  const bool may_hit_hand = !culled();
-  for (const Sphere& part : dynamic.hand) {
-    if (!may_hit_hand) break;
-    if (HitSphere(o, d, part, t_min, t_best, normal)) {
-      hit = MakeHit(t_best, normal, SurfaceKind::kHand, -1);
-      found = true;
+  if (!Culled(solids, hand_bit)) {
+    for (const Sphere& part : dynamic.hand) {
+      if (HitSphere(o, d, part, t_min, t_best, normal)) {
+        hit = MakeHit(t_best, normal, SurfaceKind::kHand, -1);
+        found = true;
+      }
     }
   }
   if (!found) return std::nullopt;

@@ -56,6 +56,7 @@ class Renderer {
     Eigen::Vector3f direction;  ///< unit scene direction, base frame
     float glare_cosine;         ///< cos of the angle to the glare spot (−2: no glare)
     std::uint16_t sector;       ///< AzimuthCull sector of the direction in the base frame
+    RayConstants constants;     ///< the same in every frame: the base moves in the plane
   };
   /// The rays of some pixels (Select), for rendering only those.
   struct Selection {
@@ -82,15 +83,16 @@ class Renderer {
   void RenderRange(const FrameState& frame, const RenderOptions& options, const AzimuthCull& cull,
                    const PixelRay* begin, const PixelRay* end, cv::Mat& image) const;
   Eigen::Vector3f Shade(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
-                        const FrameState& frame, float sun_gain, float max_distance,
-                        std::uint64_t solids, bool cull) const;
+                        const RayConstants& constants, const FrameState& frame, float sun_gain,
+                        float max_distance, std::uint64_t solids, bool cull) const;
 
   const optics::TwoMirrorCamera& camera_;
   const Scene& scene_;
   std::vector<PixelRay> rays_;
   cv::Mat background_;  // the constant pixels: outside the mirrors, the camera body
   Eigen::Vector3f sun_direction_;
-  double ray_spread_ = 0.0;  // m: the farthest reflection point from the CCS origin
+  double ray_spread_ = 0.0;             // m: the farthest reflection point from the CCS origin
+  double inverse_joint_spacing_ = 0.0;  // 1 / the sidewalk's joint spacing (0: no joints)
 };
 
 /// Sunlight multiplier at time t from the world's cloud events (1 when clear).

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -169,6 +170,20 @@ struct AzimuthCull {
   static int SectorOf(const Eigen::Vector3f& direction_base);
 };
 
+/// What stays the same for a ray that moves with the robot in the plane (Scene::ConstantsOf):
+/// its origin's height and its direction's rise do not change, nor where it meets the robot's
+/// own body. A renderer whose rays are fixed on the robot works them out once per ray instead
+/// of in every frame.
+struct RayConstants {
+  float t_ground = -1.0f;   ///< ray parameter at z = 0; < 0: the ray does not descend
+  float t_curb_top = 0.0f;  ///< where it comes down to the curb's top height (0: it starts below)
+  float curb_reach = 0.0f;  ///< m of horizontal run from the curb's top height to the ground
+  /// Where it meets the robot's body (+∞: it does not), and through which face: axis·2 + (1 if
+  /// the +axis face), in the body's frame.
+  float t_body = std::numeric_limits<float>::infinity();
+  std::int8_t body_face = -1;
+};
+
 class Scene {
  public:
   explicit Scene(const World& world);
@@ -184,10 +199,16 @@ class Scene {
   /// `solids`: the bounded solids to test (AzimuthCull's bit order); the others are skipped.
   /// `every_curb_piece`: test each piece of curb, not only those near the ray's ground hit
   /// (the same hit; for showing that).
+  /// `constants`: ConstantsOf the ray in the base frame with the same t_min (the same hit,
+  /// fewer steps: the robot's body needs no test, nor the ground behind it), or null.
   std::optional<Hit> Intersect(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
                                const DynamicState& dynamic, float t_min, float t_max,
                                std::uint64_t solids = ~std::uint64_t{0},
-                               bool every_curb_piece = false) const;
+                               bool every_curb_piece = false,
+                               const RayConstants* constants = nullptr) const;
+  /// The RayConstants of a ray given in the base frame (hits from t_min on).
+  RayConstants ConstantsOf(const Eigen::Vector3f& origin_base,
+                           const Eigen::Vector3f& direction_base, float t_min) const;
 
   /// The culling masks for rays leaving within `spread` m (horizontally) of `eye` (world,
   /// m) for a robot heading `yaw` (rad): sectors are in the base frame. Solids in order:
@@ -213,6 +234,14 @@ class Scene {
   bool HitCurbNear(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
                    const Eigen::Vector2d& ground, double reach, bool every_piece, float t_min,
                    float& t_best, Hit& hit) const;
+  // Intersect's obstacles, markers, legs and pedestrians (the solids before the robot's body
+  // in AzimuthCull's order), and its checkerboards: a nearer hit in (t_min, t_best) sets t_best
+  // and hit; true if there was one.
+  bool HitSolidsBeforeBody(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                           const DynamicState& dynamic, float t_min, std::uint64_t solids,
+                           float& t_best, Hit& hit) const;
+  bool HitBoards(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float& t_best,
+                 Hit& hit) const;
   World world_;
   RouteGeometry route_;
   double curb_inner_ = 0.0, curb_outer_ = 0.0;
