@@ -64,6 +64,96 @@ TEST(SceneTest, TheCurbPiecesNearARaysGroundHitAreAllItCanMeet) {
   EXPECT_GT(curb_hits, 5000);  // the comparison met the curb often, not just the ground
 }
 
+// A ray fixed on the robot, worked out once in the base frame (ConstantsOf), must meet what the
+// whole query meets in the world: the robot's own body, the ground and curb behind it, the
+// follower's legs in front of either, for every pose and with culling on or off.
+TEST(SceneTest, ARaysConstantsOnTheRobotGiveTheWholeQuerysHit) {
+  const Scene scene(ZigZagWorld());
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double length = scene.route().length();
+  int body_hits = 0, ground_or_curb_hits = 0, leg_hits = 0;
+  for (int k = 0; k < 100000; ++k) {
+    // A pose on the street, the follower 0.7 m behind.
+    // Half the poses anywhere across the sidewalk, half astride the curb's band.
+    const double s = unit(random) * length;
+    const double lateral =
+        k % 2 ? 2.0 * unit(random) - 1.0 : scene.curb_inner_lateral() + 1.0 * unit(random) - 0.5;
+    const Eigen::Vector2d at = scene.route().PointAt(s, lateral);
+    DynamicState dynamic;
+    dynamic.T_world_base = {at.x(), at.y(), scene.route().HeadingAt(s) + 0.6 * unit(random) - 0.3};
+    dynamic.robot_body = Scene::RobotBody(dynamic.T_world_base);
+    const Pose2& T = dynamic.T_world_base;
+    for (const double side : {-0.15, 0.15}) {
+      VerticalCylinder leg;
+      const Eigen::Vector2d foot = T * Eigen::Vector2d(-0.7, side);
+      leg.centre = foot.cast<float>();
+      leg.radius = 0.06f;
+      leg.z_max = 0.85f;
+      dynamic.legs.push_back(leg);
+    }
+    // Rays from where a camera sits over the robot, steep down to level and up; and, as a
+    // sensor fixed beside the body would cast them, rays from low around it toward it (those
+    // can pass over the curb and come down to it before they reach the body's side).
+    const bool beside = k % 4 == 0;
+    const double around = 2.0 * kPi * unit(random), off = 0.5 + 0.5 * unit(random);
+    const Eigen::Vector3f origin_base =
+        beside ? Eigen::Vector3f(static_cast<float>(off * std::cos(around)),
+                                 static_cast<float>(off * std::sin(around)),
+                                 static_cast<float>(0.13 + 0.3 * unit(random)))
+               : Eigen::Vector3f(static_cast<float>(0.3 * unit(random) - 0.1),
+                                 static_cast<float>(0.2 * unit(random) - 0.1),
+                                 static_cast<float>(0.3 + 0.9 * unit(random)));
+    const double azimuth =
+                     beside ? around + kPi + 0.6 * unit(random) - 0.3 : 2.0 * kPi * unit(random),
+                 elevation = beside ? DegToRad(-30.0 * unit(random))
+                                    : DegToRad(-89.0 + 120.0 * unit(random));
+    const Eigen::Vector3f direction_base(
+        static_cast<float>(std::cos(elevation) * std::cos(azimuth)),
+        static_cast<float>(std::cos(elevation) * std::sin(azimuth)),
+        static_cast<float>(std::sin(elevation)));
+    const RayConstants constants = scene.ConstantsOf(origin_base, direction_base, 1e-4f);
+    // Into the world as the renderer moves its rays: a turn about z and a shift.
+    const float c = static_cast<float>(std::cos(T.yaw)), sn = static_cast<float>(std::sin(T.yaw));
+    const Eigen::Vector3f origin(
+        c * origin_base.x() - sn * origin_base.y() + static_cast<float>(T.x),
+        sn * origin_base.x() + c * origin_base.y() + static_cast<float>(T.y), origin_base.z());
+    const Eigen::Vector3f direction(c * direction_base.x() - sn * direction_base.y(),
+                                    sn * direction_base.x() + c * direction_base.y(),
+                                    direction_base.z());
+    const AzimuthCull cull = scene.CullByAzimuth(dynamic, T.translation(), T.yaw, 0.5);
+    for (const std::uint64_t solids :
+         {~std::uint64_t{0}, cull.masks[AzimuthCull::SectorOf(direction_base)]}) {
+      const std::optional<Hit> whole =
+          scene.Intersect(origin, direction, dynamic, 1e-4f, 200.0f, solids, false);
+      const std::optional<Hit> known =
+          scene.Intersect(origin, direction, dynamic, 1e-4f, 200.0f, solids, false, &constants);
+      ASSERT_EQ(whole.has_value(), known.has_value()) << "ray " << k;
+      if (!whole) continue;
+      ASSERT_EQ(whole->kind, known->kind) << "ray " << k;
+      ASSERT_EQ(whole->index, known->index) << "ray " << k;
+      // The body's hit from the base frame differs from the world's by the rounding of world
+      // coordinates tens of metres out (float steps of a few µm there): far below a pixel's
+      // footprint (millimetres).
+      ASSERT_NEAR(whole->t, known->t, 1e-4f) << "ray " << k;
+      ASSERT_LT((whole->normal - known->normal).norm(), 1e-5f) << "ray " << k;
+      ASSERT_EQ(whole->has_route, known->has_route) << "ray " << k;
+      if (whole->has_route) {
+        ASSERT_EQ(whole->route.s, known->route.s) << "ray " << k;
+      }
+      body_hits += whole->kind == SurfaceKind::kRobotBody;
+      leg_hits += whole->kind == SurfaceKind::kLeg;
+      ground_or_curb_hits += whole->kind == SurfaceKind::kRoad ||
+                             whole->kind == SurfaceKind::kCurbTop ||
+                             whole->kind == SurfaceKind::kCurbSide;
+    }
+  }
+  // The comparison met each: the body, what lies beyond it, and legs in the way.
+  EXPECT_GT(body_hits, 10000);
+  EXPECT_GT(ground_or_curb_hits, 10000);
+  EXPECT_GT(leg_hits, 100);
+}
+
 TEST(SceneTest, TheRouteLookupFindsTheNearestSegmentNearAndFar) {
   const Scene scene(ZigZagWorld());
   const RouteGeometry& route = scene.route();
