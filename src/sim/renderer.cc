@@ -1,5 +1,6 @@
 #include "omniguide/sim/renderer.h"
 
+#include "omniguide/core/floor.h"
 #include "omniguide/core/hash.h"
 
 #include <algorithm>
@@ -93,9 +94,9 @@ inline float TextureFactor(const Surface& surface, float x, float y, std::uint64
   // Each surface kind reads the tile at its own offset (the salt) so they do not line up.
   const float gx = x * kTexelsPerMetre + static_cast<float>(salt * 131),
               gy = y * kTexelsPerMetre + static_cast<float>(salt * 257);
-  const float fx = std::floor(gx), fy = std::floor(gy);
-  const int ix = static_cast<int>(fx) & (kTextureSide - 1),
-            iy = static_cast<int>(fy) & (kTextureSide - 1);
+  const int floor_x = FloorToInt(gx), floor_y = FloorToInt(gy);
+  const float fx = static_cast<float>(floor_x), fy = static_cast<float>(floor_y);
+  const int ix = floor_x & (kTextureSide - 1), iy = floor_y & (kTextureSide - 1);
   const int jx = (ix + 1) & (kTextureSide - 1), jy = (iy + 1) & (kTextureSide - 1);
   const float* tile = TextureTile().data();
   const float tx = gx - fx, ty = gy - fy;
@@ -111,7 +112,7 @@ inline float TextureFactor(const Surface& surface, float x, float y, std::uint64
 inline bool NearJoint(double coordinate, double spacing, double inverse_spacing) {
   if (!(inverse_spacing > 0.0)) return false;
   const double cells = coordinate * inverse_spacing;
-  const double f = cells - std::floor(cells);
+  const double f = cells - FloorToInt(cells);
   return std::min(f, 1.0 - f) * spacing < kJointHalfWidth;
 }
 

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
+#include "omniguide/core/floor.h"
 #include "omniguide/core/units.h"
 #include "omniguide/fit/line.h"
 #include "omniguide/vision/pixel_reads.h"
@@ -20,8 +21,10 @@ int Index(optics::MirrorId id) { return id == optics::MirrorId::kMirror1 ? 0 : 1
 
 // Bilinear sample of an 8-bit BGR image at (u, v); nullopt outside.
 std::optional<cv::Vec3b> Sample(const cv::Mat& image, double u, double v) {
-  const int u0 = static_cast<int>(std::floor(u)), v0 = static_cast<int>(std::floor(v));
-  if (u0 < 0 || v0 < 0 || u0 + 1 >= image.cols || v0 + 1 >= image.rows) return std::nullopt;
+  // Outside the frame before the conversion, which needs |u|, |v| < 2^31 (and not NaN).
+  if (!(u >= 0.0 && v >= 0.0 && u < image.cols && v < image.rows)) return std::nullopt;
+  const int u0 = FloorToInt(u), v0 = FloorToInt(v);
+  if (u0 + 1 >= image.cols || v0 + 1 >= image.rows) return std::nullopt;
   const double fu = u - u0, fv = v - v0;
   const cv::Vec3b& a = image.at<cv::Vec3b>(v0, u0);
   const cv::Vec3b& b = image.at<cv::Vec3b>(v0, u0 + 1);
