@@ -107,6 +107,12 @@ inline float TextureFactor(const Surface& surface, float x, float y, std::uint64
   return 1.0f + surface.texture * (top + ty * (bottom - top));
 }
 
+// Whether two boxes are the same, to the bit.
+bool SameBox(const OrientedBox& a, const OrientedBox& b) {
+  return a.centre == b.centre && a.half == b.half && a.cos_yaw == b.cos_yaw &&
+         a.sin_yaw == b.sin_yaw && a.bound_radius == b.bound_radius;
+}
+
 // Whether `coordinate` (m) lies within a joint's half width of a multiple of `spacing` (m),
 // given `inverse_spacing` = 1 / spacing (a product per ray, not a division; 0: no joints).
 inline bool NearJoint(double coordinate, double spacing, double inverse_spacing) {
@@ -346,6 +352,9 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
   const float glare_limit = static_cast<float>(std::cos(3.0 * glare.radius));
   uchar* data = image.data;
   const float* gaussian = GaussianTable().data();
+  // The rays know where they meet the robot's own body; a frame may put it elsewhere.
+  const bool body_on_robot =
+      SameBox(frame.dynamic.robot_body, Scene::RobotBody(frame.dynamic.T_world_base));
   for (const PixelRay* it = begin; it != end; ++it) {
     const PixelRay& ray = *it;
     const Eigen::Vector3f& o = ray.origin;
@@ -354,7 +363,9 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
                                  sin_yaw * o.x() + cos_yaw * o.y() + base_y, o.z());
     const Eigen::Vector3f direction(cos_yaw * d.x() - sin_yaw * d.y(),
                                     sin_yaw * d.x() + cos_yaw * d.y(), d.z());
-    Eigen::Vector3f radiance = Shade(origin, direction, ray.constants, frame, sun_gain,
+    RayConstants constants = ray.constants;
+    constants.body_known = body_on_robot;
+    Eigen::Vector3f radiance = Shade(origin, direction, constants, frame, sun_gain,
                                      options.max_distance, cull.masks[ray.sector], options.cull);
     if (glare_on && ray.glare_cosine > glare_limit) {
       const float angle =

@@ -231,6 +231,34 @@ TEST(RendererTest, CullingByAzimuthLeavesTheImageAsItWas) {
   EXPECT_EQ(cull.masks[AzimuthCull::kSectors], ~std::uint64_t{0});
 }
 
+// The rays know where they meet the robot's own body (worked out once, in the base frame), but
+// a frame may put the body elsewhere (the calibration rig's: the camera on a stand, the robot
+// away): then no pixel may show it, with culling or without.
+TEST(RendererTest, ABodyElsewhereIsNotDrawnUnderTheCamera) {
+  const optics::TwoMirrorCamera camera = ShippedCamera();
+  const Scene scene(StraightWorld());
+  const Renderer renderer(camera, scene);
+  FrameState at_robot;
+  at_robot.dynamic.T_world_base = {1.0, 0.0, 0.3};
+  at_robot.dynamic.robot_body = Scene::RobotBody(at_robot.dynamic.T_world_base);
+  FrameState elsewhere = at_robot;
+  // Beyond the horizon, in the direction of one azimuth sector of the camera's.
+  elsewhere.dynamic.robot_body = Scene::RobotBody(Pose2{1e4, 1e4, 0.0});
+  RenderOptions culled, everything;
+  culled.noise = everything.noise = false;
+  everything.cull = false;
+  const cv::Mat with_body = renderer.Render(at_robot, culled);
+  const cv::Mat away = renderer.Render(elsewhere, culled);
+  const cv::Mat away_unculled = renderer.Render(elsewhere, everything);
+  EXPECT_EQ(cv::norm(away, away_unculled, cv::NORM_INF), 0.0);
+  // The body does show under the camera when it is there: many pixels differ.
+  cv::Mat differ;
+  cv::compare(with_body, away, differ, cv::CMP_NE);
+  cv::Mat any;
+  cv::reduce(differ.reshape(1, differ.rows * differ.cols), any, 1, cv::REDUCE_MAX);
+  EXPECT_GT(cv::countNonZero(any), 10000) << "the body should cover many pixels when there";
+}
+
 TEST(RendererTest, LightingAndExposureScaleTheImage) {
   const optics::TwoMirrorCamera camera = ShippedCamera();
   const World world = *LoadWorldYaml(testing::SourcePath("config/worlds/campus_loop.yaml"));

@@ -792,7 +792,8 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
     hit = MakeHit(t_best, normal, SurfaceKind::kRobotBody, -1);
     found = true;
   };
-  const bool body_known = constants != nullptr && !Culled(solids, body_bit);
+  const bool body_known =
+      constants != nullptr && constants->body_known && !Culled(solids, body_bit);
   const bool body_ahead = body_known && constants->t_body > t_min && constants->t_body < t_best;
   // The ground plane, and the curb only where the ray is low enough near the curb band: a ray
   // is within the curb's height only between t_top and t_ground, i.e. over a short stretch of

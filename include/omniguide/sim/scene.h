@@ -182,6 +182,10 @@ struct RayConstants {
   /// the +axis face), in the body's frame.
   float t_body = std::numeric_limits<float>::infinity();
   std::int8_t body_face = -1;
+  /// Whether t_body and body_face hold for the frame: its DynamicState::robot_body is the
+  /// robot's own, Scene::RobotBody(T_world_base). A frame with the body elsewhere (the
+  /// calibration rig's) clears it, and Intersect then tests the body as without constants.
+  bool body_known = true;
 };
 
 class Scene {
