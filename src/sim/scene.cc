@@ -690,60 +690,50 @@ bool Scene::HitSolidsBeforeBody(const Eigen::Vector3f& o, const Eigen::Vector3f&
                                 float& t_best, Hit& hit) const {
   bool found = false;
   Eigen::Vector3f normal;
-  const std::size_t box_bit = 0, cylinder_bit = box_bit + obstacle_boxes_.size(),
-                    marker_bit = cylinder_bit + obstacle_cylinders_.size(),
-                    leg_bit = marker_bit + markers_.size(),
-                    pedestrian_bit = leg_bit + dynamic.legs.size();
-  if (!AllCulled(solids, box_bit, obstacle_boxes_.size())) {
-    for (std::size_t i = 0; i < obstacle_boxes_.size(); ++i) {
-      if (Culled(solids, box_bit + i) || !dynamic.ObstaclePresent(obstacle_box_index_[i])) {
-        continue;
-      }
-      if (HitBox(o, d, obstacle_boxes_[i], t_min, t_best, normal)) {
-        hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_box_index_[i]);
+  // One group of `count` solids from bit `first` on: skipped at once when the cull leaves none
+  // of it, else each solid it leaves is tested (`hits`, which also says whether the solid is
+  // there now) and a hit is marked `kind`, index `index_of`.
+  std::size_t first = 0;
+  const auto test_group = [&](std::size_t count, SurfaceKind kind, const auto& hits,
+                              const auto& index_of) {
+    if (!AllCulled(solids, first, count)) {
+      for (std::size_t i = 0; i < count; ++i) {
+        if (Culled(solids, first + i) || !hits(i)) continue;
+        hit = MakeHit(t_best, normal, kind, index_of(i));
         found = true;
       }
     }
-  }
-  if (!AllCulled(solids, cylinder_bit, obstacle_cylinders_.size())) {
-    for (std::size_t i = 0; i < obstacle_cylinders_.size(); ++i) {
-      if (Culled(solids, cylinder_bit + i) ||
-          !dynamic.ObstaclePresent(obstacle_cylinder_index_[i])) {
-        continue;
-      }
-      if (HitCylinder(o, d, obstacle_cylinders_[i], t_min, t_best, normal)) {
-        hit = MakeHit(t_best, normal, SurfaceKind::kObstacle, obstacle_cylinder_index_[i]);
-        found = true;
-      }
-    }
-  }
-  if (!AllCulled(solids, marker_bit, markers_.size())) {
-    for (std::size_t i = 0; i < markers_.size(); ++i) {
-      if (Culled(solids, marker_bit + i)) continue;
-      if (HitSphere(o, d, markers_[i], t_min, t_best, normal)) {
-        hit = MakeHit(t_best, normal, SurfaceKind::kMarker, static_cast<int>(i));
-        found = true;
-      }
-    }
-  }
-  if (!AllCulled(solids, leg_bit, dynamic.legs.size())) {
-    for (std::size_t i = 0; i < dynamic.legs.size(); ++i) {
-      if (Culled(solids, leg_bit + i)) continue;
-      if (HitCylinder(o, d, dynamic.legs[i], t_min, t_best, normal)) {
-        hit = MakeHit(t_best, normal, SurfaceKind::kLeg, static_cast<int>(i));
-        found = true;
-      }
-    }
-  }
-  if (!AllCulled(solids, pedestrian_bit, dynamic.pedestrians.size())) {
-    for (std::size_t i = 0; i < dynamic.pedestrians.size(); ++i) {
-      if (Culled(solids, pedestrian_bit + i)) continue;
-      if (HitCylinder(o, d, dynamic.pedestrians[i], t_min, t_best, normal)) {
-        hit = MakeHit(t_best, normal, SurfaceKind::kPedestrian, dynamic.pedestrian_of[i]);
-        found = true;
-      }
-    }
-  }
+    first += count;
+  };
+  const auto own_index = [](std::size_t i) { return static_cast<int>(i); };
+  test_group(
+      obstacle_boxes_.size(), SurfaceKind::kObstacle,
+      [&](std::size_t i) {
+        return dynamic.ObstaclePresent(obstacle_box_index_[i]) &&
+               HitBox(o, d, obstacle_boxes_[i], t_min, t_best, normal);
+      },
+      [&](std::size_t i) { return obstacle_box_index_[i]; });
+  test_group(
+      obstacle_cylinders_.size(), SurfaceKind::kObstacle,
+      [&](std::size_t i) {
+        return dynamic.ObstaclePresent(obstacle_cylinder_index_[i]) &&
+               HitCylinder(o, d, obstacle_cylinders_[i], t_min, t_best, normal);
+      },
+      [&](std::size_t i) { return obstacle_cylinder_index_[i]; });
+  test_group(
+      markers_.size(), SurfaceKind::kMarker,
+      [&](std::size_t i) { return HitSphere(o, d, markers_[i], t_min, t_best, normal); },
+      own_index);
+  test_group(
+      dynamic.legs.size(), SurfaceKind::kLeg,
+      [&](std::size_t i) { return HitCylinder(o, d, dynamic.legs[i], t_min, t_best, normal); },
+      own_index);
+  test_group(
+      dynamic.pedestrians.size(), SurfaceKind::kPedestrian,
+      [&](std::size_t i) {
+        return HitCylinder(o, d, dynamic.pedestrians[i], t_min, t_best, normal);
+      },
+      [&](std::size_t i) { return dynamic.pedestrian_of[i]; });
   return found;
 }
 

@@ -239,11 +239,12 @@ class Scene {
                    const Eigen::Vector2d& ground, double reach, bool every_piece, float t_min,
                    float& t_best, Hit& hit) const;
   // Intersect's obstacles, markers, legs and pedestrians (the solids before the robot's body
-  // in AzimuthCull's order), and its checkerboards: a nearer hit in (t_min, t_best) sets t_best
-  // and hit; true if there was one.
+  // in AzimuthCull's order): a nearer hit in (t_min, t_best) sets t_best and hit; true if
+  // there was one.
   bool HitSolidsBeforeBody(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
                            const DynamicState& dynamic, float t_min, std::uint64_t solids,
                            float& t_best, Hit& hit) const;
+  // The same for the checkerboards (never culled).
   bool HitBoards(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float& t_best,
                  Hit& hit) const;
   World world_;
