@@ -334,8 +334,8 @@ Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vect
 }
 
 void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options,
-                           const AzimuthCull& cull, const PixelRay* begin, const PixelRay* end,
-                           cv::Mat& image) const {
+                           const AzimuthCull& cull, bool body_on_robot, const PixelRay* begin,
+                           const PixelRay* end, cv::Mat& image) const {
   // The base moves in the plane: a ray goes into the world by a turn about z and a shift in
   // x, y (6 products instead of a 3 × 3 matrix's 18); its heights stay as traced.
   const Pose2& T_world_base = frame.dynamic.T_world_base;
@@ -352,9 +352,6 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
   const float glare_limit = static_cast<float>(std::cos(3.0 * glare.radius));
   uchar* data = image.data;
   const float* gaussian = GaussianTable().data();
-  // The rays know where they meet the robot's own body; a frame may put it elsewhere.
-  const bool body_on_robot =
-      SameBox(frame.dynamic.robot_body, Scene::RobotBody(frame.dynamic.T_world_base));
   for (const PixelRay* it = begin; it != end; ++it) {
     const PixelRay& ray = *it;
     const Eigen::Vector3f& o = ray.origin;
@@ -402,9 +399,12 @@ cv::Mat Renderer::Render(const FrameState& frame, const RenderOptions& options,
   } else {
     cull.masks.fill(~std::uint64_t{0});
   }
+  // The rays know where they meet the robot's own body; a frame may put it elsewhere.
+  const bool body_on_robot =
+      SameBox(frame.dynamic.robot_body, Scene::RobotBody(frame.dynamic.T_world_base));
   const int threads = std::max(1, options.threads);
   if (threads == 1) {
-    RenderRange(frame, options, cull, rays.data(), rays.data() + rays.size(), image);
+    RenderRange(frame, options, cull, body_on_robot, rays.data(), rays.data() + rays.size(), image);
     return image;
   }
   // Blocks dealt round-robin, not one half each: a ray's cost depends on what it meets (sky,
@@ -417,7 +417,8 @@ cv::Mat Renderer::Render(const FrameState& frame, const RenderOptions& options,
     workers.emplace_back([&, k] {
       for (std::size_t begin = k * kBlock; begin < rays.size(); begin += threads * kBlock) {
         const std::size_t end = std::min(rays.size(), begin + kBlock);
-        RenderRange(frame, options, cull, rays.data() + begin, rays.data() + end, image);
+        RenderRange(frame, options, cull, body_on_robot, rays.data() + begin, rays.data() + end,
+                    image);
       }
     });
   }

@@ -80,8 +80,11 @@ class Renderer {
   std::size_t ray_count() const { return rays_.size(); }
 
  private:
+  // `body_on_robot`: the frame's body is the robot's own at its pose, where the rays'
+  // constants put it (RayConstants::body_known).
   void RenderRange(const FrameState& frame, const RenderOptions& options, const AzimuthCull& cull,
-                   const PixelRay* begin, const PixelRay* end, cv::Mat& image) const;
+                   bool body_on_robot, const PixelRay* begin, const PixelRay* end,
+                   cv::Mat& image) const;
   Eigen::Vector3f Shade(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
                         const RayConstants& constants, const FrameState& frame, float sun_gain,
                         float max_distance, std::uint64_t solids, bool cull) const;
