@@ -244,14 +244,35 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
       static_cast<float>(std::sin(light.sun_elevation)));
 }
 
-Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
-                                const RayConstants& constants, const FrameState& frame,
-                                float sun_gain, float max_distance, std::uint64_t solids,
-                                bool cull) const {
+Eigen::Vector3f Renderer::GroundAlbedo(const Eigen::Vector3f& point, const RouteLocation& at,
+                                       float& texture) const {
+  const World& world = scene_.world();
+  const SurfaceKind kind = scene_.GroundKindOf(at);
+  const Surface* surface = &world.road;
+  std::uint64_t salt = 21;
+  if (kind == SurfaceKind::kSidewalk) {
+    surface = &world.sidewalk;
+    salt = 31;
+  } else if (kind == SurfaceKind::kPlanting) {
+    surface = &world.planting;
+    salt = 41;
+  } else if (kind == SurfaceKind::kCurbTop) {
+    surface = scene_.CurbDisguisedAt(at.s) ? &world.sidewalk : &world.curb.surface;
+    salt = 11;
+  }
+  texture = TextureFactor(*surface, point.x(), point.y(), salt);
+  if (kind == SurfaceKind::kSidewalk && (NearJoint(at.s, surface->tile, inverse_joint_spacing_) ||
+                                         NearJoint(at.lateral - scene_.curb_inner_lateral(),
+                                                   surface->tile, inverse_joint_spacing_))) {
+    texture *= kJointShade;
+  }
+  return surface->colour;
+}
+
+Eigen::Vector3f Renderer::Shade(const std::optional<Hit>& hit, const Eigen::Vector3f& origin,
+                                const Eigen::Vector3f& direction, float sun_gain) const {
   const World& world = scene_.world();
   const Lighting& light = world.lighting;
-  const std::optional<Hit> hit = scene_.Intersect(origin, direction, frame.dynamic, kRayStart,
-                                                  max_distance, solids, !cull, &constants);
   if (!hit) {
     // Sky: a little darker toward the zenith, dimmer under clouds.
     const float brightness =
@@ -301,29 +322,8 @@ Eigen::Vector3f Renderer::Shade(const Eigen::Vector3f& origin, const Eigen::Vect
     }
     default: {  // the ground plane
       RouteLocation at = hit->route;
-      const SurfaceKind kind = hit->has_route
-                                   ? scene_.GroundKindOf(at)
-                                   : scene_.GroundKindAt(point.head<2>().cast<double>(), &at);
-      const Surface* surface = &world.road;
-      std::uint64_t salt = 21;
-      if (kind == SurfaceKind::kSidewalk) {
-        surface = &world.sidewalk;
-        salt = 31;
-      } else if (kind == SurfaceKind::kPlanting) {
-        surface = &world.planting;
-        salt = 41;
-      } else if (kind == SurfaceKind::kCurbTop) {
-        surface = scene_.CurbDisguisedAt(at.s) ? &world.sidewalk : &world.curb.surface;
-        salt = 11;
-      }
-      albedo = surface->colour;
-      texture = TextureFactor(*surface, point.x(), point.y(), salt);
-      if (kind == SurfaceKind::kSidewalk &&
-          (NearJoint(at.s, surface->tile, inverse_joint_spacing_) ||
-           NearJoint(at.lateral - scene_.curb_inner_lateral(), surface->tile,
-                     inverse_joint_spacing_))) {
-        texture *= kJointShade;
-      }
+      if (!hit->has_route) at = scene_.route().Locate(point.head<2>().cast<double>());
+      albedo = GroundAlbedo(point, at, texture);
       break;
     }
   }
@@ -350,6 +350,20 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
   const Glare& glare = world.lighting.glare;
   const bool glare_on = glare.enabled && frame.time >= glare.start && frame.time <= glare.end;
   const float glare_limit = static_cast<float>(std::cos(3.0 * glare.radius));
+  // The street-only query (Scene::IntersectStreet) serves a ray when the frame has no
+  // checkerboard, the cull is on (every curb piece is tested otherwise) and the body's and the
+  // hand's bits are below 64 (else nothing is culled).
+  const std::size_t body_bit = scene_.BodyBit(frame.dynamic);
+  const bool street_frame = options.cull && !scene_.has_boards() && body_bit + 1 < 64;
+  const std::uint64_t body_mask = street_frame ? std::uint64_t{1} << body_bit : 0;
+  // The bits a street-only ray may have set: the body's (checked apart), and the hand's when
+  // there is no hand.
+  const std::uint64_t street_solids =
+      street_frame ? body_mask | (frame.dynamic.hand.empty() ? body_mask << 1 : 0) : 0;
+  // What Shade gives a ground hit (its normal is +z) but the texture.
+  const float ground_irradiance = static_cast<float>(world.lighting.ambient) +
+                                  static_cast<float>(world.lighting.sun_intensity) * sun_gain *
+                                      std::max(0.0f, Eigen::Vector3f::UnitZ().dot(sun_direction_));
   uchar* data = image.data;
   const float* gaussian = GaussianTable().data();
   for (const PixelRay* it = begin; it != end; ++it) {
@@ -362,8 +376,38 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
                                     sin_yaw * d.x() + cos_yaw * d.y(), d.z());
     RayConstants constants = ray.constants;
     constants.body_known = body_on_robot;
-    Eigen::Vector3f radiance = Shade(origin, direction, constants, frame, sun_gain,
-                                     options.max_distance, cull.masks[ray.sector], options.cull);
+    const std::uint64_t solids = cull.masks[ray.sector];
+    // Most rays can meet only the street: the cull leaves them no solid but the body (and the
+    // hand when there is none), and they meet the body after the ground if at all.
+    const bool body_clear =
+        body_on_robot && (solids & body_mask) != 0
+            ? !(constants.t_body > kRayStart) || constants.t_body >= options.max_distance ||
+                  (constants.t_ground > kRayStart && constants.t_ground < options.max_distance &&
+                   constants.t_body >= constants.t_ground)
+            : (solids & body_mask) == 0;
+    const bool street_only = street_frame && (solids & ~street_solids) == 0 && body_clear;
+    Eigen::Vector3f radiance;
+    bool shaded = false;
+    if (street_only && constants.t_ground > kRayStart &&
+        constants.t_ground < options.max_distance) {
+      // On the ground, unless the curb is within reach (a few rays in ten).
+      const Eigen::Vector3f ground = origin + constants.t_ground * direction;
+      const RouteLocation at = scene_.route().Locate(Eigen::Vector2d(ground.x(), ground.y()));
+      if (scene_.GroundHitMissesCurb(at, constants.curb_reach)) {
+        float texture = 1.0f;
+        const Eigen::Vector3f albedo = GroundAlbedo(ground, at, texture);
+        radiance = albedo * (ground_irradiance * texture);
+        shaded = true;
+      }
+    }
+    if (!shaded) {
+      const std::optional<Hit> hit =
+          street_only ? scene_.IntersectStreet(origin, direction, constants, kRayStart,
+                                               options.max_distance)
+                      : scene_.Intersect(origin, direction, frame.dynamic, kRayStart,
+                                         options.max_distance, solids, !options.cull, &constants);
+      radiance = Shade(hit, origin, direction, sun_gain);
+    }
     if (glare_on && ray.glare_cosine > glare_limit) {
       const float angle =
           std::acos(std::min(1.0f, ray.glare_cosine)) / static_cast<float>(glare.radius);

@@ -767,8 +767,7 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
   bool found = false;
   // The bounded solids' bits (AzimuthCull's order): obstacle boxes, obstacle cylinders,
   // markers, the follower's legs, pedestrians, the robot body, the hand.
-  const std::size_t body_bit = obstacle_boxes_.size() + obstacle_cylinders_.size() +
-                               markers_.size() + dynamic.legs.size() + dynamic.pedestrians.size();
+  const std::size_t body_bit = BodyBit(dynamic);
   const std::size_t hand_bit = body_bit + 1;
   const OrientedBox& body = dynamic.robot_body;
   // The body's hit, known from the constants: in the world its face's normal turns with the
@@ -785,42 +784,15 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
   const bool body_known =
       constants != nullptr && constants->body_known && !Culled(solids, body_bit);
   const bool body_ahead = body_known && constants->t_body > t_min && constants->t_body < t_best;
-  // The ground plane, and the curb only where the ray is low enough near the curb band: a ray
-  // is within the curb's height only between t_top and t_ground, i.e. over a short stretch of
-  // ground around its ground hit, so one route lookup there decides whether to test the curb.
-  // A ray that meets the robot's body before it comes down to the curb's height meets neither.
+  // A ray that meets the robot's body before it comes down to the curb's height meets neither
+  // the ground nor the curb.
   RouteLocation ground_location;
   bool have_location = false;
-  const auto test_curb = [&] {
-    for (const QuadPrism& piece : curb_pieces_)
-      found |= HitCurbPiece(o, d, piece, t_min, t_best, hit);
-  };
   if (body_ahead && constants->t_body <= constants->t_curb_top) {
     hit_body_at(constants->t_body);
-  } else if (d.z() < 0.0f) {
-    const RayConstants c =
-        constants ? *constants : HeightsOf(o, d, static_cast<float>(world_.curb.height));
-    const float t_ground = c.t_ground;
-    if (t_ground >= t_best) {
-      test_curb();  // the ground is out of range; the curb may not be
-    } else if (t_ground > t_min) {
-      t_best = t_ground;
-      hit.normal = Eigen::Vector3f::UnitZ();
-      hit.kind = SurfaceKind::kRoad;  // refined by GroundKindAt when shading
-      found = true;
-      const Eigen::Vector3f g = o + t_ground * d;
-      ground_location = route_.Locate(Eigen::Vector2d(g.x(), g.y()));
-      have_location = true;
-      const float reach = c.curb_reach;
-      const double band_lo = std::min(curb_inner_, curb_outer_) - reach;
-      const double band_hi = std::max(curb_inner_, curb_outer_) + reach;
-      if (ground_location.lateral >= band_lo && ground_location.lateral <= band_hi) {
-        found |= HitCurbNear(o, d, Eigen::Vector2d(g.x(), g.y()), reach, every_curb_piece, t_min,
-                             t_best, hit);
-      }
-    }
-  } else if (o.z() <= static_cast<float>(world_.curb.height)) {
-    test_curb();  // a level or rising ray from below the curb's top
+  } else {
+    found |= HitStreet(o, d, constants, t_min, every_curb_piece, t_best, hit, ground_location,
+                       have_location);
   }
   // The bounded solids, each skipped when the cull says the ray cannot reach it; those before
   // the body all at once when none of them is left (most rays).
@@ -850,7 +822,62 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
   }
   if (!found) return std::nullopt;
   hit.t = t_best;
-  if (have_location && hit.kind == SurfaceKind::kRoad && hit.t == t_best) {
+  if (have_location && hit.kind == SurfaceKind::kRoad) {
+    hit.route = ground_location;
+    hit.has_route = true;
+  }
+  return hit;
+}
+
+bool Scene::HitStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                      const RayConstants* constants, float t_min, bool every_curb_piece,
+                      float& t_best, Hit& hit, RouteLocation& ground_location,
+                      bool& have_location) const {
+  // The ground plane, and the curb only where the ray is low enough near the curb band: a ray
+  // is within the curb's height only between t_top and t_ground, i.e. over a short stretch of
+  // ground around its ground hit, so one route lookup there decides whether to test the curb.
+  bool found = false;
+  const auto test_curb = [&] {
+    for (const QuadPrism& piece : curb_pieces_)
+      found |= HitCurbPiece(o, d, piece, t_min, t_best, hit);
+  };
+  if (d.z() < 0.0f) {
+    const RayConstants c =
+        constants ? *constants : HeightsOf(o, d, static_cast<float>(world_.curb.height));
+    const float t_ground = c.t_ground;
+    if (t_ground >= t_best) {
+      test_curb();  // the ground is out of range; the curb may not be
+    } else if (t_ground > t_min) {
+      t_best = t_ground;
+      hit.normal = Eigen::Vector3f::UnitZ();
+      hit.kind = SurfaceKind::kRoad;  // refined by GroundKindAt when shading
+      found = true;
+      const Eigen::Vector3f g = o + t_ground * d;
+      ground_location = route_.Locate(Eigen::Vector2d(g.x(), g.y()));
+      have_location = true;
+      if (!GroundHitMissesCurb(ground_location, c.curb_reach)) {
+        found |= HitCurbNear(o, d, Eigen::Vector2d(g.x(), g.y()), c.curb_reach, every_curb_piece,
+                             t_min, t_best, hit);
+      }
+    }
+  } else if (o.z() <= static_cast<float>(world_.curb.height)) {
+    test_curb();  // a level or rising ray from below the curb's top
+  }
+  return found;
+}
+
+std::optional<Hit> Scene::IntersectStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                                          const RayConstants& constants, float t_min,
+                                          float t_max) const {
+  Hit hit;
+  float t_best = t_max;
+  RouteLocation ground_location;
+  bool have_location = false;
+  if (!HitStreet(o, d, &constants, t_min, false, t_best, hit, ground_location, have_location)) {
+    return std::nullopt;
+  }
+  hit.t = t_best;
+  if (have_location && hit.kind == SurfaceKind::kRoad) {
     hit.route = ground_location;
     hit.has_route = true;
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <map>
 #include <random>
 
 #include "omniguide/core/units.h"
@@ -152,6 +153,61 @@ TEST(SceneTest, ARaysConstantsOnTheRobotGiveTheWholeQuerysHit) {
   EXPECT_GT(body_hits, 10000);
   EXPECT_GT(ground_or_curb_hits, 10000);
   EXPECT_GT(leg_hits, 100);
+}
+
+// The street-only query gives what the whole one gives a ray for which nothing but the street
+// is left (no solid, no board, no hand): ground, curb top and curb side, to the bit.
+TEST(SceneTest, TheStreetOnlyQueryGivesTheWholeQuerysHit) {
+  const Scene scene(ZigZagWorld());
+  std::mt19937 random(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double length = scene.route().length();
+  std::map<SurfaceKind, int> kinds;
+  int cleared = 0;
+  DynamicState dynamic;  // the body's bit is culled below: its box is not looked at
+  for (int k = 0; k < 100000; ++k) {
+    // From camera heights and from below the curb's top, over the sidewalk and the curb.
+    const Eigen::Vector2d at = scene.route().PointAt(
+        unit(random) * length, scene.curb_inner_lateral() + 3.0 * unit(random) - 1.0);
+    const Eigen::Vector3f origin(
+        static_cast<float>(at.x()), static_cast<float>(at.y()),
+        static_cast<float>(k % 3 ? 0.3 + unit(random) : 0.12 * unit(random)));
+    const double azimuth = 2.0 * kPi * unit(random),
+                 elevation = DegToRad(k % 3 ? -80.0 * unit(random) : 20.0 * unit(random) - 10.0);
+    const Eigen::Vector3f direction(static_cast<float>(std::cos(elevation) * std::cos(azimuth)),
+                                    static_cast<float>(std::cos(elevation) * std::sin(azimuth)),
+                                    static_cast<float>(std::sin(elevation)));
+    const RayConstants constants = scene.ConstantsOf(origin, direction, 1e-4f);
+    const std::optional<Hit> whole =
+        scene.Intersect(origin, direction, dynamic, 1e-4f, 200.0f, 0, false, &constants);
+    const std::optional<Hit> street =
+        scene.IntersectStreet(origin, direction, constants, 1e-4f, 200.0f);
+    ASSERT_EQ(whole.has_value(), street.has_value()) << "ray " << k;
+    if (!whole) continue;
+    ASSERT_EQ(whole->kind, street->kind) << "ray " << k;
+    ASSERT_EQ(whole->t, street->t) << "ray " << k;
+    ASSERT_EQ(whole->normal, street->normal) << "ray " << k;
+    ASSERT_EQ(whole->has_route, street->has_route) << "ray " << k;
+    ASSERT_EQ(whole->route.s, street->route.s) << "ray " << k;
+    ASSERT_EQ(whole->route.lateral, street->route.lateral) << "ray " << k;
+    // A ground hit that GroundHitMissesCurb clears is the hit (the renderer then shades it
+    // without the query).
+    if (constants.t_ground > 1e-4f && constants.t_ground < 200.0f) {
+      const Eigen::Vector3f ground = origin + constants.t_ground * direction;
+      const RouteLocation location = scene.route().Locate(Eigen::Vector2d(ground.x(), ground.y()));
+      if (scene.GroundHitMissesCurb(location, constants.curb_reach)) {
+        ++cleared;
+        ASSERT_EQ(whole->kind, SurfaceKind::kRoad) << "ray " << k;
+        ASSERT_EQ(whole->t, constants.t_ground) << "ray " << k;
+        ASSERT_EQ(whole->route.s, location.s) << "ray " << k;
+      }
+    }
+    ++kinds[whole->kind];
+  }
+  EXPECT_GT(kinds[SurfaceKind::kRoad], 10000);
+  EXPECT_GT(kinds[SurfaceKind::kCurbTop], 1000);
+  EXPECT_GT(kinds[SurfaceKind::kCurbSide], 1000);
+  EXPECT_GT(cleared, 10000);
 }
 
 TEST(SceneTest, TheRouteLookupFindsTheNearestSegmentNearAndFar) {

@@ -85,9 +85,13 @@ class Renderer {
   void RenderRange(const FrameState& frame, const RenderOptions& options, const AzimuthCull& cull,
                    bool body_on_robot, const PixelRay* begin, const PixelRay* end,
                    cv::Mat& image) const;
-  Eigen::Vector3f Shade(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
-                        const RayConstants& constants, const FrameState& frame, float sun_gain,
-                        float max_distance, std::uint64_t solids, bool cull) const;
+  // The ground's colour at `point` (world, z = 0), which lies at `at` along the route, and its
+  // texture factor (paving joints included).
+  Eigen::Vector3f GroundAlbedo(const Eigen::Vector3f& point, const RouteLocation& at,
+                               float& texture) const;
+  // The radiance of `hit` (nullopt: the sky) on the ray origin + t·direction (world frame).
+  Eigen::Vector3f Shade(const std::optional<Hit>& hit, const Eigen::Vector3f& origin,
+                        const Eigen::Vector3f& direction, float sun_gain) const;
 
   const optics::TwoMirrorCamera& camera_;
   const Scene& scene_;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -210,6 +211,26 @@ class Scene {
                                std::uint64_t solids = ~std::uint64_t{0},
                                bool every_curb_piece = false,
                                const RayConstants* constants = nullptr) const;
+  /// Intersect restricted to the ground and the curb: its hit for a ray that can meet nothing
+  /// else (no bounded solid, board or body before the street), with fewer steps.
+  std::optional<Hit> IntersectStreet(const Eigen::Vector3f& origin,
+                                     const Eigen::Vector3f& direction,
+                                     const RayConstants& constants, float t_min, float t_max) const;
+  /// Whether a descending ray whose ground hit lies at `ground` cannot meet the curb: the
+  /// hit lies farther across than `curb_reach` (RayConstants::curb_reach, m) from the curb's
+  /// band. Such a ray, if nothing else is in its way, meets the ground there.
+  bool GroundHitMissesCurb(const RouteLocation& ground, float curb_reach) const {
+    return ground.lateral < std::min(curb_inner_, curb_outer_) - curb_reach ||
+           ground.lateral > std::max(curb_inner_, curb_outer_) + curb_reach;
+  }
+  /// The robot body's bit in AzimuthCull's order for a frame (the hand's is the next); a bit
+  /// of 64 or more is never culled.
+  std::size_t BodyBit(const DynamicState& dynamic) const {
+    return obstacle_boxes_.size() + obstacle_cylinders_.size() + markers_.size() +
+           dynamic.legs.size() + dynamic.pedestrians.size();
+  }
+  /// Whether any checkerboard stands in the scene (they are never culled).
+  bool has_boards() const { return !boards_.empty(); }
   /// The RayConstants of a ray given in the base frame (hits from t_min on).
   RayConstants ConstantsOf(const Eigen::Vector3f& origin_base,
                            const Eigen::Vector3f& direction_base, float t_min) const;
@@ -238,6 +259,11 @@ class Scene {
   bool HitCurbNear(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
                    const Eigen::Vector2d& ground, double reach, bool every_piece, float t_min,
                    float& t_best, Hit& hit) const;
+  // Intersect's ground and curb (`constants` may be null): a nearer hit in (t_min, t_best)
+  // sets t_best and hit, and a ground hit's route location (have_location); true if one.
+  bool HitStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const RayConstants* constants,
+                 float t_min, bool every_curb_piece, float& t_best, Hit& hit,
+                 RouteLocation& ground_location, bool& have_location) const;
   // Intersect's obstacles, markers, legs and pedestrians (the solids before the robot's body
   // in AzimuthCull's order): a nearer hit in (t_min, t_best) sets t_best and hit; true if
   // there was one.
