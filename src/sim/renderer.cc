@@ -388,11 +388,14 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
     const bool street_only = street_frame && (solids & ~street_solids) == 0 && body_clear;
     Eigen::Vector3f radiance;
     bool shaded = false;
+    RouteLocation at;
+    bool located = false;
     if (street_only && constants.t_ground > kRayStart &&
         constants.t_ground < options.max_distance) {
       // On the ground, unless the curb is within reach (a few rays in ten).
       const Eigen::Vector3f ground = origin + constants.t_ground * direction;
-      const RouteLocation at = scene_.route().Locate(Eigen::Vector2d(ground.x(), ground.y()));
+      at = scene_.route().Locate(Eigen::Vector2d(ground.x(), ground.y()));
+      located = true;
       if (scene_.GroundHitMissesCurb(at, constants.curb_reach)) {
         float texture = 1.0f;
         const Eigen::Vector3f albedo = GroundAlbedo(ground, at, texture);
@@ -403,7 +406,7 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
     if (!shaded) {
       const std::optional<Hit> hit =
           street_only ? scene_.IntersectStreet(origin, direction, constants, kRayStart,
-                                               options.max_distance)
+                                               options.max_distance, located ? &at : nullptr)
                       : scene_.Intersect(origin, direction, frame.dynamic, kRayStart,
                                          options.max_distance, solids, !options.cull, &constants);
       radiance = Shade(hit, origin, direction, sun_gain);

@@ -225,10 +225,15 @@ RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
   grid.rows = static_cast<int>(std::ceil((hi.y() - lo.y()) / grid.cell));
   // A segment can be nearest somewhere in a cell only if its distance from the cell's centre
   // is within a cell diagonal of the nearest segment's (each point is within half a diagonal
-  // of the centre); a millimetre more covers rounding.
+  // of the centre); a millimetre more covers rounding. Those that pass are then held to the
+  // exact bound: segment i can be nearest in the cell only if its least distance from the
+  // cell is at most the greatest distance from the cell of some segment j, which lies at a
+  // corner (the distance to a segment is convex). Fewer segments to try per lookup, the same
+  // nearest one (a tie keeps both, as it keeps them in index order).
   const double diagonal = std::sqrt(2.0) * grid.cell + 1e-3;
   grid.cell_start.reserve(static_cast<std::size_t>(grid.cols) * grid.rows + 1);
   std::vector<double> distance(segments);
+  std::vector<int> loose;
   for (int r = 0; r < grid.rows; ++r) {
     for (int c = 0; c < grid.cols; ++c) {
       grid.cell_start.push_back(static_cast<std::uint32_t>(grid.cell_segments.size()));
@@ -238,8 +243,18 @@ RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
         distance[i] = SegmentDistance(i, centre);
         nearest = std::min(nearest, distance[i]);
       }
+      loose.clear();
       for (int i = 0; i < segments; ++i) {
-        if (distance[i] <= nearest + diagonal) {
+        if (distance[i] <= nearest + diagonal) loose.push_back(i);
+      }
+      const Eigen::Vector2d lo_corner = centre.array() - 0.5 * grid.cell,
+                            hi_corner = centre.array() + 0.5 * grid.cell;
+      double farthest_of_best = std::numeric_limits<double>::infinity();
+      for (const int i : loose) {
+        farthest_of_best = std::min(farthest_of_best, FarthestFromBox(i, lo_corner, hi_corner));
+      }
+      for (const int i : loose) {
+        if (NearestToBox(i, lo_corner, hi_corner) <= farthest_of_best + 1e-3) {
           grid.cell_segments.push_back(static_cast<std::uint16_t>(i));
         }
       }
@@ -247,6 +262,48 @@ RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
   }
   grid.cell_start.push_back(static_cast<std::uint32_t>(grid.cell_segments.size()));
   return grid;
+}
+
+double RouteGeometry::FarthestFromBox(int i, const Eigen::Vector2d& lo,
+                                      const Eigen::Vector2d& hi) const {
+  double farthest = 0.0;
+  for (const Eigen::Vector2d& corner :
+       {lo, hi, Eigen::Vector2d(lo.x(), hi.y()), Eigen::Vector2d(hi.x(), lo.y())}) {
+    farthest = std::max(farthest, SegmentDistance(i, corner));
+  }
+  return farthest;
+}
+
+double RouteGeometry::NearestToBox(int i, const Eigen::Vector2d& lo,
+                                   const Eigen::Vector2d& hi) const {
+  const Eigen::Vector2d a = points_[i], b = points_[i + 1];
+  // Zero if the segment enters the box (Liang–Barsky: clip its parameter range to each slab).
+  double t0 = 0.0, t1 = 1.0;
+  bool enters = true;
+  for (int axis = 0; axis < 2 && enters; ++axis) {
+    const double delta = b(axis) - a(axis);
+    if (delta == 0.0) {
+      enters = a(axis) >= lo(axis) && a(axis) <= hi(axis);
+    } else {
+      double enter = (lo(axis) - a(axis)) / delta, leave = (hi(axis) - a(axis)) / delta;
+      if (enter > leave) std::swap(enter, leave);
+      t0 = std::max(t0, enter);
+      t1 = std::min(t1, leave);
+      enters = t0 <= t1;
+    }
+  }
+  if (enters) return 0.0;
+  // Apart, two convex shapes are nearest at a vertex of one: the segment's ends against the
+  // box, the box's corners against the segment.
+  const auto from_box = [&](const Eigen::Vector2d& p) {
+    return (p - p.cwiseMax(lo).cwiseMin(hi)).norm();
+  };
+  double nearest = std::min(from_box(a), from_box(b));
+  for (const Eigen::Vector2d& corner :
+       {lo, hi, Eigen::Vector2d(lo.x(), hi.y()), Eigen::Vector2d(hi.x(), lo.y())}) {
+    nearest = std::min(nearest, SegmentDistance(i, corner));
+  }
+  return nearest;
 }
 
 double RouteGeometry::SegmentDistance(int i, const Eigen::Vector2d& point) const {
@@ -540,16 +597,6 @@ SurfaceKind Scene::GroundKindAt(const Eigen::Vector2d& point, RouteLocation* loc
   const RouteLocation at = route_.Locate(point);
   if (location) *location = at;
   return GroundKindOf(at);
-}
-
-SurfaceKind Scene::GroundKindOf(const RouteLocation& at) const {
-  const double half = 0.5 * world_.route.width;
-  const double lateral = world_.curb.side == CurbSide::kRight ? at.lateral : -at.lateral;
-  // In the curb-on-the-right picture: road | curb | sidewalk | planting, left to right.
-  if (lateral > half) return SurfaceKind::kPlanting;
-  if (lateral >= -half) return SurfaceKind::kSidewalk;
-  if (lateral >= -half - world_.curb.width) return SurfaceKind::kCurbTop;
-  return SurfaceKind::kRoad;
 }
 
 int AzimuthCull::SectorOf(const Eigen::Vector3f& d) {
@@ -853,7 +900,7 @@ bool Scene::HitStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
       hit.kind = SurfaceKind::kRoad;  // refined by GroundKindAt when shading
       found = true;
       const Eigen::Vector3f g = o + t_ground * d;
-      ground_location = route_.Locate(Eigen::Vector2d(g.x(), g.y()));
+      if (!have_location) ground_location = route_.Locate(Eigen::Vector2d(g.x(), g.y()));
       have_location = true;
       if (!GroundHitMissesCurb(ground_location, c.curb_reach)) {
         found |= HitCurbNear(o, d, Eigen::Vector2d(g.x(), g.y()), c.curb_reach, every_curb_piece,
@@ -867,12 +914,12 @@ bool Scene::HitStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
 }
 
 std::optional<Hit> Scene::IntersectStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
-                                          const RayConstants& constants, float t_min,
-                                          float t_max) const {
+                                          const RayConstants& constants, float t_min, float t_max,
+                                          const RouteLocation* ground) const {
   Hit hit;
   float t_best = t_max;
-  RouteLocation ground_location;
-  bool have_location = false;
+  RouteLocation ground_location = ground ? *ground : RouteLocation{};
+  bool have_location = ground != nullptr;
   if (!HitStreet(o, d, &constants, t_min, false, t_best, hit, ground_location, have_location)) {
     return std::nullopt;
   }

@@ -195,6 +195,13 @@ TEST(SceneTest, TheStreetOnlyQueryGivesTheWholeQuerysHit) {
     if (constants.t_ground > 1e-4f && constants.t_ground < 200.0f) {
       const Eigen::Vector3f ground = origin + constants.t_ground * direction;
       const RouteLocation location = scene.route().Locate(Eigen::Vector2d(ground.x(), ground.y()));
+      // Told the ground hit's location, the query gives the same.
+      const std::optional<Hit> told =
+          scene.IntersectStreet(origin, direction, constants, 1e-4f, 200.0f, &location);
+      ASSERT_TRUE(told.has_value()) << "ray " << k;
+      ASSERT_EQ(told->kind, whole->kind) << "ray " << k;
+      ASSERT_EQ(told->t, whole->t) << "ray " << k;
+      ASSERT_EQ(told->route.lateral, whole->route.lateral) << "ray " << k;
       if (scene.GroundHitMissesCurb(location, constants.curb_reach)) {
         ++cleared;
         ASSERT_EQ(whole->kind, SurfaceKind::kRoad) << "ray " << k;

@@ -76,6 +76,9 @@ class RouteGeometry {
   // The grid over the route's box widened by `margin` (m), cells from `cell` m doubled until
   // there are at most `max_cells`.
   Grid BuildGrid(double margin, double cell, std::size_t max_cells) const;
+  // The greatest and the least distance (m) from segment i of a point in the box [lo, hi].
+  double FarthestFromBox(int i, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
+  double NearestToBox(int i, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
   // Locate within `grid`; false when the point lies outside it.
   bool LocateIn(const Grid& grid, const Eigen::Vector2d& point, RouteLocation& best) const;
   Grid near_grid_;  // where the camera sees the street: metre cells
@@ -212,10 +215,13 @@ class Scene {
                                bool every_curb_piece = false,
                                const RayConstants* constants = nullptr) const;
   /// Intersect restricted to the ground and the curb: its hit for a ray that can meet nothing
-  /// else (no bounded solid, board or body before the street), with fewer steps.
+  /// else (no bounded solid, board or body before the street), with fewer steps. `ground`:
+  /// route_.Locate of the ray's ground hit (origin + t_ground·direction, as floats) when the
+  /// caller has it, or null.
   std::optional<Hit> IntersectStreet(const Eigen::Vector3f& origin,
                                      const Eigen::Vector3f& direction,
-                                     const RayConstants& constants, float t_min, float t_max) const;
+                                     const RayConstants& constants, float t_min, float t_max,
+                                     const RouteLocation* ground = nullptr) const;
   /// Whether a descending ray whose ground hit lies at `ground` cannot meet the curb: the
   /// hit lies farther across than `curb_reach` (RayConstants::curb_reach, m) from the curb's
   /// band. Such a ray, if nothing else is in its way, meets the ground there.
@@ -244,7 +250,16 @@ class Scene {
 
   /// Ground class of a point on z = 0 (or of the curb top above it).
   SurfaceKind GroundKindAt(const Eigen::Vector2d& point, RouteLocation* location = nullptr) const;
-  SurfaceKind GroundKindOf(const RouteLocation& location) const;
+  SurfaceKind GroundKindOf(const RouteLocation& location) const {
+    const double half = 0.5 * world_.route.width;
+    const double lateral =
+        world_.curb.side == CurbSide::kRight ? location.lateral : -location.lateral;
+    // In the curb-on-the-right picture: road | curb | sidewalk | planting, left to right.
+    if (lateral > half) return SurfaceKind::kPlanting;
+    if (lateral >= -half) return SurfaceKind::kSidewalk;
+    if (lateral >= -half - world_.curb.width) return SurfaceKind::kCurbTop;
+    return SurfaceKind::kRoad;
+  }
   /// Whether the curb looks like the sidewalk at arc length s (a disguised stretch).
   bool CurbDisguisedAt(double s) const;
 
@@ -260,7 +275,8 @@ class Scene {
                    const Eigen::Vector2d& ground, double reach, bool every_piece, float t_min,
                    float& t_best, Hit& hit) const;
   // Intersect's ground and curb (`constants` may be null): a nearer hit in (t_min, t_best)
-  // sets t_best and hit, and a ground hit's route location (have_location); true if one.
+  // sets t_best and hit, and a ground hit's route location (have_location). Entered with
+  // have_location set, ground_location is taken as the ground hit's. True if a hit.
   bool HitStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const RayConstants* constants,
                  float t_min, bool every_curb_piece, float& t_best, Hit& hit,
                  RouteLocation& ground_location, bool& have_location) const;
