@@ -269,6 +269,13 @@ Eigen::Vector3f Renderer::GroundAlbedo(const Eigen::Vector3f& point, const Route
   return surface->colour;
 }
 
+float Renderer::Irradiance(const Eigen::Vector3f& normal, float sun_gain) const {
+  const Lighting& light = scene_.world().lighting;
+  const float lambert = std::max(0.0f, normal.dot(sun_direction_));
+  return static_cast<float>(light.ambient) +
+         static_cast<float>(light.sun_intensity) * sun_gain * lambert;
+}
+
 Eigen::Vector3f Renderer::Shade(const std::optional<Hit>& hit, const Eigen::Vector3f& origin,
                                 const Eigen::Vector3f& direction, float sun_gain) const {
   const World& world = scene_.world();
@@ -327,10 +334,7 @@ Eigen::Vector3f Renderer::Shade(const std::optional<Hit>& hit, const Eigen::Vect
       break;
     }
   }
-  const float lambert = std::max(0.0f, hit->normal.dot(sun_direction_));
-  const float irradiance = static_cast<float>(light.ambient) +
-                           static_cast<float>(light.sun_intensity) * sun_gain * lambert;
-  return albedo * (irradiance * texture);
+  return albedo * (Irradiance(hit->normal, sun_gain) * texture);
 }
 
 void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options,
@@ -361,9 +365,7 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
   const std::uint64_t street_solids =
       street_frame ? body_mask | (frame.dynamic.hand.empty() ? body_mask << 1 : 0) : 0;
   // What Shade gives a ground hit (its normal is +z) but the texture.
-  const float ground_irradiance = static_cast<float>(world.lighting.ambient) +
-                                  static_cast<float>(world.lighting.sun_intensity) * sun_gain *
-                                      std::max(0.0f, Eigen::Vector3f::UnitZ().dot(sun_direction_));
+  const float ground_irradiance = Irradiance(Eigen::Vector3f::UnitZ(), sun_gain);
   uchar* data = image.data;
   const float* gaussian = GaussianTable().data();
   for (const PixelRay* it = begin; it != end; ++it) {
@@ -379,19 +381,19 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
     const std::uint64_t solids = cull.masks[ray.sector];
     // Most rays can meet only the street: the cull leaves them no solid but the body (and the
     // hand when there is none), and they meet the body after the ground if at all.
-    const bool body_clear =
-        body_on_robot && (solids & body_mask) != 0
-            ? !(constants.t_body > kRayStart) || constants.t_body >= options.max_distance ||
-                  (constants.t_ground > kRayStart && constants.t_ground < options.max_distance &&
-                   constants.t_body >= constants.t_ground)
-            : (solids & body_mask) == 0;
+    const bool ground_in_range =
+        constants.t_ground > kRayStart && constants.t_ground < options.max_distance;
+    const bool body_clear = body_on_robot && (solids & body_mask) != 0
+                                ? !(constants.t_body > kRayStart) ||
+                                      constants.t_body >= options.max_distance ||
+                                      (ground_in_range && constants.t_body >= constants.t_ground)
+                                : (solids & body_mask) == 0;
     const bool street_only = street_frame && (solids & ~street_solids) == 0 && body_clear;
     Eigen::Vector3f radiance;
     bool shaded = false;
     RouteLocation at;
     bool located = false;
-    if (street_only && constants.t_ground > kRayStart &&
-        constants.t_ground < options.max_distance) {
+    if (street_only && ground_in_range) {
       // On the ground, unless the curb is within reach (a few rays in ten).
       const Eigen::Vector3f ground = origin + constants.t_ground * direction;
       at = scene_.route().Locate(Eigen::Vector2d(ground.x(), ground.y()));

@@ -234,6 +234,7 @@ RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
   grid.cell_start.reserve(static_cast<std::size_t>(grid.cols) * grid.rows + 1);
   std::vector<double> distance(segments);
   std::vector<int> loose;
+  std::vector<BoxDistances> from_cell;
   for (int r = 0; r < grid.rows; ++r) {
     for (int c = 0; c < grid.cols; ++c) {
       grid.cell_start.push_back(static_cast<std::uint32_t>(grid.cell_segments.size()));
@@ -250,12 +251,14 @@ RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
       const Eigen::Vector2d lo_corner = centre.array() - 0.5 * grid.cell,
                             hi_corner = centre.array() + 0.5 * grid.cell;
       double farthest_of_best = std::numeric_limits<double>::infinity();
+      from_cell.clear();
       for (const int i : loose) {
-        farthest_of_best = std::min(farthest_of_best, FarthestFromBox(i, lo_corner, hi_corner));
+        from_cell.push_back(DistancesFromBox(i, lo_corner, hi_corner));
+        farthest_of_best = std::min(farthest_of_best, from_cell.back().farthest);
       }
-      for (const int i : loose) {
-        if (NearestToBox(i, lo_corner, hi_corner) <= farthest_of_best + 1e-3) {
-          grid.cell_segments.push_back(static_cast<std::uint16_t>(i));
+      for (std::size_t k = 0; k < loose.size(); ++k) {
+        if (from_cell[k].nearest <= farthest_of_best + 1e-3) {
+          grid.cell_segments.push_back(static_cast<std::uint16_t>(loose[k]));
         }
       }
     }
@@ -264,18 +267,17 @@ RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
   return grid;
 }
 
-double RouteGeometry::FarthestFromBox(int i, const Eigen::Vector2d& lo,
-                                      const Eigen::Vector2d& hi) const {
-  double farthest = 0.0;
+RouteGeometry::BoxDistances RouteGeometry::DistancesFromBox(int i, const Eigen::Vector2d& lo,
+                                                            const Eigen::Vector2d& hi) const {
+  // The greatest lies at a corner (the distance to a segment is convex); the corners are also
+  // candidates for the least.
+  BoxDistances distances;
   for (const Eigen::Vector2d& corner :
        {lo, hi, Eigen::Vector2d(lo.x(), hi.y()), Eigen::Vector2d(hi.x(), lo.y())}) {
-    farthest = std::max(farthest, SegmentDistance(i, corner));
+    const double distance = SegmentDistance(i, corner);
+    distances.farthest = std::max(distances.farthest, distance);
+    distances.nearest = std::min(distances.nearest, distance);
   }
-  return farthest;
-}
-
-double RouteGeometry::NearestToBox(int i, const Eigen::Vector2d& lo,
-                                   const Eigen::Vector2d& hi) const {
   const Eigen::Vector2d a = points_[i], b = points_[i + 1];
   // Zero if the segment enters the box (Liang–Barsky: clip its parameter range to each slab).
   double t0 = 0.0, t1 = 1.0;
@@ -292,18 +294,17 @@ double RouteGeometry::NearestToBox(int i, const Eigen::Vector2d& lo,
       enters = t0 <= t1;
     }
   }
-  if (enters) return 0.0;
-  // Apart, two convex shapes are nearest at a vertex of one: the segment's ends against the
-  // box, the box's corners against the segment.
+  if (enters) {
+    distances.nearest = 0.0;
+    return distances;
+  }
+  // Apart, two convex shapes are nearest at a vertex of one: the box's corners against the
+  // segment (above), the segment's ends against the box.
   const auto from_box = [&](const Eigen::Vector2d& p) {
     return (p - p.cwiseMax(lo).cwiseMin(hi)).norm();
   };
-  double nearest = std::min(from_box(a), from_box(b));
-  for (const Eigen::Vector2d& corner :
-       {lo, hi, Eigen::Vector2d(lo.x(), hi.y()), Eigen::Vector2d(hi.x(), lo.y())}) {
-    nearest = std::min(nearest, SegmentDistance(i, corner));
-  }
-  return nearest;
+  distances.nearest = std::min({distances.nearest, from_box(a), from_box(b)});
+  return distances;
 }
 
 double RouteGeometry::SegmentDistance(int i, const Eigen::Vector2d& point) const {
@@ -805,6 +806,20 @@ bool Scene::HitBoards(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float 
   return found;
 }
 
+namespace {
+// A query's answer: the hit at t_best if there was one (nullopt: the sky), with the ground
+// hit's route location when the ground is what it met and the location is known.
+std::optional<Hit> FinishedHit(bool found, float t_best, Hit hit, const RouteLocation* ground) {
+  if (!found) return std::nullopt;
+  hit.t = t_best;
+  if (ground != nullptr && hit.kind == SurfaceKind::kRoad) {
+    hit.route = *ground;
+    hit.has_route = true;
+  }
+  return hit;
+}
+}  // namespace
+
 std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
                                     const DynamicState& dynamic, float t_min, float t_max,
                                     std::uint64_t solids, bool every_curb_piece,
@@ -867,13 +882,7 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
       }
     }
   }
-  if (!found) return std::nullopt;
-  hit.t = t_best;
-  if (have_location && hit.kind == SurfaceKind::kRoad) {
-    hit.route = ground_location;
-    hit.has_route = true;
-  }
-  return hit;
+  return FinishedHit(found, t_best, hit, have_location ? &ground_location : nullptr);
 }
 
 bool Scene::HitStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
@@ -897,7 +906,7 @@ bool Scene::HitStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
     } else if (t_ground > t_min) {
       t_best = t_ground;
       hit.normal = Eigen::Vector3f::UnitZ();
-      hit.kind = SurfaceKind::kRoad;  // refined by GroundKindAt when shading
+      hit.kind = SurfaceKind::kRoad;  // refined by GroundKindOf when shading
       found = true;
       const Eigen::Vector3f g = o + t_ground * d;
       if (!have_location) ground_location = route_.Locate(Eigen::Vector2d(g.x(), g.y()));
@@ -920,15 +929,9 @@ std::optional<Hit> Scene::IntersectStreet(const Eigen::Vector3f& o, const Eigen:
   float t_best = t_max;
   RouteLocation ground_location = ground ? *ground : RouteLocation{};
   bool have_location = ground != nullptr;
-  if (!HitStreet(o, d, &constants, t_min, false, t_best, hit, ground_location, have_location)) {
-    return std::nullopt;
-  }
-  hit.t = t_best;
-  if (have_location && hit.kind == SurfaceKind::kRoad) {
-    hit.route = ground_location;
-    hit.has_route = true;
-  }
-  return hit;
+  const bool found =
+      HitStreet(o, d, &constants, t_min, false, t_best, hit, ground_location, have_location);
+  return FinishedHit(found, t_best, hit, have_location ? &ground_location : nullptr);
 }
 
 }  // namespace omniguide::sim

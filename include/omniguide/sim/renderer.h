@@ -89,6 +89,8 @@ class Renderer {
   // texture factor (paving joints included).
   Eigen::Vector3f GroundAlbedo(const Eigen::Vector3f& point, const RouteLocation& at,
                                float& texture) const;
+  // Ambient plus the sun (scaled by the clouds' `sun_gain`) on a surface of unit `normal`.
+  float Irradiance(const Eigen::Vector3f& normal, float sun_gain) const;
   // The radiance of `hit` (nullopt: the sky) on the ray origin + t·direction (world frame).
   Eigen::Vector3f Shade(const std::optional<Hit>& hit, const Eigen::Vector3f& origin,
                         const Eigen::Vector3f& direction, float sun_gain) const;

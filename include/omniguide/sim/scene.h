@@ -76,9 +76,12 @@ class RouteGeometry {
   // The grid over the route's box widened by `margin` (m), cells from `cell` m doubled until
   // there are at most `max_cells`.
   Grid BuildGrid(double margin, double cell, std::size_t max_cells) const;
-  // The greatest and the least distance (m) from segment i of a point in the box [lo, hi].
-  double FarthestFromBox(int i, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
-  double NearestToBox(int i, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
+  // The least and the greatest distance (m) from segment i of a point in the box [lo, hi].
+  struct BoxDistances {
+    double nearest = std::numeric_limits<double>::infinity();
+    double farthest = 0.0;
+  };
+  BoxDistances DistancesFromBox(int i, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
   // Locate within `grid`; false when the point lies outside it.
   bool LocateIn(const Grid& grid, const Eigen::Vector2d& point, RouteLocation& best) const;
   Grid near_grid_;  // where the camera sees the street: metre cells
