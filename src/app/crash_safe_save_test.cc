@@ -2,11 +2,14 @@
 // and a figure directory in a loop, alternating two versions; the parent SIGKILLs it at a
 // random moment, many times, and after each kill every file must be the old version or the
 // new one, byte for byte, and load. Never empty, never a mixture.
+#include <poll.h>
 #include <signal.h>
+#include <sys/inotify.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <opencv2/imgcodecs.hpp>
@@ -83,11 +86,22 @@ int Temporaries(const fs::path& dir) {
   return count;
 }
 
-/// Runs `kind.write` alternately with versions 0 and 1 in a child, kills it after a random
-/// delay in [0, 2 × one write's duration], checks; `kills` times, and on (up to 5 × kills in
-/// all) until a tenth of them caught the child mid-write: how much of a save is spent before
-/// its temporary exists (serialising a map) varies with the machine's load. Returns how many
-/// kills caught the child mid-write (a temporary was left behind); *done is how many in all.
+/// Waits (at most `timeout_us`) until a file is created in the directory `watch` (an inotify
+/// descriptor watching IN_CREATE) reports; true if one was.
+bool AwaitCreation(int watch, double timeout_us) {
+  pollfd ready{watch, POLLIN, 0};
+  if (::poll(&ready, 1, static_cast<int>(std::ceil(timeout_us / 1000.0))) <= 0) return false;
+  alignas(inotify_event) char events[4096];
+  return ::read(watch, events, sizeof events) > 0;
+}
+
+/// Runs `kind.write` alternately with versions 0 and 1 in a child, kills it, checks; `kills`
+/// times, and on (up to 5 × kills in all) until a tenth of them caught the child mid-write.
+/// Every other kill comes after a random delay in [0, 2 × one write's duration], anywhere in
+/// a save; the others as soon as a save's temporary appears, so that kills land mid-write
+/// however much of a save is spent before its temporary exists (serialising a map, slower
+/// under the sanitizers and load). Returns how many kills caught the child mid-write (a
+/// temporary was left behind); *done is how many in all.
 int KillWhileWriting(const SaveKind& kind, const fs::path& dir, int kills, std::mt19937& rng,
                      int* done) {
   // Both versions once, in this process: the file exists before the first kill, and the time
@@ -99,6 +113,14 @@ int KillWhileWriting(const SaveKind& kind, const fs::path& dir, int kills, std::
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() /
       2.0;
   std::uniform_real_distribution<double> delay_us(0.0, 2.0 * write_us);
+  const int watch = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+  EXPECT_GE(watch, 0) << "inotify_init1 failed";
+  if (watch < 0) return 0;
+  const struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } close_watch{watch};
+  EXPECT_GE(::inotify_add_watch(watch, dir.c_str(), IN_CREATE), 0) << "inotify_add_watch failed";
   int mid_write = 0;
   *done = 0;
   for (int k = 0; k < kills || (mid_write < kills / 10 && k < 5 * kills); ++k) {
@@ -109,6 +131,10 @@ int KillWhileWriting(const SaveKind& kind, const fs::path& dir, int kills, std::
     if (::pipe(ready) != 0) {
       ADD_FAILURE() << "pipe failed";
       return mid_write;
+    }
+    // Creations seen so far belong to earlier writers: the next kill waits for this one's.
+    alignas(inotify_event) char stale[4096];
+    while (::read(watch, stale, sizeof stale) > 0) {
     }
     const pid_t child = ::fork();
     if (child == 0) {
@@ -128,7 +154,11 @@ int KillWhileWriting(const SaveKind& kind, const fs::path& dir, int kills, std::
     char go = 0;
     EXPECT_EQ(::read(ready[0], &go, 1), 1) << kind.name << ": the writer never started";
     ::close(ready[0]);
-    std::this_thread::sleep_for(std::chrono::duration<double, std::micro>(delay_us(rng)));
+    if (k % 2 == 0) {
+      std::this_thread::sleep_for(std::chrono::duration<double, std::micro>(delay_us(rng)));
+    } else {
+      AwaitCreation(watch, 4.0 * write_us);
+    }
     ::kill(child, SIGKILL);
     int status = 0;
     ::waitpid(child, &status, 0);
