@@ -48,6 +48,9 @@ if(OMNIGUIDE_SANITIZE)
       file(RELATIVE_PATH ubsan_ignore ${CMAKE_BINARY_DIR} ${ubsan_ignore})
     endif()
     add_compile_options(-fsanitize-ignorelist=${ubsan_ignore})
+    # Line tables are all a sanitizer's report needs (function, file and line per frame); full
+    # debug info costs an eighth more compile time in this build, which CI builds cold.
+    add_compile_options(-gline-tables-only)
   endif()
   # Statistical acceptance tests render hundreds of frames; under the sanitizers they run a
   # subset (testing::SampleStride) since their job there is memory and UB safety.
