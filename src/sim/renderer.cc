@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <thread>
 #include <vector>
 
@@ -89,23 +92,36 @@ const std::vector<float>& TextureTile() {
   return tile;
 }
 
-inline float TextureFactor(const Surface& surface, float x, float y, std::uint64_t salt) {
-  if (surface.texture <= 0.0f) return 1.0f;
-  // Each surface kind reads the tile at its own offset (the salt) so they do not line up.
-  const float gx = x * kTexelsPerMetre + static_cast<float>(salt * 131),
-              gy = y * kTexelsPerMetre + static_cast<float>(salt * 257);
+// The texture factor of amplitude `amplitude` at (x, y) (m), read at (offset_x, offset_y)
+// (texels) on the tile.
+// `tile`: TextureTile's (held by the renderer: no initialisation guard in the loop).
+inline float TextureAt(const float* tile, float amplitude, float offset_x, float offset_y, float x,
+                       float y) {
+  if (amplitude <= 0.0f) return 1.0f;
+  const float gx = x * kTexelsPerMetre + offset_x, gy = y * kTexelsPerMetre + offset_y;
   const int floor_x = FloorToInt(gx), floor_y = FloorToInt(gy);
   const float fx = static_cast<float>(floor_x), fy = static_cast<float>(floor_y);
   const int ix = floor_x & (kTextureSide - 1), iy = floor_y & (kTextureSide - 1);
   const int jx = (ix + 1) & (kTextureSide - 1), jy = (iy + 1) & (kTextureSide - 1);
-  const float* tile = TextureTile().data();
   const float tx = gx - fx, ty = gy - fy;
   const float top = tile[iy * kTextureSide + ix] +
                     tx * (tile[iy * kTextureSide + jx] - tile[iy * kTextureSide + ix]);
   const float bottom = tile[jy * kTextureSide + ix] +
                        tx * (tile[jy * kTextureSide + jx] - tile[jy * kTextureSide + ix]);
-  return 1.0f + surface.texture * (top + ty * (bottom - top));
+  return 1.0f + amplitude * (top + ty * (bottom - top));
 }
+
+// Each surface kind reads the tile at its own offset (from its salt) so they do not line up.
+inline float TextureOffsetX(std::uint64_t salt) { return static_cast<float>(salt * 131); }
+inline float TextureOffsetY(std::uint64_t salt) { return static_cast<float>(salt * 257); }
+
+inline float TextureFactor(const float* tile, const Surface& surface, float x, float y,
+                           std::uint64_t salt) {
+  return TextureAt(tile, surface.texture, TextureOffsetX(salt), TextureOffsetY(salt), x, y);
+}
+
+// The texture salts of the surfaces.
+constexpr std::uint64_t kCurbSalt = 11, kRoadSalt = 21, kSidewalkSalt = 31, kPlantingSalt = 41;
 
 // Whether two boxes are the same, to the bit.
 bool SameBox(const OrientedBox& a, const OrientedBox& b) {
@@ -121,6 +137,75 @@ inline bool NearJoint(double coordinate, double spacing, double inverse_spacing)
   const double f = cells - FloorToInt(cells);
   return std::min(f, 1.0 - f) * spacing < kJointHalfWidth;
 }
+
+// The last step of a pixel: the glare spot, exposure and gain, the sensor's noise (a hash of
+// the frame's noise key and the pixel, so the image does not depend on the thread count), and
+// rounding to 8 bits.
+class PixelWriter {
+ public:
+  PixelWriter(const FrameState& frame, const RenderOptions& options, const World& world,
+              cv::Mat& image)
+      : data_(image.data),
+        noise_key_(frame.noise_key),
+        scale_(static_cast<float>(255.0 * options.exposure * options.gain)),
+        sigma_(options.noise ? static_cast<float>(world.noise.image_sigma) : 0.0f),
+        glare_(world.lighting.glare),
+        glare_on_(glare_.enabled && frame.time >= glare_.start && frame.time <= glare_.end),
+        glare_limit_(static_cast<float>(std::cos(3.0 * glare_.radius))),
+        gaussian_(GaussianTable().data()) {}
+
+  void Write(const Renderer::PixelRay& ray, Eigen::Vector3f radiance) const {
+    if (glare_on_ && ray.glare_cosine > glare_limit_) {
+      const float angle =
+          std::acos(std::min(1.0f, ray.glare_cosine)) / static_cast<float>(glare_.radius);
+      radiance.array() += static_cast<float>(glare_.intensity) * std::exp(-angle * angle);
+    }
+    uchar* pixel = data_ + 3 * static_cast<std::size_t>(ray.pixel);
+    const std::uint64_t hash =
+        sigma_ > 0.0f
+            ? HashMix(noise_key_ ^ (static_cast<std::uint64_t>(ray.pixel) * 0x9E3779B97F4A7C15ull))
+            : 0;
+    const auto noise = [&](int c) {
+      return gaussian_[(hash >> (kGaussianBits * c)) & ((1u << kGaussianBits) - 1)];
+    };
+#if defined(__SSE2__)
+    // The three channels at once, the same single-precision steps as below: max(x, 0) gives 0
+    // for a NaN as the comparison does, and the conversion truncates as the cast does.
+    __m128 value = _mm_mul_ps(_mm_setr_ps(radiance.x(), radiance.y(), radiance.z(), 0.0f),
+                              _mm_set1_ps(scale_));
+    if (sigma_ > 0.0f) {
+      value = _mm_add_ps(
+          value, _mm_mul_ps(_mm_set1_ps(sigma_), _mm_setr_ps(noise(0), noise(1), noise(2), 0.0f)));
+    }
+    const __m128 rounded = _mm_add_ps(value, _mm_set1_ps(0.5f));
+    const __m128 clamped = _mm_min_ps(_mm_max_ps(rounded, _mm_setzero_ps()), _mm_set1_ps(255.0f));
+    __m128i bytes = _mm_cvttps_epi32(clamped);
+    bytes = _mm_packus_epi16(_mm_packs_epi32(bytes, bytes), bytes);
+    const auto packed = static_cast<std::uint32_t>(_mm_cvtsi128_si32(bytes));
+    pixel[0] = static_cast<uchar>(packed);
+    pixel[1] = static_cast<uchar>(packed >> 8);
+    pixel[2] = static_cast<uchar>(packed >> 16);
+#else
+    for (int c = 0; c < 3; ++c) {
+      float value = radiance(c) * scale_;
+      if (sigma_ > 0.0f) value += sigma_ * noise(c);
+      // Compared so that a NaN radiance (a world beyond what its reader checks) becomes black
+      // instead of an undefined float-to-byte conversion (fmax/fmin do the same as calls).
+      const float rounded = value + 0.5f;
+      pixel[c] = static_cast<uchar>(rounded > 0.0f ? (rounded < 255.0f ? rounded : 255.0f) : 0.0f);
+    }
+#endif
+  }
+
+ private:
+  uchar* data_;
+  std::uint64_t noise_key_;
+  float scale_, sigma_;
+  const Glare& glare_;
+  bool glare_on_;
+  float glare_limit_;
+  const float* gaussian_;
+};
 
 }  // namespace
 
@@ -153,7 +238,7 @@ double SunGainAt(const Lighting& lighting, double time) {
 }
 
 Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, RenderView view)
-    : camera_(camera), scene_(scene) {
+    : camera_(camera), scene_(scene), texture_tile_(TextureTile().data()) {
   const int width = camera.config().width, height = camera.config().height;
   background_ = cv::Mat(height, width, CV_8UC3);
   const auto to_bgr = [](const Eigen::Vector3f& c) {
@@ -236,37 +321,62 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
     }
   }
   // Joints are drawn on the sidewalk only (Shade).
-  const double joint_spacing = scene.world().sidewalk.tile;
-  inverse_joint_spacing_ = joint_spacing > 0.0 ? 1.0 / joint_spacing : 0.0;
+  const World& world = scene.world();
+  joint_spacing_ = world.sidewalk.tile;
+  inverse_joint_spacing_ = joint_spacing_ > 0.0 ? 1.0 / joint_spacing_ : 0.0;
+  const auto paint = [](const Surface& surface, std::uint64_t salt) {
+    return GroundPaint{surface.colour, surface.texture, TextureOffsetX(salt), TextureOffsetY(salt)};
+  };
+  road_paint_ = paint(world.road, kRoadSalt);
+  sidewalk_paint_ = paint(world.sidewalk, kSidewalkSalt);
+  planting_paint_ = paint(world.planting, kPlantingSalt);
+  curb_paint_ = paint(world.curb.surface, kCurbSalt);
+  disguised_curb_paint_ = paint(world.sidewalk, kCurbSalt);
   sun_direction_ = Eigen::Vector3f(
       static_cast<float>(std::cos(light.sun_elevation) * std::cos(light.sun_azimuth)),
       static_cast<float>(std::cos(light.sun_elevation) * std::sin(light.sun_azimuth)),
       static_cast<float>(std::sin(light.sun_elevation)));
 }
 
-Eigen::Vector3f Renderer::GroundAlbedo(const Eigen::Vector3f& point, const RouteLocation& at,
-                                       float& texture) const {
-  const World& world = scene_.world();
+inline Eigen::Vector3f Renderer::GroundAlbedo(const Eigen::Vector3f& point, const RouteLocation& at,
+                                              float& texture) const {
   const SurfaceKind kind = scene_.GroundKindOf(at);
-  const Surface* surface = &world.road;
-  std::uint64_t salt = 21;
+  const GroundPaint* paint = &road_paint_;
   if (kind == SurfaceKind::kSidewalk) {
-    surface = &world.sidewalk;
-    salt = 31;
+    paint = &sidewalk_paint_;
   } else if (kind == SurfaceKind::kPlanting) {
-    surface = &world.planting;
-    salt = 41;
+    paint = &planting_paint_;
   } else if (kind == SurfaceKind::kCurbTop) {
-    surface = scene_.CurbDisguisedAt(at.s) ? &world.sidewalk : &world.curb.surface;
-    salt = 11;
+    paint = scene_.CurbDisguisedAt(at.s) ? &disguised_curb_paint_ : &curb_paint_;
   }
-  texture = TextureFactor(*surface, point.x(), point.y(), salt);
-  if (kind == SurfaceKind::kSidewalk && (NearJoint(at.s, surface->tile, inverse_joint_spacing_) ||
+  texture = TextureAt(texture_tile_, paint->texture, paint->offset_x, paint->offset_y, point.x(),
+                      point.y());
+  if (kind == SurfaceKind::kSidewalk && (NearJoint(at.s, joint_spacing_, inverse_joint_spacing_) ||
                                          NearJoint(at.lateral - scene_.curb_inner_lateral(),
-                                                   surface->tile, inverse_joint_spacing_))) {
+                                                   joint_spacing_, inverse_joint_spacing_))) {
     texture *= kJointShade;
   }
-  return surface->colour;
+  return paint->colour;
+}
+
+Eigen::Vector3f Renderer::SkyRadiance(float rise, float sun_gain) const {
+  // A little darker toward the zenith, dimmer under clouds.
+  const float brightness = (1.0f - 0.35f * std::max(0.0f, rise)) * (0.55f + 0.45f * sun_gain);
+  return scene_.world().lighting.sky * brightness;
+}
+
+Renderer::FrameLight Renderer::LightOf(const FrameState& frame) const {
+  FrameLight light;
+  light.sun_gain = static_cast<float>(SunGainAt(scene_.world().lighting, frame.time));
+  light.ground_irradiance = Irradiance(Eigen::Vector3f::UnitZ(), light.sun_gain);
+  Hit body;
+  body.kind = SurfaceKind::kRobotBody;
+  for (int face = 0; face < 6; ++face) {
+    body.normal = Scene::BodyFaceNormal(frame.dynamic.robot_body, face);
+    light.body_radiance[face] =
+        Shade(body, Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero(), light.sun_gain);
+  }
+  return light;
 }
 
 float Renderer::Irradiance(const Eigen::Vector3f& normal, float sun_gain) const {
@@ -279,13 +389,7 @@ float Renderer::Irradiance(const Eigen::Vector3f& normal, float sun_gain) const 
 Eigen::Vector3f Renderer::Shade(const std::optional<Hit>& hit, const Eigen::Vector3f& origin,
                                 const Eigen::Vector3f& direction, float sun_gain) const {
   const World& world = scene_.world();
-  const Lighting& light = world.lighting;
-  if (!hit) {
-    // Sky: a little darker toward the zenith, dimmer under clouds.
-    const float brightness =
-        (1.0f - 0.35f * std::max(0.0f, direction.z())) * (0.55f + 0.45f * sun_gain);
-    return light.sky * brightness;
-  }
+  if (!hit) return SkyRadiance(direction.z(), sun_gain);
   const Eigen::Vector3f point = origin + hit->t * direction;
   Eigen::Vector3f albedo;
   float texture = 1.0f;
@@ -324,7 +428,8 @@ Eigen::Vector3f Renderer::Shade(const std::optional<Hit>& hit, const Eigen::Vect
           scene_.CurbDisguisedAt(scene_.route().Locate(point.head<2>().cast<double>()).s);
       const Surface& surface = disguised ? world.sidewalk : world.curb.surface;
       albedo = surface.colour;
-      texture = TextureFactor(surface, point.x() + point.z(), point.y() + point.z(), 11);
+      texture = TextureFactor(texture_tile_, surface, point.x() + point.z(), point.y() + point.z(),
+                              kCurbSalt);
       break;
     }
     default: {  // the ground plane
@@ -348,12 +453,8 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
   const float base_x = static_cast<float>(T_world_base.x),
               base_y = static_cast<float>(T_world_base.y);
   const World& world = scene_.world();
-  const float sun_gain = static_cast<float>(SunGainAt(world.lighting, frame.time));
-  const float scale = static_cast<float>(255.0 * options.exposure * options.gain);
-  const float sigma = options.noise ? static_cast<float>(world.noise.image_sigma) : 0.0f;
-  const Glare& glare = world.lighting.glare;
-  const bool glare_on = glare.enabled && frame.time >= glare.start && frame.time <= glare.end;
-  const float glare_limit = static_cast<float>(std::cos(3.0 * glare.radius));
+  const FrameLight light = LightOf(frame);
+  const float curb_height = static_cast<float>(world.curb.height);
   // The street-only query (Scene::IntersectStreet) serves a ray when the frame has no
   // checkerboard, the cull is on (every curb piece is tested otherwise) and the body's and the
   // hand's bits are below 64 (else nothing is culled).
@@ -364,10 +465,7 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
   // there is no hand.
   const std::uint64_t street_solids =
       street_frame ? body_mask | (frame.dynamic.hand.empty() ? body_mask << 1 : 0) : 0;
-  // What Shade gives a ground hit (its normal is +z) but the texture.
-  const float ground_irradiance = Irradiance(Eigen::Vector3f::UnitZ(), sun_gain);
-  uchar* data = image.data;
-  const float* gaussian = GaussianTable().data();
+  const PixelWriter writer(frame, options, world, image);
   for (const PixelRay* it = begin; it != end; ++it) {
     const PixelRay& ray = *it;
     const Eigen::Vector3f& o = ray.origin;
@@ -379,18 +477,21 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
     RayConstants constants = ray.constants;
     constants.body_known = body_on_robot;
     const std::uint64_t solids = cull.masks[ray.sector];
-    // Most rays can meet only the street: the cull leaves them no solid but the body (and the
-    // hand when there is none), and they meet the body after the ground if at all.
+    // Most rays can meet only the street (or the robot's body): the cull leaves them no solid
+    // but the body (and the hand when there is none).
+    const bool street_solids_only = street_frame && (solids & ~street_solids) == 0;
     const bool ground_in_range =
         constants.t_ground > kRayStart && constants.t_ground < options.max_distance;
-    const bool body_clear = body_on_robot && (solids & body_mask) != 0
-                                ? !(constants.t_body > kRayStart) ||
-                                      constants.t_body >= options.max_distance ||
-                                      (ground_in_range && constants.t_body >= constants.t_ground)
-                                : (solids & body_mask) == 0;
-    const bool street_only = street_frame && (solids & ~street_solids) == 0 && body_clear;
+    const bool body_in_range = body_on_robot && (solids & body_mask) != 0 &&
+                               constants.t_body > kRayStart &&
+                               constants.t_body < options.max_distance;
+    const bool street_only =
+        street_solids_only &&
+        (body_on_robot
+             ? !body_in_range || (ground_in_range && constants.t_body >= constants.t_ground)
+             : (solids & body_mask) == 0);
     Eigen::Vector3f radiance;
-    bool shaded = false;
+    bool shaded = true;
     RouteLocation at;
     bool located = false;
     if (street_only && ground_in_range) {
@@ -398,12 +499,19 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
       const Eigen::Vector3f ground = origin + constants.t_ground * direction;
       at = scene_.route().Locate(Eigen::Vector2d(ground.x(), ground.y()));
       located = true;
-      if (scene_.GroundHitMissesCurb(at, constants.curb_reach)) {
+      shaded = scene_.GroundHitMissesCurb(at, constants.curb_reach);
+      if (shaded) {
         float texture = 1.0f;
         const Eigen::Vector3f albedo = GroundAlbedo(ground, at, texture);
-        radiance = albedo * (ground_irradiance * texture);
-        shaded = true;
+        radiance = albedo * (light.ground_irradiance * texture);
       }
+    } else if (street_only && d.z() >= 0.0f && o.z() > curb_height) {
+      radiance = SkyRadiance(d.z(), light.sun_gain);  // nothing above the curb rises to meet it
+    } else if (street_solids_only && body_in_range && constants.t_body <= constants.t_curb_top) {
+      // The body, met before the ray is down to the curb's height (Scene::Intersect).
+      radiance = light.body_radiance[static_cast<std::size_t>(constants.body_face)];
+    } else {
+      shaded = false;
     }
     if (!shaded) {
       const std::optional<Hit> hit =
@@ -411,28 +519,9 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
                                                options.max_distance, located ? &at : nullptr)
                       : scene_.Intersect(origin, direction, frame.dynamic, kRayStart,
                                          options.max_distance, solids, !options.cull, &constants);
-      radiance = Shade(hit, origin, direction, sun_gain);
+      radiance = Shade(hit, origin, direction, light.sun_gain);
     }
-    if (glare_on && ray.glare_cosine > glare_limit) {
-      const float angle =
-          std::acos(std::min(1.0f, ray.glare_cosine)) / static_cast<float>(glare.radius);
-      radiance.array() += static_cast<float>(glare.intensity) * std::exp(-angle * angle);
-    }
-    uchar* pixel = data + 3 * static_cast<std::size_t>(ray.pixel);
-    const std::uint64_t hash =
-        sigma > 0.0f ? HashMix(frame.noise_key ^
-                               (static_cast<std::uint64_t>(ray.pixel) * 0x9E3779B97F4A7C15ull))
-                     : 0;
-    for (int c = 0; c < 3; ++c) {
-      float value = radiance(c) * scale;
-      if (sigma > 0.0f) {
-        value += sigma * gaussian[(hash >> (kGaussianBits * c)) & ((1u << kGaussianBits) - 1)];
-      }
-      // Compared so that a NaN radiance (a world beyond what its reader checks) becomes black
-      // instead of an undefined float-to-byte conversion (fmax/fmin do the same as calls).
-      const float rounded = value + 0.5f;
-      pixel[c] = static_cast<uchar>(rounded > 0.0f ? (rounded < 255.0f ? rounded : 255.0f) : 0.0f);
-    }
+    writer.Write(ray, radiance);
   }
 }
 

@@ -195,9 +195,15 @@ RouteGeometry::RouteGeometry(const std::vector<Eigen::Vector2d>& centerline) : p
   cumulative_.push_back(0.0);
   for (std::size_t i = 1; i < points_.size(); ++i) {
     const Eigen::Vector2d ab = points_[i] - points_[i - 1];
-    lengths_.push_back(ab.norm());
-    units_.push_back(ab / lengths_.back());
-    cumulative_.push_back(cumulative_.back() + lengths_.back());
+    Span span;
+    span.start = points_[i - 1];
+    span.length = ab.norm();
+    span.unit = ab / span.length;
+    span.s_start = cumulative_.back();
+    span.first = i == 1;
+    span.last = i + 1 == points_.size();
+    spans_.push_back(span);
+    cumulative_.push_back(cumulative_.back() + span.length);
   }
   const int segments = segment_count();
   if (segments < 2 || segments > 0xFFFF) return;  // one segment: nothing to choose
@@ -261,6 +267,8 @@ RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
           grid.cell_segments.push_back(static_cast<std::uint16_t>(loose[k]));
         }
       }
+      const std::size_t listed = grid.cell_segments.size() - grid.cell_start.back();
+      grid.sole_segment.push_back(listed == 1 ? grid.cell_segments.back() : -1);
     }
   }
   grid.cell_start.push_back(static_cast<std::uint32_t>(grid.cell_segments.size()));
@@ -312,41 +320,20 @@ double RouteGeometry::SegmentDistance(int i, const Eigen::Vector2d& point) const
 }
 
 double RouteGeometry::SegmentDistanceSquared(int i, const Eigen::Vector2d& point) const {
-  const Eigen::Vector2d rel = point - points_[i];
-  const double along = std::clamp(rel.dot(units_[i]), 0.0, lengths_[i]);
-  return (rel - along * units_[i]).squaredNorm();
+  const Span& span = spans_[static_cast<std::size_t>(i)];
+  const Eigen::Vector2d rel = point - span.start;
+  const double along = std::clamp(rel.dot(span.unit), 0.0, span.length);
+  return (rel - along * span.unit).squaredNorm();
 }
 
 inline void RouteGeometry::TrySegment(int i, const Eigen::Vector2d& point, double& best_distance2,
                                       RouteLocation& best) const {
-  const int segments = segment_count();
-  const Eigen::Vector2d rel = point - points_[i];
-  const Eigen::Vector2d& u = units_[i];
-  const double along_raw = rel.dot(u);
-  const double along = std::clamp(along_raw, 0.0, lengths_[i]);
-  const double cross = u.x() * rel.y() - u.y() * rel.x();  // signed perpendicular offset
-  const double gap = along_raw - along;                    // beyond the segment's ends
-  const double distance2 = cross * cross + gap * gap;
+  RouteLocation location;
+  const double distance2 = OnSegment(i, point, location);
   if (distance2 < best_distance2) {
     best_distance2 = distance2;
-    // Within the segment's span the distance is |cross| (sqrt of an exact square is exact):
-    // the common case, without the square root.
-    const double distance = gap == 0.0 ? std::abs(cross) : std::sqrt(distance2);
-    best = {cumulative_[i] + along, cross >= 0.0 ? distance : -distance, i};
-    // Beyond the route's ends, use the perpendicular offset of the end segment's line.
-    if ((i == 0 && gap < 0.0) || (i + 1 == segments && gap > 0.0)) {
-      best.lateral = cross;
-      best.s = cumulative_[i] + along_raw;
-    }
+    best = location;
   }
-}
-
-int RouteGeometry::Grid::CellOf(const Eigen::Vector2d& point) const {
-  if (cols == 0) return -1;
-  const double gx = (point.x() - origin.x()) * inverse_cell,
-               gy = (point.y() - origin.y()) * inverse_cell;
-  if (!(gx >= 0.0 && gy >= 0.0 && gx < cols && gy < rows)) return -1;
-  return static_cast<int>(gy) * cols + static_cast<int>(gx);
 }
 
 Eigen::Vector2d RouteGeometry::Grid::Centre(int cell_index) const {
@@ -400,7 +387,7 @@ bool RouteGeometry::LocateIn(const Grid& grid, const Eigen::Vector2d& point,
   return true;
 }
 
-RouteLocation RouteGeometry::Locate(const Eigen::Vector2d& point) const {
+RouteLocation RouteGeometry::LocateInGrids(const Eigen::Vector2d& point) const {
   RouteLocation best;
   if (LocateIn(near_grid_, point, best) || LocateIn(far_grid_, point, best)) return best;
   double best_distance2 = std::numeric_limits<double>::infinity();
@@ -836,11 +823,7 @@ std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vecto
   // robot, as HitBox turns it.
   const auto hit_body_at = [&](float t) {
     t_best = t;
-    Eigen::Vector3f n_box = Eigen::Vector3f::Zero();
-    n_box(constants->body_face / 2) = constants->body_face % 2 ? 1.0f : -1.0f;
-    const Eigen::Vector3f normal(body.cos_yaw * n_box.x() - body.sin_yaw * n_box.y(),
-                                 body.sin_yaw * n_box.x() + body.cos_yaw * n_box.y(), n_box.z());
-    hit = MakeHit(t_best, normal, SurfaceKind::kRobotBody, -1);
+    hit = MakeHit(t_best, BodyFaceNormal(body, constants->body_face), SurfaceKind::kRobotBody, -1);
     found = true;
   };
   const bool body_known =

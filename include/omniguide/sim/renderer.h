@@ -10,6 +10,7 @@
 // dark.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -85,10 +86,27 @@ class Renderer {
   void RenderRange(const FrameState& frame, const RenderOptions& options, const AzimuthCull& cull,
                    bool body_on_robot, const PixelRay* begin, const PixelRay* end,
                    cv::Mat& image) const;
+  // What a frame's shading needs that is the same for every ray, worked out once per frame
+  // by the same functions Shade uses.
+  struct FrameLight {
+    float sun_gain = 1.0f;                         // the clouds' factor on the sun
+    float ground_irradiance = 0.0f;                // Irradiance of a ground hit (its normal is +z)
+    std::array<Eigen::Vector3f, 6> body_radiance;  // Shade of the robot's body, per face
+  };
+  FrameLight LightOf(const FrameState& frame) const;
+  // How one kind of ground looks: its colour, and its texture's amplitude and where on the
+  // texture tile it reads (texels; each kind its own place, so they do not line up).
+  struct GroundPaint {
+    Eigen::Vector3f colour = Eigen::Vector3f::Zero();
+    float texture = 0.0f;
+    float offset_x = 0.0f, offset_y = 0.0f;
+  };
   // The ground's colour at `point` (world, z = 0), which lies at `at` along the route, and its
   // texture factor (paving joints included).
   Eigen::Vector3f GroundAlbedo(const Eigen::Vector3f& point, const RouteLocation& at,
                                float& texture) const;
+  // The sky's radiance along a direction of height `rise` (its z component).
+  Eigen::Vector3f SkyRadiance(float rise, float sun_gain) const;
   // Ambient plus the sun (scaled by the clouds' `sun_gain`) on a surface of unit `normal`.
   float Irradiance(const Eigen::Vector3f& normal, float sun_gain) const;
   // The radiance of `hit` (nullopt: the sky) on the ray origin + t·direction (world frame).
@@ -97,11 +115,15 @@ class Renderer {
 
   const optics::TwoMirrorCamera& camera_;
   const Scene& scene_;
+  const float* texture_tile_;  // the ground's texture, one tile for the renderer's life
   std::vector<PixelRay> rays_;
   cv::Mat background_;  // the constant pixels: outside the mirrors, the camera body
   Eigen::Vector3f sun_direction_;
   double ray_spread_ = 0.0;             // m: the farthest reflection point from the CCS origin
+  double joint_spacing_ = 0.0;          // m: the sidewalk's paving joints
   double inverse_joint_spacing_ = 0.0;  // 1 / the sidewalk's joint spacing (0: no joints)
+  // Road, sidewalk, planting, the curb's top, and the curb's top where it is disguised.
+  GroundPaint road_paint_, sidewalk_paint_, planting_paint_, curb_paint_, disguised_curb_paint_;
 };
 
 /// Sunlight multiplier at time t from the world's cloud events (1 when clear).

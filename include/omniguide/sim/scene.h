@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -29,7 +30,20 @@ struct RouteLocation {
 class RouteGeometry {
  public:
   explicit RouteGeometry(const std::vector<Eigen::Vector2d>& centerline);
-  RouteLocation Locate(const Eigen::Vector2d& point) const;
+  RouteLocation Locate(const Eigen::Vector2d& point) const {
+    // Most points a camera sees lie in a fine cell where one segment can be nearest: that case
+    // inline (a renderer asks once per ground pixel), the rest through the general lookup.
+    const int cell = near_grid_.CellOf(point);
+    if (cell >= 0) {
+      const int sole = near_grid_.sole_segment[static_cast<std::size_t>(cell)];
+      if (sole >= 0) {
+        RouteLocation location;
+        const double distance2 = OnSegment(sole, point, location);
+        return distance2 < std::numeric_limits<double>::infinity() ? location : RouteLocation{};
+      }
+    }
+    return LocateInGrids(point);
+  }
   /// The point at arc length s (clamped to the route) offset `lateral` to the left.
   Eigen::Vector2d PointAt(double s, double lateral) const;
   /// Direction of travel at arc length s (rad).
@@ -54,12 +68,40 @@ class RouteGeometry {
 
  private:
   int SegmentAt(double s) const;
+  // One segment, what Locate needs of it in one place.
+  struct Span {
+    Eigen::Vector2d start = Eigen::Vector2d::Zero(), unit = Eigen::Vector2d::UnitX();
+    double length = 0.0, s_start = 0.0;  // m; s_start: arc length at start
+    bool first = false, last = false;    // the route's first or last segment
+  };
+  // Where `point` lies if segment i holds its nearest point (`location`); returns the squared
+  // distance (m²) from the segment, by which Locate compares segments.
+  double OnSegment(int i, const Eigen::Vector2d& point, RouteLocation& location) const {
+    const Span& span = spans_[static_cast<std::size_t>(i)];
+    const Eigen::Vector2d rel = point - span.start;
+    const double along_raw = rel.x() * span.unit.x() + rel.y() * span.unit.y();
+    const double along = std::clamp(along_raw, 0.0, span.length);
+    const double cross = span.unit.x() * rel.y() - span.unit.y() * rel.x();  // signed offset
+    const double gap = along_raw - along;  // beyond the segment's ends
+    const double distance2 = cross * cross + gap * gap;
+    // Beyond the route's ends, the perpendicular offset of the end segment's line.
+    if ((span.first && gap < 0.0) || (span.last && gap > 0.0)) {
+      location = {span.s_start + along_raw, cross, i};
+      return distance2;
+    }
+    // Within the segment's span the distance is |cross| (sqrt of an exact square is exact):
+    // the common case, without the square root.
+    const double distance = gap == 0.0 ? std::abs(cross) : std::sqrt(distance2);
+    location = {span.s_start + along, cross >= 0.0 ? distance : -distance, i};
+    return distance2;
+  }
+  // Locate but the inline case.
+  RouteLocation LocateInGrids(const Eigen::Vector2d& point) const;
   // The nearest-point test of segment i, as Locate compares them.
   void TrySegment(int i, const Eigen::Vector2d& point, double& best_distance2,
                   RouteLocation& best) const;
   std::vector<Eigen::Vector2d> points_;
-  std::vector<Eigen::Vector2d> units_;  // per segment
-  std::vector<double> lengths_;         // per segment
+  std::vector<Span> spans_;  // per segment
   std::vector<double> cumulative_;
   // A grid: cells of `cell` m from `origin`, cols × rows; per cell the segments (in index
   // order) that can hold the nearest point of any point in it.
@@ -70,7 +112,15 @@ class RouteGeometry {
     int cols = 0, rows = 0;
     std::vector<std::uint32_t> cell_start;  // cols × rows + 1 offsets into cell_segments
     std::vector<std::uint16_t> cell_segments;
-    int CellOf(const Eigen::Vector2d& point) const;  ///< row-major; −1 outside (or no grid)
+    std::vector<std::int32_t> sole_segment;  // per cell, its one segment if so (else −1)
+    /// Row-major; −1 outside (or no grid).
+    int CellOf(const Eigen::Vector2d& point) const {
+      if (cols == 0) return -1;
+      const double gx = (point.x() - origin.x()) * inverse_cell,
+                   gy = (point.y() - origin.y()) * inverse_cell;
+      if (!(gx >= 0.0 && gy >= 0.0 && gx < cols && gy < rows)) return -1;
+      return static_cast<int>(gy) * cols + static_cast<int>(gx);
+    }
     Eigen::Vector2d Centre(int cell) const;
   };
   // The grid over the route's box widened by `margin` (m), cells from `cell` m doubled until
@@ -268,6 +318,13 @@ class Scene {
 
   /// The robot body's box in the world frame for a base pose (Pioneer 3-DX defaults).
   static OrientedBox RobotBody(const Pose2& T_world_base);
+  /// The world-frame outward normal of `body`'s face `face` (RayConstants::body_face).
+  static Eigen::Vector3f BodyFaceNormal(const OrientedBox& body, int face) {
+    Eigen::Vector3f n_box = Eigen::Vector3f::Zero();
+    n_box(face / 2) = face % 2 ? 1.0f : -1.0f;
+    return {body.cos_yaw * n_box.x() - body.sin_yaw * n_box.y(),
+            body.sin_yaw * n_box.x() + body.cos_yaw * n_box.y(), n_box.z()};
+  }
 
  private:
   void IndexCurbPieces();
