@@ -74,8 +74,12 @@ const std::vector<float>& GaussianTable() {
 
 // Two octaves of value noise (9 cm and 2.3 cm cells) baked once into a 512 × 512 tile at
 // 1 cm per texel, so shading costs one bilinear lookup instead of two smooth-step ones. The
-// tile (1 MB, cache-friendly) repeats every 5.12 m, offset per surface kind.
+// tile repeats every 5.12 m, offset per surface kind. It is stored as each texel's 2 × 2
+// neighbourhood (x, y), (x, y + 1), (x + 1, y), (x + 1, y + 1) in one run of four floats
+// (pairs of rows interleaved, one column more for the wrap): a lookup reads one run, mostly
+// one cache line, instead of two rows (2 MB in all).
 constexpr int kTextureSide = 512;
+constexpr int kTextureStride = kTextureSide + 1;  // columns per interleaved row pair
 constexpr float kTexelsPerMetre = 100.0f;
 const std::vector<float>& TextureTile() {
   static const std::vector<float> tile = [] {
@@ -87,27 +91,55 @@ const std::vector<float>& TextureTile() {
             0.6f * ValueNoise(mx, my, 0.09f, 0) + 0.4f * ValueNoise(mx, my, 0.023f, 1);
       }
     }
-    return values;
+    std::vector<float> pairs(static_cast<std::size_t>(2 * kTextureSide * kTextureStride));
+    for (int y = 0; y < kTextureSide; ++y) {
+      for (int x = 0; x < kTextureStride; ++x) {
+        const int column = x % kTextureSide, below = (y + 1) % kTextureSide;
+        const std::size_t at = 2 * static_cast<std::size_t>(y * kTextureStride + x);
+        pairs[at] = values[y * kTextureSide + column];
+        pairs[at + 1] = values[below * kTextureSide + column];
+      }
+    }
+    return pairs;
   }();
   return tile;
 }
 
 // The texture factor of amplitude `amplitude` at (x, y) (m), read at (offset_x, offset_y)
-// (texels) on the tile.
+// (texels) on the tile: bilinear between the four texels around it.
 // `tile`: TextureTile's (held by the renderer: no initialisation guard in the loop).
 inline float TextureAt(const float* tile, float amplitude, float offset_x, float offset_y, float x,
                        float y) {
   if (amplitude <= 0.0f) return 1.0f;
+#if defined(__SSE2__)
+  // x and y side by side, the same single-precision steps as below (the floor as FloorToInt:
+  // a truncation, less one where that rounded up).
+  const __m128 g =
+      _mm_add_ps(_mm_mul_ps(_mm_setr_ps(x, y, 0.0f, 0.0f), _mm_set1_ps(kTexelsPerMetre)),
+                 _mm_setr_ps(offset_x, offset_y, 0.0f, 0.0f));
+  const __m128i truncated = _mm_cvttps_epi32(g);
+  const __m128i floored =
+      _mm_add_epi32(truncated, _mm_castps_si128(_mm_cmplt_ps(g, _mm_cvtepi32_ps(truncated))));
+  const __m128 fraction = _mm_sub_ps(g, _mm_cvtepi32_ps(floored));
+  const __m128i wrapped = _mm_and_si128(floored, _mm_set1_epi32(kTextureSide - 1));
+  const int ix = _mm_cvtsi128_si32(wrapped), iy = _mm_cvtsi128_si32(_mm_srli_si128(wrapped, 4));
+  // [top-left, bottom-left, top-right, bottom-right] → left and right, then top and bottom.
+  const __m128 run = _mm_loadu_ps(tile + 2 * static_cast<std::size_t>(iy * kTextureStride + ix));
+  const __m128 left = run, right = _mm_movehl_ps(run, run);
+  const __m128 tx = _mm_shuffle_ps(fraction, fraction, _MM_SHUFFLE(0, 0, 0, 0));
+  const __m128 rows = _mm_add_ps(left, _mm_mul_ps(tx, _mm_sub_ps(right, left)));
+  const float top = _mm_cvtss_f32(rows),
+              bottom = _mm_cvtss_f32(_mm_shuffle_ps(rows, rows, _MM_SHUFFLE(1, 1, 1, 1)));
+  const float ty = _mm_cvtss_f32(_mm_shuffle_ps(fraction, fraction, _MM_SHUFFLE(1, 1, 1, 1)));
+#else
   const float gx = x * kTexelsPerMetre + offset_x, gy = y * kTexelsPerMetre + offset_y;
   const int floor_x = FloorToInt(gx), floor_y = FloorToInt(gy);
-  const float fx = static_cast<float>(floor_x), fy = static_cast<float>(floor_y);
+  const float tx = gx - static_cast<float>(floor_x), ty = gy - static_cast<float>(floor_y);
   const int ix = floor_x & (kTextureSide - 1), iy = floor_y & (kTextureSide - 1);
-  const int jx = (ix + 1) & (kTextureSide - 1), jy = (iy + 1) & (kTextureSide - 1);
-  const float tx = gx - fx, ty = gy - fy;
-  const float top = tile[iy * kTextureSide + ix] +
-                    tx * (tile[iy * kTextureSide + jx] - tile[iy * kTextureSide + ix]);
-  const float bottom = tile[jy * kTextureSide + ix] +
-                       tx * (tile[jy * kTextureSide + jx] - tile[jy * kTextureSide + ix]);
+  const float* run = tile + 2 * static_cast<std::size_t>(iy * kTextureStride + ix);
+  const float top = run[0] + tx * (run[2] - run[0]);
+  const float bottom = run[1] + tx * (run[3] - run[1]);
+#endif
   return 1.0f + amplitude * (top + ty * (bottom - top));
 }
 
@@ -315,6 +347,7 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
                                ? ray->direction.cast<float>().dot(glare_direction)
                                : -2.0f;
       entry.sector = static_cast<std::uint16_t>(AzimuthCull::SectorOf(entry.direction));
+      entry.horizontal = entry.direction.head<2>().norm();
       entry.constants = scene.ConstantsOf(entry.origin, entry.direction, kRayStart);
       ray_spread_ = std::max(ray_spread_, ray->reflection_point.norm());
       rays_.push_back(entry);
@@ -476,12 +509,17 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
                                     sin_yaw * d.x() + cos_yaw * d.y(), d.z());
     RayConstants constants = ray.constants;
     constants.body_known = body_on_robot;
-    const std::uint64_t solids = cull.masks[ray.sector];
+    const bool ground_in_range =
+        constants.t_ground > kRayStart && constants.t_ground < options.max_distance;
+    std::uint64_t solids = cull.masks[ray.sector];
+    if (options.cull && (solids & ~street_solids) != 0) {
+      // Of the solids in its sector, only those its path comes near: it ends at the ground.
+      solids &= cull.ReachableWithin((ground_in_range ? constants.t_ground : options.max_distance) *
+                                     ray.horizontal);
+    }
     // Most rays can meet only the street (or the robot's body): the cull leaves them no solid
     // but the body (and the hand when there is none).
     const bool street_solids_only = street_frame && (solids & ~street_solids) == 0;
-    const bool ground_in_range =
-        constants.t_ground > kRayStart && constants.t_ground < options.max_distance;
     const bool body_in_range = body_on_robot && (solids & body_mask) != 0 &&
                                constants.t_body > kRayStart &&
                                constants.t_body < options.max_distance;
@@ -495,11 +533,13 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
     RouteLocation at;
     bool located = false;
     if (street_only && ground_in_range) {
-      // On the ground, unless the curb is within reach (a few rays in ten).
+      // On the ground, unless the ray may meet the curb on its way down (a few rays in ten).
       const Eigen::Vector3f ground = origin + constants.t_ground * direction;
-      at = scene_.route().Locate(Eigen::Vector2d(ground.x(), ground.y()));
+      const Eigen::Vector2d ground_xy(ground.x(), ground.y());
+      at = scene_.route().Locate(ground_xy);
       located = true;
-      shaded = scene_.GroundHitMissesCurb(at, constants.curb_reach);
+      shaded = scene_.GroundHitMissesCurb(at, constants.curb_reach) ||
+               scene_.RayMissesCurb(origin, direction, constants, ground_xy);
       if (shaded) {
         float texture = 1.0f;
         const Eigen::Vector3f albedo = GroundAlbedo(ground, at, texture);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -229,6 +231,18 @@ TEST(RendererTest, CullingByAzimuthLeavesTheImageAsItWas) {
   for (int s = 0; s < AzimuthCull::kSectors; ++s) without_first += (cull.masks[s] & 1u) == 0;
   EXPECT_GT(without_first, AzimuthCull::kSectors / 2);
   EXPECT_EQ(cull.masks[AzimuthCull::kSectors], ~std::uint64_t{0});
+  // And by reach: a ray that comes down near the robot can meet its body and the solids
+  // around it, one that runs on farther more of them, one that runs far all of them.
+  const std::size_t body_bit = scene.BodyBit(dynamic);
+  const std::uint64_t body = std::uint64_t{1} << body_bit;
+  const std::uint64_t all = (body << 2) - 1;  // up to the hand's bit
+  EXPECT_EQ(cull.ReachableWithin(-1.0f), 0u);
+  EXPECT_EQ(cull.ReachableWithin(0.0f) & body, body);
+  const int near = std::popcount(cull.ReachableWithin(0.5f)),
+            farther = std::popcount(cull.ReachableWithin(2.0f));
+  EXPECT_LT(near, farther);
+  EXPECT_LT(farther, std::popcount(all));
+  EXPECT_EQ(cull.ReachableWithin(1e4f), all);
 }
 
 // The rays know where they meet the robot's own body (worked out once, in the base frame), but

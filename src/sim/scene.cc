@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "omniguide/core/units.h"
 #include "omniguide/robot/interfaces.h"
@@ -229,6 +230,8 @@ RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
   grid.inverse_cell = 1.0 / grid.cell;
   grid.cols = static_cast<int>(std::ceil((hi.x() - lo.x()) / grid.cell));
   grid.rows = static_cast<int>(std::ceil((hi.y() - lo.y()) / grid.cell));
+  grid.cols_limit = grid.cols;
+  grid.rows_limit = grid.rows;
   // A segment can be nearest somewhere in a cell only if its distance from the cell's centre
   // is within a cell diagonal of the nearest segment's (each point is within half a diagonal
   // of the centre); a millimetre more covers rounding. Those that pass are then held to the
@@ -268,7 +271,23 @@ RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
         }
       }
       const std::size_t listed = grid.cell_segments.size() - grid.cell_start.back();
-      grid.sole_segment.push_back(listed == 1 ? grid.cell_segments.back() : -1);
+      std::int32_t sole = -1;
+      if (listed == 1) {
+        const int i = grid.cell_segments.back();
+        // Beside the segment between its ends at every corner, by more than rounding, so at
+        // every point of the cell (the position along it is linear).
+        constexpr double kInside = 1e-6;  // m
+        bool beside = true;
+        for (const Eigen::Vector2d& corner :
+             {lo_corner, hi_corner, Eigen::Vector2d(lo_corner.x(), hi_corner.y()),
+              Eigen::Vector2d(hi_corner.x(), lo_corner.y())}) {
+          const Span& span = spans_[static_cast<std::size_t>(i)];
+          const double along = (corner - span.start).dot(span.unit);
+          beside = beside && along > kInside && along < span.length - kInside;
+        }
+        sole = 2 * i + (beside ? 1 : 0);
+      }
+      grid.sole_segment.push_back(sole);
     }
   }
   grid.cell_start.push_back(static_cast<std::uint32_t>(grid.cell_segments.size()));
@@ -452,6 +471,8 @@ Scene::Scene(const World& world) : world_(world), route_(world.route.centerline)
   const double sign = world.curb.side == CurbSide::kRight ? -1.0 : 1.0;
   curb_inner_ = sign * half;
   curb_outer_ = sign * (half + world.curb.width);
+  curb_band_low_ = std::min(curb_inner_, curb_outer_);
+  curb_band_high_ = std::max(curb_inner_, curb_outer_);
 
   // Curb pieces between mitred joints of the offset polylines.
   const std::vector<Eigen::Vector2d>& p = route_.points();
@@ -602,6 +623,7 @@ AzimuthCull Scene::CullByAzimuth(const DynamicState& dynamic, const Eigen::Vecto
   cull.masks[n] = ~std::uint64_t{0};
   int bit = 0;
   bool overflow = false;
+  std::array<std::pair<double, int>, 64> nearest;  // per solid: how near a ray's origin, bit
   // A ray whose xy track passes within r of c (the solid's footprint) and leaves within
   // `spread` of the eye has its direction within asin((r + spread) / |c − eye|) of c's
   // azimuth from the eye; nearer than r + spread, any direction may reach it.
@@ -613,6 +635,8 @@ AzimuthCull Scene::CullByAzimuth(const DynamicState& dynamic, const Eigen::Vecto
     const std::uint64_t flag = std::uint64_t{1} << bit++;
     const Eigen::Vector2d rel = centre - eye;
     const double distance = rel.norm(), reach = radius + spread;
+    nearest[static_cast<std::size_t>(bit - 1)] = {distance > reach ? distance - reach : 0.0,
+                                                  bit - 1};
     if (!(distance > reach)) {
       for (int s = 0; s < n; ++s) cull.masks[s] |= flag;
       return;
@@ -644,31 +668,88 @@ AzimuthCull Scene::CullByAzimuth(const DynamicState& dynamic, const Eigen::Vecto
         hand_radius, (part.centre.head<2>().cast<double>() - hand_centre).norm() + part.radius);
   }
   add(hand_centre, hand_radius);
-  if (overflow) cull.masks.fill(~std::uint64_t{0});
+  if (overflow) {
+    cull.masks.fill(~std::uint64_t{0});
+    cull.reach_count = 1;  // every solid within any reach
+    cull.reach_distances[0] = -std::numeric_limits<float>::infinity();
+    cull.reach_masks[0] = ~std::uint64_t{0};
+    return cull;
+  }
+  // The solids' distances as floats a centimetre less: the reach a ray's floats give may
+  // round below the exact one.
+  constexpr double kReachMargin = 1e-2;  // m
+  std::sort(nearest.begin(), nearest.begin() + bit);
+  std::uint64_t reachable = 0;
+  for (int k = 0; k < bit; ++k) {
+    reachable |= std::uint64_t{1} << nearest[static_cast<std::size_t>(k)].second;
+    cull.reach_distances[static_cast<std::size_t>(k)] =
+        static_cast<float>(nearest[static_cast<std::size_t>(k)].first - kReachMargin);
+    cull.reach_masks[static_cast<std::size_t>(k)] = reachable;
+  }
+  cull.reach_count = bit;
   return cull;
 }
 
-bool Scene::HitCurbNear(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
-                        const Eigen::Vector2d& ground, double reach, bool every_piece, float t_min,
-                        float& t_best, Hit& hit) const {
-  bool found = false;
-  // Only the pieces near the ground hit: on a long route most are far from it.
-  const auto test_if_near = [&](std::size_t i) {
-    const double limit = curb_piece_extent_[i] + reach;
-    if (every_piece ||
-        route_.SegmentDistanceSquared(static_cast<int>(i), ground) <= limit * limit) {
-      found |= HitCurbPiece(o, d, curb_pieces_[i], t_min, t_best, hit);
-    }
-  };
+template <class Visit>
+bool Scene::ForCurbPieceCandidates(const Eigen::Vector2d& ground, double reach, bool every_piece,
+                                   const Visit& visit) const {
+  // The pieces the ground hit's cell lists (on a long route most are far from it), or every
+  // piece.
   const int cell =
       curb_cell_start_.empty() || reach > kCurbCellReach ? -1 : route_.NearCellOf(ground);
   if (cell >= 0 && !every_piece) {
     for (std::uint32_t k = curb_cell_start_[cell]; k < curb_cell_start_[cell + 1]; ++k) {
-      test_if_near(curb_cell_pieces_[k]);
+      if (!visit(static_cast<std::size_t>(curb_cell_pieces_[k]))) return false;
     }
-  } else {
-    for (std::size_t i = 0; i < curb_pieces_.size(); ++i) test_if_near(i);
+    return true;
   }
+  for (std::size_t i = 0; i < curb_pieces_.size(); ++i) {
+    if (!visit(i)) return false;
+  }
+  return true;
+}
+
+bool Scene::PieceWithinReach(std::size_t i, const Eigen::Vector2d& ground, double reach) const {
+  const double limit = curb_piece_extent_[i] + reach;
+  return route_.SegmentDistanceSquared(static_cast<int>(i), ground) <= limit * limit;
+}
+
+bool Scene::PathClearOfPiece(std::size_t i, const Eigen::Vector2d& top,
+                             const Eigen::Vector2d& ground) const {
+  // A piece lies between its segment's offset lines at the curb's two edges (its mitred ends
+  // are on them), and a straight path's offset from a line is linear along it: both ends
+  // beyond the same edge keep the whole path off the piece. The margin covers the pieces'
+  // float corners and the ray's float points, far below a millimetre on a route of kilometres.
+  constexpr double kMargin = 1e-2;  // m
+  const int segment = static_cast<int>(i);
+  const double from_top = route_.LineOffset(segment, top),
+               from_ground = route_.LineOffset(segment, ground);
+  const double low = curb_band_low_ - kMargin, high = curb_band_high_ + kMargin;
+  return (from_top < low && from_ground < low) || (from_top > high && from_ground > high);
+}
+
+bool Scene::RayMissesCurb(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                          const RayConstants& constants, const Eigen::Vector2d& ground) const {
+  if (!(d.z() < 0.0f)) return false;
+  const Eigen::Vector3f top3 = o + constants.t_curb_top * d;
+  const Eigen::Vector2d top(top3.x(), top3.y());
+  // The cheaper test first: most rays here pass every piece.
+  return ForCurbPieceCandidates(ground, constants.curb_reach, false, [&](std::size_t i) {
+    return PathClearOfPiece(i, top, ground) || !PieceWithinReach(i, ground, constants.curb_reach);
+  });
+}
+
+bool Scene::HitCurbNear(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                        const Eigen::Vector2d& ground, const Eigen::Vector2d& top, double reach,
+                        bool every_piece, float t_min, float& t_best, Hit& hit) const {
+  bool found = false;
+  ForCurbPieceCandidates(ground, reach, every_piece, [&](std::size_t i) {
+    // Every piece is tested in full when asked for all of them (to show the rest is exact).
+    if (every_piece || (PieceWithinReach(i, ground, reach) && !PathClearOfPiece(i, top, ground))) {
+      found |= HitCurbPiece(o, d, curb_pieces_[i], t_min, t_best, hit);
+    }
+    return true;
+  });
   return found;
 }
 
@@ -895,8 +976,9 @@ bool Scene::HitStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
       if (!have_location) ground_location = route_.Locate(Eigen::Vector2d(g.x(), g.y()));
       have_location = true;
       if (!GroundHitMissesCurb(ground_location, c.curb_reach)) {
-        found |= HitCurbNear(o, d, Eigen::Vector2d(g.x(), g.y()), c.curb_reach, every_curb_piece,
-                             t_min, t_best, hit);
+        const Eigen::Vector3f top = o + c.t_curb_top * d;
+        found |= HitCurbNear(o, d, Eigen::Vector2d(g.x(), g.y()), Eigen::Vector2d(top.x(), top.y()),
+                             c.curb_reach, every_curb_piece, t_min, t_best, hit);
       }
     }
   } else if (o.z() <= static_cast<float>(world_.curb.height)) {

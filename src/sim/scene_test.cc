@@ -163,7 +163,7 @@ TEST(SceneTest, TheStreetOnlyQueryGivesTheWholeQuerysHit) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double length = scene.route().length();
   std::map<SurfaceKind, int> kinds;
-  int cleared = 0;
+  int cleared = 0, cleared_by_path = 0;
   DynamicState dynamic;  // the body's bit is culled below: its box is not looked at
   for (int k = 0; k < 100000; ++k) {
     // From camera heights and from below the curb's top, over the sidewalk and the curb.
@@ -207,6 +207,13 @@ TEST(SceneTest, TheStreetOnlyQueryGivesTheWholeQuerysHit) {
         ASSERT_EQ(whole->kind, SurfaceKind::kRoad) << "ray " << k;
         ASSERT_EQ(whole->t, constants.t_ground) << "ray " << k;
         ASSERT_EQ(whole->route.s, location.s) << "ray " << k;
+      } else if (scene.RayMissesCurb(origin, direction, constants,
+                                     Eigen::Vector2d(ground.x(), ground.y()))) {
+        // Near the curb's band but its path stays beside every piece: the ground again.
+        ++cleared_by_path;
+        ASSERT_EQ(whole->kind, SurfaceKind::kRoad) << "ray " << k;
+        ASSERT_EQ(whole->t, constants.t_ground) << "ray " << k;
+        ASSERT_EQ(whole->route.s, location.s) << "ray " << k;
       }
     }
     ++kinds[whole->kind];
@@ -215,6 +222,7 @@ TEST(SceneTest, TheStreetOnlyQueryGivesTheWholeQuerysHit) {
   EXPECT_GT(kinds[SurfaceKind::kCurbTop], 1000);
   EXPECT_GT(kinds[SurfaceKind::kCurbSide], 1000);
   EXPECT_GT(cleared, 10000);
+  EXPECT_GT(cleared_by_path, 2000);
 }
 
 TEST(SceneTest, TheRouteLookupFindsTheNearestSegmentNearAndFar) {
@@ -236,6 +244,24 @@ TEST(SceneTest, TheRouteLookupFindsTheNearestSegmentNearAndFar) {
       const RouteLocation at = route.Locate(point);
       ASSERT_NEAR(route.SegmentDistanceSquared(at.segment, point), nearest, 1e-9 * (1.0 + nearest))
           << "range " << range << ", point " << point.transpose();
+      // Where along and across, from the segment's own geometry: arc length to its start
+      // plus the clamped projection; the offset signed by side, the line's offset beyond the
+      // route's ends.
+      const std::vector<Eigen::Vector2d>& p = route.points();
+      double start = 0.0;
+      for (int i = 0; i < at.segment; ++i) start += (p[i + 1] - p[i]).norm();
+      const Eigen::Vector2d a = p[at.segment], b = p[at.segment + 1];
+      const Eigen::Vector2d u = (b - a).normalized();
+      const double along = (point - a).dot(u),
+                   cross = u.x() * (point - a).y() - u.y() * (point - a).x();
+      const bool beyond = (at.segment == 0 && along < 0.0) ||
+                          (at.segment + 1 == route.segment_count() && along > (b - a).norm());
+      const double clamped = beyond ? along : std::clamp(along, 0.0, (b - a).norm());
+      const double lateral =
+          beyond ? cross
+                 : std::copysign(std::sqrt(route.SegmentDistanceSquared(at.segment, point)), cross);
+      ASSERT_NEAR(at.s, start + clamped, 1e-9) << "point " << point.transpose();
+      ASSERT_NEAR(at.lateral, lateral, 1e-9) << "point " << point.transpose();
     }
   }
 }

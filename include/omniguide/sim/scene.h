@@ -36,9 +36,18 @@ class RouteGeometry {
     const int cell = near_grid_.CellOf(point);
     if (cell >= 0) {
       const int sole = near_grid_.sole_segment[static_cast<std::size_t>(cell)];
+      if (sole >= 0 && (sole & 1) != 0) {
+        // Every point of the cell lies beside its segment, between its ends: OnSegment's
+        // answer without the clamps (+ 0.0 turns a −0 offset into the +0 it gives).
+        const Span& span = spans_[static_cast<std::size_t>(sole >> 1)];
+        const Eigen::Vector2d rel = point - span.start;
+        const double along = rel.x() * span.unit.x() + rel.y() * span.unit.y();
+        const double cross = span.unit.x() * rel.y() - span.unit.y() * rel.x();
+        return {span.s_start + along, cross + 0.0, sole >> 1};
+      }
       if (sole >= 0) {
         RouteLocation location;
-        const double distance2 = OnSegment(sole, point, location);
+        const double distance2 = OnSegment(sole >> 1, point, location);
         return distance2 < std::numeric_limits<double>::infinity() ? location : RouteLocation{};
       }
     }
@@ -54,6 +63,12 @@ class RouteGeometry {
   /// Distance (m) and squared distance (m²) from `point` to segment i
   /// (0 ≤ i < segment_count()).
   double SegmentDistance(int i, const Eigen::Vector2d& point) const;
+  /// Signed offset (m, left positive) of `point` from segment i's line.
+  double LineOffset(int i, const Eigen::Vector2d& point) const {
+    const Span& span = spans_[static_cast<std::size_t>(i)];
+    const Eigen::Vector2d rel = point - span.start;
+    return span.unit.x() * rel.y() - span.unit.y() * rel.x();
+  }
   double SegmentDistanceSquared(int i, const Eigen::Vector2d& point) const;
   /// The fine lookup grid's cells, for indexes of one's own over the same cells: the cell
   /// holding `point` (−1 outside the grid or without one), their count, a cell's centre (m)
@@ -110,15 +125,18 @@ class RouteGeometry {
     double cell = 1.0;
     double inverse_cell = 1.0;  ///< 1 / cell, exactly: cell is a power of two
     int cols = 0, rows = 0;
-    std::vector<std::uint32_t> cell_start;  // cols × rows + 1 offsets into cell_segments
+    double cols_limit = 0.0, rows_limit = 0.0;  // the same as doubles, for CellOf's bounds
+    std::vector<std::uint32_t> cell_start;      // cols × rows + 1 offsets into cell_segments
     std::vector<std::uint16_t> cell_segments;
-    std::vector<std::int32_t> sole_segment;  // per cell, its one segment if so (else −1)
+    // Per cell, when one segment can be nearest: segment · 2, + 1 if the whole cell lies beside
+    // it between its ends (−1: more than one).
+    std::vector<std::int32_t> sole_segment;
     /// Row-major; −1 outside (or no grid).
     int CellOf(const Eigen::Vector2d& point) const {
       if (cols == 0) return -1;
       const double gx = (point.x() - origin.x()) * inverse_cell,
                    gy = (point.y() - origin.y()) * inverse_cell;
-      if (!(gx >= 0.0 && gy >= 0.0 && gx < cols && gy < rows)) return -1;
+      if (!(gx >= 0.0 && gy >= 0.0 && gx < cols_limit && gy < rows_limit)) return -1;
       return static_cast<int>(gy) * cols + static_cast<int>(gx);
     }
     Eigen::Vector2d Centre(int cell) const;
@@ -223,6 +241,19 @@ struct AzimuthCull {
   /// Sector s covers base-frame azimuths atan2(y, x) in [−π + s·w, −π + (s + 1)·w), w =
   /// 2π/kSectors; masks[kSectors] (all solids) is for rays too steep to have an azimuth.
   std::array<std::uint64_t, kSectors + 1> masks{};
+  /// The solids again by how near a ray's origin they come (horizontally, m; a centimetre
+  /// less for rounding), nearest first: reach_masks[k] holds the bits of the k + 1 nearest,
+  /// the last of them reach_distances[k] away. A ray can meet a solid only where it is, so
+  /// one whose path runs at most r horizontally (a descending ray stops at the ground) meets
+  /// only solids of ReachableWithin(r).
+  std::array<float, 64> reach_distances{};
+  std::array<std::uint64_t, 64> reach_masks{};
+  int reach_count = 0;
+  std::uint64_t ReachableWithin(float run) const {
+    std::uint64_t mask = 0;
+    for (int k = 0; k < reach_count && reach_distances[k] <= run; ++k) mask = reach_masks[k];
+    return mask;
+  }
   /// The sector of a base-frame direction (kSectors: near vertical).
   static int SectorOf(const Eigen::Vector3f& direction_base);
 };
@@ -279,9 +310,15 @@ class Scene {
   /// hit lies farther across than `curb_reach` (RayConstants::curb_reach, m) from the curb's
   /// band. Such a ray, if nothing else is in its way, meets the ground there.
   bool GroundHitMissesCurb(const RouteLocation& ground, float curb_reach) const {
-    return ground.lateral < std::min(curb_inner_, curb_outer_) - curb_reach ||
-           ground.lateral > std::max(curb_inner_, curb_outer_) + curb_reach;
+    return ground.lateral < curb_band_low_ - curb_reach ||
+           ground.lateral > curb_band_high_ + curb_reach;
   }
+  /// Whether a descending ray (origin `o`, unit direction `d`, its `constants`) whose ground
+  /// hit lies at `ground` (world, m) meets no piece of curb before the ground: between its
+  /// curb-top height and the ground its path stays on one side of each nearby piece's band.
+  /// Exact where it says so (a margin covers rounding); false when it cannot tell.
+  bool RayMissesCurb(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                     const RayConstants& constants, const Eigen::Vector2d& ground) const;
   /// The robot body's bit in AzimuthCull's order for a frame (the hand's is the next); a bit
   /// of 64 or more is never culled.
   std::size_t BodyBit(const DynamicState& dynamic) const {
@@ -328,12 +365,24 @@ class Scene {
 
  private:
   void IndexCurbPieces();
+  // Calls visit(i) for each piece of curb i that a ray whose ground hit is `ground` and whose
+  // reach is `reach` (m) may meet, as far as the grid's cells tell (every piece with
+  // every_piece); visit returns false to stop, and then so does this.
+  template <class Visit>
+  bool ForCurbPieceCandidates(const Eigen::Vector2d& ground, double reach, bool every_piece,
+                              const Visit& visit) const;
+  // Whether piece i lies within `reach` (m) of a ground hit `ground` (world, m).
+  bool PieceWithinReach(std::size_t i, const Eigen::Vector2d& ground, double reach) const;
+  // Whether the ray's path from `top` (where it comes down to the curb's height) to `ground`
+  // (world, m) stays on one side of piece i's band, so that it cannot meet the piece.
+  bool PathClearOfPiece(std::size_t i, const Eigen::Vector2d& top,
+                        const Eigen::Vector2d& ground) const;
   // The curb's nearest hit along o + t·d in (t_min, t_best) among the pieces within `reach`
-  // (m) of the ray's ground hit `ground` (all of them with every_piece); true if one is hit,
-  // and then t_best and hit are set.
+  // (m) of the ray's ground hit `ground` whose band the path from `top` crosses (all of them
+  // with every_piece); true if one is hit, and then t_best and hit are set.
   bool HitCurbNear(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
-                   const Eigen::Vector2d& ground, double reach, bool every_piece, float t_min,
-                   float& t_best, Hit& hit) const;
+                   const Eigen::Vector2d& ground, const Eigen::Vector2d& top, double reach,
+                   bool every_piece, float t_min, float& t_best, Hit& hit) const;
   // Intersect's ground and curb (`constants` may be null): a nearer hit in (t_min, t_best)
   // sets t_best and hit, and a ground hit's route location (have_location). Entered with
   // have_location set, ground_location is taken as the ground hit's. True if a hit.
@@ -352,7 +401,8 @@ class Scene {
   World world_;
   RouteGeometry route_;
   double curb_inner_ = 0.0, curb_outer_ = 0.0;
-  std::vector<QuadPrism> curb_pieces_;  // one per route segment, in order
+  double curb_band_low_ = 0.0, curb_band_high_ = 0.0;  // the lesser and greater of the two
+  std::vector<QuadPrism> curb_pieces_;                 // one per route segment, in order
   // Per curb piece, the farthest any of its points lies from its segment (m): a ray that
   // meets the curb only within `reach` of a ground point cannot meet a piece whose segment
   // is farther than this plus reach from the point.
