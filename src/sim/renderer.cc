@@ -503,65 +503,62 @@ void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options
     const PixelRay& ray = *it;
     const Eigen::Vector3f& o = ray.origin;
     const Eigen::Vector3f& d = ray.direction;
-    const Eigen::Vector3f origin(cos_yaw * o.x() - sin_yaw * o.y() + base_x,
-                                 sin_yaw * o.x() + cos_yaw * o.y() + base_y, o.z());
-    const Eigen::Vector3f direction(cos_yaw * d.x() - sin_yaw * d.y(),
-                                    sin_yaw * d.x() + cos_yaw * d.y(), d.z());
-    RayConstants constants = ray.constants;
-    constants.body_known = body_on_robot;
+    const RayConstants& fixed = ray.constants;
     const bool ground_in_range =
-        constants.t_ground > kRayStart && constants.t_ground < options.max_distance;
+        fixed.t_ground > kRayStart && fixed.t_ground < options.max_distance;
     std::uint64_t solids = cull.masks[ray.sector];
     if (options.cull && (solids & ~street_solids) != 0) {
       // Of the solids in its sector, only those its path comes near: it ends at the ground.
-      solids &= cull.ReachableWithin((ground_in_range ? constants.t_ground : options.max_distance) *
+      solids &= cull.ReachableWithin((ground_in_range ? fixed.t_ground : options.max_distance) *
                                      ray.horizontal);
     }
     // Most rays can meet only the street (or the robot's body): the cull leaves them no solid
     // but the body (and the hand when there is none).
     const bool street_solids_only = street_frame && (solids & ~street_solids) == 0;
     const bool body_in_range = body_on_robot && (solids & body_mask) != 0 &&
-                               constants.t_body > kRayStart &&
-                               constants.t_body < options.max_distance;
+                               fixed.t_body > kRayStart && fixed.t_body < options.max_distance;
     const bool street_only =
         street_solids_only &&
-        (body_on_robot
-             ? !body_in_range || (ground_in_range && constants.t_body >= constants.t_ground)
-             : (solids & body_mask) == 0);
-    Eigen::Vector3f radiance;
-    bool shaded = true;
+        (body_on_robot ? !body_in_range || (ground_in_range && fixed.t_body >= fixed.t_ground)
+                       : (solids & body_mask) == 0);
+    // The sky and the robot's body need no world-frame ray.
+    if (street_only && d.z() >= 0.0f && o.z() > curb_height) {
+      writer.Write(ray, SkyRadiance(d.z(), light.sun_gain));  // nothing above the curb rises
+      continue;
+    }
+    if (street_solids_only && body_in_range && fixed.t_body <= fixed.t_curb_top) {
+      // The body, met before the ray is down to the curb's height (Scene::Intersect).
+      writer.Write(ray, light.body_radiance[static_cast<std::size_t>(fixed.body_face)]);
+      continue;
+    }
+    const Eigen::Vector3f origin(cos_yaw * o.x() - sin_yaw * o.y() + base_x,
+                                 sin_yaw * o.x() + cos_yaw * o.y() + base_y, o.z());
+    const Eigen::Vector3f direction(cos_yaw * d.x() - sin_yaw * d.y(),
+                                    sin_yaw * d.x() + cos_yaw * d.y(), d.z());
     RouteLocation at;
     bool located = false;
     if (street_only && ground_in_range) {
       // On the ground, unless the ray may meet the curb on its way down (a few rays in ten).
-      const Eigen::Vector3f ground = origin + constants.t_ground * direction;
+      const Eigen::Vector3f ground = origin + fixed.t_ground * direction;
       const Eigen::Vector2d ground_xy(ground.x(), ground.y());
       at = scene_.route().Locate(ground_xy);
       located = true;
-      shaded = scene_.GroundHitMissesCurb(at, constants.curb_reach) ||
-               scene_.RayMissesCurb(origin, direction, constants, ground_xy);
-      if (shaded) {
+      if (scene_.GroundHitMissesCurb(at, fixed.curb_reach) ||
+          scene_.RayMissesCurb(origin, direction, fixed, ground_xy)) {
         float texture = 1.0f;
         const Eigen::Vector3f albedo = GroundAlbedo(ground, at, texture);
-        radiance = albedo * (light.ground_irradiance * texture);
+        writer.Write(ray, albedo * (light.ground_irradiance * texture));
+        continue;
       }
-    } else if (street_only && d.z() >= 0.0f && o.z() > curb_height) {
-      radiance = SkyRadiance(d.z(), light.sun_gain);  // nothing above the curb rises to meet it
-    } else if (street_solids_only && body_in_range && constants.t_body <= constants.t_curb_top) {
-      // The body, met before the ray is down to the curb's height (Scene::Intersect).
-      radiance = light.body_radiance[static_cast<std::size_t>(constants.body_face)];
-    } else {
-      shaded = false;
     }
-    if (!shaded) {
-      const std::optional<Hit> hit =
-          street_only ? scene_.IntersectStreet(origin, direction, constants, kRayStart,
-                                               options.max_distance, located ? &at : nullptr)
-                      : scene_.Intersect(origin, direction, frame.dynamic, kRayStart,
-                                         options.max_distance, solids, !options.cull, &constants);
-      radiance = Shade(hit, origin, direction, light.sun_gain);
-    }
-    writer.Write(ray, radiance);
+    RayConstants constants = fixed;
+    constants.body_known = body_on_robot;
+    const std::optional<Hit> hit =
+        street_only ? scene_.IntersectStreet(origin, direction, constants, kRayStart,
+                                             options.max_distance, located ? &at : nullptr)
+                    : scene_.Intersect(origin, direction, frame.dynamic, kRayStart,
+                                       options.max_distance, solids, !options.cull, &constants);
+    writer.Write(ray, Shade(hit, origin, direction, light.sun_gain));
   }
 }
 

@@ -745,7 +745,7 @@ bool Scene::HitCurbNear(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
   bool found = false;
   ForCurbPieceCandidates(ground, reach, every_piece, [&](std::size_t i) {
     // Every piece is tested in full when asked for all of them (to show the rest is exact).
-    if (every_piece || (PieceWithinReach(i, ground, reach) && !PathClearOfPiece(i, top, ground))) {
+    if (every_piece || (!PathClearOfPiece(i, top, ground) && PieceWithinReach(i, ground, reach))) {
       found |= HitCurbPiece(o, d, curb_pieces_[i], t_min, t_best, hit);
     }
     return true;
