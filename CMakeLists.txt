@@ -123,6 +123,10 @@ omniguide_module(robot DEPENDS core)
 omniguide_module(optics DEPENDS core fit robot)
 omniguide_module(calib DEPENDS core fit optics)
 omniguide_module(sim DEPENDS core fit optics robot)
+# The ray tracer: square roots without errno (nothing reads it), so they compile to one
+# instruction instead of a guarded call. Results are the same.
+set_source_files_properties(src/sim/renderer.cc src/sim/scene.cc PROPERTIES
+                            COMPILE_OPTIONS "-fno-math-errno")
 omniguide_module(vision DEPENDS core fit optics)
 omniguide_module(nav DEPENDS core robot)
 omniguide_module(mission DEPENDS core calib nav optics robot vision)
