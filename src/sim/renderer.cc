@@ -2,6 +2,7 @@
 
 #include "omniguide/core/floor.h"
 #include "omniguide/core/hash.h"
+#include "omniguide/core/hot_path.h"
 
 #include <algorithm>
 #include <cmath>
@@ -241,16 +242,6 @@ class PixelWriter {
 
 }  // namespace
 
-// The render loop is a frame's hot path. With GCC on x86-64 Linux it is compiled twice, for
-// AVX2 and for the x86-64 baseline, and the loader picks one for the machine (an ifunc).
-// Neither uses FMA, so both do the same IEEE single- and double-precision steps and give the
-// same image on any machine. `flatten` inlines into it what it calls from this file.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define OMNIGUIDE_RENDER_LOOP __attribute__((flatten, target_clones("avx2", "default")))
-#else
-#define OMNIGUIDE_RENDER_LOOP
-#endif
-
 bool RenderOptions::IsValid(std::string* error) const {
   const auto fail = [&](const char* reason) {
     if (error) *error = reason;
@@ -485,11 +476,10 @@ Eigen::Vector3f Renderer::Shade(const std::optional<Hit>& hit, const Eigen::Vect
   return albedo * (Irradiance(hit->normal, sun_gain) * texture);
 }
 
-OMNIGUIDE_RENDER_LOOP void Renderer::RenderRange(const FrameState& frame,
-                                                 const RenderOptions& options,
-                                                 const AzimuthCull& cull, bool body_on_robot,
-                                                 const PixelRay* begin, const PixelRay* end,
-                                                 cv::Mat& image) const {
+OMNIGUIDE_HOT_PATH void Renderer::RenderRange(const FrameState& frame, const RenderOptions& options,
+                                              const AzimuthCull& cull, bool body_on_robot,
+                                              const PixelRay* begin, const PixelRay* end,
+                                              cv::Mat& image) const {
   // The base moves in the plane: a ray goes into the world by a turn about z and a shift in
   // x, y (6 products instead of a 3 × 3 matrix's 18); its heights stay as traced.
   const Pose2& T_world_base = frame.dynamic.T_world_base;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <utility>
 
+#include "omniguide/core/hot_path.h"
 #include "omniguide/core/units.h"
 #include "omniguide/robot/interfaces.h"
 
@@ -728,8 +729,9 @@ bool Scene::PathClearOfPiece(std::size_t i, const Eigen::Vector2d& top,
   return (from_top < low && from_ground < low) || (from_top > high && from_ground > high);
 }
 
-bool Scene::RayMissesCurb(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
-                          const RayConstants& constants, const Eigen::Vector2d& ground) const {
+OMNIGUIDE_HOT_PATH bool Scene::RayMissesCurb(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                                             const RayConstants& constants,
+                                             const Eigen::Vector2d& ground) const {
   if (!(d.z() < 0.0f)) return false;
   const Eigen::Vector3f top3 = o + constants.t_curb_top * d;
   const Eigen::Vector2d top(top3.x(), top3.y());
@@ -888,10 +890,9 @@ std::optional<Hit> FinishedHit(bool found, float t_best, Hit hit, const RouteLoc
 }
 }  // namespace
 
-std::optional<Hit> Scene::Intersect(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
-                                    const DynamicState& dynamic, float t_min, float t_max,
-                                    std::uint64_t solids, bool every_curb_piece,
-                                    const RayConstants* constants) const {
+OMNIGUIDE_HOT_PATH std::optional<Hit> Scene::Intersect(
+    const Eigen::Vector3f& o, const Eigen::Vector3f& d, const DynamicState& dynamic, float t_min,
+    float t_max, std::uint64_t solids, bool every_curb_piece, const RayConstants* constants) const {
   Hit hit;
   float t_best = t_max;
   bool found = false;
@@ -987,9 +988,11 @@ bool Scene::HitStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
   return found;
 }
 
-std::optional<Hit> Scene::IntersectStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
-                                          const RayConstants& constants, float t_min, float t_max,
-                                          const RouteLocation* ground) const {
+OMNIGUIDE_HOT_PATH std::optional<Hit> Scene::IntersectStreet(const Eigen::Vector3f& o,
+                                                             const Eigen::Vector3f& d,
+                                                             const RayConstants& constants,
+                                                             float t_min, float t_max,
+                                                             const RouteLocation* ground) const {
   Hit hit;
   float t_best = t_max;
   RouteLocation ground_location = ground ? *ground : RouteLocation{};
