@@ -140,6 +140,17 @@ run_phase() {
     exit 1
   fi
   if [[ -n "$recorder_pid" ]]; then
+    # The node's last inputs may still be on their way to the recorder (a loaded machine
+    # delays it): stop it only once its bag has stopped growing for 2 s (at most 30 s).
+    local active="$work/teach.bag.active" size=-1 quiet=0 waited=0
+    while [[ -f "$active" && $quiet -lt 10 && $waited -lt 150 ]]; do
+      local now_size
+      now_size=$(stat -c %s "$active" 2>/dev/null || echo -1)
+      if [[ "$now_size" == "$size" ]]; then quiet=$((quiet + 1)); else quiet=0; fi
+      size=$now_size
+      sleep 0.2
+      waited=$((waited + 1))
+    done
     kill -INT "$recorder_pid"
     wait "$recorder_pid" || true
     [[ "$label" != teach || -f "$work/teach.bag" ]] ||
