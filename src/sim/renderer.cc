@@ -148,11 +148,6 @@ inline float TextureAt(const float* tile, float amplitude, float offset_x, float
 inline float TextureOffsetX(std::uint64_t salt) { return static_cast<float>(salt * 131); }
 inline float TextureOffsetY(std::uint64_t salt) { return static_cast<float>(salt * 257); }
 
-inline float TextureFactor(const float* tile, const Surface& surface, float x, float y,
-                           std::uint64_t salt) {
-  return TextureAt(tile, surface.texture, TextureOffsetX(salt), TextureOffsetY(salt), x, y);
-}
-
 // The texture salts of the surfaces.
 constexpr std::uint64_t kCurbSalt = 11, kRoadSalt = 21, kSidewalkSalt = 31, kPlantingSalt = 41;
 
@@ -348,7 +343,6 @@ Renderer::Renderer(const optics::TwoMirrorCamera& camera, const Scene& scene, Re
                                ? ray->direction.cast<float>().dot(glare_direction)
                                : -2.0f;
       entry.sector = static_cast<std::uint16_t>(AzimuthCull::SectorOf(entry.direction));
-      entry.horizontal = entry.direction.head<2>().norm();
       entry.constants = scene.ConstantsOf(entry.origin, entry.direction, kRayStart);
       ray_spread_ = std::max(ray_spread_, ray->reflection_point.norm());
       rays_.push_back(entry);
@@ -460,10 +454,10 @@ Eigen::Vector3f Renderer::Shade(const std::optional<Hit>& hit, const Eigen::Vect
       const bool disguised =
           !world.curb.disguised.empty() &&
           scene_.CurbDisguisedAt(scene_.route().Locate(point.head<2>().cast<double>()).s);
-      const Surface& surface = disguised ? world.sidewalk : world.curb.surface;
-      albedo = surface.colour;
-      texture = TextureFactor(texture_tile_, surface, point.x() + point.z(), point.y() + point.z(),
-                              kCurbSalt);
+      const GroundPaint& paint = disguised ? disguised_curb_paint_ : curb_paint_;
+      albedo = paint.colour;
+      texture = TextureAt(texture_tile_, paint.texture, paint.offset_x, paint.offset_y,
+                          point.x() + point.z(), point.y() + point.z());
       break;
     }
     default: {  // the ground plane
@@ -512,7 +506,7 @@ OMNIGUIDE_HOT_PATH void Renderer::RenderRange(const FrameState& frame, const Ren
     if (options.cull && (solids & ~street_solids) != 0) {
       // Of the solids in its sector, only those its path comes near: it ends at the ground.
       solids &= cull.ReachableWithin((ground_in_range ? fixed.t_ground : options.max_distance) *
-                                     ray.horizontal);
+                                     d.head<2>().norm());
     }
     // Most rays can meet only the street (or the robot's body): the cull leaves them no solid
     // but the body (and the hand when there is none).

@@ -283,7 +283,7 @@ RouteGeometry::Grid RouteGeometry::BuildGrid(double margin, double cell,
              {lo_corner, hi_corner, Eigen::Vector2d(lo_corner.x(), hi_corner.y()),
               Eigen::Vector2d(hi_corner.x(), lo_corner.y())}) {
           const Span& span = spans_[static_cast<std::size_t>(i)];
-          const double along = (corner - span.start).dot(span.unit);
+          const double along = Project(span, corner).along;
           beside = beside && along > kInside && along < span.length - kInside;
         }
         sole = 2 * i + (beside ? 1 : 0);
@@ -691,6 +691,15 @@ AzimuthCull Scene::CullByAzimuth(const DynamicState& dynamic, const Eigen::Vecto
   return cull;
 }
 
+namespace {
+// Where a descending ray with these constants comes down to the curb's top height (xy, m).
+Eigen::Vector2d CurbTopPoint(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+                             const RayConstants& constants) {
+  const Eigen::Vector3f top = o + constants.t_curb_top * d;
+  return {top.x(), top.y()};
+}
+}  // namespace
+
 template <class Visit>
 bool Scene::ForCurbPieceCandidates(const Eigen::Vector2d& ground, double reach, bool every_piece,
                                    const Visit& visit) const {
@@ -733,8 +742,7 @@ OMNIGUIDE_HOT_PATH bool Scene::RayMissesCurb(const Eigen::Vector3f& o, const Eig
                                              const RayConstants& constants,
                                              const Eigen::Vector2d& ground) const {
   if (!(d.z() < 0.0f)) return false;
-  const Eigen::Vector3f top3 = o + constants.t_curb_top * d;
-  const Eigen::Vector2d top(top3.x(), top3.y());
+  const Eigen::Vector2d top = CurbTopPoint(o, d, constants);
   // The cheaper test first: most rays here pass every piece.
   return ForCurbPieceCandidates(ground, constants.curb_reach, false, [&](std::size_t i) {
     return PathClearOfPiece(i, top, ground) || !PieceWithinReach(i, ground, constants.curb_reach);
@@ -977,8 +985,7 @@ bool Scene::HitStreet(const Eigen::Vector3f& o, const Eigen::Vector3f& d,
       if (!have_location) ground_location = route_.Locate(Eigen::Vector2d(g.x(), g.y()));
       have_location = true;
       if (!GroundHitMissesCurb(ground_location, c.curb_reach)) {
-        const Eigen::Vector3f top = o + c.t_curb_top * d;
-        found |= HitCurbNear(o, d, Eigen::Vector2d(g.x(), g.y()), Eigen::Vector2d(top.x(), top.y()),
+        found |= HitCurbNear(o, d, Eigen::Vector2d(g.x(), g.y()), CurbTopPoint(o, d, c),
                              c.curb_reach, every_curb_piece, t_min, t_best, hit);
       }
     }

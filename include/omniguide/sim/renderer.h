@@ -57,7 +57,6 @@ class Renderer {
     Eigen::Vector3f direction;  ///< unit scene direction, base frame
     float glare_cosine;         ///< cos of the angle to the glare spot (−2: no glare)
     std::uint16_t sector;       ///< AzimuthCull sector of the direction in the base frame
-    float horizontal;           ///< the direction's horizontal length (its xy norm)
     RayConstants constants;     ///< the same in every frame: the base moves in the plane
   };
   /// The rays of some pixels (Select), for rendering only those.

@@ -40,10 +40,8 @@ class RouteGeometry {
         // Every point of the cell lies beside its segment, between its ends: OnSegment's
         // answer without the clamps (+ 0.0 turns a −0 offset into the +0 it gives).
         const Span& span = spans_[static_cast<std::size_t>(sole >> 1)];
-        const Eigen::Vector2d rel = point - span.start;
-        const double along = rel.x() * span.unit.x() + rel.y() * span.unit.y();
-        const double cross = span.unit.x() * rel.y() - span.unit.y() * rel.x();
-        return {span.s_start + along, cross + 0.0, sole >> 1};
+        const Projection on = Project(span, point);
+        return {span.s_start + on.along, on.cross + 0.0, sole >> 1};
       }
       if (sole >= 0) {
         RouteLocation location;
@@ -65,9 +63,7 @@ class RouteGeometry {
   double SegmentDistance(int i, const Eigen::Vector2d& point) const;
   /// Signed offset (m, left positive) of `point` from segment i's line.
   double LineOffset(int i, const Eigen::Vector2d& point) const {
-    const Span& span = spans_[static_cast<std::size_t>(i)];
-    const Eigen::Vector2d rel = point - span.start;
-    return span.unit.x() * rel.y() - span.unit.y() * rel.x();
+    return Project(spans_[static_cast<std::size_t>(i)], point).cross;
   }
   double SegmentDistanceSquared(int i, const Eigen::Vector2d& point) const;
   /// The fine lookup grid's cells, for indexes of one's own over the same cells: the cell
@@ -89,14 +85,23 @@ class RouteGeometry {
     double length = 0.0, s_start = 0.0;  // m; s_start: arc length at start
     bool first = false, last = false;    // the route's first or last segment
   };
+  // Where `point` lies against a segment's line: along it from its start, and across it
+  // (left positive), m.
+  struct Projection {
+    double along, cross;
+  };
+  static Projection Project(const Span& span, const Eigen::Vector2d& point) {
+    const Eigen::Vector2d rel = point - span.start;
+    return {rel.x() * span.unit.x() + rel.y() * span.unit.y(),
+            span.unit.x() * rel.y() - span.unit.y() * rel.x()};
+  }
   // Where `point` lies if segment i holds its nearest point (`location`); returns the squared
   // distance (m²) from the segment, by which Locate compares segments.
   double OnSegment(int i, const Eigen::Vector2d& point, RouteLocation& location) const {
     const Span& span = spans_[static_cast<std::size_t>(i)];
-    const Eigen::Vector2d rel = point - span.start;
-    const double along_raw = rel.x() * span.unit.x() + rel.y() * span.unit.y();
+    const Projection on = Project(span, point);
+    const double along_raw = on.along, cross = on.cross;
     const double along = std::clamp(along_raw, 0.0, span.length);
-    const double cross = span.unit.x() * rel.y() - span.unit.y() * rel.x();  // signed offset
     const double gap = along_raw - along;  // beyond the segment's ends
     const double distance2 = cross * cross + gap * gap;
     // Beyond the route's ends, the perpendicular offset of the end segment's line.
